@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.20)
+project(cfcert VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(CFCERT_BUILD_TESTS "Build the doctest suite" ON)
+option(CFCERT_BUILD_BENCH "Build the benchmarks" ON)
+
+# Every dependency is a Debian package; scripts/setup-deps.sh installs them.
+function(cfcert_require pkg debian)
+  find_package(${pkg} ${ARGN} QUIET)
+  if(NOT ${pkg}_FOUND)
+    message(FATAL_ERROR
+      "cfcert needs ${pkg} (Debian package: ${debian}). "
+      "Run scripts/setup-deps.sh, or: apt-get install ${debian}")
+  endif()
+endfunction()
+
+cfcert_require(CGAL "libcgal-dev libgmp-dev libmpfr-dev")
+cfcert_require(Eigen3 "libeigen3-dev" NO_MODULE)
+cfcert_require(nlohmann_json "nlohmann-json3-dev")
+cfcert_require(CLI11 "libcli11-dev")
+if(CFCERT_BUILD_TESTS)
+  cfcert_require(doctest "doctest-dev")
+endif()
+
+# Interval code relies on the FPU rounding mode: the compiler must not
+# assume round-to-nearest when it folds or reorders floating-point code.
+set(CFCERT_WARNINGS -Wall -Wextra)
+set(CFCERT_FP_FLAGS -frounding-math)
+
+add_library(cfcert_lib
+  src/number/rational.cpp
+  src/number/rational_interval.cpp
+  src/model/parameters.cpp
+  src/model/models.cpp
+  src/engine/simulate.cpp
+  src/io/errors.cpp
+  src/io/json_exact.cpp
+  src/io/spec.cpp
+  src/io/atomic_file.cpp
+  src/io/simulation_report.cpp
+)
+target_include_directories(cfcert_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(cfcert_lib PUBLIC ${CFCERT_FP_FLAGS} PRIVATE ${CFCERT_WARNINGS})
+target_compile_definitions(cfcert_lib PUBLIC CFCERT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(cfcert_lib PUBLIC CGAL::CGAL Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+add_executable(cfcert src/cli/main.cpp src/cli/commands.cpp)
+target_compile_options(cfcert PRIVATE ${CFCERT_WARNINGS})
+target_link_libraries(cfcert PRIVATE cfcert_lib CLI11::CLI11)
+
+if(CFCERT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CFCERT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

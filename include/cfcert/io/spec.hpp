@@ -1,0 +1,68 @@
+#pragma once
+// The spec file: model, parameters, step, leader and simulation settings
+// (docs/spec.md). Every number is read exactly.
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cfcert/engine/simulate.hpp"
+#include "cfcert/io/json_exact.hpp"
+#include "cfcert/model/models.hpp"
+
+namespace cfcert {
+
+// A closed range of rationals; a single value has lo == hi.
+struct RationalRange {
+  Rational lo, hi;
+  bool is_value() const { return lo == hi; }
+};
+
+struct Spec {
+  std::string source;       // file name, or "command line"
+  std::string description;  // free text
+  ModelId model = ModelId::newell;
+  ParameterSet parameters;
+  std::set<ParameterId> given;      // parameters the spec set
+  std::optional<RationalRange> dt;  // s
+  LeaderScript leader;
+  // Simulation settings (defaults from the settings table when absent).
+  std::optional<Rational> v0, z0, duration, dawdle, stop_speed;
+};
+
+// Settings that --set accepts besides parameters, one table (name, unit,
+// range, meaning) that also feeds --help.
+struct SettingInfo {
+  const char* name;
+  const char* unit;
+  const char* default_text;
+  const char* meaning;
+};
+const std::vector<SettingInfo>& setting_table();
+
+// Reads and validates a spec. Throws InputError (file, JSON path, what was
+// expected) on unknown keys, wrong types, bad or out-of-range values.
+Spec read_spec_file(const std::string& path);
+Spec parse_spec(const ExactJson& doc);
+
+// A spec with only a model and defaults (for --model NAME).
+Spec default_spec(const std::string& model_name, const std::string& source = "command line");
+
+// Applies one `name=value` assignment (a parameter or a setting). Throws
+// InputError naming the assignment.
+void apply_assignment(Spec& spec, const std::string& assignment);
+
+// Checks the cross-parameter constraints (zeta_min <= zeta where both are
+// used) and the leader script; throws InputError.
+void validate_spec(const Spec& spec);
+
+// The simulation described by a spec; throws InputError if dt is a range
+// or the run would exceed the step limit.
+SimulationSetup simulation_setup(const Spec& spec);
+
+// The spec as read, with every number as exact text.
+nlohmann::json spec_to_json(const Spec& spec);
+
+inline constexpr std::uint64_t max_simulation_steps = 1'000'000'000;
+
+}  // namespace cfcert

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs cfcert's build dependencies (Debian packages) when any is absent.
+set -euo pipefail
+packages=(cmake g++ make libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
+          nlohmann-json3-dev doctest-dev libcli11-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+if [ "$(id -u)" -ne 0 ]; then
+  echo "cfcert: missing Debian packages: ${missing[*]}" >&2
+  echo "cfcert: run as root, or: sudo apt-get install ${missing[*]}" >&2
+  exit 1
+fi
+echo "cfcert: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

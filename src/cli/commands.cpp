@@ -1,0 +1,160 @@
+#include "commands.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "cfcert/engine/simulate.hpp"
+#include "cfcert/io/atomic_file.hpp"
+#include "cfcert/io/errors.hpp"
+#include "cfcert/io/simulation_report.hpp"
+#include "cfcert/io/spec.hpp"
+#include "cfcert/model/models.hpp"
+
+namespace cfcert::cli {
+
+namespace {
+
+int code(ExitCode c) { return static_cast<int>(c); }
+
+std::string parameter_lines(const std::vector<ParameterId>& ids, const char* indent) {
+  std::ostringstream out;
+  for (ParameterId id : ids) {
+    const ParameterInfo& p = parameter_info(id);
+    char line[256];
+    std::snprintf(line, sizeof line, "%s%-13s %-7s default %-5s %-6s range %-18s %s\n", indent, p.name,
+                  p.symbol, p.default_text, p.unit, range_text(p).c_str(), p.description);
+    out << line;
+  }
+  return out.str();
+}
+
+std::vector<ParameterId> all_parameters() {
+  std::vector<ParameterId> ids;
+  for (const auto& p : parameter_table()) ids.push_back(p.id);
+  return ids;
+}
+
+std::string simulate_footer() {
+  std::ostringstream out;
+  out << "\nParameters (--set NAME=VALUE; exact decimals or fractions such as 100/3):\n"
+      << parameter_lines(all_parameters(), "  ") << "\nSettings (--set NAME=VALUE):\n";
+  for (const auto& s : setting_table()) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-13s %-6s default %-11s %s\n", s.name, s.unit, s.default_text, s.meaning);
+    out << line;
+  }
+  out << "\nModels: ";
+  for (const auto& m : model_table()) out << m.name << (&m == &model_table().back() ? "\n" : ", ");
+  out << "Exit codes: 0 ran to the end, 2 bad input, 4 cannot write a file,\n"
+         "            5 the model became undefined at a state of the run.\n";
+  return out.str();
+}
+
+int models_command() {
+  for (const auto& m : model_table()) {
+    std::cout << m.name << ": " << m.title << "\n  " << m.equation << "\n";
+    std::cout << parameter_lines(m.parameters, "    ");
+    std::cout << "  phases:";
+    for (Phase p : m.phases) std::cout << ' ' << to_string(p);
+    if (m.has_disturbance) std::cout << "\n  disturbance: dawdle (eta in [0, 1], --set dawdle=...)";
+    std::cout << "\n\n";
+  }
+  return code(ExitCode::ok);
+}
+
+struct SimulateOptions {
+  std::string spec_path;
+  std::string model;
+  std::vector<std::string> assignments;
+  std::string csv, json;
+  std::string arithmetic = "double";
+};
+
+int simulate_command(const SimulateOptions& o) {
+  if (o.spec_path.empty() == o.model.empty())
+    throw InputError("command line", "simulate", "either a spec file or --model NAME (exactly one)");
+  Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
+  for (const auto& a : o.assignments) apply_assignment(spec, a);
+  const SimulationSetup setup = simulation_setup(spec);
+  Arithmetic arithmetic = Arithmetic::double_precision;
+  if (o.arithmetic == "interval") arithmetic = Arithmetic::interval;
+  else if (o.arithmetic == "exact") arithmetic = Arithmetic::exact;
+
+  std::unique_ptr<AtomicFile> csv_file;
+  std::unique_ptr<CsvTraceWriter> csv;
+  SimulationCallbacks callbacks;
+  if (!o.csv.empty()) {
+    csv_file = std::make_unique<AtomicFile>(o.csv);
+    csv = std::make_unique<CsvTraceWriter>(csv_file->stream(), arithmetic != Arithmetic::double_precision);
+    callbacks.row = [&](const TraceRow& r) { csv->write(r); };
+  }
+  const bool show_progress = ::isatty(STDERR_FILENO);
+  if (show_progress) {
+    auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+    callbacks.progress = [last](std::uint64_t done, std::uint64_t total) {
+      const auto now = std::chrono::steady_clock::now();
+      if (done < total && now - *last < std::chrono::milliseconds(200)) return;
+      *last = now;
+      std::fprintf(stderr, "\rsimulate: step %llu of %llu", static_cast<unsigned long long>(done),
+                   static_cast<unsigned long long>(total));
+      if (done >= total) std::fputc('\n', stderr);
+      std::fflush(stderr);
+    };
+  }
+  const SimulationSummary summary = simulate(setup, arithmetic, callbacks);
+  if (show_progress && !summary.completed) std::fputc('\n', stderr);
+  if (!o.json.empty())
+    write_file_atomically(o.json, simulation_report(spec, setup, arithmetic, summary).dump(2) + "\n");
+  if (csv_file) csv_file->commit();
+  (o.json == "-" ? std::cerr : std::cout) << model_info(setup.model).name << ": " << summary_line(summary) << "\n";
+  return code(summary.completed ? ExitCode::ok : ExitCode::undefined);
+}
+
+}  // namespace
+
+int run(int argc, char** argv) {
+  CLI::App app{"cfcert: formal verification of car-following models"};
+  app.set_version_flag("--version", std::string("cfcert ") + CFCERT_VERSION);
+  app.require_subcommand(1);
+
+  app.add_subcommand("models", "List every model with its parameters (unit, default, valid range)");
+
+  SimulateOptions sim;
+  CLI::App* simulate = app.add_subcommand("simulate", "Simulate a lead-vehicle problem and summarise the trace");
+  simulate->add_option("spec", sim.spec_path, "Spec file (JSON; docs/spec.md)");
+  simulate->add_option("--model", sim.model, "Model name, instead of a spec file");
+  simulate->add_option("--set", sim.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
+  simulate->add_option("--csv", sim.csv, "Write the trace as CSV to FILE");
+  simulate->add_option("--json", sim.json, "Write the JSON report to FILE ('-' for standard output)");
+  simulate->add_option("--arithmetic", sim.arithmetic, "double (default), interval (outward-rounded) or exact")
+      ->check(CLI::IsMember({"double", "interval", "exact"}));
+  simulate->footer(simulate_footer());
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? code(ExitCode::ok) : code(ExitCode::usage);
+  }
+
+  try {
+    if (app.got_subcommand("models")) return models_command();
+    if (simulate->parsed()) return simulate_command(sim);
+  } catch (const InputError& e) {
+    std::cerr << "cfcert: error: " << e.what() << "\n";
+    return code(ExitCode::usage);
+  } catch (const IoError& e) {
+    std::cerr << "cfcert: error: " << e.what() << "\n";
+    return code(ExitCode::io_error);
+  }
+  return code(ExitCode::usage);
+}
+
+}  // namespace cfcert::cli

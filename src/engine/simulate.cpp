@@ -1,0 +1,165 @@
+#include "cfcert/engine/simulate.hpp"
+
+#include <stdexcept>
+
+namespace cfcert {
+
+const char* to_string(LeaderKind k) {
+  switch (k) {
+    case LeaderKind::stationary: return "stationary";
+    case LeaderKind::constant: return "constant";
+    case LeaderKind::braking: return "braking";
+  }
+  return "?";
+}
+
+const char* to_string(Arithmetic a) {
+  switch (a) {
+    case Arithmetic::double_precision: return "double";
+    case Arithmetic::interval: return "interval";
+    case Arithmetic::exact: return "exact";
+  }
+  return "?";
+}
+
+namespace {
+
+template <class N> Bounds bounds_of(const N& x) { return {num::lower(x), num::upper(x)}; }
+
+// Streaming figures of a trace.
+class SummaryBuilder {
+ public:
+  SummaryBuilder(const ParameterSet& p, const Rational& stop_speed)
+      : zeta_(to_nearest_double(p[ParameterId::zeta])),
+        zeta_min_(to_nearest_double(p[ParameterId::zeta_min])),
+        tau_reaction_(to_nearest_double(p[ParameterId::tau_reaction])),
+        beta_(to_nearest_double(p[ParameterId::beta])),
+        stop_speed_(to_nearest_double(stop_speed)) {}
+
+  // A state at time t; position X of the follower (m).
+  void state(double t, const Bounds& v, const Bounds& z, double position) {
+    const double vm = v.mid(), zm = z.mid();
+    if (first_) {
+      s_.peak_speed = s_.min_speed = vm;
+      s_.min_spacing = zm;
+      first_ = false;
+    }
+    if (vm > s_.peak_speed) { s_.peak_speed = vm; s_.peak_speed_time = t; }
+    if (vm < s_.min_speed) { s_.min_speed = vm; s_.min_speed_time = t; }
+    if (zm < s_.min_spacing) { s_.min_spacing = zm; s_.min_spacing_time = t; }
+    if (vm < 0 && !s_.backward_travel_time) s_.backward_travel_time = t;
+    if (zm < zeta_ && !s_.comfort_spacing_violation_time) s_.comfort_spacing_violation_time = t;
+    if (zm < zeta_min_ && !s_.minimum_spacing_violation_time) s_.minimum_spacing_violation_time = t;
+    if (s_.braking_onset_time && !s_.stop_time && vm <= stop_speed_) {
+      s_.stop_time = t;
+      s_.stop_spacing = zm;
+      s_.stopping_distance = position - onset_position_;
+      s_.time_to_stop = t - *s_.braking_onset_time;
+    }
+    s_.max_width_speed = std::max(s_.max_width_speed, v.hi - v.lo);
+    s_.max_width_spacing = std::max(s_.max_width_spacing, z.hi - z.lo);
+    s_.final_time = t;
+    s_.final_speed = vm;
+    s_.final_spacing = zm;
+  }
+
+  // The acceleration chosen at the state just recorded.
+  void acceleration(double t, const Bounds& v, const Bounds& z, const Bounds& a, double position) {
+    const double am = a.mid();
+    if (am > s_.max_accel) s_.max_accel = am;
+    if (-am > s_.max_decel) { s_.max_decel = -am; s_.max_decel_time = t; }
+    if (am < 0 && !s_.braking_onset_time) {
+      const double vm = v.mid();
+      s_.braking_onset_time = t;
+      s_.braking_onset_spacing = z.mid();
+      s_.braking_onset_speed = vm;
+      s_.safe_stopping_spacing_at_onset = zeta_ + vm * tau_reaction_ + vm * vm / (2 * beta_);
+      onset_position_ = position;
+    }
+  }
+
+  SimulationSummary& summary() { return s_; }
+
+ private:
+  double zeta_, zeta_min_, tau_reaction_, beta_, stop_speed_;
+  double onset_position_ = 0;
+  bool first_ = true;
+  SimulationSummary s_;
+};
+
+template <class N>
+SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& cb) {
+  const Params<N> p = lift_params<N>(setup.parameters);
+  const N e = num::lift<N>(setup.dt);
+  const N dawdle = num::lift<N>(setup.dawdle);
+  const N leader_decel_step = num::lift<N>(setup.leader.decel * setup.dt);
+  const double dt = to_nearest_double(setup.dt);
+  const auto total = static_cast<std::uint64_t>(floor_to_long(setup.duration / setup.dt));
+
+  N v = num::lift<N>(setup.v0), z = num::lift<N>(setup.z0);
+  N v_leader = setup.leader.kind == LeaderKind::stationary ? N(0) : num::lift<N>(setup.leader.speed);
+  N position(0);  // follower's X, m, from its start
+
+  SummaryBuilder summary(setup.parameters, setup.stop_speed);
+  std::uint64_t k = 0;
+  for (; k < total; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    summary.state(t, bounds_of(v), bounds_of(z), num::approx(position));
+    const State<N> s{v, z, v_leader};
+    const Update<N> u = evaluate(setup.model, p, s, e, dawdle);
+    if (!certainly(u.defined)) {
+      auto& out = summary.summary();
+      out.completed = false;
+      out.undefined_step = k;
+      out.undefined_time = t;
+      out.undefined_issue = u.issue;
+      out.undefined_certain = certainly_not(u.defined);
+      if (cb.row) {
+        const Bounds none{0, 0};
+        cb.row(TraceRow{k, t, bounds_of(v), bounds_of(z), bounds_of(v_leader), none, PhaseSet{}, true, true});
+      }
+      break;
+    }
+    const N a = (u.v_next - v) / e;
+    summary.acceleration(t, bounds_of(v), bounds_of(z), bounds_of(a), num::approx(position));
+    if (cb.row)
+      cb.row(TraceRow{k, t, bounds_of(v), bounds_of(z), bounds_of(v_leader), bounds_of(a), u.phases, false, false});
+    // The leader's next speed, then the symplectic update of the spacing.
+    N v_leader_next = v_leader;
+    if (setup.leader.kind == LeaderKind::braking)
+      v_leader_next = num::max(N(0), v_leader - leader_decel_step);
+    position = position + e * u.v_next;
+    z = z + e * (v_leader_next - u.v_next);
+    v = u.v_next;
+    v_leader = v_leader_next;
+    if (cb.progress && (k & 0xFFFF) == 0) cb.progress(k, total);
+  }
+  auto& out = summary.summary();
+  if (out.completed) {
+    const double t = static_cast<double>(k) * dt;
+    summary.state(t, bounds_of(v), bounds_of(z), num::approx(position));
+    if (cb.row) {
+      const Bounds none{0, 0};
+      cb.row(TraceRow{k, t, bounds_of(v), bounds_of(z), bounds_of(v_leader), none, PhaseSet{}, true, false});
+    }
+  }
+  out.steps = k;
+  if (cb.progress) cb.progress(k, total);
+  return out;
+}
+
+}  // namespace
+
+SimulationSummary simulate(const SimulationSetup& setup, Arithmetic arithmetic,
+                           const SimulationCallbacks& callbacks) {
+  if (!(Rational(0) < setup.dt)) throw std::invalid_argument("simulate: dt must be positive");
+  if (setup.duration < Rational(0)) throw std::invalid_argument("simulate: duration must be >= 0");
+  switch (arithmetic) {
+    case Arithmetic::double_precision: return run<double>(setup, callbacks);
+    case Arithmetic::interval: return run<Interval>(setup, callbacks);
+    case Arithmetic::exact: return run<RationalInterval>(setup, callbacks);
+  }
+  throw std::logic_error("simulate: unknown arithmetic");
+}
+
+}  // namespace cfcert

@@ -1,0 +1,27 @@
+# One doctest file per unit, all linked into one runner; ctest runs each
+# file's cases as its own test so failures are reported by unit.
+set(CFCERT_TEST_UNITS
+  rational_test
+  rational_interval_test
+  ops_test
+  parameters_test
+  models_test
+  closed_forms_test
+  json_exact_test
+  spec_test
+  simulate_test
+  paper_examples_test
+)
+set(sources main.cpp)
+foreach(unit ${CFCERT_TEST_UNITS})
+  list(APPEND sources ${unit}.cpp)
+endforeach()
+add_executable(cfcert_tests ${sources})
+target_link_libraries(cfcert_tests PRIVATE cfcert_lib doctest::doctest)
+target_compile_options(cfcert_tests PRIVATE -Wall -Wextra)
+foreach(unit ${CFCERT_TEST_UNITS})
+  add_test(NAME ${unit} COMMAND cfcert_tests --source-file=*${unit}.cpp)
+endforeach()
+# The command line, end to end.
+add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
+         SPECS=${PROJECT_SOURCE_DIR}/specs bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
