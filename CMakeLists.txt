@@ -41,6 +41,7 @@ add_library(cfcert_lib
   src/model/parameters.cpp
   src/model/models.cpp
   src/engine/simulate.cpp
+  src/engine/linearize.cpp
   src/io/errors.cpp
   src/io/json_exact.cpp
   src/io/spec.cpp

@@ -1,6 +1,7 @@
 #include "cfcert/engine/simulate.hpp"
 
 #include <stdexcept>
+#include <type_traits>
 
 namespace cfcert {
 
@@ -87,6 +88,16 @@ class SummaryBuilder {
   SimulationSummary s_;
 };
 
+// Exact runs keep their numbers exact up to this size (bits); past it the
+// ends are rounded outward, so the run stays a rigorous enclosure.
+constexpr std::size_t exact_max_bits = 4096;
+constexpr unsigned exact_keep_bits = 256;
+
+template <class N> N keep_bounded(const N& x) {
+  if constexpr (std::is_same_v<N, RationalInterval>) return x.bounded(exact_max_bits, exact_keep_bits);
+  else return x;
+}
+
 template <class N>
 SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& cb) {
   const Params<N> p = lift_params<N>(setup.parameters);
@@ -97,7 +108,9 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
   const auto total = static_cast<std::uint64_t>(floor_to_long(setup.duration / setup.dt));
 
   N v = num::lift<N>(setup.v0), z = num::lift<N>(setup.z0);
-  N v_leader = setup.leader.kind == LeaderKind::stationary ? N(0) : num::lift<N>(setup.leader.speed);
+  const N v_leader_start =
+      setup.leader.kind == LeaderKind::stationary ? N(0) : num::lift<N>(setup.leader.speed);
+  N v_leader = v_leader_start;
   N position(0);  // follower's X, m, from its start
 
   SummaryBuilder summary(setup.parameters, setup.stop_speed);
@@ -124,13 +137,14 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
     summary.acceleration(t, bounds_of(v), bounds_of(z), bounds_of(a), num::approx(position));
     if (cb.row)
       cb.row(TraceRow{k, t, bounds_of(v), bounds_of(z), bounds_of(v_leader), bounds_of(a), u.phases, false, false});
-    // The leader's next speed, then the symplectic update of the spacing.
+    // The leader's next speed (braking: from its start, so rounding does
+    // not accumulate), then the symplectic update of the spacing.
     N v_leader_next = v_leader;
     if (setup.leader.kind == LeaderKind::braking)
-      v_leader_next = num::max(N(0), v_leader - leader_decel_step);
-    position = position + e * u.v_next;
-    z = z + e * (v_leader_next - u.v_next);
-    v = u.v_next;
+      v_leader_next = num::max(N(0), v_leader_start - num::from_count<N>(static_cast<long>(k + 1)) * leader_decel_step);
+    position = keep_bounded(position + e * u.v_next);
+    z = keep_bounded(z + e * (v_leader_next - u.v_next));
+    v = keep_bounded(u.v_next);
     v_leader = v_leader_next;
     if (cb.progress && (k & 0xFFFF) == 0) cb.progress(k, total);
   }

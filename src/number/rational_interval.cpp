@@ -116,6 +116,40 @@ Tri operator==(const RationalInterval& a, const RationalInterval& b) {
   return tri_unknown();
 }
 
+namespace {
+std::size_t bits_of(const Rational& q) {
+  return mpz_sizeinbase(mpq_numref(q.mpq()), 2) + mpz_sizeinbase(mpq_denref(q.mpq()), 2);
+}
+
+// floor (up = false) or ceil (up = true) of q at k = keep - log2|q| fractional bits.
+Rational round_dyadic(const Rational& q, unsigned keep, bool up) {
+  const long magnitude = static_cast<long>(mpz_sizeinbase(mpq_numref(q.mpq()), 2)) -
+                         static_cast<long>(mpz_sizeinbase(mpq_denref(q.mpq()), 2));
+  long k = static_cast<long>(keep) - magnitude;
+  if (k < 0) k = 0;
+  mpz_t scaled;
+  mpz_init(scaled);
+  mpz_mul_2exp(scaled, mpq_numref(q.mpq()), static_cast<mp_bitcnt_t>(k));
+  if (up) mpz_cdiv_q(scaled, scaled, mpq_denref(q.mpq()));
+  else mpz_fdiv_q(scaled, scaled, mpq_denref(q.mpq()));
+  mpq_t out;
+  mpq_init(out);
+  mpq_set_z(out, scaled);
+  mpq_div_2exp(out, out, static_cast<mp_bitcnt_t>(k));
+  Rational result(out);
+  mpq_clear(out);
+  mpz_clear(scaled);
+  return result;
+}
+}  // namespace
+
+std::size_t RationalInterval::bit_size() const { return bits_of(lo_) + bits_of(hi_); }
+
+RationalInterval RationalInterval::bounded(std::size_t max_bits, unsigned keep_bits) const {
+  if (bit_size() <= max_bits) return *this;
+  return RationalInterval(round_dyadic(lo_, keep_bits, false), round_dyadic(hi_, keep_bits, true), unchecked{});
+}
+
 RationalInterval sqrt(const RationalInterval& x) {
   if (x.lo_ < Rational(0))
     throw std::domain_error("RationalInterval: sqrt of an interval with a negative end");

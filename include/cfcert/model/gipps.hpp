@@ -45,15 +45,16 @@ Update<N> gipps_simplified(const Params<N>& p, const State<N>& s, const N& e) {
 //   safe-stopping speed with tau_1). The paper's equation following (Gipps-SSD).
 // Undefined where either square root's argument is negative.
 template <class N> Update<N> gipps(const Params<N>& p, const State<N>& s, const N& e) {
-  static const Rational two_and_half(5, 2), offset(1, 40);  // 2.5 and 0.025, exactly
-  const auto accel_root = num::sqrt_checked(num::lift<N>(offset) + s.v / p.mu);
+  // 2.5 and 0.025, exactly, lifted once per number type.
+  static const N two_and_half = num::lift<N>(Rational(5, 2)), offset = num::lift<N>(Rational(1, 40));
+  const auto accel_root = num::sqrt_checked(offset + s.v / p.mu);
   if (certainly_not(accel_root.defined)) {
     Update<N> u;
     u.defined = Tri(false);
     u.issue = DomainIssue::negative_root_argument;
     return u;
   }
-  const N accel = s.v + num::lift<N>(two_and_half) * p.alpha_prime * e *
+  const N accel = s.v + two_and_half * p.alpha_prime * e *
                             (N(1) - s.v / p.mu) * accel_root.root;
   Update<N> u = gipps_combine(accel, gipps_safe_speed(p, s, p.tau_1));
   if (!certainly(accel_root.defined)) {

@@ -26,6 +26,12 @@ template <> inline RationalInterval lift<RationalInterval>(const Rational& q) {
   return RationalInterval(q);
 }
 
+// An integer count (a step number) as a number type, exactly (|k| < 2^53).
+template <class N> N from_count(long k);
+template <> inline double from_count<double>(long k) { return static_cast<double>(k); }
+template <> inline Interval from_count<Interval>(long k) { return Interval(static_cast<double>(k)); }
+template <> inline RationalInterval from_count<RationalInterval>(long k) { return RationalInterval(Rational(k)); }
+
 // ---- min / max ------------------------------------------------------------
 inline double min(double a, double b) { return std::min(a, b); }
 inline double max(double a, double b) { return std::max(a, b); }

@@ -51,6 +51,13 @@ class RationalInterval {
   friend Tri operator>=(const RationalInterval& a, const RationalInterval& b) { return b <= a; }
   friend Tri operator==(const RationalInterval& a, const RationalInterval& b);
 
+  // Bits of the ends' numerators and denominators together.
+  std::size_t bit_size() const;
+  // Keeps the ends exact while bit_size() <= max_bits; beyond, rounds each
+  // end outward to a dyadic rational with keep_bits significant bits, so
+  // long exact runs stay a rigorous enclosure of bounded size.
+  RationalInterval bounded(std::size_t max_bits, unsigned keep_bits) const;
+
   // Precision of square-root enclosures, in bits (default 64; per thread).
   static unsigned sqrt_bits();
   static void set_sqrt_bits(unsigned bits);

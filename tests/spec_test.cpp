@@ -1,0 +1,94 @@
+#include <doctest/doctest.h>
+
+#include "cfcert/io/errors.hpp"
+#include "cfcert/io/spec.hpp"
+
+using namespace cfcert;
+
+namespace {
+Spec parse(const std::string& text) { return parse_spec(parse_exact_json(text, "s.json")); }
+
+// The InputError a spec raises: its JSON path and message.
+std::pair<std::string, std::string> error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return {e.path(), e.what()};
+  }
+  return {"", "no error"};
+}
+}  // namespace
+
+TEST_CASE("a full spec is read exactly") {
+  const Spec s = parse(R"({"model": "bda-newell", "parameters": {"beta": 1.67, "alpha": "0.73"}, "dt": 0.0001,
+    "leader": {"type": "braking", "speed": 20, "decel": 3}, "simulation": {"v0": 30, "z0": 400, "T": 200}})");
+  CHECK(s.model == ModelId::bda_newell);
+  CHECK(s.parameters[ParameterId::beta] == Rational(167, 100));
+  CHECK(s.parameters[ParameterId::alpha] == Rational(73, 100));
+  CHECK(s.dt->lo == Rational(1, 10000));
+  CHECK(s.leader.kind == LeaderKind::braking);
+  const SimulationSetup setup = simulation_setup(s);
+  CHECK(setup.duration == Rational(200));
+  CHECK(setup.z0 == Rational(400));
+  CHECK(spec_to_json(s)["parameters"]["beta"] == "1.67");
+}
+
+TEST_CASE("bad specs name the JSON path and what was expected") {
+  CHECK(error_of(R"({"model": "newell", "colour": 1})").first == "/colour");
+  CHECK(error_of(R"({"parameters": {}})").first == "/model");
+  CHECK(error_of(R"({"model": "nowell"})").second.find("a model name (newell, ba-newell") != std::string::npos);
+  CHECK(error_of(R"({"model": 3})").first == "/model");
+  CHECK(error_of(R"({"model": "newell", "parameters": {"tau": -1}})").first == "/parameters/tau");
+  CHECK(error_of(R"({"model": "newell", "parameters": {"tau": -1}})").second.find("(0, 100] s") != std::string::npos);
+  CHECK(error_of(R"({"model": "newell", "parameters": {"beta": 2}})").second.find("a parameter of model newell") !=
+        std::string::npos);
+  CHECK(error_of(R"({"model": "newell", "parameters": {"betta": 2}})").first == "/parameters/betta");
+  CHECK(error_of(R"({"model": "idm", "parameters": {"delta": 2.5}})").first == "/parameters/delta");
+  CHECK(error_of(R"({"model": "idm", "parameters": {"zeta_min": 8}})").first == "/parameters/zeta_min");
+  CHECK(error_of(R"({"model": "newell", "dt": -0.1})").first == "/dt");
+  CHECK(error_of(R"({"model": "newell", "dt": 0})").first == "/dt");
+  CHECK(error_of(R"({"model": "newell", "dt": {"min": 1, "max": 0.5}})").first == "/dt");
+  CHECK(error_of(R"({"model": "newell", "dt": {"min": 0}})").first == "/dt/max");
+  CHECK(error_of(R"({"model": "newell", "leader": {"type": "flying"}})").first == "/leader/type");
+  CHECK(error_of(R"({"model": "newell", "leader": {"type": "braking", "speed": 10}})").first == "/leader/decel");
+  CHECK(error_of(R"({"model": "newell", "simulation": {"v0": "fast"}})").first == "/simulation/v0");
+  CHECK(error_of(R"({"model": "newell", "simulation": {"z0": 10, "z1": 3}})").first == "/simulation/z1");
+  CHECK(error_of(R"([1, 2])").first == "/");
+}
+
+TEST_CASE("a dt range is accepted by the spec, and simulate asks for one value") {
+  Spec s = parse(R"({"model": "newell", "dt": {"min": "0", "max": "1.6"}})");
+  CHECK(s.dt->lo == Rational(0));
+  CHECK(s.dt->hi == Rational(8, 5));
+  CHECK_THROWS_AS(simulation_setup(s), InputError);
+  apply_assignment(s, "dt=0.01");
+  CHECK(simulation_setup(s).dt == Rational(1, 100));
+}
+
+TEST_CASE("--set assignments are checked like spec values") {
+  Spec s = default_spec("ba-newell");
+  apply_assignment(s, "alpha=1.2");
+  apply_assignment(s, "v0=30");
+  apply_assignment(s, "leader=constant");
+  apply_assignment(s, "leader_speed=20");
+  apply_assignment(s, "mu=100/3");
+  CHECK(s.parameters[ParameterId::alpha] == Rational(6, 5));
+  CHECK(s.parameters[ParameterId::mu] == Rational(100, 3));
+  CHECK(s.leader.kind == LeaderKind::constant);
+  for (const char* bad : {"alpha", "alpha=", "alpha=abc", "alpha=-1", "beta=2", "colour=3", "dt=-0.001",
+                          "leader=flying", "=3", "T=-5"}) {
+    Spec copy = s;
+    CHECK_THROWS_AS_MESSAGE(apply_assignment(copy, bad), InputError, bad);
+  }
+  try {
+    apply_assignment(s, "alpha=-1");
+  } catch (const InputError& e) {
+    CHECK(e.source() == "command line");
+    CHECK(e.path() == "--set alpha");
+  }
+  CHECK_THROWS_AS(default_spec("nowell"), InputError);
+  Spec long_run = default_spec("newell");
+  apply_assignment(long_run, "dt=0.000001");
+  apply_assignment(long_run, "T=1000000");
+  CHECK_THROWS_AS(simulation_setup(long_run), InputError);
+}
