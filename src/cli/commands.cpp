@@ -47,7 +47,8 @@ std::string simulate_footer() {
       << parameter_lines(all_parameters(), "  ") << "\nSettings (--set NAME=VALUE):\n";
   for (const auto& s : setting_table()) {
     char line[256];
-    std::snprintf(line, sizeof line, "  %-13s %-6s default %-11s %s\n", s.name, s.unit, s.default_text, s.meaning);
+    std::snprintf(line, sizeof line, "  %-13s %-6s default %-11s range %-18s %s\n", s.name, s.unit, s.default_text,
+                  setting_range_text(s).c_str(), s.meaning);
     out << line;
   }
   out << "\nModels: ";

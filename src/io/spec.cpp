@@ -11,29 +11,39 @@ using nlohmann::json;
 namespace {
 
 const std::vector<SettingInfo> settings = {
-    {"dt", "s", "0.001", "time step e (> 0; at most 100)"},
-    {"T", "s", "125", "simulated time (0 to 1e6; at most 1e9 steps)"},
-    {"v0", "m/s", "0", "follower's initial speed (-1000 to 1000)"},
-    {"z0", "m", "2500", "initial spacing X_L - X (-1e6 to 1e6)"},
-    {"leader", "", "stationary", "leader script: stationary, constant or braking"},
-    {"leader_speed", "m/s", "0", "leader's initial speed (0 to 1000)"},
-    {"leader_decel", "m/s^2", "0", "leader's deceleration when braking (> 0; at most 100)"},
-    {"dawdle", "1", "0", "Krauss's dawdling eta in [0, 1] (the disturbance's value)"},
-    {"stop_speed", "m/s", "0.01", "speed counted as stopped in the summary (0 to 1000)"},
+    {"dt", "s", "0.001", "0", true, "100", "time step e"},
+    {"T", "s", "125", "0", false, "1000000", "simulated time (at most 1e9 steps)"},
+    {"v0", "m/s", "0", "-1000", false, "1000", "follower's initial speed"},
+    {"z0", "m", "2500", "-1000000", false, "1000000", "initial spacing X_L - X"},
+    {"leader", "", "stationary", "", false, "", "leader script: stationary, constant or braking"},
+    {"leader_speed", "m/s", "0", "0", false, "1000", "leader's initial speed"},
+    {"leader_decel", "m/s^2", "none", "0", true, "100", "leader's deceleration when braking"},
+    {"dawdle", "1", "0", "0", false, "1", "Krauss's dawdling eta (the disturbance's value)"},
+    {"stop_speed", "m/s", "0.01", "0", false, "1000", "speed counted as stopped in the summary"},
 };
 
-Rational constant(const char* text) { return *parse_rational(text); }
-
-// Range check for settings; throws InputError.
-void check_range(const std::string& source, const std::string& path, const Rational& q, const char* lo,
-                 bool lo_open, const char* hi, const char* unit) {
-  const Rational l = constant(lo), h = constant(hi);
-  const bool ok = (lo_open ? l < q : !(q < l)) && !(h < q);
-  if (!ok)
-    throw InputError(source, path,
-                     std::string("a number in ") + (lo_open ? "(" : "[") + lo + ", " + hi + "] " + unit,
-                     to_exact_string(q));
+const SettingInfo& setting(const std::string& name) {
+  for (const auto& s : settings)
+    if (name == s.name) return s;
+  throw std::logic_error("no setting " + name);
 }
+
+// Range check against the settings table; throws InputError.
+void check_setting(const std::string& source, const std::string& path, const SettingInfo& info,
+                   const Rational& q) {
+  const Rational lo = *parse_rational(info.min_text), hi = *parse_rational(info.max_text);
+  if ((info.min_open ? lo < q : !(q < lo)) && !(hi < q)) return;
+  throw InputError(source, path, "a number in " + setting_range_text(info) + " " + info.unit, to_exact_string(q));
+}
+
+}  // namespace
+
+std::string setting_range_text(const SettingInfo& info) {
+  if (!*info.min_text) return "";
+  return std::string(info.min_open ? "(" : "[") + info.min_text + ", " + info.max_text + "]";
+}
+
+namespace {
 
 LeaderKind parse_leader_kind(const std::string& source, const std::string& path, const std::string& text) {
   for (LeaderKind k : {LeaderKind::stationary, LeaderKind::constant, LeaderKind::braking})
@@ -66,36 +76,18 @@ void set_parameter(Spec& spec, const ParameterInfo& info, const Rational& value,
   spec.given.insert(info.id);
 }
 
-// Applies a setting value given as exact text or a JSON node.
+// Applies a numeric setting after checking it against its table row.
 void set_setting(Spec& spec, const std::string& name, const Rational& q, const std::string& path) {
-  const std::string& src = spec.source;
-  if (name == "dt") {
-    check_range(src, path, q, "0", true, "100", "s");
-    spec.dt = RationalRange{q, q};
-  } else if (name == "T") {
-    check_range(src, path, q, "0", false, "1000000", "s");
-    spec.duration = q;
-  } else if (name == "v0") {
-    check_range(src, path, q, "-1000", false, "1000", "m/s");
-    spec.v0 = q;
-  } else if (name == "z0") {
-    check_range(src, path, q, "-1000000", false, "1000000", "m");
-    spec.z0 = q;
-  } else if (name == "leader_speed") {
-    check_range(src, path, q, "0", false, "1000", "m/s");
-    spec.leader.speed = q;
-  } else if (name == "leader_decel") {
-    check_range(src, path, q, "0", true, "100", "m/s^2");
-    spec.leader.decel = q;
-  } else if (name == "dawdle") {
-    check_range(src, path, q, "0", false, "1", "");
-    spec.dawdle = q;
-  } else if (name == "stop_speed") {
-    check_range(src, path, q, "0", false, "1000", "m/s");
-    spec.stop_speed = q;
-  } else {
-    throw std::logic_error("set_setting: " + name);
-  }
+  check_setting(spec.source, path, setting(name), q);
+  if (name == "dt") spec.dt = RationalRange{q, q};
+  else if (name == "T") spec.duration = q;
+  else if (name == "v0") spec.v0 = q;
+  else if (name == "z0") spec.z0 = q;
+  else if (name == "leader_speed") spec.leader.speed = q;
+  else if (name == "leader_decel") spec.leader.decel = q;
+  else if (name == "dawdle") spec.dawdle = q;
+  else if (name == "stop_speed") spec.stop_speed = q;
+  else throw std::logic_error("set_setting: " + name);
 }
 
 void reject_unknown_keys(const ExactJson& doc, const json& node, const std::string& pointer,
@@ -163,8 +155,9 @@ Spec parse_spec(const ExactJson& doc) {
         if (!dt.contains(k))
           throw InputError(doc.source, std::string("/dt/") + k, "a number", "nothing (the key is missing)");
       const Rational lo = exact_number(doc, dt["min"], "/dt/min"), hi = exact_number(doc, dt["max"], "/dt/max");
-      check_range(doc.source, "/dt/min", lo, "0", false, "100", "s");
-      check_range(doc.source, "/dt/max", hi, "0", true, "100", "s");
+      // A range may start at 0 (every e in (0, max]); its ends are otherwise dt's.
+      if (!(lo == Rational(0))) check_setting(doc.source, "/dt/min", setting("dt"), lo);
+      check_setting(doc.source, "/dt/max", setting("dt"), hi);
       if (hi < lo)
         throw InputError(doc.source, "/dt", "min <= max", to_exact_string(lo) + " > " + to_exact_string(hi));
       spec.dt = RationalRange{lo, hi};

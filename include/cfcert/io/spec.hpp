@@ -36,9 +36,14 @@ struct SettingInfo {
   const char* name;
   const char* unit;
   const char* default_text;
+  const char* min_text;  // valid range [min, max], or (min, max] if min_open
+  bool min_open;
+  const char* max_text;
   const char* meaning;
 };
 const std::vector<SettingInfo>& setting_table();
+// "(0, 100]"; empty for a setting that is not a number (leader).
+std::string setting_range_text(const SettingInfo& info);
 
 // Reads and validates a spec. Throws InputError (file, JSON path, what was
 // expected) on unknown keys, wrong types, bad or out-of-range values.
