@@ -2,6 +2,7 @@
 // rationals, so each number type must agree with the hand-derived value.
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <random>
 
 #include "cfcert/model/models.hpp"
@@ -185,4 +186,5 @@ TEST_CASE("an interval box yields every phase its points can take") {
   const auto idm = evaluate(ModelId::idm, p, State<Interval>{Interval(0), Interval(4, 6), Interval(0)},
                             Interval(0.001), Interval(0));
   CHECK(!idm.defined.is_certain());
+  CHECK(idm.v_next.inf() == -std::numeric_limits<double>::infinity());
 }

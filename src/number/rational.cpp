@@ -22,13 +22,17 @@ bool all_digits(const std::string& s) {
 }
 
 // Rational from an optional sign followed by digits.
+// Removes a leading sign from s; true if it was '-'.
+bool take_sign(std::string& s) {
+  if (s.empty() || (s[0] != '+' && s[0] != '-')) return false;
+  const bool negative = s[0] == '-';
+  s.erase(0, 1);
+  return negative;
+}
+
 std::optional<Rational> parse_integer(const std::string& text) {
   std::string s = text;
-  bool negative = false;
-  if (!s.empty() && (s[0] == '+' || s[0] == '-')) {
-    negative = s[0] == '-';
-    s.erase(0, 1);
-  }
+  const bool negative = take_sign(s);
   if (!all_digits(s)) return std::nullopt;
   Rational q(s);
   return negative ? -q : q;
@@ -36,11 +40,7 @@ std::optional<Rational> parse_integer(const std::string& text) {
 
 std::optional<Rational> parse_decimal(const std::string& text) {
   std::string s = text;
-  bool negative = false;
-  if (!s.empty() && (s[0] == '+' || s[0] == '-')) {
-    negative = s[0] == '-';
-    s.erase(0, 1);
-  }
+  const bool negative = take_sign(s);
   long exponent = 0;
   const auto epos = s.find_first_of("eE");
   if (epos != std::string::npos) {
