@@ -40,6 +40,12 @@ has "$work/err" "peak_speed="
 expect 0 "interval arithmetic" -- "$CFCERT" simulate --model gipps-simplified --set T=1 --arithmetic interval --csv "$work/i.csv"
 has "$work/i.csv" "^t,v_lo,v_hi,z_lo,z_hi"
 
+expect 0 "exact arithmetic" -- "$CFCERT" simulate --model newell --set z0=23 --set dt=0.5 --set T=1 --arithmetic exact --csv "$work/x_exact.csv"
+has "$work/x_exact.csv" "^0.5,10,10,18,18,"
+
+expect 0 "version" -- "$CFCERT" --version
+has "$work/out" "^cfcert [0-9]"
+
 # Bad input: exit 2, a message naming where and what, and nothing written.
 expect 2 "unknown model" -- "$CFCERT" simulate --model nowell --csv "$work/x.csv"
 has "$work/err" "--model: expected a model name"
