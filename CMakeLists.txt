@@ -42,6 +42,7 @@ add_library(cfcert_lib
   src/model/models.cpp
   src/engine/simulate.cpp
   src/engine/linearize.cpp
+  src/principle/principles.cpp
   src/io/errors.cpp
   src/io/json_exact.cpp
   src/io/spec.cpp

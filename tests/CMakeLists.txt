@@ -11,6 +11,7 @@ set(CFCERT_TEST_UNITS
   spec_test
   simulate_test
   paper_examples_test
+  principles_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})
