@@ -1,6 +1,6 @@
 #include "cfcert/model/models.hpp"
 
-#include <stdexcept>
+#include "cfcert/util/table.hpp"
 
 namespace cfcert {
 
@@ -41,17 +41,9 @@ const std::vector<ModelInfo> table = {
 
 const std::vector<ModelInfo>& model_table() { return table; }
 
-const ModelInfo& model_info(ModelId id) {
-  for (const auto& m : table)
-    if (m.id == id) return m;
-  throw std::logic_error("model_info: unknown model id");
-}
+const ModelInfo& model_info(ModelId id) { return row_by_id(table, id, "model_info"); }
 
-const ModelInfo* find_model(std::string_view name) {
-  for (const auto& m : table)
-    if (name == m.name) return &m;
-  return nullptr;
-}
+const ModelInfo* find_model(std::string_view name) { return find_row_by_name(table, name); }
 
 const char* to_string(Phase p) {
   switch (p) {

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "cfcert/util/table.hpp"
+
 namespace cfcert {
 
 namespace {
@@ -44,11 +46,7 @@ const ParameterInfo& parameter_info(ParameterId id) {
   return table[static_cast<std::size_t>(id)];
 }
 
-const ParameterInfo* find_parameter(std::string_view name) {
-  for (const auto& info : table)
-    if (name == info.name) return &info;
-  return nullptr;
-}
+const ParameterInfo* find_parameter(std::string_view name) { return find_row_by_name(table, name); }
 
 std::string range_text(const ParameterInfo& info) {
   std::string s = std::string(info.min_inclusive ? "[" : "(") + info.min_text + ", " +

@@ -1,6 +1,6 @@
 #include "cfcert/principle/principles.hpp"
 
-#include <stdexcept>
+#include "cfcert/util/table.hpp"
 
 namespace cfcert {
 
@@ -20,16 +20,8 @@ const std::vector<PrincipleInfo> table = {
 
 const std::vector<PrincipleInfo>& principle_table() { return table; }
 
-const PrincipleInfo& principle_info(PrincipleId id) {
-  for (const auto& p : table)
-    if (p.id == id) return p;
-  throw std::logic_error("principle_info: unknown id");
-}
+const PrincipleInfo& principle_info(PrincipleId id) { return row_by_id(table, id, "principle_info"); }
 
-const PrincipleInfo* find_principle(std::string_view name) {
-  for (const auto& p : table)
-    if (name == p.name) return &p;
-  return nullptr;
-}
+const PrincipleInfo* find_principle(std::string_view name) { return find_row_by_name(table, name); }
 
 }  // namespace cfcert
