@@ -15,15 +15,20 @@ std::vector<TraceRow> trace(const SimulationSetup& s, Arithmetic a, SimulationSu
   if (out) *out = summary;
   return rows;
 }
+// A stationary-leader setup from (v0, z0), step dt and duration T (exact text).
+SimulationSetup scenario(ModelId model, const char* v0, const char* z0, const char* dt, const char* T) {
+  SimulationSetup s;
+  s.model = model;
+  s.v0 = *parse_rational(v0);
+  s.z0 = *parse_rational(z0);
+  s.dt = *parse_rational(dt);
+  s.duration = *parse_rational(T);
+  return s;
+}
 }  // namespace
 
 TEST_CASE("a hand-written BDA-Newell loop and simulate agree step by step") {
-  SimulationSetup s;
-  s.model = ModelId::bda_newell;
-  s.v0 = Rational(25);
-  s.z0 = Rational(120);
-  s.dt = Rational(1, 100);
-  s.duration = Rational(40);
+  SimulationSetup s = scenario(ModelId::bda_newell, "25", "120", "1/100", "40");
   const auto rows = trace(s, Arithmetic::double_precision);
   REQUIRE(rows.size() == 4001);
   // Independent re-computation of Eq. (BDA-Newell-v) with the symplectic scheme.
@@ -40,12 +45,7 @@ TEST_CASE("a hand-written BDA-Newell loop and simulate agree step by step") {
 }
 
 TEST_CASE("interval and exact runs enclose the double run") {
-  SimulationSetup s;
-  s.model = ModelId::gipps_simplified;
-  s.v0 = Rational(20);
-  s.z0 = Rational(150);
-  s.dt = Rational(1, 10);
-  s.duration = Rational(20);
+  SimulationSetup s = scenario(ModelId::gipps_simplified, "20", "150", "1/10", "20");
   const auto d = trace(s, Arithmetic::double_precision);
   const auto i = trace(s, Arithmetic::interval);
   const auto x = trace(s, Arithmetic::exact);
@@ -65,12 +65,7 @@ TEST_CASE("interval and exact runs enclose the double run") {
 }
 
 TEST_CASE("exact stepping of Newell is exact rational arithmetic") {
-  SimulationSetup s;
-  s.model = ModelId::newell;
-  s.v0 = Rational(0);
-  s.z0 = Rational(23);
-  s.dt = Rational(1, 2);
-  s.duration = Rational(2);
+  SimulationSetup s = scenario(ModelId::newell, "0", "23", "1/2", "2");
   SimulationSummary summary;
   const auto rows = trace(s, Arithmetic::exact, &summary);
   // v1 = (23 - 7)/1.6 = 10, z1 = 23 - 5 = 18; v2 = 11/1.6 = 6.875, z2 = 18 - 3.4375 = 14.5625; ...
@@ -84,13 +79,8 @@ TEST_CASE("exact stepping of Newell is exact rational arithmetic") {
 }
 
 TEST_CASE("a constant-speed leader: BA-Newell settles at its speed and the time gap tau") {
-  SimulationSetup s;
-  s.model = ModelId::ba_newell;
-  s.v0 = Rational(0);
-  s.z0 = Rational(30);
+  SimulationSetup s = scenario(ModelId::ba_newell, "0", "30", "1/100", "600");
   s.leader = {LeaderKind::constant, Rational(20), Rational(0)};
-  s.dt = Rational(1, 100);
-  s.duration = Rational(600);
   SimulationSummary summary;
   const auto rows = trace(s, Arithmetic::double_precision, &summary);
   CHECK(rows.back().v.lo == doctest::Approx(20).epsilon(1e-6));
@@ -100,13 +90,8 @@ TEST_CASE("a constant-speed leader: BA-Newell settles at its speed and the time 
 }
 
 TEST_CASE("a braking leader slows at its rate and stops") {
-  SimulationSetup s;
-  s.model = ModelId::bda_newell;
-  s.v0 = Rational(20);
-  s.z0 = Rational(39);
+  SimulationSetup s = scenario(ModelId::bda_newell, "20", "39", "1/100", "30");
   s.leader = {LeaderKind::braking, Rational(20), Rational(4)};
-  s.dt = Rational(1, 100);
-  s.duration = Rational(30);
   const auto rows = trace(s, Arithmetic::double_precision);
   CHECK(rows[100].v_leader.lo == doctest::Approx(16));
   CHECK(rows[500].v_leader.lo == 0);
@@ -134,12 +119,7 @@ TEST_CASE("a run stops where the model becomes undefined") {
 }
 
 TEST_CASE("summary figures: braking onset, stop, stopping distance") {
-  SimulationSetup s;
-  s.model = ModelId::bda_newell;
-  s.v0 = Rational(10);
-  s.z0 = Rational(100);
-  s.dt = Rational(1, 1000);
-  s.duration = Rational(200);
+  SimulationSetup s = scenario(ModelId::bda_newell, "10", "100", "1/1000", "200");
   s.parameters.set(ParameterId::beta, Rational(5));
   const SimulationSummary sum = simulate(s, Arithmetic::double_precision);
   REQUIRE(sum.braking_onset_spacing);
