@@ -38,16 +38,19 @@ set(CFCERT_FP_FLAGS -frounding-math)
 add_library(cfcert_lib
   src/number/rational.cpp
   src/number/rational_interval.cpp
+  src/number/expr.cpp
   src/model/parameters.cpp
   src/model/models.cpp
   src/engine/simulate.cpp
   src/engine/linearize.cpp
+  src/engine/certify.cpp
   src/principle/principles.cpp
   src/io/errors.cpp
   src/io/json_exact.cpp
   src/io/spec.cpp
   src/io/atomic_file.cpp
   src/io/simulation_report.cpp
+  src/io/certify_report.cpp
 )
 target_include_directories(cfcert_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(cfcert_lib PUBLIC ${CFCERT_FP_FLAGS} PRIVATE ${CFCERT_WARNINGS})

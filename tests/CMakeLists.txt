@@ -12,6 +12,8 @@ set(CFCERT_TEST_UNITS
   simulate_test
   paper_examples_test
   principles_test
+  certify_test
+  expr_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

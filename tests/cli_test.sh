@@ -76,5 +76,47 @@ expect 5 "undefined model" -- "$CFCERT" simulate --model idm --set z0=5 --csv "$
 has "$work/out" "undefined"
 has "$work/u.csv" "undefined"
 
+# certify: verdict table, JSON report, exit codes 0 / 1 / 3 / 2, replay.
+expect 0 "certify Lemma 3.1" -- "$CFCERT" certify "$SPECS/newell-lemma-3-1.json" --json "$work/l31.json"
+has "$work/out" "^comfort-jam-spacing  *certified"
+has "$work/out" "^forward-travel  *certified"
+has "$work/l31.json" '"verdict": "certified"'
+has "$work/l31.json" '"exit_code": 0'
+has "$work/l31.json" '"max": "1.6"'
+expect 1 "certify BDA-Newell" -- "$CFCERT" certify "$SPECS/bda-newell.json" --principle comfort-jam-spacing --principle bounded-deceleration --json "$work/bda.json"
+has "$work/out" "^comfort-jam-spacing  *violated .*z(t+e) >= zeta fails"
+has "$work/out" "^bounded-deceleration  *certified"
+has "$work/bda.json" '"counterexample"'
+has "$work/bda.json" '"exact": "30"'
+expect 0 "replay a report" -- "$CFCERT" replay "$work/bda.json"
+has "$work/out" "^confirmed    comfort-jam-spacing/spacing"
+# A counterexample on its own, and one tampered with (now z = 600: no violation).
+python3 -c "import json,sys; r=json.load(open(sys.argv[1])); json.dump(r['principles'][0]['one_step']['counterexample'], open(sys.argv[2],'w'))" "$work/bda.json" "$work/cx.json"
+expect 0 "replay one counterexample" -- "$CFCERT" replay "$work/cx.json"
+sed 's/"z": {"decimal": "[^"]*", "exact": "[^"]*"}/"z": {"exact": "600"}/' "$work/cx.json" >"$work/cx-bad.json"
+has "$work/cx-bad.json" '"exact": "600"'
+expect 1 "replay a tampered counterexample" -- "$CFCERT" replay "$work/cx-bad.json"
+has "$work/out" "^NOT confirmed"
+expect 3 "certify with a spent budget" -- "$CFCERT" certify "$SPECS/gipps.json" --principle comfort-jam-spacing --max-boxes 2
+has "$work/out" "inconclusive .*unresolved; smallest"
+expect 0 "json report to stdout" -- "$CFCERT" certify --model newell --principle speed-limit --json -
+has "$work/out" '"one_step"'
+has "$work/err" "^speed-limit  *certified"
+expect 0 "principles" -- "$CFCERT" principles
+for p in comfort-jam-spacing minimum-jam-spacing forward-travel speed-limit minimum-time-gap bounded-acceleration \
+         bounded-deceleration safe-stopping-distance bounded-jerk maximum-speed well-defined; do has "$work/out" "^$p "; done
+printf '{"model": "newell", "principles": ["comfort-jam-spacing", "fast-travel"]}' >"$work/badp.json"
+expect 2 "unknown principle" -- "$CFCERT" certify "$work/badp.json" --json "$work/never.json"
+has "$work/err" 'badp.json: /principles/1: expected a principle name'
+[ -e "$work/never.json" ] && bad "report written on bad input" || ok
+printf '{"model": "newell", "domain": {"z": {"min": 10, "max": 5}}}' >"$work/badd.json"
+expect 2 "inverted domain" -- "$CFCERT" certify "$work/badd.json"
+has "$work/err" 'badd.json: /domain/z: expected min <= max, got 10 > 5'
+printf '{"model": "newell", "principles": {"speed-limit": {"premises": ["bounded-jerk"]}}}' >"$work/badq.json"
+expect 2 "premise without a state form" -- "$CFCERT" certify "$work/badq.json"
+has "$work/err" '/principles/speed-limit/premises/0: expected a principle with a premise form'
+expect 2 "bounded leader in simulate" -- "$CFCERT" simulate "$SPECS/newell-lemma-3-1.json"
+has "$work/err" "newell-lemma-3-1.json: /dt: expected a single time step"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

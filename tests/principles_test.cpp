@@ -12,12 +12,14 @@ template <class N> Transition<N> step(ModelId m, const Params<N>& p, const State
 }
 }  // namespace
 
-TEST_CASE("the catalogue lists each principle once, by order") {
+TEST_CASE("the catalogue lists each principle once, by order, objectives last") {
   int last_order = 0;
+  bool objectives = false;
   for (const auto& p : principle_table()) {
     CHECK(find_principle(p.name) == &p);
     CHECK(&principle_info(p.id) == &p);
-    CHECK(p.order >= last_order);
+    if (p.order < 0) objectives = true;
+    else CHECK((!objectives && p.order >= last_order));
     last_order = p.order;
   }
 }

@@ -40,8 +40,10 @@ TEST_CASE("bad specs name the JSON path and what was expected") {
   CHECK(error_of(R"({"model": 3})").first == "/model");
   CHECK(error_of(R"({"model": "newell", "parameters": {"tau": -1}})").first == "/parameters/tau");
   CHECK(error_of(R"({"model": "newell", "parameters": {"tau": -1}})").second.find("(0, 100] s") != std::string::npos);
-  CHECK(error_of(R"({"model": "newell", "parameters": {"beta": 2}})").second.find("a parameter of model newell") !=
+  // The principles' parameters (beta among them) are settable for every model; the IDM's delta is not.
+  CHECK(error_of(R"({"model": "newell", "parameters": {"delta": 2}})").second.find("a parameter of model newell") !=
         std::string::npos);
+  CHECK(error_of(R"({"model": "newell", "parameters": {"beta": 2}})").first.empty());
   CHECK(error_of(R"({"model": "newell", "parameters": {"betta": 2}})").first == "/parameters/betta");
   CHECK(error_of(R"({"model": "idm", "parameters": {"delta": 2.5}})").first == "/parameters/delta");
   CHECK(error_of(R"({"model": "idm", "parameters": {"zeta_min": 8}})").first == "/parameters/zeta_min");
@@ -75,7 +77,7 @@ TEST_CASE("--set assignments are checked like spec values") {
   CHECK(s.parameters[ParameterId::alpha] == Rational(6, 5));
   CHECK(s.parameters[ParameterId::mu] == Rational(100, 3));
   CHECK(s.leader.kind == LeaderKind::constant);
-  for (const char* bad : {"alpha", "alpha=", "alpha=abc", "alpha=-1", "beta=2", "colour=3", "dt=-0.001",
+  for (const char* bad : {"alpha", "alpha=", "alpha=abc", "alpha=-1", "delta=2", "colour=3", "dt=-0.001",
                           "leader=flying", "=3", "T=-5"}) {
     Spec copy = s;
     CHECK_THROWS_AS_MESSAGE(apply_assignment(copy, bad), InputError, bad);
@@ -91,4 +93,56 @@ TEST_CASE("--set assignments are checked like spec values") {
   apply_assignment(long_run, "dt=0.000001");
   apply_assignment(long_run, "T=1000000");
   CHECK_THROWS_AS(simulation_setup(long_run), InputError);
+}
+
+TEST_CASE("certify settings: domain, principles with premises, bounded leader, budget") {
+  Spec s = parse(R"({"model": "ba-newell", "dt": {"min": 0, "max": 1.6},
+    "leader": {"type": "bounded", "max_speed": 25, "max_decel": 3},
+    "domain": {"v": {"min": 0, "max": 20}, "z": 30},
+    "principles": {"forward-travel": {"premises": ["comfort-jam-spacing", "forward-travel"]},
+                   "maximum-speed": {"constraints": ["speed-limit"]}, "speed-limit": {}},
+    "budget": {"max_boxes": 100, "max_depth": 10, "time_limit": 2.5}})");
+  const auto problems = certify_problems(s);
+  REQUIRE(problems.size() == 3);
+  // Table order, whatever the key order.
+  CHECK(problems[0].principle == PrincipleId::forward_travel);
+  CHECK(problems[1].principle == PrincipleId::speed_limit);
+  CHECK(problems[2].principle == PrincipleId::maximum_speed);
+  CHECK(problems[0].premises.size() == 2);
+  CHECK(problems[1].premises == std::vector<PrincipleId>{PrincipleId::speed_limit, PrincipleId::forward_travel});
+  CHECK(problems[2].options.maximum_speed_constraints == std::vector<PrincipleId>{PrincipleId::speed_limit});
+  const Box& d = problems[0].domain;
+  CHECK(d[static_cast<int>(Var::v)].hi == Rational(20));
+  CHECK(d[static_cast<int>(Var::z)].lo == Rational(30));
+  CHECK(d[static_cast<int>(Var::z)].hi == Rational(30));
+  CHECK(d[static_cast<int>(Var::v_leader)].hi == Rational(25));
+  CHECK(d[static_cast<int>(Var::e)].hi == Rational(8, 5));
+  CHECK(problems[0].leader.kind == LeaderClass::bounded);
+  CHECK(*problems[0].leader.max_decel == Rational(3));
+  CHECK(s.budget.max_boxes == 100);
+  CHECK(s.budget.max_depth == 10);
+  // Defaults: v in [0, mu], z up to zeta + mu tau + 2 B(mu), every principle.
+  const Spec plain = parse(R"({"model": "newell"})");
+  const auto all = certify_problems(plain);
+  CHECK(all.size() == principle_table().size());
+  const Rational stop = Rational(30) + Rational(900) / (Rational(2) * *parse_rational("1.67"));
+  CHECK(all[0].domain[static_cast<int>(Var::z)].hi == Rational(7) + Rational(48) + Rational(2) * stop);
+}
+
+TEST_CASE("bad certify settings name the JSON path") {
+  CHECK(error_of(R"({"model": "newell", "domain": {"w": 3}})").first == "/domain/w");
+  CHECK(error_of(R"({"model": "newell", "domain": {"v": {"min": 3}}})").first == "/domain/v/max");
+  CHECK(error_of(R"({"model": "newell", "domain": {"z": {"min": 9, "max": 8}}})").first == "/domain/z");
+  CHECK(error_of(R"({"model": "newell", "principles": []})").first == "/principles");
+  CHECK(error_of(R"({"model": "newell", "principles": "all"})").first == "/principles");
+  CHECK(error_of(R"({"model": "newell", "principles": ["speed-limit", "speed-limit"]})").first == "/principles/1");
+  CHECK(error_of(R"({"model": "newell", "principles": {"speed-limit": {"premises": ["maximum-speed"]}}})").first ==
+        "/principles/speed-limit/premises/0");
+  CHECK(error_of(R"({"model": "newell", "principles": {"maximum-speed": {"constraints": ["forward-travel"]}}})")
+            .first == "/principles/maximum-speed/constraints/0");
+  CHECK(error_of(R"({"model": "newell", "principles": {"speed-limit": {"constraints": []}}})").first ==
+        "/principles/speed-limit/constraints");
+  CHECK(error_of(R"({"model": "newell", "leader": {"type": "constant", "max_speed": 3}})").first == "/leader/max_speed");
+  CHECK(error_of(R"({"model": "newell", "budget": {"max_boxes": 0.5}})").first == "/budget/max_boxes");
+  CHECK(error_of(R"({"model": "newell", "budget": {"time_limit": -1}})").first == "/budget/time_limit");
 }

@@ -2,15 +2,19 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
 
+#include "cfcert/engine/certify.hpp"
 #include "cfcert/engine/simulate.hpp"
+#include "cfcert/io/certify_report.hpp"
 #include "cfcert/io/atomic_file.hpp"
 #include "cfcert/io/errors.hpp"
 #include "cfcert/io/simulation_report.hpp"
@@ -118,6 +122,95 @@ int simulate_command(const SimulateOptions& o) {
   return code(summary.completed ? ExitCode::ok : ExitCode::undefined);
 }
 
+struct CertifyOptions {
+  std::string spec_path;
+  std::string model;
+  std::vector<std::string> assignments;
+  std::vector<std::string> principles;
+  std::string json;
+  std::optional<std::uint64_t> max_boxes;
+  std::optional<int> max_depth;
+  std::optional<double> time_limit;
+  unsigned threads = 0;
+};
+
+int certify_command(const CertifyOptions& o) {
+  if (o.spec_path.empty() == o.model.empty())
+    throw InputError("command line", "certify", "either a spec file or --model NAME (exactly one)");
+  Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
+  for (const auto& a : o.assignments) apply_assignment(spec, a);
+  validate_spec(spec);
+  if (!o.principles.empty()) {
+    spec.principles.clear();
+    for (const auto& name : o.principles) {
+      const PrincipleId id = parse_principle_name("command line", "--principle", name);
+      const auto old = std::find_if(spec.principles.begin(), spec.principles.end(),
+                                    [&](const PrincipleSelection& s) { return s.id == id; });
+      if (old == spec.principles.end()) spec.principles.push_back({id, default_premises(id), {}});
+    }
+  }
+  CertifyBudget budget = spec.budget;
+  if (o.max_boxes) budget.max_boxes = *o.max_boxes;
+  if (o.max_depth) budget.max_depth = *o.max_depth;
+  if (o.time_limit) budget.time_limit = *o.time_limit;
+  budget.threads = o.threads;
+  const std::vector<CertifyProblem> problems = certify_problems(spec);
+  std::ostream& text = o.json == "-" ? std::cerr : std::cout;
+  const Box& d = problems.front().domain;
+  auto range = [](const Range& r) {
+    return r.lo == r.hi ? to_exact_string(r.lo) : "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]";
+  };
+  text << "certify " << (o.spec_path.empty() ? "--model " + o.model : o.spec_path) << ": model "
+       << model_info(spec.model).name << ", e = " << range(d[static_cast<int>(Var::e)]) << " s, leader "
+       << to_string(problems.front().leader.kind) << ", v in " << range(d[static_cast<int>(Var::v)])
+       << " m/s, z in " << range(d[static_cast<int>(Var::z)]) << " m\n";
+  std::vector<CertifyResult> results;
+  for (const auto& p : problems) results.push_back(certify(p, budget));
+  if (!o.json.empty()) write_file_atomically(o.json, certify_report(spec, budget, problems, results).dump(2) + "\n");
+  text << verdict_table(problems, results);
+  switch (overall_verdict(results)) {
+    case Verdict::certified: return code(ExitCode::ok);
+    case Verdict::violated: return code(ExitCode::violated);
+    case Verdict::inconclusive: return code(ExitCode::inconclusive);
+  }
+  return code(ExitCode::usage);
+}
+
+int replay_command(const std::string& path) {
+  const std::vector<ReplayCase> cases = read_replay_file(path);
+  if (cases.empty()) throw InputError(path, "/principles", "at least one counterexample to replay", "none");
+  bool all = true;
+  for (const auto& c : cases) {
+    const PointCheck check = check_point(c.problem, c.obligation, c.point);
+    const bool ok = check.violated();
+    all = all && ok;
+    Counterexample cx{c.obligation, "", c.point, check};
+    for (const auto& o : obligations(c.problem.principle, lift_params<RationalInterval>(c.problem.parameters),
+                                     Transition<RationalInterval>{}, c.problem.options))
+      if (c.obligation == o.name) cx.formula = o.formula;
+    std::cout << (ok ? "confirmed    " : "NOT confirmed ") << principle_info(c.problem.principle).name << "/"
+              << c.obligation << " (" << c.where << "): " << counterexample_line(c.problem, cx);
+    if (!ok) {
+      std::cout << " [premises " << to_string(check.premises) << ", defined " << to_string(check.defined)
+                << ", holds " << to_string(check.holds) << "]";
+    }
+    std::cout << "\n";
+  }
+  return all ? code(ExitCode::ok) : code(ExitCode::violated);
+}
+
+int principles_command() {
+  for (const auto& p : principle_table()) {
+    std::cout << p.name << "  (order " << p.order << "; " << p.equation << ")\n"
+              << "    " << p.formula << "\n"
+              << "    as a premise: " << (p.premise_form ? p.premise_form : "(none)") << "\n"
+              << "    obligations:";
+    for (const auto& n : obligation_names(p.id)) std::cout << " " << n;
+    std::cout << "\n";
+  }
+  return code(ExitCode::ok);
+}
+
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -138,6 +231,31 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"double", "interval", "exact"}));
   simulate->footer(simulate_footer());
 
+  CertifyOptions cert;
+  CLI::App* certify = app.add_subcommand("certify", "Certify one-step principles over a domain by branch and bound");
+  certify->add_option("spec", cert.spec_path, "Spec file (JSON; docs/spec.md)");
+  certify->add_option("--model", cert.model, "Model name, instead of a spec file");
+  certify->add_option("--set", cert.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
+  certify->add_option("--principle", cert.principles, "Certify only this principle, with default premises (repeatable)");
+  certify->add_option("--json", cert.json, "Write the JSON report to FILE ('-' for standard output)");
+  certify->add_option("--max-boxes", cert.max_boxes, "Boxes per obligation before giving up (default 200000)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
+  certify->add_option("--max-depth", cert.max_depth, "Splits per box before giving up (default 64)")
+      ->check(CLI::Range(0, 1000));
+  certify->add_option("--time-limit", cert.time_limit, "Seconds per principle, 0 for none (default 60)")
+      ->check(CLI::Range(0.0, 86400.0));
+  certify->add_option("--threads", cert.threads, "Worker threads (default: one per hardware thread)")
+      ->check(CLI::Range(0u, 256u));
+  certify->footer("Exit codes: 0 all certified, 1 a principle violated, 3 none violated but some inconclusive,\n"
+                  "2 bad input, 4 a file could not be written. Principles: cfcert principles.");
+
+  std::string replay_path;
+  CLI::App* replay = app.add_subcommand("replay", "Re-check counterexamples exactly (a certify report or one counterexample)");
+  replay->add_option("file", replay_path, "JSON file")->required();
+  replay->footer("Exit codes: 0 every counterexample confirmed, 1 one is not, 2 bad input.");
+
+  app.add_subcommand("principles", "List the principles: id, order, formula, equation, premise form");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -148,6 +266,9 @@ int run(int argc, char** argv) {
   try {
     if (app.got_subcommand("models")) return models_command();
     if (simulate->parsed()) return simulate_command(sim);
+    if (certify->parsed()) return certify_command(cert);
+    if (replay->parsed()) return replay_command(replay_path);
+    if (app.got_subcommand("principles")) return principles_command();
   } catch (const InputError& e) {
     std::cerr << "cfcert: error: " << e.what() << "\n";
     return code(ExitCode::usage);

@@ -10,6 +10,7 @@ const char* to_string(LeaderKind k) {
     case LeaderKind::stationary: return "stationary";
     case LeaderKind::constant: return "constant";
     case LeaderKind::braking: return "braking";
+    case LeaderKind::bounded: return "bounded";
   }
   return "?";
 }

@@ -46,9 +46,10 @@ std::string setting_range_text(const SettingInfo& info) {
 namespace {
 
 LeaderKind parse_leader_kind(const std::string& source, const std::string& path, const std::string& text) {
-  for (LeaderKind k : {LeaderKind::stationary, LeaderKind::constant, LeaderKind::braking})
+  for (LeaderKind k : {LeaderKind::stationary, LeaderKind::constant, LeaderKind::braking, LeaderKind::bounded})
     if (text == to_string(k)) return k;
-  throw InputError(source, path, "one of \"stationary\", \"constant\", \"braking\"", "\"" + text + "\"");
+  throw InputError(source, path, "one of \"stationary\", \"constant\", \"braking\", \"bounded\"",
+                   "\"" + text + "\"");
 }
 
 const ModelInfo& parse_model_name(const std::string& source, const std::string& path, const std::string& name) {
@@ -62,12 +63,20 @@ bool model_uses(const ModelInfo& m, ParameterId id) {
   return std::find(m.parameters.begin(), m.parameters.end(), id) != m.parameters.end();
 }
 
+// The model reads it, or a principle does (those are settable for every model).
+bool spec_reads(const ModelInfo& m, ParameterId id) {
+  const auto& pp = principle_parameters();
+  return model_uses(m, id) || std::find(pp.begin(), pp.end(), id) != pp.end();
+}
+
 void set_parameter(Spec& spec, const ParameterInfo& info, const Rational& value, const std::string& path) {
   const ModelInfo& m = model_info(spec.model);
-  if (!model_uses(m, info.id)) {
+  if (!spec_reads(m, info.id)) {
     std::string used;
-    for (ParameterId id : m.parameters) used += std::string(used.empty() ? "" : ", ") + parameter_info(id).name;
-    throw InputError(spec.source, path, std::string("a parameter of model ") + m.name + " (" + used + ")",
+    for (const auto& p : parameter_table())
+      if (spec_reads(m, p.id)) used += std::string(used.empty() ? "" : ", ") + p.name;
+    throw InputError(spec.source, path,
+                     std::string("a parameter of model ") + m.name + " or of the principles (" + used + ")",
                      std::string("\"") + info.name + "\"");
   }
   if (auto expected = check_parameter(info, value))
@@ -83,7 +92,7 @@ void set_setting(Spec& spec, const std::string& name, const Rational& q, const s
   else if (name == "T") spec.duration = q;
   else if (name == "v0") spec.v0 = q;
   else if (name == "z0") spec.z0 = q;
-  else if (name == "leader_speed") spec.leader.speed = q;
+  else if (name == "leader_speed") spec.leader.speed = q, spec.leader.speed_given = true;
   else if (name == "leader_decel") spec.leader.decel = q;
   else if (name == "dawdle") spec.dawdle = q;
   else if (name == "stop_speed") spec.stop_speed = q;
@@ -116,6 +125,220 @@ std::string require_string(const ExactJson& doc, const json& node, const std::st
 
 const std::vector<SettingInfo>& setting_table() { return settings; }
 
+PrincipleId parse_principle_name(const std::string& source, const std::string& path, const std::string& name) {
+  if (const PrincipleInfo* p = find_principle(name)) return p->id;
+  std::string names;
+  for (const auto& p : principle_table()) names += std::string(names.empty() ? "" : ", ") + p.name;
+  throw InputError(source, path, "a principle name (" + names + ")", "\"" + name + "\"");
+}
+
+namespace {
+
+// A range: a number, or {"min": n, "max": n} with min <= max.
+RationalRange parse_range(const ExactJson& doc, const json& node, const std::string& path) {
+  if (node.is_object()) {
+    reject_unknown_keys(doc, node, path, {"min", "max"});
+    for (const char* k : {"min", "max"})
+      if (!node.contains(k))
+        throw InputError(doc.source, path + "/" + k, "a number", "nothing (the key is missing)");
+    const Rational lo = exact_number(doc, node["min"], path + "/min"), hi = exact_number(doc, node["max"], path + "/max");
+    if (hi < lo)
+      throw InputError(doc.source, path, "min <= max", to_exact_string(lo) + " > " + to_exact_string(hi));
+    return {lo, hi};
+  }
+  const Rational q = exact_number(doc, node, path);
+  return {q, q};
+}
+
+struct DomainKey {
+  const char* key;
+  Var var;
+  const char* lo;  // valid range of the variable
+  const char* hi;
+};
+const DomainKey domain_keys[] = {
+    {"v", Var::v, "-1000", "1000"},
+    {"z", Var::z, "-1000000", "1000000"},
+    {"v_leader", Var::v_leader, "0", "1000"},
+    {"v_leader_next", Var::v_leader_next, "0", "1000"},
+    {"dawdle", Var::dawdle, "0", "1"},
+};
+
+void parse_domain(const ExactJson& doc, const json& node, Spec& spec) {
+  require_object(doc, node, "/domain");
+  std::vector<std::string> keys;
+  for (const auto& k : domain_keys) keys.emplace_back(k.key);
+  reject_unknown_keys(doc, node, "/domain", keys);
+  for (const auto& k : domain_keys) {
+    if (!node.contains(k.key)) continue;
+    const std::string path = std::string("/domain/") + k.key;
+    const RationalRange r = parse_range(doc, node[k.key], path);
+    const Rational lo = *parse_rational(k.lo), hi = *parse_rational(k.hi);
+    if (r.lo < lo || hi < r.hi)
+      throw InputError(doc.source, path, std::string("a range within [") + k.lo + ", " + k.hi + "] " +
+                                             var_unit(k.var),
+                       "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]");
+    spec.domain[k.var] = r;
+  }
+}
+
+std::vector<PrincipleId> parse_principle_list(const ExactJson& doc, const json& node, const std::string& path,
+                                              bool premises) {
+  if (!node.is_array()) throw InputError(doc.source, path, "an array of principle names", describe_json(node));
+  std::vector<PrincipleId> out;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string item = path + "/" + std::to_string(i);
+    const PrincipleId id = parse_principle_name(doc.source, item, require_string(doc, node[i], item));
+    if (premises && !principle_info(id).premise_form)
+      throw InputError(doc.source, item, "a principle with a premise form at t (comfort-jam-spacing, "
+                       "minimum-jam-spacing, forward-travel, speed-limit, minimum-time-gap, safe-stopping-distance)",
+                       std::string("\"") + principle_info(id).name + "\"");
+    if (std::find(out.begin(), out.end(), id) != out.end())
+      throw InputError(doc.source, item, "each principle once", std::string("\"") + principle_info(id).name + "\" again");
+    out.push_back(id);
+  }
+  return out;
+}
+
+void parse_principles(const ExactJson& doc, const json& node, Spec& spec) {
+  spec.principles.clear();
+  if (node.is_array()) {
+    for (PrincipleId id : parse_principle_list(doc, node, "/principles", false))
+      spec.principles.push_back({id, default_premises(id), {}});
+  } else if (node.is_object()) {
+    // Table order, whatever the key order.
+    for (const auto& item : node.items())
+      parse_principle_name(doc.source, child_pointer("/principles", item.key()), item.key());
+    for (const auto& info : principle_table()) {
+      if (!node.contains(info.name)) continue;
+      const std::string path = child_pointer("/principles", info.name);
+      const json& options = require_object(doc, node[info.name], path);
+      std::vector<std::string> allowed = {"premises"};
+      if (info.id == PrincipleId::maximum_speed) allowed.push_back("constraints");
+      reject_unknown_keys(doc, options, path, allowed);
+      PrincipleSelection sel{info.id, default_premises(info.id), {}};
+      if (options.contains("premises")) sel.premises = parse_principle_list(doc, options["premises"], path + "/premises", true);
+      if (options.contains("constraints")) {
+        const std::string cpath = path + "/constraints";
+        sel.options.maximum_speed_constraints = parse_principle_list(doc, options["constraints"], cpath, false);
+        const auto& cs = sel.options.maximum_speed_constraints;
+        for (std::size_t i = 0; i < cs.size(); ++i)
+          if (cs[i] != PrincipleId::speed_limit && cs[i] != PrincipleId::minimum_time_gap &&
+              cs[i] != PrincipleId::bounded_acceleration)
+            throw InputError(doc.source, cpath + "/" + std::to_string(i),
+                             "an upper bound on v(t+e): speed-limit, minimum-time-gap or bounded-acceleration",
+                             std::string("\"") + principle_info(cs[i]).name + "\"");
+        if (cs.empty()) throw InputError(doc.source, cpath, "at least one constraint", "an empty array");
+      }
+      spec.principles.push_back(std::move(sel));
+    }
+  } else {
+    throw InputError(doc.source, "/principles", "an array of principle names or an object of principle options",
+                     describe_json(node));
+  }
+  if (spec.principles.empty())
+    throw InputError(doc.source, "/principles", "at least one principle", "none");
+}
+
+void parse_budget(const ExactJson& doc, const json& node, Spec& spec) {
+  require_object(doc, node, "/budget");
+  reject_unknown_keys(doc, node, "/budget", {"max_boxes", "max_depth", "time_limit"});
+  auto integer = [&](const char* key, long lo, long hi) {
+    const std::string path = std::string("/budget/") + key;
+    const Rational q = exact_number(doc, node[key], path);
+    if (q.denominator() != 1 || q < Rational(lo) || Rational(hi) < q)
+      throw InputError(doc.source, path, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+                       to_exact_string(q));
+    return floor_to_long(q);
+  };
+  if (node.contains("max_boxes")) spec.budget.max_boxes = static_cast<std::uint64_t>(integer("max_boxes", 1, 1000000000));
+  if (node.contains("max_depth")) spec.budget.max_depth = static_cast<int>(integer("max_depth", 0, 1000));
+  if (node.contains("time_limit")) {
+    const Rational q = exact_number(doc, node["time_limit"], "/budget/time_limit");
+    if (q < Rational(0) || Rational(86400) < q)
+      throw InputError(doc.source, "/budget/time_limit", "a number of seconds in [0, 86400] (0: none)", to_exact_string(q));
+    spec.budget.time_limit = to_nearest_double(q);
+  }
+}
+
+}  // namespace
+
+std::vector<PrincipleId> default_premises(PrincipleId id) {
+  std::vector<PrincipleId> out;
+  if (principle_info(id).premise_form) out.push_back(id);
+  if (id != PrincipleId::forward_travel) out.push_back(PrincipleId::forward_travel);
+  return out;
+}
+
+std::vector<PrincipleSelection> selected_principles(const Spec& spec) {
+  if (!spec.principles.empty()) return spec.principles;
+  std::vector<PrincipleSelection> all;
+  for (const auto& info : principle_table()) all.push_back({info.id, default_premises(info.id), {}});
+  return all;
+}
+
+Box certify_domain(const Spec& spec) {
+  const ParameterSet& p = spec.parameters;
+  const Rational mu = p[ParameterId::mu], beta = p[ParameterId::beta];
+  const Rational stop = mu * p[ParameterId::tau_reaction] + mu * mu / (Rational(2) * beta);
+  Box box;
+  for (auto& r : box) r = {Rational(0), Rational(0)};
+  auto set = [&](Var x, const Rational& lo, const Rational& hi) { box[static_cast<int>(x)] = {lo, hi}; };
+  set(Var::v, Rational(0), mu);
+  set(Var::z, Rational(0), p[ParameterId::zeta] + mu * p[ParameterId::tau] + Rational(2) * stop);
+  const Rational leader_max = spec.leader.max_speed ? *spec.leader.max_speed : mu;
+  if (spec.leader.kind == LeaderKind::bounded) {
+    set(Var::v_leader, Rational(0), leader_max);
+  } else if (spec.leader.kind != LeaderKind::stationary) {
+    if (spec.leader.speed_given) set(Var::v_leader, spec.leader.speed, spec.leader.speed);
+    else set(Var::v_leader, Rational(0), mu);
+  }
+  set(Var::v_leader_next, Rational(0), spec.leader.kind == LeaderKind::bounded ? leader_max : Rational(0));
+  set(Var::v_leader_next2, Rational(0), spec.leader.kind == LeaderKind::bounded ? leader_max : Rational(0));
+  const RationalRange dt = spec.dt ? *spec.dt : RationalRange{Rational(1, 1000), Rational(1, 1000)};
+  set(Var::e, dt.lo, dt.hi);
+  set(Var::dawdle, Rational(0), Rational(1));
+  set(Var::dawdle2, Rational(0), Rational(1));
+  for (const auto& [var, r] : spec.domain) {
+    box[static_cast<int>(var)] = {r.lo, r.hi};
+    if (var == Var::v_leader_next) box[static_cast<int>(Var::v_leader_next2)] = {r.lo, r.hi};
+    if (var == Var::dawdle) box[static_cast<int>(Var::dawdle2)] = {r.lo, r.hi};
+  }
+  return box;
+}
+
+std::vector<CertifyProblem> certify_problems(const Spec& spec) {
+  LeaderAssumption leader;
+  switch (spec.leader.kind) {
+    case LeaderKind::stationary: leader.kind = LeaderClass::stationary; break;
+    case LeaderKind::constant: leader.kind = LeaderClass::constant; break;
+    case LeaderKind::braking:
+      leader.kind = LeaderClass::braking;
+      leader.decel = spec.leader.decel;
+      break;
+    case LeaderKind::bounded:
+      leader.kind = LeaderClass::bounded;
+      leader.max_speed = spec.leader.max_speed ? *spec.leader.max_speed : spec.parameters[ParameterId::mu];
+      leader.max_accel = spec.leader.max_accel;
+      leader.max_decel = spec.leader.max_decel;
+      break;
+  }
+  const Box domain = certify_domain(spec);
+  std::vector<CertifyProblem> out;
+  for (const auto& sel : selected_principles(spec)) {
+    CertifyProblem p;
+    p.model = spec.model;
+    p.parameters = spec.parameters;
+    p.principle = sel.id;
+    p.premises = sel.premises;
+    p.options = sel.options;
+    p.leader = leader;
+    p.domain = domain;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 Spec default_spec(const std::string& model_name, const std::string& source) {
   Spec spec;
   spec.source = source;
@@ -127,7 +350,8 @@ Spec parse_spec(const ExactJson& doc) {
   Spec spec;
   spec.source = doc.source;
   const json& root = require_object(doc, doc.value, "");
-  reject_unknown_keys(doc, root, "", {"description", "model", "parameters", "dt", "leader", "simulation"});
+  reject_unknown_keys(doc, root, "", {"description", "model", "parameters", "dt", "leader", "simulation",
+                                      "domain", "principles", "budget"});
   if (!root.contains("model")) throw InputError(doc.source, "/model", "a model name", "nothing (the key is missing)");
   spec.model = parse_model_name(doc.source, "/model", require_string(doc, root["model"], "/model")).id;
   if (root.contains("description"))
@@ -168,13 +392,29 @@ Spec parse_spec(const ExactJson& doc) {
 
   if (root.contains("leader")) {
     const json& leader = require_object(doc, root["leader"], "/leader");
-    reject_unknown_keys(doc, leader, "/leader", {"type", "speed", "decel"});
+    reject_unknown_keys(doc, leader, "/leader", {"type", "speed", "decel", "max_speed", "max_accel", "max_decel"});
     if (!leader.contains("type"))
       throw InputError(doc.source, "/leader/type", "a leader type", "nothing (the key is missing)");
     spec.leader.kind = parse_leader_kind(doc.source, "/leader/type", require_string(doc, leader["type"], "/leader/type"));
     if (leader.contains("speed")) set_setting(spec, "leader_speed", exact_number(doc, leader["speed"], "/leader/speed"), "/leader/speed");
     if (leader.contains("decel")) set_setting(spec, "leader_decel", exact_number(doc, leader["decel"], "/leader/decel"), "/leader/decel");
+    const std::pair<const char*, std::optional<Rational>*> bounds[] = {
+        {"max_speed", &spec.leader.max_speed}, {"max_accel", &spec.leader.max_accel}, {"max_decel", &spec.leader.max_decel}};
+    for (const auto& [key, target] : bounds) {
+      if (!leader.contains(key)) continue;
+      const std::string path = std::string("/leader/") + key;
+      if (spec.leader.kind != LeaderKind::bounded)
+        throw InputError(doc.source, path, "no " + std::string(key) + " except for a \"bounded\" leader",
+                         std::string("a ") + to_string(spec.leader.kind) + " leader");
+      const Rational q = exact_number(doc, leader[key], path);
+      if (!(Rational(0) < q) || Rational(1000) < q)
+        throw InputError(doc.source, path, "a number in (0, 1000]", to_exact_string(q));
+      *target = q;
+    }
   }
+  if (root.contains("domain")) parse_domain(doc, root["domain"], spec);
+  if (root.contains("principles")) parse_principles(doc, root["principles"], spec);
+  if (root.contains("budget")) parse_budget(doc, root["budget"], spec);
 
   if (root.contains("simulation")) {
     const json& sim = require_object(doc, root["simulation"], "/simulation");
@@ -248,6 +488,9 @@ SimulationSetup simulation_setup(const Spec& spec) {
   if (spec.dawdle) s.dawdle = *spec.dawdle;
   if (spec.stop_speed) s.stop_speed = *spec.stop_speed;
   s.leader = spec.leader;
+  if (s.leader.kind == LeaderKind::bounded)
+    throw InputError(spec.source, "/leader/type", "a scripted leader for simulate (stationary, constant or braking)",
+                     "\"bounded\" (a class of leaders, for certify)");
   if (Rational(static_cast<long>(max_simulation_steps)) < s.duration / s.dt)
     throw InputError(spec.source, "/simulation/T", "T / dt at most 1e9 steps",
                      to_exact_string(s.duration / s.dt) + " steps");
@@ -260,7 +503,9 @@ json spec_to_json(const Spec& spec) {
   out["model"] = m.name;
   if (!spec.description.empty()) out["description"] = spec.description;
   json params = json::object();
-  for (ParameterId id : m.parameters) params[parameter_info(id).name] = to_exact_string(spec.parameters[id]);
+  for (const auto& info : parameter_table())
+    if (model_uses(m, info.id) || spec.given.count(info.id))
+      params[info.name] = to_exact_string(spec.parameters[info.id]);
   out["parameters"] = params;
   if (spec.dt) {
     if (spec.dt->is_value()) out["dt"] = to_exact_string(spec.dt->lo);
@@ -269,7 +514,34 @@ json spec_to_json(const Spec& spec) {
   json leader = {{"type", to_string(spec.leader.kind)}};
   if (spec.leader.kind != LeaderKind::stationary) leader["speed"] = to_exact_string(spec.leader.speed);
   if (spec.leader.kind == LeaderKind::braking) leader["decel"] = to_exact_string(spec.leader.decel);
+  if (spec.leader.max_speed) leader["max_speed"] = to_exact_string(*spec.leader.max_speed);
+  if (spec.leader.max_accel) leader["max_accel"] = to_exact_string(*spec.leader.max_accel);
+  if (spec.leader.max_decel) leader["max_decel"] = to_exact_string(*spec.leader.max_decel);
   out["leader"] = leader;
+  if (!spec.domain.empty()) {
+    json domain = json::object();
+    for (const auto& [var, r] : spec.domain) {
+      if (r.is_value()) domain[var_name(var)] = to_exact_string(r.lo);
+      else domain[var_name(var)] = {{"min", to_exact_string(r.lo)}, {"max", to_exact_string(r.hi)}};
+    }
+    out["domain"] = domain;
+  }
+  if (!spec.principles.empty()) {
+    json principles = json::object();
+    for (const auto& sel : spec.principles) {
+      json entry = json::object();
+      json premises = json::array();
+      for (PrincipleId id : sel.premises) premises.push_back(principle_info(id).name);
+      entry["premises"] = premises;
+      if (sel.id == PrincipleId::maximum_speed) {
+        json cs = json::array();
+        for (PrincipleId id : sel.options.maximum_speed_constraints) cs.push_back(principle_info(id).name);
+        entry["constraints"] = cs;
+      }
+      principles[principle_info(sel.id).name] = entry;
+    }
+    out["principles"] = principles;
+  }
   json sim = json::object();
   const std::pair<const char*, const std::optional<Rational>*> fields[] = {
       {"v0", &spec.v0}, {"z0", &spec.z0}, {"T", &spec.duration}, {"dawdle", &spec.dawdle}, {"stop_speed", &spec.stop_speed}};

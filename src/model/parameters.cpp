@@ -9,7 +9,8 @@ namespace cfcert {
 namespace {
 using P = ParameterId;
 // Defaults: the paper's Section 2 (Treiber 2000 Table 1, ISO 15622); Gipps's
-// original tau_1 = 2/3 s; Krauss's sigma = 0.5 (SUMO's default).
+// original tau_1 = 2/3 s; Krauss's sigma = 0.5 (SUMO's default); the jerk
+// bound 2.5 m/s^3 is ISO 15622's figure for ACC above 20 m/s.
 const std::array<ParameterInfo, parameter_count> table = {{
     {P::zeta, "zeta", "zeta", "m", "7", "0", false, "1000", true, false,
      "comfort jam spacing"},
@@ -31,6 +32,8 @@ const std::array<ParameterInfo, parameter_count> table = {{
      "Gipps's maximum acceleration"},
     {P::sigma, "sigma", "sigma", "1", "0.5", "0", true, "1", true, false,
      "Krauss's dawdling factor"},
+    {P::jerk_max, "jerk_max", "j_max", "m/s^3", "2.5", "0", false, "1000", true, false,
+     "jerk bound of the bounded-jerk principle (ISO 15622)"},
 }};
 
 Rational constant(const char* text) {

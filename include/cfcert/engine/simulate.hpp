@@ -14,6 +14,7 @@ enum class LeaderKind {
   stationary,  // v_L = 0 throughout
   constant,    // v_L = speed throughout
   braking,     // v_L starts at speed and brakes at decel to a stop
+  bounded,     // certify only: any leader within speed and acceleration bounds
 };
 const char* to_string(LeaderKind k);
 
@@ -21,6 +22,10 @@ struct LeaderScript {
   LeaderKind kind = LeaderKind::stationary;
   Rational speed{0};  // initial leader speed, m/s
   Rational decel{0};  // leader deceleration while braking, m/s^2
+  bool speed_given = false;  // was speed set (certify: else v_L ranges over [0, mu])
+  // A bounded leader (certify): v_L in [0, max_speed], changing by at most
+  // e max_accel up and e max_decel down per step (m/s, m/s^2).
+  std::optional<Rational> max_speed, max_accel, max_decel;
 };
 
 enum class Arithmetic { double_precision, interval, exact };

@@ -1,11 +1,13 @@
 #pragma once
 // The spec file: model, parameters, step, leader and simulation settings
 // (docs/spec.md). Every number is read exactly.
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "cfcert/engine/certify.hpp"
 #include "cfcert/engine/simulate.hpp"
 #include "cfcert/io/json_exact.hpp"
 #include "cfcert/model/models.hpp"
@@ -18,6 +20,13 @@ struct RationalRange {
   bool is_value() const { return lo == hi; }
 };
 
+// A principle to certify, with its premises and options.
+struct PrincipleSelection {
+  PrincipleId id;
+  std::vector<PrincipleId> premises;  // default: itself (if it has a premise form) and forward-travel
+  PrincipleOptions options;
+};
+
 struct Spec {
   std::string source;       // file name, or "command line"
   std::string description;  // free text
@@ -28,6 +37,10 @@ struct Spec {
   LeaderScript leader;
   // Simulation settings (defaults from the settings table when absent).
   std::optional<Rational> v0, z0, duration, dawdle, stop_speed;
+  // Certification settings (docs/spec.md).
+  std::map<Var, RationalRange> domain;        // ranges the spec gave
+  std::vector<PrincipleSelection> principles;  // empty: every principle, defaults
+  CertifyBudget budget;
 };
 
 // Settings that --set accepts besides parameters, one table (name, unit,
@@ -64,6 +77,26 @@ void validate_spec(const Spec& spec);
 // The simulation described by a spec; throws InputError if dt is a range
 // or the run would exceed the step limit.
 SimulationSetup simulation_setup(const Spec& spec);
+
+// The principles to certify: the spec's selection, or every principle with
+// its default premises.
+std::vector<PrincipleSelection> selected_principles(const Spec& spec);
+// Default premises of a principle: itself where it has a premise form, and
+// forward travel.
+std::vector<PrincipleId> default_premises(PrincipleId id);
+
+// The domain of the free variables, spec ranges over the defaults:
+// v in [0, mu], z in [0, zeta + mu tau + 2 B(mu)], the leader's speeds in
+// [0, mu] (or the leader's speed, or [0, max_speed]), e = dt, dawdling in
+// [0, 1].
+Box certify_domain(const Spec& spec);
+
+// One problem per selected principle. Throws InputError for a leader that
+// certify cannot read.
+std::vector<CertifyProblem> certify_problems(const Spec& spec);
+
+// Reads a principle name; throws InputError listing the names.
+PrincipleId parse_principle_name(const std::string& source, const std::string& path, const std::string& name);
 
 // The spec as read, with every number as exact text.
 nlohmann::json spec_to_json(const Spec& spec);

@@ -45,8 +45,8 @@ Update<N> gipps_simplified(const Params<N>& p, const State<N>& s, const N& e) {
 //   safe-stopping speed with tau_1). The paper's equation following (Gipps-SSD).
 // Undefined where either square root's argument is negative.
 template <class N> Update<N> gipps(const Params<N>& p, const State<N>& s, const N& e) {
-  // 2.5 and 0.025, exactly, lifted once per number type.
-  static const N two_and_half = num::lift<N>(Rational(5, 2)), offset = num::lift<N>(Rational(1, 40));
+  // 2.5 and 0.025, exactly (lifted per call: a symbolic N has no static values).
+  const N two_and_half = num::lift<N>(Rational(5, 2)), offset = num::lift<N>(Rational(1, 40));
   const auto accel_root = num::sqrt_checked(offset + s.v / p.mu);
   if (certainly_not(accel_root.defined)) {
     Update<N> u;

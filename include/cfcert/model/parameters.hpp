@@ -23,8 +23,9 @@ enum class ParameterId {
   tau_1,         // Gipps's tau_1, s
   alpha_prime,   // Gipps's maximum acceleration alpha', m/s^2
   sigma,         // Krauss's dawdling factor
+  jerk_max,      // jerk bound of the bounded-jerk principle, m/s^3
 };
-inline constexpr std::size_t parameter_count = 11;
+inline constexpr std::size_t parameter_count = 12;
 
 struct ParameterInfo {
   ParameterId id;
@@ -63,7 +64,7 @@ class ParameterSet {
 
 // The parameters lifted into a number type, with derived constants.
 template <class N> struct Params {
-  N zeta, zeta_min, tau, tau_reaction, mu, alpha, beta, tau_1, alpha_prime, sigma;
+  N zeta, zeta_min, tau, tau_reaction, mu, alpha, beta, tau_1, alpha_prime, sigma, jerk_max;
   unsigned delta = 4;
   N sqrt_alpha_beta;  // sqrt(alpha beta), m/s^2 (IDM)
 };
@@ -81,6 +82,7 @@ template <class N> Params<N> lift_params(const ParameterSet& set) {
   p.tau_1 = num::lift<N>(set[P::tau_1]);
   p.alpha_prime = num::lift<N>(set[P::alpha_prime]);
   p.sigma = num::lift<N>(set[P::sigma]);
+  p.jerk_max = num::lift<N>(set[P::jerk_max]);
   p.delta = static_cast<unsigned>(floor_to_long(set[P::delta]));
   // alpha, beta > 0 by validation, so the root is defined.
   p.sqrt_alpha_beta = num::sqrt_checked(num::lift<N>(set[P::alpha] * set[P::beta])).root;

@@ -54,12 +54,9 @@ inline double square(double x) { return x * x; }
 inline Interval square(const Interval& x) { return CGAL::square(x); }
 inline RationalInterval square(const RationalInterval& x) { return cfcert::square(x); }
 
-// x^n for n >= 0, tight for even n on enclosures that contain 0.
-template <class N> N pow_int(const N& x, unsigned n) {
-  if (n == 0) return N(1);
-  if (n % 2 == 0) return num::square(pow_int(x, n / 2));
-  return x * pow_int(x, n - 1);
-}
+// x^n for n >= 0, tight for even n on enclosures that contain 0 (defined
+// below, once every number type's square is declared).
+template <class N> N pow_int(const N& x, unsigned n);
 
 // ---- square root with its domain -----------------------------------------
 // defined: is x >= 0? When it is certainly false, root is 0 and meaningless.
@@ -112,4 +109,17 @@ inline bool contains(const RationalInterval& x, double d) {
 
 template <class N> inline constexpr bool is_enclosure = !std::is_same_v<N, double>;
 
+}  // namespace cfcert::num
+
+// The symbolic and derivative types: their overloads of the operations above
+// must be declared before any model template that calls them.
+#include "cfcert/number/expr.hpp"
+#include "cfcert/number/gradient.hpp"
+
+namespace cfcert::num {
+template <class N> N pow_int(const N& x, unsigned n) {
+  if (n == 0) return N(1);
+  if (n % 2 == 0) return num::square(pow_int(x, n / 2));
+  return x * pow_int(x, n - 1);
+}
 }  // namespace cfcert::num

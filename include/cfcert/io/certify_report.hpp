@@ -1,0 +1,48 @@
+#pragma once
+// Output formats of `cfcert certify` and input of `cfcert replay`
+// (docs/certify.md, specs/certify-report.schema.json): the verdict table,
+// the JSON report and self-contained counterexamples.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cfcert/engine/certify.hpp"
+#include "cfcert/io/spec.hpp"
+
+namespace cfcert {
+
+// An exact value: {"exact": "p/q", "decimal": "..."} for a point, or
+// {"lower": ..., "upper": ..., "decimal": ...} for an enclosure.
+nlohmann::json value_to_json(const RationalInterval& x);
+
+// Everything needed to replay a violation without the spec.
+nlohmann::json counterexample_to_json(const CertifyProblem& problem, const Counterexample& cx);
+
+// The full report: tool, spec as read, budget, overall verdict and exit
+// code, and one entry per principle with its "one_step" result.
+nlohmann::json certify_report(const Spec& spec, const CertifyBudget& budget,
+                              const std::vector<CertifyProblem>& problems,
+                              const std::vector<CertifyResult>& results);
+
+// Overall verdict: violated if any, else inconclusive if any, else certified.
+Verdict overall_verdict(const std::vector<CertifyResult>& results);
+
+// The verdict table (one line per principle, counterexample in one line).
+std::string verdict_table(const std::vector<CertifyProblem>& problems, const std::vector<CertifyResult>& results);
+
+// "v = 0 m/s, z = 7 m, e = 1/1000 s: z(t+e) >= zeta fails: 6.97 < 7"
+std::string counterexample_line(const CertifyProblem& problem, const Counterexample& cx);
+
+// A counterexample to replay, as read back from a file.
+struct ReplayCase {
+  std::string where;  // JSON path of the counterexample in its file
+  CertifyProblem problem;
+  std::string obligation;
+  Point point;
+};
+// Reads a certify report (every counterexample in it) or one
+// counterexample object. Throws InputError naming the file and JSON path.
+std::vector<ReplayCase> read_replay_file(const std::string& path);
+
+}  // namespace cfcert

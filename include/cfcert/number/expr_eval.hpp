@@ -1,0 +1,82 @@
+#pragma once
+// Evaluates a sym::Program on any number type with the operations of
+// num:: (Interval, RationalInterval, Grad<C>), in node order.
+#include <stdexcept>
+#include <vector>
+
+#include "cfcert/number/expr.hpp"
+#include "cfcert/number/gradient.hpp"
+
+namespace cfcert::sym {
+
+enum class EvalStatus {
+  ok,       // every node is an enclosure of its value over the inputs
+  partial,  // a sqrt argument straddled 0: values enclose the defined part
+  failed,   // a sqrt argument was certainly negative, or a division (or a
+            // derivative) was not bounded: no values
+};
+
+// Lifts an exact constant into N (constants carry no derivative).
+template <class N> struct ConstantLifter {
+  static N lift(const Rational& q) { return num::lift<N>(q); }
+};
+template <class C> struct ConstantLifter<Grad<C>> {
+  static Grad<C> lift(const Rational& q) { return Grad<C>::constant(num::lift<C>(q)); }
+};
+
+template <class N> class Evaluator {
+ public:
+  explicit Evaluator(const Program& p) : program_(p), constants_(p.size()) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.node(static_cast<int>(i)).op == Op::constant)
+        constants_[i] = ConstantLifter<N>::lift(p.node(static_cast<int>(i)).value);
+  }
+
+  // variables[slot] is the value of variable `slot`; values gets one entry
+  // per node.
+  EvalStatus run(const std::vector<N>& variables, std::vector<N>& values) const {
+    values.assign(program_.size(), N{});
+    EvalStatus status = EvalStatus::ok;
+    try {
+      for (std::size_t i = 0; i < program_.size(); ++i) {
+        const Node& n = program_.node(static_cast<int>(i));
+        auto at = [&](std::size_t k) -> const N& { return values[static_cast<std::size_t>(n.args[k])]; };
+        switch (n.op) {
+          case Op::constant: values[i] = constants_[i]; break;
+          case Op::variable: values[i] = variables.at(static_cast<std::size_t>(n.index)); break;
+          case Op::add: values[i] = at(0) + at(1); break;
+          case Op::sub: values[i] = at(0) - at(1); break;
+          case Op::mul: values[i] = at(0) * at(1); break;
+          case Op::div: values[i] = at(0) / at(1); break;
+          case Op::neg: values[i] = -at(0); break;
+          case Op::min:
+          case Op::max: {
+            N acc = at(0);
+            for (std::size_t k = 1; k < n.args.size(); ++k)
+              acc = n.op == Op::min ? num::min(acc, at(k)) : num::max(acc, at(k));
+            values[i] = acc;
+            break;
+          }
+          case Op::sqrt: {
+            const auto r = num::sqrt_checked(at(0));
+            if (certainly_not(r.defined)) return EvalStatus::failed;
+            if (!certainly(r.defined)) status = EvalStatus::partial;
+            values[i] = r.root;
+            break;
+          }
+          case Op::square: values[i] = num::square(at(0)); break;
+          case Op::pow_int: values[i] = num::pow_int(at(0), static_cast<unsigned>(n.index)); break;
+        }
+      }
+    } catch (const std::domain_error&) {
+      return EvalStatus::failed;
+    }
+    return status;
+  }
+
+ private:
+  const Program& program_;
+  std::vector<N> constants_;
+};
+
+}  // namespace cfcert::sym

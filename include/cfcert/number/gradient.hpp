@@ -1,0 +1,107 @@
+#pragma once
+// Forward-mode derivatives over an enclosure type C (Interval or
+// RationalInterval): a value and the enclosures of its partial derivatives
+// over a box. Used for the monotonicity test: if every partial derivative
+// in x_i on a box is >= 0, the minimum over the box lies on the face
+// x_i = lower end.
+//
+// min and max are not differentiable where their arguments cross; there
+// the derivative enclosure is the hull of both arguments' derivatives,
+// which contains Clarke's generalized gradient, so the monotonicity test
+// stays sound for these piecewise-smooth functions (Lebourg's mean value
+// theorem).
+//
+// Edge cases: division by an enclosure containing 0, and sqrt of an
+// enclosure whose lower end is <= 0 (unbounded derivative), throw
+// std::domain_error; callers treat that as "no derivative information".
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#include "cfcert/number/ops.hpp"
+
+namespace cfcert {
+
+template <class C> C hull(const C& a, const C& b);
+template <> inline Interval hull<Interval>(const Interval& a, const Interval& b) {
+  return Interval(std::min(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
+}
+template <> inline RationalInterval hull<RationalInterval>(const RationalInterval& a,
+                                                           const RationalInterval& b) {
+  return RationalInterval(a.lower() < b.lower() ? a.lower() : b.lower(),
+                          a.upper() < b.upper() ? b.upper() : a.upper());
+}
+
+template <class C> struct Grad {
+  C v{};             // value enclosure
+  std::vector<C> d;  // d[i] = enclosure of d value / d x_i; missing entries are 0
+
+  Grad() = default;
+  Grad(int n) : v(n) {}  // NOLINT: numeric literal, a constant
+  Grad(C value, std::vector<C> derivatives) : v(std::move(value)), d(std::move(derivatives)) {}
+  static Grad constant(const C& c) { return Grad{c, {}}; }
+  static Grad variable(const C& range, std::size_t slot, std::size_t count) {
+    Grad g{range, std::vector<C>(count, C(0))};
+    g.d[slot] = C(1);
+    return g;
+  }
+  C partial(std::size_t i) const { return i < d.size() ? d[i] : C(0); }
+};
+
+namespace grad_detail {
+template <class C, class F> std::vector<C> combine(const Grad<C>& a, const Grad<C>& b, F f) {
+  const std::size_t n = std::max(a.d.size(), b.d.size());
+  std::vector<C> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(f(a.partial(i), b.partial(i)));
+  return out;
+}
+}  // namespace grad_detail
+
+template <class C> Grad<C> operator+(const Grad<C>& a, const Grad<C>& b) {
+  return {a.v + b.v, grad_detail::combine(a, b, [](const C& x, const C& y) { return x + y; })};
+}
+template <class C> Grad<C> operator-(const Grad<C>& a, const Grad<C>& b) {
+  return {a.v - b.v, grad_detail::combine(a, b, [](const C& x, const C& y) { return x - y; })};
+}
+template <class C> Grad<C> operator-(const Grad<C>& a) {
+  Grad<C> r{-a.v, {}};
+  for (const C& x : a.d) r.d.push_back(-x);
+  return r;
+}
+template <class C> Grad<C> operator*(const Grad<C>& a, const Grad<C>& b) {
+  return {a.v * b.v, grad_detail::combine(a, b, [&](const C& x, const C& y) { return x * b.v + a.v * y; })};
+}
+template <class C> Grad<C> operator/(const Grad<C>& a, const Grad<C>& b) {
+  if (!certainly(b.v > C(0)) && !certainly(b.v < C(0)))
+    throw std::domain_error("gradient: division by an enclosure that may be 0");
+  const C q = a.v / b.v;
+  return {q, grad_detail::combine(a, b, [&](const C& x, const C& y) { return (x - q * y) / b.v; })};
+}
+
+namespace num {
+template <class C> Grad<C> min(const Grad<C>& a, const Grad<C>& b) {
+  if (certainly(a.v <= b.v)) return a;
+  if (certainly(b.v <= a.v)) return b;
+  return {num::min(a.v, b.v), grad_detail::combine(a, b, [](const C& x, const C& y) { return hull(x, y); })};
+}
+template <class C> Grad<C> max(const Grad<C>& a, const Grad<C>& b) {
+  if (certainly(a.v >= b.v)) return a;
+  if (certainly(b.v >= a.v)) return b;
+  return {num::max(a.v, b.v), grad_detail::combine(a, b, [](const C& x, const C& y) { return hull(x, y); })};
+}
+template <class C> Grad<C> square(const Grad<C>& a) {
+  Grad<C> r{num::square(a.v), {}};
+  for (const C& x : a.d) r.d.push_back(C(2) * a.v * x);
+  return r;
+}
+template <class C> CheckedRoot<Grad<C>> sqrt_checked(const Grad<C>& a) {
+  if (!certainly(a.v > C(0))) throw std::domain_error("gradient: sqrt of an enclosure that may be <= 0");
+  const auto root = num::sqrt_checked(a.v);
+  Grad<C> r{root.root, {}};
+  for (const C& x : a.d) r.d.push_back(x / (C(2) * root.root));
+  return {r, Tri(true)};
+}
+}  // namespace num
+
+}  // namespace cfcert

@@ -1,0 +1,688 @@
+#include "cfcert/engine/certify.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include "cfcert/number/expr.hpp"
+#include "cfcert/number/expr_eval.hpp"
+#include "cfcert/number/gradient.hpp"
+
+namespace cfcert {
+
+const char* var_name(Var x) {
+  static const char* names[] = {"v", "z", "v_leader", "v_leader_next", "v_leader_next2", "e", "dawdle", "dawdle2"};
+  return names[static_cast<int>(x)];
+}
+const char* var_unit(Var x) {
+  static const char* units[] = {"m/s", "m", "m/s", "m/s", "m/s", "s", "1", "1"};
+  return units[static_cast<int>(x)];
+}
+const char* to_string(LeaderClass c) {
+  switch (c) {
+    case LeaderClass::stationary: return "stationary";
+    case LeaderClass::constant: return "constant";
+    case LeaderClass::braking: return "braking";
+    case LeaderClass::bounded: return "bounded";
+  }
+  return "?";
+}
+const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::certified: return "certified";
+    case Verdict::violated: return "violated";
+    case Verdict::inconclusive: return "inconclusive";
+  }
+  return "?";
+}
+
+bool PointCheck::violated() const {
+  return certainly(in_domain) && certainly(premises) && certainly_not(holds);
+}
+
+std::array<bool, var_count> free_variables(const CertifyProblem& p) {
+  std::array<bool, var_count> f{};
+  const bool two = is_two_step(p.principle);
+  const bool moving = p.leader.kind != LeaderClass::stationary;
+  f[static_cast<int>(Var::v)] = f[static_cast<int>(Var::z)] = f[static_cast<int>(Var::e)] = true;
+  f[static_cast<int>(Var::v_leader)] = moving;
+  f[static_cast<int>(Var::v_leader_next)] = p.leader.kind == LeaderClass::bounded;
+  f[static_cast<int>(Var::v_leader_next2)] = two && p.leader.kind == LeaderClass::bounded;
+  f[static_cast<int>(Var::dawdle)] = model_info(p.model).has_disturbance;
+  f[static_cast<int>(Var::dawdle2)] = two && model_info(p.model).has_disturbance;
+  return f;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int vi(Var x) { return static_cast<int>(x); }
+
+// ---- the transition, in any number type ----------------------------------
+
+template <class N> struct Built {
+  Transition<N> t;
+  Tri defined{true};
+  DomainIssue issue = DomainIssue::none;
+  std::vector<Condition<N>> leader_conditions;
+};
+
+template <class N>
+N leader_next(const LeaderAssumption& l, const N& v_leader, const N& e, const N& free_value,
+              std::vector<Condition<N>>& conditions) {
+  switch (l.kind) {
+    case LeaderClass::stationary: return N(0);
+    case LeaderClass::constant: return v_leader;
+    case LeaderClass::braking: return num::max(N(0), v_leader - e * num::lift<N>(l.decel));
+    case LeaderClass::bounded:
+      if (l.max_accel) conditions.push_back({e * num::lift<N>(*l.max_accel), free_value - v_leader});
+      if (l.max_decel) conditions.push_back({free_value - v_leader + e * num::lift<N>(*l.max_decel), N(0)});
+      return free_value;
+  }
+  return N(0);
+}
+
+template <class N>
+Built<N> build(const CertifyProblem& pr, const Params<N>& p, const std::vector<N>& x) {
+  Built<N> b;
+  const N& e = x[vi(Var::e)];
+  const N v_leader = pr.leader.kind == LeaderClass::stationary ? N(0) : x[vi(Var::v_leader)];
+  const State<N> now{x[vi(Var::v)], x[vi(Var::z)], v_leader};
+  const N vl1 = leader_next(pr.leader, v_leader, e, x[vi(Var::v_leader_next)], b.leader_conditions);
+  const Update<N> u1 = evaluate(pr.model, p, now, e, x[vi(Var::dawdle)]);
+  b.t = Transition<N>{now, e, u1.v_next, vl1};
+  b.defined = u1.defined;
+  b.issue = u1.issue;
+  if (is_two_step(pr.principle) && !certainly_not(u1.defined)) {
+    const State<N> next = b.t.next_state();
+    const N vl2 = leader_next(pr.leader, vl1, e, x[vi(Var::v_leader_next2)], b.leader_conditions);
+    const Update<N> u2 = evaluate(pr.model, p, next, e, x[vi(Var::dawdle2)]);
+    b.t.v_next2 = u2.v_next;
+    b.t.v_leader_next2 = vl2;
+    b.defined = b.defined & u2.defined;
+    if (b.issue == DomainIssue::none) b.issue = u2.issue;
+  }
+  return b;
+}
+
+template <class N> std::vector<Condition<N>> premise_conditions(const CertifyProblem& pr, const Params<N>& p,
+                                                                const Built<N>& b, const Obligation<N>& o) {
+  std::vector<Condition<N>> out;
+  for (PrincipleId id : pr.premises)
+    if (auto c = premise_condition(id, p, b.t.now)) out.push_back(*c);
+  for (const auto& c : o.premises) out.push_back(c);
+  for (const auto& c : b.leader_conditions) out.push_back(c);
+  return out;
+}
+
+std::size_t obligation_index(const CertifyProblem& pr, const std::string& name) {
+  const auto names = obligation_names(pr.principle);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return i;
+  throw std::invalid_argument("principle " + std::string(principle_info(pr.principle).name) +
+                              " has no obligation \"" + name + "\"");
+}
+
+std::vector<RationalInterval> point_values(const Point& pt) {
+  std::vector<RationalInterval> x;
+  for (const Rational& q : pt) x.emplace_back(q);
+  return x;
+}
+
+PointCheck check_point_at(const CertifyProblem& pr, const Params<RationalInterval>& p, std::size_t k,
+                          const Point& pt) {
+  PointCheck c;
+  const auto x = point_values(pt);
+  Tri in_domain(true);
+  const auto free = free_variables(pr);
+  for (int i = 0; i < var_count; ++i)
+    if (free[static_cast<std::size_t>(i)] && (pt[i] < pr.domain[i].lo || pr.domain[i].hi < pt[i]))
+      in_domain = Tri(false);
+  c.in_domain = in_domain;
+  const Built<RationalInterval> b = build(pr, p, x);
+  const auto obs = obligations(pr.principle, p, b.t, pr.options);
+  const Obligation<RationalInterval>& o = obs.at(k);
+  Tri premises(true);
+  for (const auto& cond : premise_conditions(pr, p, b, o)) premises = premises & cond.holds();
+  c.premises = premises;
+  c.defined = b.defined;
+  c.issue = b.issue;
+  if (o.definedness) {
+    c.holds = b.defined;
+    return c;
+  }
+  if (certainly_not(b.defined)) {
+    c.holds = tri_unknown();  // not decided where undefined
+    return c;
+  }
+  c.v_next = b.t.v_next;
+  c.z_next = b.t.z_next();
+  c.lhs = o.conclusion.lhs;
+  c.rhs = o.conclusion.rhs;
+  c.margin = c.lhs - c.rhs;
+  c.holds = certainly(b.defined) ? o.conclusion.holds() : tri_unknown();
+  return c;
+}
+
+// A point check that tightens square-root enclosures once if undecided.
+PointCheck check_point_tight(const CertifyProblem& pr, const Params<RationalInterval>& p, std::size_t k,
+                             const Point& pt) {
+  PointCheck c = check_point_at(pr, p, k, pt);
+  const bool undecided = !c.holds.is_certain() || !c.premises.is_certain() || !c.defined.is_certain();
+  if (undecided && certainly(c.in_domain)) {
+    ScopedSqrtBits precise(512);
+    const Params<RationalInterval> tight = lift_params<RationalInterval>(pr.parameters);
+    c = check_point_at(pr, tight, k, pt);
+  }
+  return c;
+}
+
+// ---- the symbolic form of one obligation ---------------------------------
+
+struct CompiledCondition {
+  int margin;  // node: lhs - rhs
+  bool strict;
+};
+
+struct Compiled {
+  sym::Program program;
+  std::vector<CompiledCondition> premises;
+  int margin = -1;
+  bool definedness = false;
+  std::string name, formula;
+};
+
+Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
+  Compiled c;
+  sym::ScopedProgram scope(c.program);
+  using sym::Expr;
+  const Params<Expr> p = lift_params<Expr>(pr.parameters);
+  std::vector<Expr> x;
+  for (int i = 0; i < var_count; ++i) x.push_back(Expr::variable(i));
+  const Built<Expr> b = build(pr, p, x);
+  const auto obs = obligations(pr.principle, p, b.t, pr.options);
+  const Obligation<Expr>& o = obs.at(k);
+  c.name = o.name;
+  c.formula = o.formula;
+  c.definedness = o.definedness;
+  if (!o.definedness) c.margin = o.conclusion.margin().id;
+  // Premises that bound one variable by a constant shrink the box instead
+  // of being tested box by box.
+  const auto free = free_variables(pr);
+  for (const auto& cond : premise_conditions(pr, p, b, o)) {
+    const int m = cond.margin().id;
+    const sym::Node& n = c.program.node(m);
+    const sym::Program& g = c.program;
+    int var = -1;
+    bool lower = true;
+    Rational bound(0);
+    if (n.op == sym::Op::variable) {
+      var = n.index;
+    } else if (n.op == sym::Op::sub && g.node(n.args[0]).op == sym::Op::variable &&
+               g.node(n.args[1]).op == sym::Op::constant) {
+      var = g.node(n.args[0]).index;
+      bound = g.node(n.args[1]).value;
+    } else if (n.op == sym::Op::sub && g.node(n.args[0]).op == sym::Op::constant &&
+               g.node(n.args[1]).op == sym::Op::variable) {
+      var = g.node(n.args[1]).index;
+      bound = g.node(n.args[0]).value;
+      lower = false;
+    }
+    if (var >= 0 && free[static_cast<std::size_t>(var)]) {
+      Range& r = box[static_cast<std::size_t>(var)];
+      if (lower && r.lo < bound) r.lo = bound;
+      if (!lower && bound < r.hi) r.hi = bound;
+      if (!cond.strict) continue;  // fully expressed by the box
+    }
+    c.premises.push_back({m, cond.strict});
+  }
+  return c;
+}
+
+// ---- one box ---------------------------------------------------------------
+
+enum class Outcome { proved, discarded, undefined, counterexample, split, unresolved };
+
+struct BoxResult {
+  Outcome outcome = Outcome::unresolved;
+  bool partly_undefined = false;
+  bool monotone = false;
+  std::uint64_t exact_checks = 0;
+  Box first, second;  // the halves, when split
+  std::optional<Counterexample> counterexample;
+  std::string reason;
+};
+
+Interval to_interval(const Range& r) {
+  return Interval(enclosing_doubles(r.lo).first, enclosing_doubles(r.hi).second);
+}
+
+Rational mid(const Range& r) { return short_rational_near_middle(r.lo, r.hi); }
+
+class BoxProcessor {
+ public:
+  BoxProcessor(const CertifyProblem& pr, const Compiled& c, std::size_t k, const Box& initial)
+      : pr_(pr), c_(c), k_(k), free_(free_variables(pr)), initial_(initial),
+        interval_(c.program), gradient_(c.program), exact_(c.program),
+        p_interval_(lift_params<Interval>(pr.parameters)),
+        p_exact_(lift_params<RationalInterval>(pr.parameters)) {}
+
+  BoxResult process(const Box& box) {
+    BoxResult r;
+    std::vector<Interval> x;
+    for (const Range& range : box) x.push_back(to_interval(range));
+    // Premises.
+    std::vector<Interval> values;
+    const sym::EvalStatus st = interval_.run(x, values);
+    Tri premises(true);
+    if (st == sym::EvalStatus::failed) {
+      premises = c_.premises.empty() ? Tri(true) : tri_unknown();
+    } else {
+      for (const auto& cond : c_.premises) {
+        const Interval& m = values[static_cast<std::size_t>(cond.margin)];
+        premises = premises & (cond.strict ? Tri(m > Interval(0)) : Tri(m >= Interval(0)));
+      }
+    }
+    if (certainly_not(premises)) {
+      r.outcome = Outcome::discarded;
+      return r;
+    }
+    // Where is the model defined?
+    const Built<Interval> model = build(pr_, p_interval_, x);
+    const Tri defined = model.defined;
+    std::optional<Point> corner;
+    std::array<double, var_count> smear{};
+    bool have_smear = false;
+    if (c_.definedness) {
+      if (certainly(defined)) {
+        r.outcome = Outcome::proved;
+        return r;
+      }
+    } else {
+      if (certainly_not(defined)) {
+        r.outcome = Outcome::undefined;
+        return r;
+      }
+      if (st != sym::EvalStatus::failed) {
+        const Interval& m = values[static_cast<std::size_t>(c_.margin)];
+        if (certainly(m >= Interval(0))) {
+          r.outcome = Outcome::proved;
+          r.partly_undefined = !certainly(defined);
+          return r;
+        }
+      }
+      if (certainly(defined)) {
+        const GradientVerdict g = gradient_tier(box, smear, have_smear);
+        r.exact_checks += g.exact_checks;
+        if (g.proved) {
+          r.outcome = Outcome::proved;
+          r.monotone = g.monotone;
+          return r;
+        }
+        corner = g.corner;
+      }
+    }
+    // Look for a confirmed violation at a few points.
+    std::vector<Point> candidates;
+    if (corner) candidates.push_back(*corner);
+    Point centre;
+    for (int i = 0; i < var_count; ++i) centre[i] = mid(box[i]);
+    candidates.push_back(centre);
+    for (const Point& pt : candidates) {
+      ++r.exact_checks;
+      PointCheck check = check_point_tight(pr_, p_exact_, k_, pt);
+      const bool confirmed = c_.definedness
+                                 ? certainly(check.in_domain) && certainly(check.premises) &&
+                                       certainly_not(check.defined)
+                                 : check.violated() && certainly(check.defined);
+      if (confirmed) {
+        r.outcome = Outcome::counterexample;
+        r.counterexample = Counterexample{c_.name, c_.formula, pt, std::move(check)};
+        return r;
+      }
+    }
+    // Split.
+    int best = -1;
+    double best_score = -1;
+    for (int i = 0; i < var_count; ++i) {
+      if (!free_[static_cast<std::size_t>(i)] || !(box[i].lo < box[i].hi)) continue;
+      const double w = to_nearest_double(box[i].hi - box[i].lo);
+      const double w0 = to_nearest_double(initial_[i].hi - initial_[i].lo);
+      double score = w0 > 0 ? w / w0 : w;
+      if (have_smear) score = smear[static_cast<std::size_t>(i)] + 1e-12 * score;
+      if (score > best_score) best_score = score, best = i;
+    }
+    if (best < 0) {
+      r.outcome = Outcome::unresolved;
+      r.reason = c_.definedness ? "definedness undecided at a point"
+                                : "the margin could not be decided at a point";
+      return r;
+    }
+    const Rational cut = mid(box[best]);
+    r.outcome = Outcome::split;
+    r.first = box;
+    r.second = box;
+    r.first[best].hi = cut;
+    r.second[best].lo = cut;
+    if (!certainly(premises)) r.reason = "premises undecided";
+    else if (!certainly(defined)) r.reason = c_.definedness ? "definedness undecided" : "partly undefined";
+    else r.reason = "margin straddles 0";
+    return r;
+  }
+
+ private:
+  struct GradientVerdict {
+    bool proved = false, monotone = false;
+    std::optional<Point> corner;
+    std::uint64_t exact_checks = 0;
+  };
+
+  // Exact forward derivatives: fix every variable in which the margin is
+  // monotone at its minimizing end, repeat on the face, and decide a
+  // corner exactly; otherwise try the mean-value form on the face.
+  GradientVerdict gradient_tier(const Box& box, std::array<double, var_count>& smear, bool& have_smear) {
+    GradientVerdict out;
+    Box face = box;
+    std::vector<Grad<RationalInterval>> x(var_count);
+    std::vector<Grad<RationalInterval>> values;
+    Grad<RationalInterval> g;
+    bool any_fixed = false;
+    for (int round = 0; round <= var_count; ++round) {
+      for (int i = 0; i < var_count; ++i) {
+        const RationalInterval range(face[i].lo, face[i].hi);
+        x[static_cast<std::size_t>(i)] =
+            free_[static_cast<std::size_t>(i)] && face[i].lo < face[i].hi
+                ? Grad<RationalInterval>::variable(range, static_cast<std::size_t>(i), var_count)
+                : Grad<RationalInterval>::constant(range);
+      }
+      if (gradient_.run(x, values) == sym::EvalStatus::failed) return out;
+      g = values[static_cast<std::size_t>(c_.margin)];
+      if (!(g.v.lower() < Rational(0))) {
+        out.proved = true;
+        out.monotone = any_fixed;
+        return out;
+      }
+      if (round == 0) {
+        have_smear = true;
+        for (int i = 0; i < var_count; ++i) {
+          const RationalInterval d = g.partial(static_cast<std::size_t>(i));
+          const Rational mag = -d.lower() < d.upper() ? d.upper() : -d.lower();
+          smear[static_cast<std::size_t>(i)] = to_nearest_double(mag * (box[i].hi - box[i].lo));
+        }
+      }
+      bool fixed = false;
+      for (int i = 0; i < var_count; ++i) {
+        if (!free_[static_cast<std::size_t>(i)] || !(face[i].lo < face[i].hi)) continue;
+        const RationalInterval d = g.partial(static_cast<std::size_t>(i));
+        if (!(d.lower() < Rational(0))) face[i].hi = face[i].lo, fixed = true;
+        else if (!(Rational(0) < d.upper())) face[i].lo = face[i].hi, fixed = true;
+      }
+      if (!fixed) break;
+      any_fixed = true;
+    }
+    bool point = true;
+    for (int i = 0; i < var_count; ++i)
+      if (free_[static_cast<std::size_t>(i)] && face[i].lo < face[i].hi) point = false;
+    Point c;
+    for (int i = 0; i < var_count; ++i) c[i] = point ? face[i].lo : mid(face[i]);
+    if (any_fixed) out.corner = c;
+    if (point) return out;  // the exact corner value was < 0: a candidate
+    // Mean-value form on the face: g(X) in g(c) + sum g_i(X) (X_i - c_i).
+    std::vector<RationalInterval> xc;
+    for (int i = 0; i < var_count; ++i) xc.emplace_back(c[i]);
+    std::vector<RationalInterval> vc;
+    ++out.exact_checks;
+    if (exact_.run(xc, vc) == sym::EvalStatus::failed) return out;
+    RationalInterval mv = vc[static_cast<std::size_t>(c_.margin)];
+    for (int i = 0; i < var_count; ++i) {
+      if (!free_[static_cast<std::size_t>(i)] || !(face[i].lo < face[i].hi)) continue;
+      mv = mv + g.partial(static_cast<std::size_t>(i)) *
+                    RationalInterval(face[i].lo - c[i], face[i].hi - c[i]);
+    }
+    if (!(mv.lower() < Rational(0))) out.proved = true;
+    return out;
+  }
+
+  const CertifyProblem& pr_;
+  const Compiled& c_;
+  std::size_t k_;
+  std::array<bool, var_count> free_;
+  Box initial_;
+  sym::Evaluator<Interval> interval_;
+  sym::Evaluator<Grad<RationalInterval>> gradient_;
+  sym::Evaluator<RationalInterval> exact_;
+  Params<Interval> p_interval_;
+  Params<RationalInterval> p_exact_;
+};
+
+// Relative size of a box: its largest side over the domain's.
+double scaled_size(const Box& b, const Box& initial, const std::array<bool, var_count>& free) {
+  double s = 0;
+  for (int i = 0; i < var_count; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    const double w0 = to_nearest_double(initial[i].hi - initial[i].lo);
+    if (w0 > 0) s = std::max(s, to_nearest_double(b[i].hi - b[i].lo) / w0);
+  }
+  return s;
+}
+
+struct ObligationRun {
+  ObligationResult result;
+  std::optional<Counterexample> counterexample;
+  std::vector<UnresolvedBox> unresolved;
+  std::uint64_t unresolved_total = 0;
+  bool vacuous = false;
+  bool skipped = false;  // not run, because another obligation was violated
+};
+
+ObligationRun run_obligation(const CertifyProblem& pr, std::size_t k, const CertifyBudget& budget,
+                             Clock::time_point deadline) {
+  ObligationRun run;
+  const auto start = Clock::now();
+  Box box = pr.domain;
+  const Compiled compiled = compile(pr, k, box);
+  run.result.name = compiled.name;
+  run.result.formula = compiled.formula;
+  CertifyStats& st = run.result.stats;
+  const auto free = free_variables(pr);
+  for (int i = 0; i < var_count; ++i)
+    if (free[static_cast<std::size_t>(i)] && box[i].hi < box[i].lo) run.vacuous = true;
+  if (run.vacuous) return run;
+
+  const unsigned threads =
+      std::max(1u, budget.threads ? budget.threads : std::thread::hardware_concurrency());
+  std::vector<std::unique_ptr<BoxProcessor>> processors;
+  for (unsigned t = 0; t < threads; ++t)
+    processors.push_back(std::make_unique<BoxProcessor>(pr, compiled, k, pr.domain));
+
+  std::vector<Box> layer = {box};
+  std::vector<std::pair<Box, std::string>> leftover;
+  int depth = 0;
+  while (!layer.empty()) {
+    if (depth > budget.max_depth) {
+      for (auto& b : layer) leftover.push_back({b, "depth limit reached"});
+      break;
+    }
+    if (st.boxes >= budget.max_boxes) {
+      for (auto& b : layer) leftover.push_back({b, "box budget spent"});
+      break;
+    }
+    std::size_t take = layer.size();
+    if (st.boxes + take > budget.max_boxes) take = static_cast<std::size_t>(budget.max_boxes - st.boxes);
+    std::vector<BoxResult> results(take);
+    auto work = [&](unsigned t) {
+      for (std::size_t i = t; i < take; i += threads) results[i] = processors[t]->process(layer[i]);
+    };
+    if (threads == 1 || take < 2) {
+      work(0);
+      for (unsigned t = 1; t < threads && take >= 2; ++t) work(t);
+    } else {
+      std::vector<std::thread> pool;
+      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+      work(0);
+      for (auto& th : pool) th.join();
+    }
+    st.boxes += take;
+    st.depth = depth;
+    std::vector<Box> next;
+    const Counterexample* best = nullptr;
+    for (std::size_t i = 0; i < take; ++i) {
+      BoxResult& r = results[i];
+      st.exact_checks += r.exact_checks;
+      switch (r.outcome) {
+        case Outcome::proved:
+          ++st.proved;
+          if (r.partly_undefined) ++st.partly_undefined;
+          if (r.monotone) ++st.monotone_decisions;
+          break;
+        case Outcome::discarded: ++st.discarded; break;
+        case Outcome::undefined: ++st.undefined; break;
+        case Outcome::counterexample:
+          // The most violating of the layer (the first among equals).
+          if (!best || (!compiled.definedness &&
+                        r.counterexample->check.margin.upper() < best->check.margin.upper()))
+            best = &*r.counterexample;
+          break;
+        case Outcome::split:
+          ++st.split;
+          next.push_back(std::move(r.first));
+          next.push_back(std::move(r.second));
+          break;
+        case Outcome::unresolved: leftover.push_back({layer[i], r.reason}); break;
+      }
+    }
+    if (best) {
+      run.counterexample = *best;
+      run.result.verdict = Verdict::violated;
+      break;
+    }
+    for (std::size_t i = take; i < layer.size(); ++i) leftover.push_back({layer[i], "box budget spent"});
+    layer = std::move(next);
+    ++depth;
+    if (budget.time_limit > 0 && Clock::now() > deadline && !layer.empty()) {
+      for (auto& b : layer) leftover.push_back({b, "time limit reached"});
+      break;
+    }
+  }
+  if (!run.counterexample && !leftover.empty()) {
+    run.result.verdict = Verdict::inconclusive;
+    run.unresolved_total = leftover.size();
+    std::stable_sort(leftover.begin(), leftover.end(), [&](const auto& a, const auto& b) {
+      return scaled_size(a.first, pr.domain, free) < scaled_size(b.first, pr.domain, free);
+    });
+    for (std::size_t i = 0; i < leftover.size() && i < unresolved_shown; ++i)
+      run.unresolved.push_back({leftover[i].first, leftover[i].second});
+  }
+  st.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return run;
+}
+
+}  // namespace
+
+std::vector<std::string> obligation_names(PrincipleId id) {
+  sym::Program program;
+  sym::ScopedProgram scope(program);
+  using sym::Expr;
+  ParameterSet defaults;
+  const Params<Expr> p = lift_params<Expr>(defaults);
+  Transition<Expr> t{State<Expr>{Expr::variable(0), Expr::variable(1), Expr::variable(2)}, Expr::variable(3),
+                     Expr::variable(4), Expr::variable(5), Expr::variable(6), Expr::variable(7)};
+  std::vector<std::string> names;
+  for (const auto& o : obligations(id, p, t)) names.emplace_back(o.name);
+  return names;
+}
+
+PointCheck check_point(const CertifyProblem& problem, const std::string& obligation, const Point& point) {
+  const Params<RationalInterval> p = lift_params<RationalInterval>(problem.parameters);
+  return check_point_tight(problem, p, obligation_index(problem, obligation), point);
+}
+
+CertifyResult certify(const CertifyProblem& problem, const CertifyBudget& budget) {
+  for (int i = 0; i < var_count; ++i)
+    if (problem.domain[i].hi < problem.domain[i].lo)
+      throw std::invalid_argument(std::string("domain of ") + var_name(static_cast<Var>(i)) + " is inverted");
+  if (problem.principle == PrincipleId::maximum_speed && problem.options.maximum_speed_constraints.empty())
+    throw std::invalid_argument("maximum-speed needs at least one constraint");
+  CertifyResult out;
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(budget.time_limit > 0 ? budget.time_limit : 0));
+  const std::size_t count = obligation_names(problem.principle).size();
+  // A violation of any obligation decides the principle, so every
+  // obligation first gets a small budget; only if none is violated do the
+  // undecided ones get the whole budget.
+  CertifyBudget first = budget;
+  first.max_boxes = std::min<std::uint64_t>(budget.max_boxes, 4096);
+  std::vector<ObligationRun> runs(count);
+  bool violated = false;
+  for (std::size_t k = 0; k < count && !violated; ++k) {
+    runs[k] = run_obligation(problem, k, first, deadline);
+    violated = runs[k].result.verdict == Verdict::violated;
+  }
+  for (std::size_t k = 0; k < count && !violated && first.max_boxes < budget.max_boxes; ++k) {
+    if (runs[k].result.verdict != Verdict::inconclusive) continue;
+    const CertifyStats spent = runs[k].result.stats;
+    runs[k] = run_obligation(problem, k, budget, deadline);
+    runs[k].result.stats.boxes += spent.boxes;
+    runs[k].result.stats.seconds += spent.seconds;
+    violated = runs[k].result.verdict == Verdict::violated;
+  }
+  bool all_vacuous = true;
+  for (std::size_t k = 0; k < count; ++k) {
+    ObligationRun& run = runs[k];
+    if (run.result.name.empty()) {  // not run: another obligation was violated first
+      run.result.name = obligation_names(problem.principle)[k];
+      run.result.verdict = Verdict::inconclusive;
+      run.skipped = true;
+    }
+    all_vacuous = all_vacuous && run.vacuous;
+    CertifyStats& s = out.stats;
+    const CertifyStats& r = run.result.stats;
+    s.boxes += r.boxes, s.proved += r.proved, s.discarded += r.discarded, s.undefined += r.undefined;
+    s.partly_undefined += r.partly_undefined, s.split += r.split, s.exact_checks += r.exact_checks;
+    s.monotone_decisions += r.monotone_decisions;
+    s.depth = std::max(s.depth, r.depth);
+    if (run.result.verdict == Verdict::violated && !out.counterexample) out.counterexample = run.counterexample;
+    if (run.result.verdict == Verdict::inconclusive && !run.skipped) {
+      out.unresolved_total += run.unresolved_total;
+      for (auto& u : run.unresolved)
+        if (out.unresolved.size() < unresolved_shown) out.unresolved.push_back(std::move(u));
+    }
+    out.obligations.push_back(std::move(run.result));
+  }
+  out.vacuous = all_vacuous && !violated;
+  out.verdict = Verdict::certified;
+  for (const auto& o : out.obligations) {
+    if (o.verdict == Verdict::violated) out.verdict = Verdict::violated;
+    else if (violated) continue;
+    else if (o.verdict == Verdict::inconclusive && out.verdict != Verdict::violated)
+      out.verdict = Verdict::inconclusive;
+  }
+  out.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return out;
+}
+
+namespace {
+// The simplest rational (smallest denominator) in [a, b], 0 < a <= b.
+Rational simplest_positive(const Rational& a, const Rational& b) {
+  const CGAL::Gmpz fa = a.numerator() / a.denominator();  // floor, a > 0
+  const Rational f(fa);
+  if (f == a) return a;
+  if (!(b < f + Rational(1))) return f + Rational(1);
+  return f + Rational(1) / simplest_positive(Rational(1) / (b - f), Rational(1) / (a - f));
+}
+}  // namespace
+
+Rational short_rational_near_middle(const Rational& lo, const Rational& hi) {
+  if (!(lo < hi)) return lo;
+  const Rational quarter = (hi - lo) / Rational(4);
+  const Rational a = lo + quarter, b = hi - quarter;
+  if (!(Rational(0) < a) && !(b < Rational(0))) return Rational(0);
+  if (b < Rational(0)) return -simplest_positive(-b, -a);
+  return simplest_positive(a, b);
+}
+
+}  // namespace cfcert

@@ -1,0 +1,348 @@
+#include "cfcert/io/certify_report.hpp"
+
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+#include "cfcert/io/errors.hpp"
+#include "cfcert/io/json_exact.hpp"
+#include "cfcert/io/simulation_report.hpp"
+
+namespace cfcert {
+
+using nlohmann::json;
+
+namespace {
+
+std::string decimal(const Rational& q) { return format_double(to_nearest_double(q)); }
+
+bool reads_parameter(const CertifyProblem& p, ParameterId id) {
+  const auto& m = model_info(p.model).parameters;
+  const auto& pp = principle_parameters();
+  return std::find(m.begin(), m.end(), id) != m.end() || std::find(pp.begin(), pp.end(), id) != pp.end();
+}
+
+json names(const std::vector<PrincipleId>& ids) {
+  json out = json::array();
+  for (PrincipleId id : ids) out.push_back(principle_info(id).name);
+  return out;
+}
+
+json leader_to_json(const LeaderAssumption& l) {
+  json out = {{"type", to_string(l.kind)}};
+  if (l.kind == LeaderClass::braking) out["decel"] = to_exact_string(l.decel);
+  if (l.kind == LeaderClass::bounded) {
+    out["max_speed"] = to_exact_string(l.max_speed);
+    if (l.max_accel) out["max_accel"] = to_exact_string(*l.max_accel);
+    if (l.max_decel) out["max_decel"] = to_exact_string(*l.max_decel);
+  }
+  return out;
+}
+
+json box_to_json(const CertifyProblem& p, const Box& box) {
+  json out = json::object();
+  const auto free = free_variables(p);
+  for (int i = 0; i < var_count; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    out[var_name(static_cast<Var>(i))] = {{"min", to_exact_string(box[i].lo)}, {"max", to_exact_string(box[i].hi)}};
+  }
+  return out;
+}
+
+json stats_to_json(const CertifyStats& s) {
+  return {{"boxes", s.boxes},
+          {"proved", s.proved},
+          {"discarded", s.discarded},
+          {"undefined", s.undefined},
+          {"partly_undefined", s.partly_undefined},
+          {"split", s.split},
+          {"exact_checks", s.exact_checks},
+          {"monotone_decisions", s.monotone_decisions},
+          {"depth", s.depth},
+          {"seconds", s.seconds}};
+}
+
+// For the table: the exact text when short, else ~ 7 significant digits.
+std::string short_text(const Rational& q) {
+  const std::string exact = to_exact_string(q);
+  if (exact.size() <= 12) return exact;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "~%.7g", to_nearest_double(q));
+  return buf;
+}
+
+std::string range_text(const Range& r) {
+  if (r.lo == r.hi) return short_text(r.lo);
+  return "[" + short_text(r.lo) + ", " + short_text(r.hi) + "]";
+}
+
+std::string value_text(const RationalInterval& x) {
+  const std::string lo = short_text(x.lower()), hi = short_text(x.upper());
+  if (lo == hi) return lo;
+  return "[" + lo + ", " + hi + "]";
+}
+
+}  // namespace
+
+json value_to_json(const RationalInterval& x) {
+  if (x.is_point()) return {{"exact", to_exact_string(x.lower())}, {"decimal", decimal(x.lower())}};
+  return {{"lower", to_exact_string(x.lower())},
+          {"upper", to_exact_string(x.upper())},
+          {"decimal", format_double(num::approx(x))}};
+}
+
+json counterexample_to_json(const CertifyProblem& p, const Counterexample& cx) {
+  json params = json::object();
+  for (const auto& info : parameter_table())
+    if (reads_parameter(p, info.id)) params[info.name] = to_exact_string(p.parameters[info.id]);
+  json point = json::object();
+  const auto free = free_variables(p);
+  for (int i = 0; i < var_count; ++i)
+    if (free[static_cast<std::size_t>(i)])
+      point[var_name(static_cast<Var>(i))] = {{"exact", to_exact_string(cx.point[i])}, {"decimal", decimal(cx.point[i])}};
+  json out = {{"principle", principle_info(p.principle).name},
+              {"obligation", cx.obligation},
+              {"formula", cx.formula},
+              {"model", model_info(p.model).name},
+              {"parameters", params},
+              {"leader", leader_to_json(p.leader)},
+              {"premises", names(p.premises)},
+              {"point", point},
+              {"defined", certainly(cx.check.defined)}};
+  if (p.principle == PrincipleId::maximum_speed) out["constraints"] = names(p.options.maximum_speed_constraints);
+  if (certainly(cx.check.defined)) {
+    out["values"] = {{"v_next", value_to_json(cx.check.v_next)},
+                     {"z_next", value_to_json(cx.check.z_next)},
+                     {"lhs", value_to_json(cx.check.lhs)},
+                     {"rhs", value_to_json(cx.check.rhs)},
+                     {"margin", value_to_json(cx.check.margin)}};
+  } else {
+    out["issue"] = to_string(cx.check.issue);
+  }
+  return out;
+}
+
+Verdict overall_verdict(const std::vector<CertifyResult>& results) {
+  Verdict v = Verdict::certified;
+  for (const auto& r : results) {
+    if (r.verdict == Verdict::violated) return Verdict::violated;
+    if (r.verdict == Verdict::inconclusive) v = Verdict::inconclusive;
+  }
+  return v;
+}
+
+json certify_report(const Spec& spec, const CertifyBudget& budget, const std::vector<CertifyProblem>& problems,
+                    const std::vector<CertifyResult>& results) {
+  json principles = json::array();
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const CertifyProblem& p = problems[i];
+    const CertifyResult& r = results[i];
+    const PrincipleInfo& info = principle_info(p.principle);
+    json obligations = json::array();
+    for (const auto& o : r.obligations)
+      obligations.push_back({{"name", o.name}, {"formula", o.formula}, {"verdict", to_string(o.verdict)},
+                             {"stats", stats_to_json(o.stats)}});
+    json one_step = {{"verdict", to_string(r.verdict)},
+                     {"vacuous", r.vacuous},
+                     {"obligations", obligations},
+                     {"stats", stats_to_json(r.stats)}};
+    if (r.counterexample) one_step["counterexample"] = counterexample_to_json(p, *r.counterexample);
+    if (r.verdict == Verdict::inconclusive) {
+      json boxes = json::array();
+      for (const auto& u : r.unresolved) boxes.push_back({{"box", box_to_json(p, u.box)}, {"reason", u.reason}});
+      one_step["unresolved"] = boxes;
+      one_step["unresolved_total"] = r.unresolved_total;
+    }
+    json entry = {{"id", info.name},
+                  {"formula", info.formula},
+                  {"equation", info.equation},
+                  {"order", info.order},
+                  {"premises", names(p.premises)},
+                  {"domain", box_to_json(p, p.domain)},
+                  {"one_step", one_step}};
+    if (p.principle == PrincipleId::maximum_speed) entry["constraints"] = names(p.options.maximum_speed_constraints);
+    principles.push_back(entry);
+  }
+  const Verdict v = overall_verdict(results);
+  const int exit_code = v == Verdict::certified ? 0 : v == Verdict::violated ? 1 : 3;
+  return {{"tool", {{"name", "cfcert"}, {"version", CFCERT_VERSION}}},
+          {"spec", spec_to_json(spec)},
+          {"budget", {{"max_boxes", budget.max_boxes}, {"max_depth", budget.max_depth},
+                      {"time_limit", budget.time_limit}}},
+          {"verdict", to_string(v)},
+          {"exit_code", exit_code},
+          {"principles", principles}};
+}
+
+std::string counterexample_line(const CertifyProblem& p, const Counterexample& cx) {
+  std::ostringstream out;
+  const auto free = free_variables(p);
+  bool first = true;
+  for (int i = 0; i < var_count; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    out << (first ? "" : ", ") << var_name(static_cast<Var>(i)) << " = " << short_text(cx.point[i]) << " "
+        << var_unit(static_cast<Var>(i));
+    first = false;
+  }
+  out << ": " << cx.formula << " fails";
+  if (certainly(cx.check.defined))
+    out << ": lhs " << value_text(cx.check.lhs) << ", rhs " << value_text(cx.check.rhs) << " (margin "
+        << value_text(cx.check.margin) << ")";
+  else
+    out << " (" << to_string(cx.check.issue) << ")";
+  return out.str();
+}
+
+std::string verdict_table(const std::vector<CertifyProblem>& problems, const std::vector<CertifyResult>& results) {
+  std::ostringstream out;
+  out << std::left << std::setw(24) << "principle" << std::setw(14) << "verdict" << std::right << std::setw(9)
+      << "boxes" << std::setw(10) << "time" << "  detail\n";
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const CertifyResult& r = results[i];
+    std::ostringstream time;
+    time << std::fixed << std::setprecision(3) << r.stats.seconds << " s";
+    std::string detail;
+    if (r.counterexample) {
+      detail = counterexample_line(problems[i], *r.counterexample);
+    } else if (r.verdict == Verdict::inconclusive) {
+      detail = std::to_string(r.unresolved_total) + " boxes unresolved";
+      if (!r.unresolved.empty()) {
+        const auto& u = r.unresolved.front();
+        detail += "; smallest: ";
+        const auto free = free_variables(problems[i]);
+        bool first = true;
+        for (int k = 0; k < var_count; ++k) {
+          if (!free[static_cast<std::size_t>(k)]) continue;
+          detail += std::string(first ? "" : ", ") + var_name(static_cast<Var>(k)) + " " + range_text(u.box[k]);
+          first = false;
+        }
+        detail += " (" + u.reason + ")";
+      }
+    } else if (r.vacuous) {
+      detail = "vacuous: the premises leave no state in the domain";
+    } else if (r.stats.partly_undefined || r.stats.undefined) {
+      detail = "where the model is defined (" + std::to_string(r.stats.undefined + r.stats.partly_undefined) +
+               " boxes wholly or partly undefined)";
+    }
+    out << std::left << std::setw(24) << principle_info(problems[i].principle).name << std::setw(14)
+        << to_string(r.verdict) << std::right << std::setw(9) << r.stats.boxes << std::setw(10) << time.str()
+        << "  " << detail << "\n";
+  }
+  return out.str();
+}
+
+namespace {
+
+const json& member(const ExactJson& doc, const json& node, const std::string& path, const char* key,
+                   const char* expected) {
+  if (!node.is_object()) throw InputError(doc.source, path.empty() ? "/" : path, "an object", describe_json(node));
+  if (!node.contains(key))
+    throw InputError(doc.source, child_pointer(path, key), expected, "nothing (the key is missing)");
+  return node[key];
+}
+
+std::string string_at(const ExactJson& doc, const json& node, const std::string& path) {
+  if (!node.is_string()) throw InputError(doc.source, path, "a string", describe_json(node));
+  return node.get<std::string>();
+}
+
+Rational exact_at(const ExactJson& doc, const json& node, const std::string& path) {
+  // A value object {"exact": ...} or a bare number/string.
+  if (node.is_object()) return exact_number(doc, member(doc, node, path, "exact", "an exact number"), path + "/exact");
+  return exact_number(doc, node, path);
+}
+
+ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& path) {
+  ReplayCase c;
+  c.where = path.empty() ? "/" : path;
+  CertifyProblem& p = c.problem;
+  const std::string principle = string_at(doc, member(doc, cx, path, "principle", "a principle name"), path + "/principle");
+  p.principle = parse_principle_name(doc.source, path + "/principle", principle);
+  c.obligation = string_at(doc, member(doc, cx, path, "obligation", "an obligation name"), path + "/obligation");
+  const auto names_ok = obligation_names(p.principle);
+  if (std::find(names_ok.begin(), names_ok.end(), c.obligation) == names_ok.end()) {
+    std::string list;
+    for (const auto& n : names_ok) list += (list.empty() ? "" : ", ") + n;
+    throw InputError(doc.source, path + "/obligation", "an obligation of " + principle + " (" + list + ")",
+                     "\"" + c.obligation + "\"");
+  }
+  const std::string model = string_at(doc, member(doc, cx, path, "model", "a model name"), path + "/model");
+  const ModelInfo* m = find_model(model);
+  if (!m) throw InputError(doc.source, path + "/model", "a model name", "\"" + model + "\"");
+  p.model = m->id;
+  const json& params = member(doc, cx, path, "parameters", "an object of parameters");
+  if (!params.is_object()) throw InputError(doc.source, path + "/parameters", "an object", describe_json(params));
+  for (const auto& item : params.items()) {
+    const std::string ppath = child_pointer(path + "/parameters", item.key());
+    const ParameterInfo* info = find_parameter(item.key());
+    if (!info) throw InputError(doc.source, ppath, "a parameter name", "\"" + item.key() + "\"");
+    const Rational q = exact_number(doc, item.value(), ppath);
+    if (auto expected = check_parameter(*info, q)) throw InputError(doc.source, ppath, *expected, to_exact_string(q));
+    p.parameters.set(info->id, q);
+  }
+  const json& leader = member(doc, cx, path, "leader", "a leader object");
+  const std::string lpath = path + "/leader";
+  const std::string type = string_at(doc, member(doc, leader, lpath, "type", "a leader type"), lpath + "/type");
+  bool found = false;
+  for (LeaderClass k : {LeaderClass::stationary, LeaderClass::constant, LeaderClass::braking, LeaderClass::bounded})
+    if (type == to_string(k)) p.leader.kind = k, found = true;
+  if (!found) throw InputError(doc.source, lpath + "/type", "stationary, constant, braking or bounded", "\"" + type + "\"");
+  if (p.leader.kind == LeaderClass::braking)
+    p.leader.decel = exact_number(doc, member(doc, leader, lpath, "decel", "a deceleration"), lpath + "/decel");
+  if (p.leader.kind == LeaderClass::bounded) {
+    p.leader.max_speed = exact_number(doc, member(doc, leader, lpath, "max_speed", "a speed"), lpath + "/max_speed");
+    if (leader.contains("max_accel")) p.leader.max_accel = exact_number(doc, leader["max_accel"], lpath + "/max_accel");
+    if (leader.contains("max_decel")) p.leader.max_decel = exact_number(doc, leader["max_decel"], lpath + "/max_decel");
+  }
+  const json& premises = member(doc, cx, path, "premises", "an array of principle names");
+  if (!premises.is_array()) throw InputError(doc.source, path + "/premises", "an array", describe_json(premises));
+  for (std::size_t i = 0; i < premises.size(); ++i) {
+    const std::string ipath = path + "/premises/" + std::to_string(i);
+    p.premises.push_back(parse_principle_name(doc.source, ipath, string_at(doc, premises[i], ipath)));
+  }
+  if (cx.contains("constraints")) {
+    p.options.maximum_speed_constraints.clear();
+    const json& cs = cx["constraints"];
+    if (!cs.is_array()) throw InputError(doc.source, path + "/constraints", "an array", describe_json(cs));
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const std::string ipath = path + "/constraints/" + std::to_string(i);
+      p.options.maximum_speed_constraints.push_back(parse_principle_name(doc.source, ipath, string_at(doc, cs[i], ipath)));
+    }
+  }
+  const json& point = member(doc, cx, path, "point", "an object of variable values");
+  const auto free = free_variables(p);
+  for (auto& q : c.point) q = Rational(0);
+  for (int i = 0; i < var_count; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    const char* name = var_name(static_cast<Var>(i));
+    c.point[i] = exact_at(doc, member(doc, point, path + "/point", name, "an exact number"),
+                          child_pointer(path + "/point", name));
+  }
+  for (int i = 0; i < var_count; ++i) p.domain[i] = {c.point[i], c.point[i]};
+  return c;
+}
+
+}  // namespace
+
+std::vector<ReplayCase> read_replay_file(const std::string& path) {
+  const ExactJson doc = read_exact_json_file(path);
+  std::vector<ReplayCase> out;
+  if (doc.value.is_object() && doc.value.contains("principles")) {
+    const json& principles = doc.value["principles"];
+    if (!principles.is_array())
+      throw InputError(doc.source, "/principles", "an array of principle results", describe_json(principles));
+    for (std::size_t i = 0; i < principles.size(); ++i) {
+      const std::string p = "/principles/" + std::to_string(i);
+      const json& entry = principles[i];
+      if (!entry.is_object() || !entry.contains("one_step")) continue;
+      const json& one = entry["one_step"];
+      if (one.is_object() && one.contains("counterexample"))
+        out.push_back(read_case(doc, one["counterexample"], p + "/one_step/counterexample"));
+    }
+    return out;
+  }
+  out.push_back(read_case(doc, doc.value, ""));
+  return out;
+}
+
+}  // namespace cfcert

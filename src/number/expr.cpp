@@ -1,0 +1,211 @@
+#include "cfcert/number/expr.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace cfcert::sym {
+
+namespace {
+thread_local Program* current = nullptr;
+
+const char* op_key(Op op) {
+  switch (op) {
+    case Op::constant: return "c";
+    case Op::variable: return "x";
+    case Op::add: return "+";
+    case Op::sub: return "-";
+    case Op::mul: return "*";
+    case Op::div: return "/";
+    case Op::neg: return "neg";
+    case Op::min: return "min";
+    case Op::max: return "max";
+    case Op::sqrt: return "sqrt";
+    case Op::square: return "sq";
+    case Op::pow_int: return "pow";
+  }
+  return "?";
+}
+}  // namespace
+
+ScopedProgram::ScopedProgram(Program& p) : saved_(current) { current = &p; }
+ScopedProgram::~ScopedProgram() { current = saved_; }
+
+Program& current_program() {
+  if (!current) throw std::logic_error("Expr used without a current sym::Program");
+  return *current;
+}
+
+Expr::Expr(int n) : id(current_program().constant(Rational(n))) {}
+
+int Program::intern(Node n) {
+  std::string key = op_key(n.op);
+  key += ':';
+  if (n.op == Op::constant) key += to_exact_string(n.value);
+  else key += std::to_string(n.index);
+  for (int a : n.args) key += ',' + std::to_string(a);
+  const auto it = index_.find(key);
+  if (it != index_.end()) return it->second;
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.push_back(std::move(n));
+  index_.emplace(std::move(key), id);
+  return id;
+}
+
+bool Program::is_constant(int id, const Rational& q) const {
+  const Node& n = node(id);
+  return n.op == Op::constant && n.value == q;
+}
+
+int Program::constant(const Rational& q) {
+  Node n{Op::constant, {}, 0, q};
+  return intern(std::move(n));
+}
+
+int Program::variable(int slot) { return intern(Node{Op::variable, {}, slot, Rational(0)}); }
+
+int Program::add(int a, int b) {
+  const Node &na = node(a), &nb = node(b);
+  if (na.op == Op::constant && nb.op == Op::constant) return constant(na.value + nb.value);
+  if (is_constant(a, Rational(0))) return b;
+  if (is_constant(b, Rational(0))) return a;
+  // Canonical order, so that a + b and b + a are one node.
+  return intern(Node{Op::add, {std::min(a, b), std::max(a, b)}, 0, Rational(0)});
+}
+
+int Program::sub(int a, int b) {
+  if (a == b) return constant(Rational(0));
+  const Node &na = node(a), &nb = node(b);
+  if (na.op == Op::constant && nb.op == Op::constant) return constant(na.value - nb.value);
+  if (is_constant(b, Rational(0))) return a;
+  // (x + y) - x = y and x - (x + y) = -y: v(t) + e alpha (...) - v(t).
+  if (na.op == Op::add && (na.args[0] == b || na.args[1] == b)) return na.args[0] == b ? na.args[1] : na.args[0];
+  if (nb.op == Op::add && (nb.args[0] == a || nb.args[1] == a)) return neg(nb.args[0] == a ? nb.args[1] : nb.args[0]);
+  // (x + y) - (x - w) = y + w: a bound minus the model's other branch.
+  if (na.op == Op::add && nb.op == Op::sub && (na.args[0] == nb.args[0] || na.args[1] == nb.args[0])) {
+    const int y = na.args[0] == nb.args[0] ? na.args[1] : na.args[0], w = nb.args[1];
+    return add(y, w);
+  }
+  // min(x_i) - b = min(x_i - b); b - min(x_i) = max(b - x_i); likewise max.
+  // This is what lets a bound cancel against the branch equal to it.
+  // (Copies first: building nodes may move the node vector.)
+  const Op op_a = na.op, op_b = nb.op;
+  if (op_a == Op::min || op_a == Op::max) {
+    std::vector<int> parts;
+    const std::vector<int> xs = na.args;
+    for (int x : xs) parts.push_back(sub(x, b));
+    return op_a == Op::min ? min(parts) : max(parts);
+  }
+  if (op_b == Op::min || op_b == Op::max) {
+    std::vector<int> parts;
+    const std::vector<int> xs = nb.args;
+    for (int x : xs) parts.push_back(sub(a, x));
+    return op_b == Op::min ? max(parts) : min(parts);
+  }
+  return intern(Node{Op::sub, {a, b}, 0, Rational(0)});
+}
+
+int Program::mul(int a, int b) {
+  const Node &na = node(a), &nb = node(b);
+  if (na.op == Op::constant && nb.op == Op::constant) return constant(na.value * nb.value);
+  if (is_constant(a, Rational(1))) return b;
+  if (is_constant(b, Rational(1))) return a;
+  if (is_constant(a, Rational(0)) || is_constant(b, Rational(0))) return constant(Rational(0));
+  return intern(Node{Op::mul, {std::min(a, b), std::max(a, b)}, 0, Rational(0)});
+}
+
+int Program::div(int a, int b) {
+  const Node &na = node(a), &nb = node(b);
+  if (na.op == Op::constant && nb.op == Op::constant && nb.value != Rational(0))
+    return constant(na.value / nb.value);
+  if (is_constant(b, Rational(1))) return a;
+  return intern(Node{Op::div, {a, b}, 0, Rational(0)});
+}
+
+int Program::neg(int a) {
+  const Node& na = node(a);
+  if (na.op == Op::constant) return constant(-na.value);
+  if (na.op == Op::neg) return na.args[0];
+  return intern(Node{Op::neg, {a}, 0, Rational(0)});
+}
+
+int Program::lattice(Op op, std::vector<int> args) {
+  // Flatten nested min/max of the same kind, fold the constants into one,
+  // and sort, so that min(a, min(b, c)) and min(c, b, a) are one node.
+  std::vector<int> flat;
+  std::optional<Rational> folded;
+  for (int a : args) {
+    const Node& n = node(a);
+    if (n.op == op) {
+      for (int c : n.args) flat.push_back(c);
+    } else {
+      flat.push_back(a);
+    }
+  }
+  std::vector<int> kept;
+  for (int a : flat) {
+    const Node& n = node(a);
+    if (n.op == Op::constant) {
+      if (!folded) folded = n.value;
+      else if (op == Op::min ? n.value < *folded : *folded < n.value) folded = n.value;
+    } else {
+      kept.push_back(a);
+    }
+  }
+  if (folded) kept.push_back(constant(*folded));
+  std::sort(kept.begin(), kept.end());
+  kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
+  if (kept.size() == 1) return kept[0];
+  return intern(Node{op, std::move(kept), 0, Rational(0)});
+}
+
+int Program::min(std::vector<int> args) { return lattice(Op::min, std::move(args)); }
+int Program::max(std::vector<int> args) { return lattice(Op::max, std::move(args)); }
+
+int Program::sqrt(int a) { return intern(Node{Op::sqrt, {a}, 0, Rational(0)}); }
+
+int Program::square(int a) {
+  const Node& na = node(a);
+  if (na.op == Op::constant) return constant(na.value * na.value);
+  return intern(Node{Op::square, {a}, 0, Rational(0)});
+}
+
+int Program::pow_int(int a, unsigned n) {
+  if (n == 0) return constant(Rational(1));
+  if (n == 1) return a;
+  const Node& na = node(a);
+  if (na.op == Op::constant) {
+    Rational r(1);
+    for (unsigned i = 0; i < n; ++i) r = r * na.value;
+    return constant(r);
+  }
+  return intern(Node{Op::pow_int, {a}, static_cast<int>(n), Rational(0)});
+}
+
+std::string Program::to_string(int id, const std::vector<std::string>& names) const {
+  const Node& n = node(id);
+  auto arg = [&](std::size_t i) { return to_string(n.args[i], names); };
+  auto list = [&]() {
+    std::string s;
+    for (std::size_t i = 0; i < n.args.size(); ++i) s += (i ? ", " : "") + arg(i);
+    return s;
+  };
+  switch (n.op) {
+    case Op::constant: return to_exact_string(n.value);
+    case Op::variable:
+      return static_cast<std::size_t>(n.index) < names.size() ? names[static_cast<std::size_t>(n.index)]
+                                                              : "x" + std::to_string(n.index);
+    case Op::add: return "(" + arg(0) + " + " + arg(1) + ")";
+    case Op::sub: return "(" + arg(0) + " - " + arg(1) + ")";
+    case Op::mul: return arg(0) + "*" + arg(1);
+    case Op::div: return arg(0) + "/" + arg(1);
+    case Op::neg: return "-" + arg(0);
+    case Op::min: return "min(" + list() + ")";
+    case Op::max: return "max(" + list() + ")";
+    case Op::sqrt: return "sqrt(" + arg(0) + ")";
+    case Op::square: return arg(0) + "^2";
+    case Op::pow_int: return arg(0) + "^" + std::to_string(n.index);
+  }
+  return "?";
+}
+
+}  // namespace cfcert::sym

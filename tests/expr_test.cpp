@@ -1,0 +1,77 @@
+// The symbolic form: hash-consing, the rewrites that let bounds cancel,
+// and evaluation on intervals, exact gradients and points.
+#include <doctest/doctest.h>
+
+#include "cfcert/number/expr.hpp"
+#include "cfcert/number/expr_eval.hpp"
+
+using namespace cfcert;
+using sym::Expr;
+
+TEST_CASE("the same expression built twice is one node") {
+  sym::Program p;
+  sym::ScopedProgram scope(p);
+  const Expr v = Expr::variable(0), e = Expr::variable(1);
+  const Expr a = v + e * (Expr(1) - v / Expr::constant(Rational(30)));
+  const Expr b = v + e * (Expr(1) - v / Expr::constant(Rational(30)));
+  CHECK(a.id == b.id);
+  CHECK((a - b).id == Expr::constant(Rational(0)).id);
+  CHECK(num::min(a, v).id == num::min(v, a).id);
+}
+
+TEST_CASE("a bound minus the min it takes part in is max(0, ...)") {
+  sym::Program p;
+  sym::ScopedProgram scope(p);
+  const Expr x = Expr::variable(0), y = Expr::variable(1);
+  const Expr m = num::min(x, y);
+  const Expr g = x - m;  // max(0, x - y): never negative
+  const auto& node = p.node(g.id);
+  CHECK(node.op == sym::Op::max);
+  sym::Evaluator<Interval> ev(p);
+  std::vector<Interval> values;
+  REQUIRE(ev.run({Interval(-1, 1), Interval(-1, 1)}, values) == sym::EvalStatus::ok);
+  CHECK(values[static_cast<std::size_t>(g.id)].inf() >= 0);
+  // Plain interval arithmetic on x - min(x, y) would give [-2, 2].
+  CHECK(((x + y) - x).id == y.id);
+  CHECK(((x + y) - (x - Expr::constant(Rational(3)))).id == (y + Expr::constant(Rational(3))).id);
+}
+
+TEST_CASE("exact gradients: partial derivatives and the hull at a kink") {
+  sym::Program p;
+  sym::ScopedProgram scope(p);
+  const Expr z = Expr::variable(0), e = Expr::variable(1);
+  const Expr tau = Expr::constant(Rational(8, 5));
+  // Newell's z(t+e) - zeta = z - e min(30, (z - 7)/tau) - 7.
+  const Expr g = z - e * num::min(Expr::constant(Rational(30)), (z - Expr::constant(Rational(7))) / tau) -
+                 Expr::constant(Rational(7));
+  sym::Evaluator<Grad<RationalInterval>> ev(p);
+  std::vector<Grad<RationalInterval>> values;
+  const std::vector<Grad<RationalInterval>> x = {
+      Grad<RationalInterval>::variable(RationalInterval(Rational(7), Rational(20)), 0, 2),
+      Grad<RationalInterval>::variable(RationalInterval(Rational(0), Rational(8, 5)), 1, 2)};
+  REQUIRE(ev.run(x, values) == sym::EvalStatus::ok);
+  const auto& r = values[static_cast<std::size_t>(g.id)];
+  // d/dz = 1 - e/tau in [0, 1] exactly: monotone, the tangent at e = tau included.
+  CHECK(r.partial(0).lower() == Rational(0));
+  CHECK(r.partial(0).upper() == Rational(1));
+  // d/de = -(z - 7)/tau <= 0.
+  CHECK(r.partial(1).upper() == Rational(0));
+}
+
+TEST_CASE("evaluation reports square roots of negative and straddling arguments") {
+  sym::Program p;
+  sym::ScopedProgram scope(p);
+  const Expr x = Expr::variable(0);
+  const auto root = num::sqrt_checked(x);
+  CHECK_FALSE(root.defined.is_certain());
+  sym::Evaluator<Interval> ev(p);
+  std::vector<Interval> values;
+  CHECK(ev.run({Interval(-2, -1)}, values) == sym::EvalStatus::failed);
+  CHECK(ev.run({Interval(-1, 4)}, values) == sym::EvalStatus::partial);
+  CHECK(values[static_cast<std::size_t>(root.root.id)].sup() >= 2);
+  CHECK(ev.run({Interval(1, 4)}, values) == sym::EvalStatus::ok);
+}
+
+TEST_CASE("building an Expr without a program is a logic error") {
+  CHECK_THROWS_AS(Expr::variable(0), std::logic_error);
+}
