@@ -1,3 +1,7 @@
 add_executable(cfcert_bench bench_simulate.cpp)
 target_link_libraries(cfcert_bench PRIVATE cfcert_lib)
 target_compile_options(cfcert_bench PRIVATE -Wall -Wextra)
+add_executable(cfcert_bench_certify bench_certify.cpp)
+target_link_libraries(cfcert_bench_certify PRIVATE cfcert_lib)
+target_compile_options(cfcert_bench_certify PRIVATE -Wall -Wextra)
+target_compile_definitions(cfcert_bench_certify PRIVATE CFCERT_SPECS_DIR="${PROJECT_SOURCE_DIR}/specs")
