@@ -191,6 +191,11 @@ struct Compiled {
   sym::Program program;
   std::vector<CompiledCondition> premises;
   int margin = -1;
+  // The margin as a conjunction: min(b_1, ..., b_k) >= 0 iff every b_i >= 0.
+  // Each branch lists ways to prove it: b_i itself, and b_i - p_j for each
+  // premise margin p_j (b_i >= p_j >= 0 wherever premise j holds: the
+  // S-procedure with multiplier 1, for margins tangent to a premise).
+  std::vector<std::vector<int>> branches;
   bool definedness = false;
   std::string name, formula;
 };
@@ -239,6 +244,15 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
     }
     c.premises.push_back({m, cond.strict});
   }
+  if (!c.definedness) {
+    std::vector<int> parts = {c.margin};
+    if (c.program.node(c.margin).op == sym::Op::min) parts = c.program.node(c.margin).args;
+    for (int b : parts) {
+      std::vector<int> ways = {b};
+      for (const auto& cond : c.premises) ways.push_back(c.program.sub(b, cond.margin));
+      c.branches.push_back(std::move(ways));
+    }
+  }
   return c;
 }
 
@@ -266,7 +280,7 @@ class BoxProcessor {
  public:
   BoxProcessor(const CertifyProblem& pr, const Compiled& c, std::size_t k, const Box& initial)
       : pr_(pr), c_(c), k_(k), free_(free_variables(pr)), initial_(initial),
-        interval_(c.program), gradient_(c.program), exact_(c.program),
+        interval_(c.program), gradient_fast_(c.program), gradient_(c.program), exact_(c.program),
         p_interval_(lift_params<Interval>(pr.parameters)),
         p_exact_(lift_params<RationalInterval>(pr.parameters)) {}
 
@@ -306,20 +320,45 @@ class BoxProcessor {
         r.outcome = Outcome::undefined;
         return r;
       }
+      std::vector<const std::vector<int>*> pending;
       if (st != sym::EvalStatus::failed) {
-        const Interval& m = values[static_cast<std::size_t>(c_.margin)];
-        if (certainly(m >= Interval(0))) {
+        auto proved = [&](int node) { return certainly(values[static_cast<std::size_t>(node)] >= Interval(0)); };
+        for (const auto& ways : c_.branches)
+          if (std::none_of(ways.begin(), ways.end(), proved)) pending.push_back(&ways);
+        if (pending.empty()) {
           r.outcome = Outcome::proved;
           r.partly_undefined = !certainly(defined);
           return r;
         }
       }
       if (certainly(defined)) {
-        const GradientVerdict g = gradient_tier(box, smear, have_smear);
+        const GradientVerdict g = gradient_tier(box, c_.margin, &smear, &have_smear);
         r.exact_checks += g.exact_checks;
-        if (g.proved) {
+        bool proved = g.proved;
+        bool monotone = g.monotone;
+        if (!proved && st != sym::EvalStatus::failed && (pending.size() < c_.branches.size() || c_.branches[0].size() > 1)) {
+          // Branch by branch, each in any of its ways.
+          proved = true;
+          for (const auto* ways : pending) {
+            bool branch = false;
+            for (int node : *ways) {
+              const GradientVerdict gb = gradient_tier(box, node, nullptr, nullptr);
+              r.exact_checks += gb.exact_checks;
+              if (gb.proved) {
+                branch = true;
+                monotone = monotone || gb.monotone;
+                break;
+              }
+            }
+            if (!branch) {
+              proved = false;
+              break;
+            }
+          }
+        }
+        if (proved) {
           r.outcome = Outcome::proved;
-          r.monotone = g.monotone;
+          r.monotone = monotone;
           return r;
         }
         corner = g.corner;
@@ -376,6 +415,7 @@ class BoxProcessor {
  private:
   struct GradientVerdict {
     bool proved = false, monotone = false;
+    bool near_tangent = false, near_zero_derivative = false;  // worth an exact retry
     std::optional<Point> corner;
     std::uint64_t exact_checks = 0;
   };
@@ -383,66 +423,91 @@ class BoxProcessor {
   // Exact forward derivatives: fix every variable in which the margin is
   // monotone at its minimizing end, repeat on the face, and decide a
   // corner exactly; otherwise try the mean-value form on the face.
-  GradientVerdict gradient_tier(const Box& box, std::array<double, var_count>& smear, bool& have_smear) {
+  // Forward derivatives, first in doubles (fast), then, where that fails
+  // near a tangency or a derivative that may be exactly 0, in exact
+  // rationals: fix every variable in which the margin is monotone at its
+  // minimizing end, repeat on the face, and decide a corner; otherwise try
+  // the mean-value form on the face.
+  GradientVerdict gradient_tier(const Box& box, int target, std::array<double, var_count>* smear, bool* have_smear) {
+    GradientVerdict fast = gradient_tier_in<Interval>(box, target, smear, have_smear, gradient_fast_, interval_);
+    if (fast.proved || !(fast.near_tangent || fast.near_zero_derivative)) return fast;
+    GradientVerdict exact = gradient_tier_in<RationalInterval>(box, target, nullptr, nullptr, gradient_, exact_);
+    exact.exact_checks += fast.exact_checks;
+    if (!exact.corner) exact.corner = fast.corner;
+    return exact;
+  }
+
+  static Interval make_range(const Range& r, Interval*) { return to_interval(r); }
+  static RationalInterval make_range(const Range& r, RationalInterval*) { return RationalInterval(r.lo, r.hi); }
+
+  template <class C>
+  GradientVerdict gradient_tier_in(const Box& box, int target, std::array<double, var_count>* smear, bool* have_smear,
+                                   const sym::Evaluator<Grad<C>>& gev, const sym::Evaluator<C>& pev) {
     GradientVerdict out;
     Box face = box;
-    std::vector<Grad<RationalInterval>> x(var_count);
-    std::vector<Grad<RationalInterval>> values;
-    Grad<RationalInterval> g;
+    std::vector<Grad<C>> x(var_count);
+    std::vector<Grad<C>> values;
+    Grad<C> g;
     bool any_fixed = false;
+    const C zero(0);
     for (int round = 0; round <= var_count; ++round) {
       for (int i = 0; i < var_count; ++i) {
-        const RationalInterval range(face[i].lo, face[i].hi);
-        x[static_cast<std::size_t>(i)] =
-            free_[static_cast<std::size_t>(i)] && face[i].lo < face[i].hi
-                ? Grad<RationalInterval>::variable(range, static_cast<std::size_t>(i), var_count)
-                : Grad<RationalInterval>::constant(range);
+        const C range = make_range(face[i], static_cast<C*>(nullptr));
+        x[static_cast<std::size_t>(i)] = free_[static_cast<std::size_t>(i)] && face[i].lo < face[i].hi
+                                             ? Grad<C>::variable(range, static_cast<std::size_t>(i), var_count)
+                                             : Grad<C>::constant(range);
       }
-      if (gradient_.run(x, values) == sym::EvalStatus::failed) return out;
-      g = values[static_cast<std::size_t>(c_.margin)];
-      if (!(g.v.lower() < Rational(0))) {
+      if (gev.run(x, values) == sym::EvalStatus::failed) return out;
+      g = values[static_cast<std::size_t>(target)];
+      if (certainly(g.v >= zero)) {
         out.proved = true;
         out.monotone = any_fixed;
         return out;
       }
-      if (round == 0) {
-        have_smear = true;
+      if (round == 0 && smear) {
+        *have_smear = true;
         for (int i = 0; i < var_count; ++i) {
-          const RationalInterval d = g.partial(static_cast<std::size_t>(i));
-          const Rational mag = -d.lower() < d.upper() ? d.upper() : -d.lower();
-          smear[static_cast<std::size_t>(i)] = to_nearest_double(mag * (box[i].hi - box[i].lo));
+          const C d = g.partial(static_cast<std::size_t>(i));
+          const double mag = std::max(std::fabs(num::lower(d)), std::fabs(num::upper(d)));
+          (*smear)[static_cast<std::size_t>(i)] = mag * to_nearest_double(box[i].hi - box[i].lo);
         }
       }
       bool fixed = false;
       for (int i = 0; i < var_count; ++i) {
         if (!free_[static_cast<std::size_t>(i)] || !(face[i].lo < face[i].hi)) continue;
-        const RationalInterval d = g.partial(static_cast<std::size_t>(i));
-        if (!(d.lower() < Rational(0))) face[i].hi = face[i].lo, fixed = true;
-        else if (!(Rational(0) < d.upper())) face[i].lo = face[i].hi, fixed = true;
+        const C d = g.partial(static_cast<std::size_t>(i));
+        if (certainly(d >= zero)) face[i].hi = face[i].lo, fixed = true;
+        else if (certainly(d <= zero)) face[i].lo = face[i].hi, fixed = true;
+        else {
+          // Straddling 0 by rounding only: the exact sign may be certain.
+          const double lo = -num::lower(d), hi = num::upper(d);
+          if (std::min(lo, hi) <= 1e-9 * std::max(lo, hi) + 1e-300) out.near_zero_derivative = true;
+        }
       }
       if (!fixed) break;
       any_fixed = true;
     }
+    out.near_tangent = num::lower(g.v) > -1e-7;
     bool point = true;
     for (int i = 0; i < var_count; ++i)
       if (free_[static_cast<std::size_t>(i)] && face[i].lo < face[i].hi) point = false;
     Point c;
     for (int i = 0; i < var_count; ++i) c[i] = point ? face[i].lo : mid(face[i]);
     if (any_fixed) out.corner = c;
-    if (point) return out;  // the exact corner value was < 0: a candidate
+    if (point) return out;  // the corner's value was < 0 or undecided: a candidate
     // Mean-value form on the face: g(X) in g(c) + sum g_i(X) (X_i - c_i).
-    std::vector<RationalInterval> xc;
-    for (int i = 0; i < var_count; ++i) xc.emplace_back(c[i]);
-    std::vector<RationalInterval> vc;
+    std::vector<C> xc;
+    for (int i = 0; i < var_count; ++i) xc.push_back(num::lift<C>(c[i]));
+    std::vector<C> vc;
     ++out.exact_checks;
-    if (exact_.run(xc, vc) == sym::EvalStatus::failed) return out;
-    RationalInterval mv = vc[static_cast<std::size_t>(c_.margin)];
+    if (pev.run(xc, vc) == sym::EvalStatus::failed) return out;
+    C mv = vc[static_cast<std::size_t>(target)];
     for (int i = 0; i < var_count; ++i) {
       if (!free_[static_cast<std::size_t>(i)] || !(face[i].lo < face[i].hi)) continue;
-      mv = mv + g.partial(static_cast<std::size_t>(i)) *
-                    RationalInterval(face[i].lo - c[i], face[i].hi - c[i]);
+      Range offset{face[i].lo - c[i], face[i].hi - c[i]};
+      mv = mv + g.partial(static_cast<std::size_t>(i)) * make_range(offset, static_cast<C*>(nullptr));
     }
-    if (!(mv.lower() < Rational(0))) out.proved = true;
+    if (certainly(mv >= zero)) out.proved = true;
     return out;
   }
 
@@ -452,6 +517,7 @@ class BoxProcessor {
   std::array<bool, var_count> free_;
   Box initial_;
   sym::Evaluator<Interval> interval_;
+  sym::Evaluator<Grad<Interval>> gradient_fast_;
   sym::Evaluator<Grad<RationalInterval>> gradient_;
   sym::Evaluator<RationalInterval> exact_;
   Params<Interval> p_interval_;
@@ -498,16 +564,20 @@ ObligationRun run_obligation(const CertifyProblem& pr, std::size_t k, const Cert
   for (unsigned t = 0; t < threads; ++t)
     processors.push_back(std::make_unique<BoxProcessor>(pr, compiled, k, pr.domain));
 
+  // Each box carries why its parent was split, so that unresolved boxes
+  // say what was undecided, not just that the budget ran out.
   std::vector<Box> layer = {box};
+  std::vector<std::string> why = {"not examined"};
   std::vector<std::pair<Box, std::string>> leftover;
+  auto left = [&](std::size_t i, const char* cause) { leftover.push_back({layer[i], why[i] + "; " + cause}); };
   int depth = 0;
   while (!layer.empty()) {
     if (depth > budget.max_depth) {
-      for (auto& b : layer) leftover.push_back({b, "depth limit reached"});
+      for (std::size_t i = 0; i < layer.size(); ++i) left(i, "depth limit reached");
       break;
     }
     if (st.boxes >= budget.max_boxes) {
-      for (auto& b : layer) leftover.push_back({b, "box budget spent"});
+      for (std::size_t i = 0; i < layer.size(); ++i) left(i, "box budget spent");
       break;
     }
     std::size_t take = layer.size();
@@ -528,6 +598,7 @@ ObligationRun run_obligation(const CertifyProblem& pr, std::size_t k, const Cert
     st.boxes += take;
     st.depth = depth;
     std::vector<Box> next;
+    std::vector<std::string> next_why;
     const Counterexample* best = nullptr;
     for (std::size_t i = 0; i < take; ++i) {
       BoxResult& r = results[i];
@@ -550,6 +621,8 @@ ObligationRun run_obligation(const CertifyProblem& pr, std::size_t k, const Cert
           ++st.split;
           next.push_back(std::move(r.first));
           next.push_back(std::move(r.second));
+          next_why.push_back(r.reason);
+          next_why.push_back(r.reason);
           break;
         case Outcome::unresolved: leftover.push_back({layer[i], r.reason}); break;
       }
@@ -559,11 +632,12 @@ ObligationRun run_obligation(const CertifyProblem& pr, std::size_t k, const Cert
       run.result.verdict = Verdict::violated;
       break;
     }
-    for (std::size_t i = take; i < layer.size(); ++i) leftover.push_back({layer[i], "box budget spent"});
+    for (std::size_t i = take; i < layer.size(); ++i) left(i, "box budget spent");
     layer = std::move(next);
+    why = std::move(next_why);
     ++depth;
     if (budget.time_limit > 0 && Clock::now() > deadline && !layer.empty()) {
-      for (auto& b : layer) leftover.push_back({b, "time limit reached"});
+      for (std::size_t i = 0; i < layer.size(); ++i) left(i, "time limit reached");
       break;
     }
   }

@@ -1,6 +1,8 @@
 #pragma once
 // Evaluates a sym::Program on any number type with the operations of
 // num:: (Interval, RationalInterval, Grad<C>), in node order.
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -23,6 +25,25 @@ template <class N> struct ConstantLifter {
 template <class C> struct ConstantLifter<Grad<C>> {
   static Grad<C> lift(const Rational& q) { return Grad<C>::constant(num::lift<C>(q)); }
 };
+
+// Division where the quotient is defined. A division by 0 leaves the
+// expression (and the model that computes it) undefined at that point, so
+// for a denominator [0, w] or [-w, 0] the enclosure need only hold for
+// denominators in (0, w] or [-w, 0): x / (0, w] with x >= 0 is
+// [x_lo / w, +inf), not the whole line. Other types divide as they do.
+template <class N> N divide_where_defined(const N& a, const N& b) { return a / b; }
+template <> inline Interval divide_where_defined<Interval>(const Interval& a, const Interval& b) {
+  const bool zero_lower = b.inf() == 0 && b.sup() > 0, zero_upper = b.sup() == 0 && b.inf() < 0;
+  if (!zero_lower && !zero_upper) return a / b;
+  const double inf = std::numeric_limits<double>::infinity();
+  // a / (0, w]: the end nearest 0 is a / w (rounded outward), the other unbounded.
+  const Interval edge = a / Interval(zero_lower ? b.sup() : b.inf());
+  const bool same_sign = zero_lower ? a.inf() >= 0 : a.sup() <= 0;  // quotient >= 0
+  const bool opposite = zero_lower ? a.sup() <= 0 : a.inf() >= 0;   // quotient <= 0
+  if (same_sign) return Interval(std::max(0.0, edge.inf()), inf);
+  if (opposite) return Interval(-inf, std::min(0.0, edge.sup()));
+  return Interval(-inf, inf);
+}
 
 template <class N> class Evaluator {
  public:
@@ -47,7 +68,7 @@ template <class N> class Evaluator {
           case Op::add: values[i] = at(0) + at(1); break;
           case Op::sub: values[i] = at(0) - at(1); break;
           case Op::mul: values[i] = at(0) * at(1); break;
-          case Op::div: values[i] = at(0) / at(1); break;
+          case Op::div: values[i] = divide_where_defined(at(0), at(1)); break;
           case Op::neg: values[i] = -at(0); break;
           case Op::min:
           case Op::max: {

@@ -22,11 +22,11 @@
 
 namespace cfcert {
 
-template <class C> C hull(const C& a, const C& b);
-template <> inline Interval hull<Interval>(const Interval& a, const Interval& b) {
+template <class C> C enclosure_hull(const C& a, const C& b);
+template <> inline Interval enclosure_hull<Interval>(const Interval& a, const Interval& b) {
   return Interval(std::min(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
 }
-template <> inline RationalInterval hull<RationalInterval>(const RationalInterval& a,
+template <> inline RationalInterval enclosure_hull<RationalInterval>(const RationalInterval& a,
                                                            const RationalInterval& b) {
   return RationalInterval(a.lower() < b.lower() ? a.lower() : b.lower(),
                           a.upper() < b.upper() ? b.upper() : a.upper());
@@ -83,12 +83,12 @@ namespace num {
 template <class C> Grad<C> min(const Grad<C>& a, const Grad<C>& b) {
   if (certainly(a.v <= b.v)) return a;
   if (certainly(b.v <= a.v)) return b;
-  return {num::min(a.v, b.v), grad_detail::combine(a, b, [](const C& x, const C& y) { return hull(x, y); })};
+  return {num::min(a.v, b.v), grad_detail::combine(a, b, [](const C& x, const C& y) { return enclosure_hull(x, y); })};
 }
 template <class C> Grad<C> max(const Grad<C>& a, const Grad<C>& b) {
   if (certainly(a.v >= b.v)) return a;
   if (certainly(b.v >= a.v)) return b;
-  return {num::max(a.v, b.v), grad_detail::combine(a, b, [](const C& x, const C& y) { return hull(x, y); })};
+  return {num::max(a.v, b.v), grad_detail::combine(a, b, [](const C& x, const C& y) { return enclosure_hull(x, y); })};
 }
 template <class C> Grad<C> square(const Grad<C>& a) {
   Grad<C> r{num::square(a.v), {}};
