@@ -80,7 +80,8 @@ TEST_CASE("exact stepping of Newell is exact rational arithmetic") {
 
 TEST_CASE("a constant-speed leader: BA-Newell settles at its speed and the time gap tau") {
   SimulationSetup s = scenario(ModelId::ba_newell, "0", "30", "1/100", "600");
-  s.leader = {LeaderKind::constant, Rational(20), Rational(0)};
+  s.leader.kind = LeaderKind::constant;
+  s.leader.speed = Rational(20);
   SimulationSummary summary;
   const auto rows = trace(s, Arithmetic::double_precision, &summary);
   CHECK(rows.back().v.lo == doctest::Approx(20).epsilon(1e-6));
@@ -91,7 +92,9 @@ TEST_CASE("a constant-speed leader: BA-Newell settles at its speed and the time 
 
 TEST_CASE("a braking leader slows at its rate and stops") {
   SimulationSetup s = scenario(ModelId::bda_newell, "20", "39", "1/100", "30");
-  s.leader = {LeaderKind::braking, Rational(20), Rational(4)};
+  s.leader.kind = LeaderKind::braking;
+  s.leader.speed = Rational(20);
+  s.leader.decel = Rational(4);
   const auto rows = trace(s, Arithmetic::double_precision);
   CHECK(rows[100].v_leader.lo == doctest::Approx(16));
   CHECK(rows[500].v_leader.lo == 0);

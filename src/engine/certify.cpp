@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -364,7 +365,8 @@ class BoxProcessor {
         corner = g.corner;
       }
     }
-    // Look for a confirmed violation at a few points.
+    // Look for a confirmed violation at the worst corner the derivatives
+    // point to, and at the middle.
     std::vector<Point> candidates;
     if (corner) candidates.push_back(*corner);
     Point centre;
@@ -544,115 +546,134 @@ struct ObligationRun {
   bool skipped = false;  // not run, because another obligation was violated
 };
 
-ObligationRun run_obligation(const CertifyProblem& pr, std::size_t k, const CertifyBudget& budget,
-                             Clock::time_point deadline) {
-  ObligationRun run;
-  const auto start = Clock::now();
-  Box box = pr.domain;
-  const Compiled compiled = compile(pr, k, box);
-  run.result.name = compiled.name;
-  run.result.formula = compiled.formula;
-  CertifyStats& st = run.result.stats;
-  const auto free = free_variables(pr);
-  for (int i = 0; i < var_count; ++i)
-    if (free[static_cast<std::size_t>(i)] && box[i].hi < box[i].lo) run.vacuous = true;
-  if (run.vacuous) return run;
+// The search for one obligation, resumable: advance() processes boxes in
+// breadth-first order up to a box count, so obligations can take turns on
+// growing budgets without redoing work.
+class ObligationSearch {
+ public:
+  ObligationSearch(const CertifyProblem& pr, std::size_t k, unsigned threads)
+      : pr_(pr), free_(free_variables(pr)), threads_(threads) {
+    Box box = pr.domain;
+    compiled_ = std::make_unique<Compiled>(compile(pr, k, box));
+    run_.result.name = compiled_->name;
+    run_.result.formula = compiled_->formula;
+    for (int i = 0; i < var_count; ++i)
+      if (free_[static_cast<std::size_t>(i)] && box[i].hi < box[i].lo) run_.vacuous = true;
+    if (run_.vacuous) return;
+    for (unsigned t = 0; t < threads_; ++t)
+      processors_.push_back(std::make_unique<BoxProcessor>(pr, *compiled_, k, pr.domain));
+    // Each box carries why its parent was split, so that unresolved boxes
+    // say what was undecided, not just that the budget ran out.
+    pending_.push_back({box, "not examined", 0});
+  }
 
-  const unsigned threads =
-      std::max(1u, budget.threads ? budget.threads : std::thread::hardware_concurrency());
-  std::vector<std::unique_ptr<BoxProcessor>> processors;
-  for (unsigned t = 0; t < threads; ++t)
-    processors.push_back(std::make_unique<BoxProcessor>(pr, compiled, k, pr.domain));
+  bool finished() const { return run_.vacuous || run_.counterexample || pending_.empty(); }
+  bool violated() const { return run_.counterexample.has_value(); }
+  std::uint64_t boxes() const { return run_.result.stats.boxes; }
 
-  // Each box carries why its parent was split, so that unresolved boxes
-  // say what was undecided, not just that the budget ran out.
-  std::vector<Box> layer = {box};
-  std::vector<std::string> why = {"not examined"};
-  std::vector<std::pair<Box, std::string>> leftover;
-  auto left = [&](std::size_t i, const char* cause) { leftover.push_back({layer[i], why[i] + "; " + cause}); };
-  int depth = 0;
-  while (!layer.empty()) {
-    if (depth > budget.max_depth) {
-      for (std::size_t i = 0; i < layer.size(); ++i) left(i, "depth limit reached");
-      break;
-    }
-    if (st.boxes >= budget.max_boxes) {
-      for (std::size_t i = 0; i < layer.size(); ++i) left(i, "box budget spent");
-      break;
-    }
-    std::size_t take = layer.size();
-    if (st.boxes + take > budget.max_boxes) take = static_cast<std::size_t>(budget.max_boxes - st.boxes);
-    std::vector<BoxResult> results(take);
-    auto work = [&](unsigned t) {
-      for (std::size_t i = t; i < take; i += threads) results[i] = processors[t]->process(layer[i]);
-    };
-    if (threads == 1 || take < 2) {
-      work(0);
-      for (unsigned t = 1; t < threads && take >= 2; ++t) work(t);
-    } else {
-      std::vector<std::thread> pool;
-      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-      work(0);
-      for (auto& th : pool) th.join();
-    }
-    st.boxes += take;
-    st.depth = depth;
-    std::vector<Box> next;
-    std::vector<std::string> next_why;
-    const Counterexample* best = nullptr;
-    for (std::size_t i = 0; i < take; ++i) {
-      BoxResult& r = results[i];
-      st.exact_checks += r.exact_checks;
-      switch (r.outcome) {
-        case Outcome::proved:
-          ++st.proved;
-          if (r.partly_undefined) ++st.partly_undefined;
-          if (r.monotone) ++st.monotone_decisions;
-          break;
-        case Outcome::discarded: ++st.discarded; break;
-        case Outcome::undefined: ++st.undefined; break;
-        case Outcome::counterexample:
-          // The most violating of the layer (the first among equals).
-          if (!best || (!compiled.definedness &&
-                        r.counterexample->check.margin.upper() < best->check.margin.upper()))
-            best = &*r.counterexample;
-          break;
-        case Outcome::split:
-          ++st.split;
-          next.push_back(std::move(r.first));
-          next.push_back(std::move(r.second));
-          next_why.push_back(r.reason);
-          next_why.push_back(r.reason);
-          break;
-        case Outcome::unresolved: leftover.push_back({layer[i], r.reason}); break;
+  // Processes boxes until `box_limit` boxes in all, a violation, or the
+  // deadline (checked between rounds).
+  void advance(std::uint64_t box_limit, int max_depth, bool use_deadline, Clock::time_point deadline) {
+    const auto start = Clock::now();
+    CertifyStats& st = run_.result.stats;
+    while (!finished() && st.boxes < box_limit) {
+      if (use_deadline && Clock::now() > deadline) {
+        timed_out_ = true;
+        break;
       }
+      // The next round: the pending boxes in order, as many as the limit allows.
+      std::size_t take = std::min<std::size_t>(pending_.size(), static_cast<std::size_t>(box_limit - st.boxes));
+      std::vector<BoxResult> results(take);
+      auto work = [&](unsigned t) {
+        for (std::size_t i = t; i < take; i += threads_)
+          if (pending_[i].depth <= max_depth) results[i] = processors_[t]->process(pending_[i].box);
+      };
+      if (threads_ == 1 || take < 2) {
+        for (unsigned t = 0; t < threads_; ++t) work(t);
+      } else {
+        std::vector<std::thread> pool;
+        for (unsigned t = 1; t < threads_; ++t) pool.emplace_back(work, t);
+        work(0);
+        for (auto& th : pool) th.join();
+      }
+      std::vector<Pending> next;
+      const Counterexample* best = nullptr;
+      for (std::size_t i = 0; i < take; ++i) {
+        Pending& from = pending_[i];
+        if (from.depth > max_depth) {
+          leftover_.push_back({from.box, from.why + "; depth limit reached"});
+          continue;
+        }
+        ++st.boxes;
+        st.depth = std::max(st.depth, from.depth);
+        BoxResult& r = results[i];
+        st.exact_checks += r.exact_checks;
+        switch (r.outcome) {
+          case Outcome::proved:
+            ++st.proved;
+            if (r.partly_undefined) ++st.partly_undefined;
+            if (r.monotone) ++st.monotone_decisions;
+            break;
+          case Outcome::discarded: ++st.discarded; break;
+          case Outcome::undefined: ++st.undefined; break;
+          case Outcome::counterexample:
+            // The most violating of the round (the first among equals).
+            if (!best || (!compiled_->definedness &&
+                          r.counterexample->check.margin.upper() < best->check.margin.upper()))
+              best = &*r.counterexample;
+            break;
+          case Outcome::split:
+            ++st.split;
+            next.push_back({std::move(r.first), r.reason, from.depth + 1});
+            next.push_back({std::move(r.second), r.reason, from.depth + 1});
+            break;
+          case Outcome::unresolved: leftover_.push_back({from.box, r.reason}); break;
+        }
+      }
+      if (best) {
+        run_.counterexample = *best;
+        run_.result.verdict = Verdict::violated;
+      }
+      // Unprocessed boxes first, then the children: breadth first.
+      pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(take));
+      for (auto& n : next) pending_.push_back(std::move(n));
     }
-    if (best) {
-      run.counterexample = *best;
-      run.result.verdict = Verdict::violated;
-      break;
-    }
-    for (std::size_t i = take; i < layer.size(); ++i) left(i, "box budget spent");
-    layer = std::move(next);
-    why = std::move(next_why);
-    ++depth;
-    if (budget.time_limit > 0 && Clock::now() > deadline && !layer.empty()) {
-      for (std::size_t i = 0; i < layer.size(); ++i) left(i, "time limit reached");
-      break;
-    }
+    st.seconds += std::chrono::duration<double>(Clock::now() - start).count();
   }
-  if (!run.counterexample && !leftover.empty()) {
+
+  ObligationRun result() {
+    ObligationRun run = run_;
+    if (run.counterexample || run.vacuous) return run;
+    std::vector<std::pair<Box, std::string>> left = leftover_;
+    const char* cause = timed_out_ ? "; time limit reached" : "; box budget spent";
+    for (const auto& p : pending_) left.push_back({p.box, p.why + cause});
+    if (left.empty()) return run;
     run.result.verdict = Verdict::inconclusive;
-    run.unresolved_total = leftover.size();
-    std::stable_sort(leftover.begin(), leftover.end(), [&](const auto& a, const auto& b) {
-      return scaled_size(a.first, pr.domain, free) < scaled_size(b.first, pr.domain, free);
+    run.unresolved_total = left.size();
+    std::stable_sort(left.begin(), left.end(), [&](const auto& a, const auto& b) {
+      return scaled_size(a.first, pr_.domain, free_) < scaled_size(b.first, pr_.domain, free_);
     });
-    for (std::size_t i = 0; i < leftover.size() && i < unresolved_shown; ++i)
-      run.unresolved.push_back({leftover[i].first, leftover[i].second});
+    for (std::size_t i = 0; i < left.size() && i < unresolved_shown; ++i)
+      run.unresolved.push_back({left[i].first, left[i].second});
+    return run;
   }
-  st.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  return run;
-}
+
+ private:
+  struct Pending {
+    Box box;
+    std::string why;
+    int depth;
+  };
+  const CertifyProblem& pr_;
+  std::array<bool, var_count> free_;
+  unsigned threads_;
+  std::unique_ptr<Compiled> compiled_;
+  std::vector<std::unique_ptr<BoxProcessor>> processors_;
+  std::deque<Pending> pending_;
+  std::vector<std::pair<Box, std::string>> leftover_;
+  ObligationRun run_;
+  bool timed_out_ = false;
+};
 
 }  // namespace
 
@@ -667,6 +688,22 @@ std::vector<std::string> obligation_names(PrincipleId id) {
   std::vector<std::string> names;
   for (const auto& o : obligations(id, p, t)) names.emplace_back(o.name);
   return names;
+}
+
+std::vector<SymbolicObligation> symbolic_obligations(const CertifyProblem& problem) {
+  std::vector<SymbolicObligation> out;
+  const std::size_t count = obligation_names(problem.principle).size();
+  for (std::size_t k = 0; k < count; ++k) {
+    SymbolicObligation o;
+    o.box = problem.domain;
+    Compiled c = compile(problem, k, o.box);
+    o.name = c.name;
+    o.margin = c.definedness ? -1 : c.margin;
+    for (const auto& p : c.premises) o.premises.push_back({p.margin, p.strict});
+    o.program = std::move(c.program);
+    out.push_back(std::move(o));
+  }
+  return out;
 }
 
 PointCheck check_point(const CertifyProblem& problem, const std::string& obligation, const Point& point) {
@@ -685,33 +722,31 @@ CertifyResult certify(const CertifyProblem& problem, const CertifyBudget& budget
   const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
                                     std::chrono::duration<double>(budget.time_limit > 0 ? budget.time_limit : 0));
   const std::size_t count = obligation_names(problem.principle).size();
-  // A violation of any obligation decides the principle, so every
-  // obligation first gets a small budget; only if none is violated do the
-  // undecided ones get the whole budget.
-  CertifyBudget first = budget;
-  first.max_boxes = std::min<std::uint64_t>(budget.max_boxes, 4096);
-  std::vector<ObligationRun> runs(count);
+  // A violation of any obligation decides the principle, so the
+  // obligations take turns on doubling budgets (256 boxes, 512, ... up to
+  // the whole budget), resuming where they stopped, until one is violated.
+  const unsigned threads = std::max(1u, budget.threads ? budget.threads : std::thread::hardware_concurrency());
+  std::vector<std::unique_ptr<ObligationSearch>> searches;
+  for (std::size_t k = 0; k < count; ++k) searches.push_back(std::make_unique<ObligationSearch>(problem, k, threads));
   bool violated = false;
-  for (std::size_t k = 0; k < count && !violated; ++k) {
-    runs[k] = run_obligation(problem, k, first, deadline);
-    violated = runs[k].result.verdict == Verdict::violated;
+  for (std::uint64_t stage = 256;; stage *= 2) {
+    const std::uint64_t limit = std::min(stage, budget.max_boxes);
+    for (std::size_t k = 0; k < count && !violated; ++k) {
+      searches[k]->advance(limit, budget.max_depth, budget.time_limit > 0, deadline);
+      violated = searches[k]->violated();
+    }
+    if (violated || limit == budget.max_boxes) break;
   }
-  for (std::size_t k = 0; k < count && !violated && first.max_boxes < budget.max_boxes; ++k) {
-    if (runs[k].result.verdict != Verdict::inconclusive) continue;
-    const CertifyStats spent = runs[k].result.stats;
-    runs[k] = run_obligation(problem, k, budget, deadline);
-    runs[k].result.stats.boxes += spent.boxes;
-    runs[k].result.stats.seconds += spent.seconds;
-    violated = runs[k].result.verdict == Verdict::violated;
+  std::vector<ObligationRun> runs;
+  for (std::size_t k = 0; k < count; ++k) {
+    runs.push_back(searches[k]->result());
+    if (violated && runs.back().result.verdict != Verdict::violated && !searches[k]->finished())
+      runs.back().skipped = true;
   }
   bool all_vacuous = true;
   for (std::size_t k = 0; k < count; ++k) {
     ObligationRun& run = runs[k];
-    if (run.result.name.empty()) {  // not run: another obligation was violated first
-      run.result.name = obligation_names(problem.principle)[k];
-      run.result.verdict = Verdict::inconclusive;
-      run.skipped = true;
-    }
+    if (run.skipped) run.result.verdict = Verdict::inconclusive;  // cut short: another one is violated
     all_vacuous = all_vacuous && run.vacuous;
     CertifyStats& s = out.stats;
     const CertifyStats& r = run.result.stats;

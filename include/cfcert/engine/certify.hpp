@@ -134,6 +134,19 @@ CertifyResult certify(const CertifyProblem& problem, const CertifyBudget& budget
 // std::invalid_argument for an unknown obligation.
 PointCheck check_point(const CertifyProblem& problem, const std::string& obligation, const Point& point);
 
+// The symbolic form of an obligation as the engine sees it, for
+// independent back ends (bench/ poses the same questions to an SMT solver):
+// margin >= 0 must hold on box wherever every premise margin is >= 0 (> 0
+// when strict). Definedness obligations have no margin (-1).
+struct SymbolicObligation {
+  std::string name;
+  sym::Program program;
+  std::vector<std::pair<int, bool>> premises;  // node, strict
+  int margin = -1;
+  Box box;  // the domain after the premises that bound one variable
+};
+std::vector<SymbolicObligation> symbolic_obligations(const CertifyProblem& problem);
+
 // Names of a principle's obligations.
 std::vector<std::string> obligation_names(PrincipleId id);
 

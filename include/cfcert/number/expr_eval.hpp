@@ -56,7 +56,7 @@ template <class N> class Evaluator {
   // variables[slot] is the value of variable `slot`; values gets one entry
   // per node.
   EvalStatus run(const std::vector<N>& variables, std::vector<N>& values) const {
-    values.assign(program_.size(), N{});
+    if (values.size() != program_.size()) values.resize(program_.size());
     EvalStatus status = EvalStatus::ok;
     try {
       for (std::size_t i = 0; i < program_.size(); ++i) {
