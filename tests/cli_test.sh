@@ -118,5 +118,25 @@ has "$work/err" '/principles/speed-limit/premises/0: expected a principle with a
 expect 2 "bounded leader in simulate" -- "$CFCERT" simulate "$SPECS/newell-lemma-3-1.json"
 has "$work/err" "newell-lemma-3-1.json: /dt: expected a single time step"
 
+# Reports and specs match their schemas (Debian's python3-jsonschema).
+validate() { /usr/bin/python3 "$(dirname "$0")/validate_json.py" "$@"; }
+specs=()
+for f in "$SPECS"/*.json; do case "$f" in *schema.json) ;; *) specs+=("$f") ;; esac; done
+expect 0 "bundled specs match specs/spec.schema.json" -- validate "$SPECS/spec.schema.json" "${specs[@]}"
+printf '{"model": "newell", "colour": 1}' >"$work/colour.json"
+expect 1 "the spec schema rejects an unknown key" -- validate "$SPECS/spec.schema.json" "$work/colour.json"
+has "$work/out" "colour"
+# Every bundled spec: certify, validate the report, replay its counterexamples.
+for f in "${specs[@]}"; do
+  name=$(basename "$f" .json)
+  "$CFCERT" certify "$f" --time-limit 1 --json "$work/$name.report.json" >/dev/null 2>&1
+  rc=$?
+  case $rc in 0|1|3) ok ;; *) bad "certify $name: exit $rc" ;; esac
+  expect 0 "$name report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/$name.report.json"
+  if grep -q '"counterexample"' "$work/$name.report.json"; then
+    expect 0 "$name counterexamples replay" -- "$CFCERT" replay "$work/$name.report.json"
+  fi
+done
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
