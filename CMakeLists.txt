@@ -44,6 +44,7 @@ add_library(cfcert_lib
   src/engine/simulate.cpp
   src/engine/linearize.cpp
   src/engine/certify.cpp
+  src/engine/all_time.cpp
   src/principle/principles.cpp
   src/io/errors.cpp
   src/io/json_exact.cpp

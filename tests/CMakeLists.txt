@@ -14,6 +14,7 @@ set(CFCERT_TEST_UNITS
   principles_test
   certify_test
   expr_test
+  all_time_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

@@ -138,5 +138,22 @@ for f in "${specs[@]}"; do
   fi
 done
 
+# For all time: an invariant, and a violating trace with its CSV.
+expect 0 "all time: BA-Newell" -- "$CFCERT" certify "$SPECS/ba-newell-all-time.json"
+has "$work/out" "^comfort-jam-spacing  *certified  *inductive invariant .*z(t) >= zeta"
+mkdir -p "$work/traces"
+expect 1 "all time: BDA-Newell" -- "$CFCERT" certify "$SPECS/bda-newell-all-time.json" --principle comfort-jam-spacing --traces "$work/traces" --json "$work/bda-at.json"
+has "$work/out" "^comfort-jam-spacing  *violated  *trace .*from v = 30 m/s, z = 55 m"
+has "$work/traces/bda-newell-all-time-comfort-jam-spacing.csv" "^t,v_lo,v_hi,z_lo,z_hi"
+has "$work/bda-at.json" '"all_time"'
+has "$work/bda-at.json" '"min_spacing": -214.'
+expect 0 "all-time report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/bda-at.json"
+printf '{"model": "newell", "initial": {"type": "box", "v": 0, "z": 5000}}' >"$work/farinit.json"
+expect 2 "initial set outside the domain" -- "$CFCERT" certify "$work/farinit.json" --principle speed-limit
+has "$work/err" "farinit.json: /initial: expected an initial set inside the domain"
+printf '{"model": "newell", "initial": {"type": "line"}}' >"$work/badinit.json"
+expect 2 "unknown initial type" -- "$CFCERT" certify "$work/badinit.json"
+has "$work/err" '/initial/type: expected one of "box", "equilibrium", "premises"'
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -128,6 +129,7 @@ struct CertifyOptions {
   std::vector<std::string> assignments;
   std::vector<std::string> principles;
   std::string json;
+  std::string traces;  // directory for the CSV of violating traces
   std::optional<std::uint64_t> max_boxes;
   std::optional<int> max_depth;
   std::optional<double> time_limit;
@@ -166,9 +168,55 @@ int certify_command(const CertifyOptions& o) {
        << " m/s, z in " << range(d[static_cast<int>(Var::z)]) << " m\n";
   std::vector<CertifyResult> results;
   for (const auto& p : problems) results.push_back(certify(p, budget));
-  if (!o.json.empty()) write_file_atomically(o.json, certify_report(spec, budget, problems, results).dump(2) + "\n");
+  std::vector<AllTimeReport> all_time;
+  if (spec.initial) {
+    AllTimeOptions options;
+    if (spec.horizon) options.horizon = *spec.horizon;
+    for (const auto& p : problems) {
+      AllTimeReport a;
+      try {
+        a.result = certify_all_time(p, *spec.initial, spec.leader, options, budget);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(spec.source, "/initial", "an initial set inside the domain (/domain)", e.what());
+      }
+      if (a.result.violation) {
+        // The figures of the lead-vehicle problem, from the same start, past the violation.
+        SimulationSetup run = a.result.violation->setup;
+        const Rational more = run.duration + Rational(60);
+        run.duration = options.horizon < more ? options.horizon : more;
+        if (run.duration < a.result.violation->setup.duration) run.duration = a.result.violation->setup.duration;
+        if (!o.traces.empty()) {
+          const std::string stem = o.spec_path.empty() ? o.model : std::filesystem::path(o.spec_path).stem().string();
+          a.trace_csv = (std::filesystem::path(o.traces) / (stem + "-" + principle_info(p.principle).name + ".csv")).string();
+        }
+        // Interval enclosures first; exact rationals when they grow too wide.
+        for (Arithmetic arithmetic : {Arithmetic::interval, Arithmetic::exact}) {
+          std::unique_ptr<AtomicFile> csv_file;
+          std::unique_ptr<CsvTraceWriter> csv;
+          SimulationCallbacks callbacks;
+          if (!a.trace_csv.empty()) {
+            csv_file = std::make_unique<AtomicFile>(a.trace_csv);
+            csv = std::make_unique<CsvTraceWriter>(csv_file->stream(), true);
+            callbacks.row = [&](const TraceRow& r) { csv->write(r); };
+          }
+          a.metrics = simulate(run, arithmetic, callbacks);
+          if (a.metrics->completed || a.metrics->undefined_certain || arithmetic == Arithmetic::exact) {
+            if (csv_file) csv_file->commit();
+            break;
+          }
+        }
+      }
+      all_time.push_back(std::move(a));
+    }
+  }
+  if (!o.json.empty())
+    write_file_atomically(o.json, certify_report(spec, budget, problems, results, all_time).dump(2) + "\n");
   text << verdict_table(problems, results);
-  switch (overall_verdict(results)) {
+  if (spec.initial) {
+    text << "\nfor all time from " << to_string(spec.initial->kind) << " initial states:\n"
+         << all_time_table(problems, all_time);
+  }
+  switch (overall_verdict(results, all_time)) {
     case Verdict::certified: return code(ExitCode::ok);
     case Verdict::violated: return code(ExitCode::violated);
     case Verdict::inconclusive: return code(ExitCode::inconclusive);
@@ -238,6 +286,8 @@ int run(int argc, char** argv) {
   certify->add_option("--set", cert.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
   certify->add_option("--principle", cert.principles, "Certify only this principle, with default premises (repeatable)");
   certify->add_option("--json", cert.json, "Write the JSON report to FILE ('-' for standard output)");
+  certify->add_option("--traces", cert.traces, "Write the CSV of every violating for-all-time trace into DIR")
+      ->check(CLI::ExistingDirectory);
   certify->add_option("--max-boxes", cert.max_boxes, "Boxes per obligation before giving up (default 200000)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
   certify->add_option("--max-depth", cert.max_depth, "Splits per box before giving up (default 64)")

@@ -44,6 +44,15 @@ bool PointCheck::violated() const {
   return certainly(in_domain) && certainly(premises) && certainly_not(holds);
 }
 
+std::string to_string(const Template& t) {
+  switch (t.kind) {
+    case Template::time_gap: return "clearance >= tau v";
+    case Template::stopping_distance: return "clearance >= v tau' + v^2/(2 beta)";
+    case Template::braking_envelope: return "clearance >= v^2/(2 b), b = " + to_exact_string(t.b) + " m/s^2";
+  }
+  return "?";
+}
+
 std::array<bool, var_count> free_variables(const CertifyProblem& p) {
   std::array<bool, var_count> f{};
   const bool two = is_two_step(p.principle);
@@ -54,6 +63,11 @@ std::array<bool, var_count> free_variables(const CertifyProblem& p) {
   f[static_cast<int>(Var::v_leader_next2)] = two && p.leader.kind == LeaderClass::bounded;
   f[static_cast<int>(Var::dawdle)] = model_info(p.model).has_disturbance;
   f[static_cast<int>(Var::dawdle2)] = two && model_info(p.model).has_disturbance;
+  if (p.equilibrium_line) f[static_cast<int>(Var::z)] = false;
+  if (p.question == Question::initial) {  // no step is taken
+    f[static_cast<int>(Var::e)] = f[static_cast<int>(Var::v_leader_next)] = f[static_cast<int>(Var::dawdle)] = false;
+    f[static_cast<int>(Var::v_leader_next2)] = f[static_cast<int>(Var::dawdle2)] = false;
+  }
   return f;
 }
 
@@ -91,7 +105,10 @@ Built<N> build(const CertifyProblem& pr, const Params<N>& p, const std::vector<N
   Built<N> b;
   const N& e = x[vi(Var::e)];
   const N v_leader = pr.leader.kind == LeaderClass::stationary ? N(0) : x[vi(Var::v_leader)];
-  const State<N> now{x[vi(Var::v)], x[vi(Var::z)], v_leader};
+  const N z = pr.equilibrium_line
+                  ? num::lift<N>(pr.parameters[ParameterId::zeta]) + num::lift<N>(pr.parameters[ParameterId::tau]) * x[vi(Var::v)]
+                  : x[vi(Var::z)];
+  const State<N> now{x[vi(Var::v)], z, v_leader};
   const N vl1 = leader_next(pr.leader, v_leader, e, x[vi(Var::v_leader_next)], b.leader_conditions);
   const Update<N> u1 = evaluate(pr.model, p, now, e, x[vi(Var::dawdle)]);
   b.t = Transition<N>{now, e, u1.v_next, vl1};
@@ -109,18 +126,59 @@ Built<N> build(const CertifyProblem& pr, const Params<N>& p, const std::vector<N
   return b;
 }
 
+template <class N> Condition<N> template_condition(const Template& t, const Params<N>& p, const State<N>& s) {
+  const N c = principle_detail::clearance(p, s);
+  switch (t.kind) {
+    case Template::time_gap: return {c, p.tau * s.v};
+    case Template::stopping_distance: return {c, principle_detail::stopping_distance(p, s.v)};
+    case Template::braking_envelope: return {c, num::square(s.v) / (N(2) * num::lift<N>(t.b))};
+  }
+  return {c, c};
+}
+
+// The obligations of a problem: its principle's, or its question's.
+template <class N>
+std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const Params<N>& p, const Built<N>& b) {
+  if (pr.question == Question::principle) return obligations(pr.principle, p, b.t, pr.options);
+  std::vector<Obligation<N>> out;
+  const State<N> at = pr.question == Question::initial ? b.t.now : b.t.next_state();
+  for (PrincipleId id : pr.premises)
+    if (auto c = premise_condition(id, p, at)) out.push_back({principle_info(id).name, principle_info(id).premise_form, {}, false, *c});
+  static const char* template_names[] = {"template-1", "template-2", "template-3", "template-4"};
+  if (pr.templates.size() > 4) throw std::invalid_argument("at most 4 templates");
+  for (std::size_t i = 0; i < pr.templates.size(); ++i)
+    out.push_back({template_names[i], "the invariant's template", {}, false, template_condition(pr.templates[i], p, at)});
+  if (pr.question == Question::invariance) {
+    const Box& d = pr.domain;
+    auto bound = [&](const char* name, const char* formula, const N& value, Var x, bool upper) {
+      const N edge = num::lift<N>(upper ? d[vi(x)].hi : d[vi(x)].lo);
+      out.push_back({name, formula, {}, false, upper ? Condition<N>{edge, value} : Condition<N>{value, edge}});
+    };
+    bound("stays-v-min", "v(t+e) >= the domain's least v", at.v, Var::v, false);
+    bound("stays-v-max", "v(t+e) <= the domain's largest v", at.v, Var::v, true);
+    if (!pr.equilibrium_line) {
+      bound("stays-z-min", "z(t+e) >= the domain's least z", at.z, Var::z, false);
+      bound("stays-z-max", "z(t+e) <= the domain's largest z", at.z, Var::z, true);
+    }
+  }
+  return out;
+}
+
 template <class N> std::vector<Condition<N>> premise_conditions(const CertifyProblem& pr, const Params<N>& p,
                                                                 const Built<N>& b, const Obligation<N>& o) {
   std::vector<Condition<N>> out;
+  if (pr.question == Question::initial) return o.premises;  // the premises are what is checked
   for (PrincipleId id : pr.premises)
     if (auto c = premise_condition(id, p, b.t.now)) out.push_back(*c);
   for (const auto& c : o.premises) out.push_back(c);
   for (const auto& c : b.leader_conditions) out.push_back(c);
+  if (pr.question != Question::initial)
+    for (const Template& t : pr.templates) out.push_back(template_condition(t, p, b.t.now));
   return out;
 }
 
 std::size_t obligation_index(const CertifyProblem& pr, const std::string& name) {
-  const auto names = obligation_names(pr.principle);
+  const auto names = obligation_names(pr);
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == name) return i;
   throw std::invalid_argument("principle " + std::string(principle_info(pr.principle).name) +
@@ -144,7 +202,7 @@ PointCheck check_point_at(const CertifyProblem& pr, const Params<RationalInterva
       in_domain = Tri(false);
   c.in_domain = in_domain;
   const Built<RationalInterval> b = build(pr, p, x);
-  const auto obs = obligations(pr.principle, p, b.t, pr.options);
+  const auto obs = problem_obligations(pr, p, b);
   const Obligation<RationalInterval>& o = obs.at(k);
   Tri premises(true);
   for (const auto& cond : premise_conditions(pr, p, b, o)) premises = premises & cond.holds();
@@ -209,7 +267,7 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
   std::vector<Expr> x;
   for (int i = 0; i < var_count; ++i) x.push_back(Expr::variable(i));
   const Built<Expr> b = build(pr, p, x);
-  const auto obs = obligations(pr.principle, p, b.t, pr.options);
+  const auto obs = problem_obligations(pr, p, b);
   const Obligation<Expr>& o = obs.at(k);
   c.name = o.name;
   c.formula = o.formula;
@@ -393,7 +451,9 @@ class BoxProcessor {
       const double w = to_nearest_double(box[i].hi - box[i].lo);
       const double w0 = to_nearest_double(initial_[i].hi - initial_[i].lo);
       double score = w0 > 0 ? w / w0 : w;
-      if (have_smear) score = smear[static_cast<std::size_t>(i)] + 1e-12 * score;
+      // The margin's derivatives say where to split, unless the premises
+      // are what is undecided: then the widest scaled side.
+      if (have_smear && certainly(premises)) score = smear[static_cast<std::size_t>(i)] + 1e-12 * score;
       if (score > best_score) best_score = score, best = i;
     }
     if (best < 0) {
@@ -692,7 +752,7 @@ std::vector<std::string> obligation_names(PrincipleId id) {
 
 std::vector<SymbolicObligation> symbolic_obligations(const CertifyProblem& problem) {
   std::vector<SymbolicObligation> out;
-  const std::size_t count = obligation_names(problem.principle).size();
+  const std::size_t count = obligation_names(problem).size();
   for (std::size_t k = 0; k < count; ++k) {
     SymbolicObligation o;
     o.box = problem.domain;
@@ -704,6 +764,19 @@ std::vector<SymbolicObligation> symbolic_obligations(const CertifyProblem& probl
     out.push_back(std::move(o));
   }
   return out;
+}
+
+std::vector<std::string> obligation_names(const CertifyProblem& problem) {
+  if (problem.question == Question::principle) return obligation_names(problem.principle);
+  sym::Program program;
+  sym::ScopedProgram scope(program);
+  using sym::Expr;
+  const Params<Expr> p = lift_params<Expr>(problem.parameters);
+  std::vector<Expr> x;
+  for (int i = 0; i < var_count; ++i) x.push_back(Expr::variable(i));
+  std::vector<std::string> names;
+  for (const auto& o : problem_obligations(problem, p, build(problem, p, x))) names.emplace_back(o.name);
+  return names;
 }
 
 PointCheck check_point(const CertifyProblem& problem, const std::string& obligation, const Point& point) {
@@ -721,7 +794,7 @@ CertifyResult certify(const CertifyProblem& problem, const CertifyBudget& budget
   const auto start = Clock::now();
   const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
                                     std::chrono::duration<double>(budget.time_limit > 0 ? budget.time_limit : 0));
-  const std::size_t count = obligation_names(problem.principle).size();
+  const std::size_t count = obligation_names(problem).size();
   // A violation of any obligation decides the principle, so the
   // obligations take turns on doubling budgets (256 boxes, 512, ... up to
   // the whole budget), resuming where they stopped, until one is violated.

@@ -122,17 +122,98 @@ json counterexample_to_json(const CertifyProblem& p, const Counterexample& cx) {
   return out;
 }
 
-Verdict overall_verdict(const std::vector<CertifyResult>& results) {
+Verdict overall_verdict(const std::vector<CertifyResult>& results, const std::vector<AllTimeReport>& all_time) {
+  std::vector<Verdict> all;
+  for (const auto& r : results) all.push_back(r.verdict);
+  for (const auto& a : all_time) all.push_back(a.result.verdict);
   Verdict v = Verdict::certified;
-  for (const auto& r : results) {
-    if (r.verdict == Verdict::violated) return Verdict::violated;
-    if (r.verdict == Verdict::inconclusive) v = Verdict::inconclusive;
+  for (Verdict x : all) {
+    if (x == Verdict::violated) return Verdict::violated;
+    if (x == Verdict::inconclusive) v = Verdict::inconclusive;
   }
   return v;
 }
 
+namespace {
+json bounds_json(const Bounds& b) { return {{"lower", b.lo}, {"upper", b.hi}}; }
+
+json all_time_to_json(const AllTimeReport& a) {
+  const AllTimeResult& r = a.result;
+  json out = {{"verdict", to_string(r.verdict)},
+              {"method", r.method},
+              {"notes", r.notes},
+              {"stats", {{"traces", r.traces}, {"steps", r.steps}, {"boxes", r.boxes}, {"seconds", r.seconds}}}};
+  if (r.verdict == Verdict::certified) {
+    json templates = json::array();
+    for (const auto& t : r.templates) templates.push_back(to_string(t));
+    out["invariant"] = {{"premises", names(r.invariant_premises)}, {"templates", templates}};
+  }
+  if (r.violation) {
+    const TraceViolation& v = *r.violation;
+    json initial = {{"v", {{"exact", to_exact_string(v.v0)}, {"decimal", decimal(v.v0)}}},
+                    {"z", {{"exact", to_exact_string(v.z0)}, {"decimal", decimal(v.z0)}}}};
+    if (v.setup.leader.kind != LeaderKind::stationary)
+      initial["v_leader"] = {{"exact", to_exact_string(v.v_leader0)}, {"decimal", decimal(v.v_leader0)}};
+    json leader = {{"type", to_string(v.setup.leader.kind)}};
+    if (v.setup.leader.kind != LeaderKind::stationary) leader["speed"] = to_exact_string(v.setup.leader.speed);
+    if (v.setup.leader.kind == LeaderKind::braking) leader["decel"] = to_exact_string(v.setup.leader.decel);
+    json violation = {{"initial_state", initial},
+                      {"step", v.step},
+                      {"time", {{"exact", to_exact_string(v.time)}, {"decimal", decimal(v.time)}}},
+                      {"obligation", v.obligation},
+                      {"formula", v.formula},
+                      {"state", {{"v", bounds_json(v.v)}, {"z", bounds_json(v.z)}, {"v_leader", bounds_json(v.v_leader)}}},
+                      {"replay", {{"dt", to_exact_string(v.setup.dt)},
+                                  {"T", to_exact_string(v.setup.duration)},
+                                  {"v0", to_exact_string(v.setup.v0)},
+                                  {"z0", to_exact_string(v.setup.z0)},
+                                  {"leader", leader}}}};
+    if (v.obligation != "defined") {
+      violation["lhs"] = bounds_json(v.lhs);
+      violation["rhs"] = bounds_json(v.rhs);
+    }
+    if (!a.trace_csv.empty()) violation["trace_csv"] = a.trace_csv;
+    out["violation"] = violation;
+  }
+  if (a.metrics) out["metrics"] = summary_to_json(*a.metrics);
+  return out;
+}
+}  // namespace
+
+std::string all_time_table(const std::vector<CertifyProblem>& problems, const std::vector<AllTimeReport>& all_time) {
+  std::ostringstream out;
+  out << std::left << std::setw(24) << "principle" << std::setw(14) << "for all time" << std::setw(21) << "method"
+      << std::right << std::setw(9) << "time" << "  detail\n";
+  for (std::size_t i = 0; i < problems.size() && i < all_time.size(); ++i) {
+    const AllTimeResult& r = all_time[i].result;
+    std::ostringstream time;
+    time << std::fixed << std::setprecision(3) << r.seconds << " s";
+    std::string detail;
+    if (r.violation) {
+      const TraceViolation& v = *r.violation;
+      detail = "from v = " + short_text(v.v0) + " m/s, z = " + short_text(v.z0) + " m: at t = " + short_text(v.time) +
+               " s (step " + std::to_string(v.step) + ") " + v.formula + " fails";
+      if (v.obligation != "defined") {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, ": lhs %.6g, rhs %.6g", v.lhs.mid(), v.rhs.mid());
+        detail += buf;
+      }
+    } else if (r.verdict == Verdict::certified) {
+      detail = "invariant: domain";
+      for (PrincipleId id : r.invariant_premises) detail += std::string(" & ") + principle_info(id).premise_form;
+      for (const auto& t : r.templates) detail += " & " + to_string(t);
+    } else if (!r.notes.empty()) {
+      detail = r.notes.back();
+    }
+    out << std::left << std::setw(24) << principle_info(problems[i].principle).name << std::setw(14)
+        << to_string(r.verdict) << std::setw(21) << (r.method.empty() ? "-" : r.method) << std::right << std::setw(9)
+        << time.str() << "  " << detail << "\n";
+  }
+  return out.str();
+}
+
 json certify_report(const Spec& spec, const CertifyBudget& budget, const std::vector<CertifyProblem>& problems,
-                    const std::vector<CertifyResult>& results) {
+                    const std::vector<CertifyResult>& results, const std::vector<AllTimeReport>& all_time) {
   json principles = json::array();
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const CertifyProblem& p = problems[i];
@@ -161,9 +242,10 @@ json certify_report(const Spec& spec, const CertifyBudget& budget, const std::ve
                   {"domain", box_to_json(p, p.domain)},
                   {"one_step", one_step}};
     if (p.principle == PrincipleId::maximum_speed) entry["constraints"] = names(p.options.maximum_speed_constraints);
+    if (i < all_time.size()) entry["all_time"] = all_time_to_json(all_time[i]);
     principles.push_back(entry);
   }
-  const Verdict v = overall_verdict(results);
+  const Verdict v = overall_verdict(results, all_time);
   const int exit_code = v == Verdict::certified ? 0 : v == Verdict::violated ? 1 : 3;
   return {{"tool", {{"name", "cfcert"}, {"version", CFCERT_VERSION}}},
           {"spec", spec_to_json(spec)},

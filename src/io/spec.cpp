@@ -261,6 +261,41 @@ void parse_budget(const ExactJson& doc, const json& node, Spec& spec) {
   }
 }
 
+void parse_initial(const ExactJson& doc, const json& node, Spec& spec) {
+  require_object(doc, node, "/initial");
+  if (!node.contains("type"))
+    throw InputError(doc.source, "/initial/type", "an initial-set type", "nothing (the key is missing)");
+  const std::string type = require_string(doc, node["type"], "/initial/type");
+  InitialSet init;
+  if (type == "box") {
+    init.kind = InitialKind::box;
+    reject_unknown_keys(doc, node, "/initial", {"type", "v", "z", "v_leader"});
+  } else if (type == "equilibrium") {
+    init.kind = InitialKind::equilibrium;
+    reject_unknown_keys(doc, node, "/initial", {"type", "v", "v_leader"});
+  } else if (type == "premises") {
+    init.kind = InitialKind::premises;
+    reject_unknown_keys(doc, node, "/initial", {"type"});
+  } else {
+    throw InputError(doc.source, "/initial/type", "one of \"box\", \"equilibrium\", \"premises\"", "\"" + type + "\"");
+  }
+  auto range = [&](const char* key, Range& out, bool required) {
+    const std::string path = std::string("/initial/") + key;
+    if (!node.contains(key)) {
+      if (required) throw InputError(doc.source, path, "a number or {\"min\", \"max\"}", "nothing (the key is missing)");
+      return;
+    }
+    const RationalRange r = parse_range(doc, node[key], path);
+    out = {r.lo, r.hi};
+  };
+  if (init.kind != InitialKind::premises) {
+    range("v", init.v, true);
+    if (init.kind == InitialKind::box) range("z", init.z, true);
+    range("v_leader", init.v_leader, false);
+  }
+  spec.initial = init;
+}
+
 }  // namespace
 
 std::vector<PrincipleId> default_premises(PrincipleId id) {
@@ -351,7 +386,7 @@ Spec parse_spec(const ExactJson& doc) {
   spec.source = doc.source;
   const json& root = require_object(doc, doc.value, "");
   reject_unknown_keys(doc, root, "", {"description", "model", "parameters", "dt", "leader", "simulation",
-                                      "domain", "principles", "budget"});
+                                      "domain", "principles", "budget", "initial", "horizon"});
   if (!root.contains("model")) throw InputError(doc.source, "/model", "a model name", "nothing (the key is missing)");
   spec.model = parse_model_name(doc.source, "/model", require_string(doc, root["model"], "/model")).id;
   if (root.contains("description"))
@@ -415,6 +450,13 @@ Spec parse_spec(const ExactJson& doc) {
   if (root.contains("domain")) parse_domain(doc, root["domain"], spec);
   if (root.contains("principles")) parse_principles(doc, root["principles"], spec);
   if (root.contains("budget")) parse_budget(doc, root["budget"], spec);
+  if (root.contains("initial")) parse_initial(doc, root["initial"], spec);
+  if (root.contains("horizon")) {
+    const Rational h = exact_number(doc, root["horizon"], "/horizon");
+    if (!(Rational(0) < h) || Rational(100000) < h)
+      throw InputError(doc.source, "/horizon", "a number of seconds in (0, 100000]", to_exact_string(h));
+    spec.horizon = h;
+  }
 
   if (root.contains("simulation")) {
     const json& sim = require_object(doc, root["simulation"], "/simulation");
@@ -526,6 +568,20 @@ json spec_to_json(const Spec& spec) {
     }
     out["domain"] = domain;
   }
+  if (spec.initial) {
+    json init = {{"type", to_string(spec.initial->kind)}};
+    auto range = [](const Range& r) -> json {
+      if (r.lo == r.hi) return to_exact_string(r.lo);
+      return {{"min", to_exact_string(r.lo)}, {"max", to_exact_string(r.hi)}};
+    };
+    if (spec.initial->kind != InitialKind::premises) {
+      init["v"] = range(spec.initial->v);
+      if (spec.initial->kind == InitialKind::box) init["z"] = range(spec.initial->z);
+      if (spec.leader.kind != LeaderKind::stationary) init["v_leader"] = range(spec.initial->v_leader);
+    }
+    out["initial"] = init;
+  }
+  if (spec.horizon) out["horizon"] = to_exact_string(*spec.horizon);
   if (!spec.principles.empty()) {
     json principles = json::object();
     for (const auto& sel : spec.principles) {

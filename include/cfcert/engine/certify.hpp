@@ -60,7 +60,28 @@ struct Range {
 using Box = std::array<Range, var_count>;
 using Point = std::array<Rational, var_count>;
 
+// A set-shaping condition on the clearance c = z - zeta + v_L^2/(2 beta)
+// (m) at a state, for invariant sets (docs/all-time.md):
+//   time_gap           c >= tau v
+//   stopping_distance  c >= v tau' + v^2 / (2 beta)
+//   braking_envelope   c >= v^2 / (2 b)
+struct Template {
+  enum Kind { time_gap, stopping_distance, braking_envelope } kind = time_gap;
+  Rational b{1};  // braking_envelope's deceleration, m/s^2
+};
+std::string to_string(const Template& t);
+
+// What the engine proves over the domain:
+//   principle:  the principle's obligations after one step;
+//   invariance: every premise and template holds again after one step,
+//               and the state stays in the domain;
+//   initial:    every premise and template holds at the state itself.
+enum class Question { principle, invariance, initial };
+
 struct CertifyProblem {
+  Question question = Question::principle;
+  std::vector<Template> templates;  // extra premises (and, for invariance, conclusions)
+  bool equilibrium_line = false;    // z = zeta + tau v (z not free)
   ModelId model = ModelId::newell;
   ParameterSet parameters;
   PrincipleId principle = PrincipleId::comfort_jam_spacing;
@@ -149,6 +170,8 @@ std::vector<SymbolicObligation> symbolic_obligations(const CertifyProblem& probl
 
 // Names of a principle's obligations.
 std::vector<std::string> obligation_names(PrincipleId id);
+// Names of a problem's obligations (its principle's, or its question's).
+std::vector<std::string> obligation_names(const CertifyProblem& problem);
 
 // The shortest rational in [lo + w/4, hi - w/4] (w = hi - lo): a split
 // point that keeps reported numbers short.

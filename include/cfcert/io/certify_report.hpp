@@ -19,14 +19,28 @@ nlohmann::json value_to_json(const RationalInterval& x);
 // Everything needed to replay a violation without the spec.
 nlohmann::json counterexample_to_json(const CertifyProblem& problem, const Counterexample& cx);
 
+// A for-all-time verdict with the figures of its trace, if any.
+struct AllTimeReport {
+  AllTimeResult result;
+  std::optional<SimulationSummary> metrics;  // of the violating trace, run on
+  std::string trace_csv;                     // where its trace was written ("" if not)
+};
+
 // The full report: tool, spec as read, budget, overall verdict and exit
-// code, and one entry per principle with its "one_step" result.
+// code, and one entry per principle with its "one_step" result and, when
+// the spec has an initial set, its "all_time" result.
 nlohmann::json certify_report(const Spec& spec, const CertifyBudget& budget,
                               const std::vector<CertifyProblem>& problems,
-                              const std::vector<CertifyResult>& results);
+                              const std::vector<CertifyResult>& results,
+                              const std::vector<AllTimeReport>& all_time = {});
 
-// Overall verdict: violated if any, else inconclusive if any, else certified.
-Verdict overall_verdict(const std::vector<CertifyResult>& results);
+// Overall verdict: violated if any, else inconclusive if any, else certified
+// (over the one-step and the for-all-time verdicts).
+Verdict overall_verdict(const std::vector<CertifyResult>& results, const std::vector<AllTimeReport>& all_time = {});
+
+// The for-all-time table: principle, verdict, method, and the violation or
+// the invariant in one line.
+std::string all_time_table(const std::vector<CertifyProblem>& problems, const std::vector<AllTimeReport>& all_time);
 
 // The verdict table (one line per principle, counterexample in one line).
 std::string verdict_table(const std::vector<CertifyProblem>& problems, const std::vector<CertifyResult>& results);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cfcert/engine/all_time.hpp"
 #include "cfcert/engine/certify.hpp"
 #include "cfcert/engine/simulate.hpp"
 #include "cfcert/io/json_exact.hpp"
@@ -41,6 +42,10 @@ struct Spec {
   std::map<Var, RationalRange> domain;        // ranges the spec gave
   std::vector<PrincipleSelection> principles;  // empty: every principle, defaults
   CertifyBudget budget;
+  // For-all-time settings (docs/all-time.md): with an initial set, certify
+  // also answers for all time.
+  std::optional<InitialSet> initial;
+  std::optional<Rational> horizon;  // s of simulated time per trace
 };
 
 // Settings that --set accepts besides parameters, one table (name, unit,

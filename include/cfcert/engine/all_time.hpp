@@ -1,0 +1,74 @@
+#pragma once
+// For-all-time verdicts (docs/all-time.md): from every state of an initial
+// set, does the follower keep a principle at every step?
+//
+//  - certified by an inductive invariant: a set I (the domain, the
+//    principle's premises, and optionally a template on the clearance)
+//    that contains the initial set, keeps its own conditions and the
+//    domain's bounds after one step, and on which the principle holds one
+//    step ahead; each of these is a one-step question for the
+//    branch-and-bound engine (engine/certify.hpp), so I is proved over all
+//    of it, soundly;
+//  - violated by a trace: a concrete initial state of the set whose
+//    trajectory, enclosed step by step in outward-rounded intervals (a
+//    rigorous enclosure of the exact trajectory), certainly violates the
+//    principle at some step;
+//  - inconclusive otherwise, with what was tried.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cfcert/engine/certify.hpp"
+#include "cfcert/engine/simulate.hpp"
+
+namespace cfcert {
+
+enum class InitialKind {
+  box,          // v, z (and v_leader) ranges
+  equilibrium,  // z = zeta + tau v, v in a range
+  premises,     // every state of the domain where the principle's premises hold
+};
+const char* to_string(InitialKind k);
+
+struct InitialSet {
+  InitialKind kind = InitialKind::premises;
+  Range v{Rational(0), Rational(0)}, z{Rational(0), Rational(0)}, v_leader{Rational(0), Rational(0)};
+};
+
+struct AllTimeOptions {
+  Rational horizon{300};            // s of simulated time per trace
+  std::uint64_t max_steps = 2'000'000;  // per trace
+  unsigned grid = 5;                // initial states per side of the initial set
+};
+
+// The first certain violation on a trace.
+struct TraceViolation {
+  Rational v0, z0, v_leader0;  // the exact initial state
+  std::uint64_t step = 0;      // the transition step -> step + 1
+  Rational time{0};            // s, = step * e
+  std::string obligation, formula;
+  Bounds v, z, v_leader;       // the state at the step
+  Bounds lhs, rhs;             // both sides of the failed inequality (empty for well-defined)
+  SimulationSetup setup;       // the run that reproduces it (cfcert simulate)
+};
+
+struct AllTimeResult {
+  Verdict verdict = Verdict::inconclusive;
+  std::string method;                 // "inductive invariant" or "trace"; empty when inconclusive
+  std::vector<Template> templates;    // of the invariant
+  std::vector<PrincipleId> invariant_premises;
+  std::optional<TraceViolation> violation;
+  std::vector<std::string> notes;     // what was tried, when inconclusive
+  std::uint64_t traces = 0, steps = 0;  // simulated
+  std::uint64_t boxes = 0;             // of the one-step questions
+  double seconds = 0;
+};
+
+// problem: the one-step problem of the principle (its premises, domain,
+// leader). script: the leader of the traces (for a bounded leader class,
+// one that brakes at max_decel to a stop). Throws std::invalid_argument if
+// the initial set does not lie in the domain.
+AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& initial, const LeaderScript& script,
+                               const AllTimeOptions& options = {}, const CertifyBudget& budget = {});
+
+}  // namespace cfcert

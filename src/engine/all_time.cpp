@@ -1,0 +1,302 @@
+#include "cfcert/engine/all_time.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace cfcert {
+
+const char* to_string(InitialKind k) {
+  switch (k) {
+    case InitialKind::box: return "box";
+    case InitialKind::equilibrium: return "equilibrium";
+    case InitialKind::premises: return "premises";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int vi(Var x) { return static_cast<int>(x); }
+
+bool within(const Range& inner, const Range& outer) { return !(inner.lo < outer.lo) && !(outer.hi < inner.hi); }
+
+Bounds bounds_of(const Interval& x) { return {x.inf(), x.sup()}; }
+Bounds bounds_of(const RationalInterval& x);
+
+// n evenly spaced values of a range, ends included, without repeats.
+std::vector<Rational> grid(const Range& r, unsigned n) {
+  std::vector<Rational> out;
+  if (r.lo == r.hi || n < 2) return {r.lo};
+  for (unsigned i = 0; i < n; ++i) {
+    const Rational q = r.lo + (r.hi - r.lo) * Rational(static_cast<int>(i), static_cast<int>(n - 1));
+    if (out.empty() || out.back() != q) out.push_back(q);
+  }
+  return out;
+}
+
+struct Start {
+  Rational v, z, v_leader;
+};
+
+std::vector<Start> starts(const CertifyProblem& pr, const InitialSet& init, unsigned n) {
+  std::vector<Start> out;
+  const ParameterSet& ps = pr.parameters;
+  const Range vl = init.kind == InitialKind::premises ? pr.domain[vi(Var::v_leader)] : init.v_leader;
+  if (init.kind == InitialKind::equilibrium) {
+    std::vector<Rational> vs = grid(init.v, n);
+    std::reverse(vs.begin(), vs.end());  // fastest first
+    for (const Rational& v : vs)
+      for (const Rational& l : grid(vl, 2)) out.push_back({v, ps[ParameterId::zeta] + ps[ParameterId::tau] * v, l});
+    return out;
+  }
+  const Range v = init.kind == InitialKind::box ? init.v : pr.domain[vi(Var::v)];
+  const Range z = init.kind == InitialKind::box ? init.z : pr.domain[vi(Var::z)];
+  const Params<RationalInterval> p = lift_params<RationalInterval>(ps);
+  // From the far end first: long approaches are where all-time failures hide.
+  std::vector<Rational> vs = grid(v, n), zs = grid(z, n);
+  std::reverse(vs.begin(), vs.end());
+  std::reverse(zs.begin(), zs.end());
+  for (const Rational& a : vs)
+    for (const Rational& b : zs)
+      for (const Rational& l : grid(vl, 2)) {
+        if (init.kind == InitialKind::premises) {
+          const State<RationalInterval> s{RationalInterval(a), RationalInterval(b), RationalInterval(l)};
+          bool ok = true;
+          for (PrincipleId id : pr.premises) ok = ok && certainly(state_satisfies(id, p, s));
+          if (!ok) continue;
+        }
+        out.push_back({a, b, l});
+      }
+  return out;
+}
+
+// The leader's speed after step k (k >= 0) of a script starting at v0.
+template <class N> N leader_speed(const LeaderScript& script, const Rational& v0, std::uint64_t k, const Rational& e) {
+  switch (script.kind) {
+    case LeaderKind::stationary: return N(0);
+    case LeaderKind::constant: return num::lift<N>(v0);
+    case LeaderKind::braking:
+    case LeaderKind::bounded: {
+      const Rational v = v0 - Rational(static_cast<long>(k + 1)) * e * script.decel;
+      return num::lift<N>(v < Rational(0) ? Rational(0) : v);
+    }
+  }
+  return N(0);
+}
+
+Bounds bounds_of(const RationalInterval& x) { return {num::lower(x), num::upper(x)}; }
+
+// Exact runs keep their numbers short: beyond 1024 bits each end is rounded
+// outward to 192 significant bits, so the enclosure stays rigorous.
+Interval keep_short(const Interval& x) { return x; }
+RationalInterval keep_short(const RationalInterval& x) { return x.bounded(1024, 192); }
+
+bool same(const Interval& a, const Interval& b) { return a.inf() == b.inf() && a.sup() == b.sup(); }
+bool same(const RationalInterval& a, const RationalInterval& b) {
+  return a.lower() == b.lower() && a.upper() == b.upper();
+}
+
+enum class TraceEnd { violated, clean, lost };
+
+struct TraceOutcome {
+  TraceEnd end = TraceEnd::clean;
+  std::optional<TraceViolation> violation;
+  std::uint64_t steps = 0;
+};
+
+// One trajectory, enclosed in N (Interval, or RationalInterval when the
+// interval enclosure grows too wide to decide): the first step whose
+// transition certainly violates an obligation. Ends "lost" when the
+// enclosure can no longer be continued soundly (the model possibly
+// undefined on it).
+template <class N>
+TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Rational& e_exact,
+                       const LeaderScript& script, const AllTimeOptions& options, const Rational& dawdle) {
+  TraceOutcome out;
+  const Params<N> p = lift_params<N>(pr.parameters);
+  const N e = num::lift<N>(e_exact), eta = num::lift<N>(dawdle);
+  State<N> s{num::lift<N>(start.v), num::lift<N>(start.z),
+             script.kind == LeaderKind::stationary ? N(0) : num::lift<N>(start.v_leader)};
+  const std::uint64_t limit = std::min<std::uint64_t>(
+      options.max_steps, static_cast<std::uint64_t>(floor_to_long(options.horizon / e_exact)));
+  const bool two = is_two_step(pr.principle);
+  for (std::uint64_t k = 0; k < limit; ++k) {
+    const Update<N> u = evaluate(pr.model, p, s, e, eta);
+    auto violation = [&](const std::string& name, const std::string& formula, Bounds lhs, Bounds rhs) {
+      TraceViolation v;
+      v.v0 = start.v, v.z0 = start.z, v.v_leader0 = start.v_leader;
+      v.step = k;
+      v.time = Rational(static_cast<long>(k)) * e_exact;
+      v.obligation = name, v.formula = formula;
+      v.v = bounds_of(s.v), v.z = bounds_of(s.z), v.v_leader = bounds_of(s.v_leader);
+      v.lhs = lhs, v.rhs = rhs;
+      v.setup.model = pr.model;
+      v.setup.parameters = pr.parameters;
+      v.setup.dt = e_exact;
+      v.setup.duration = Rational(static_cast<long>(k + (two ? 2 : 1))) * e_exact;
+      v.setup.v0 = start.v, v.setup.z0 = start.z;
+      v.setup.leader = script;
+      v.setup.leader.speed = start.v_leader;
+      if (v.setup.leader.kind == LeaderKind::bounded) v.setup.leader.kind = LeaderKind::braking;
+      v.setup.dawdle = dawdle;
+      out.end = TraceEnd::violated;
+      out.violation = v;
+    };
+    out.steps = k + 1;
+    if (pr.principle == PrincipleId::well_defined && certainly_not(u.defined)) {
+      violation("defined", std::string("the update is defined (") + to_string(u.issue) + ")", {}, {});
+      return out;
+    }
+    if (!certainly(u.defined)) {
+      out.end = TraceEnd::lost;
+      return out;
+    }
+    const N vl_next = leader_speed<N>(script, start.v_leader, k, e_exact);
+    Transition<N> t{s, e, u.v_next, vl_next};
+    if (two) {
+      const Update<N> u2 = evaluate(pr.model, p, t.next_state(), e, eta);
+      if (!certainly(u2.defined)) {
+        out.end = TraceEnd::lost;
+        return out;
+      }
+      t.v_next2 = u2.v_next;
+      t.v_leader_next2 = leader_speed<N>(script, start.v_leader, k + 1, e_exact);
+    }
+    for (const auto& o : obligations(pr.principle, p, t, pr.options)) {
+      if (o.definedness) continue;
+      Tri premises(true);
+      for (const auto& c : o.premises) premises = premises & c.holds();
+      if (certainly(premises) && certainly_not(o.conclusion.holds())) {
+        violation(o.name, o.formula, bounds_of(o.conclusion.lhs), bounds_of(o.conclusion.rhs));
+        return out;
+      }
+    }
+    State<N> next = t.next_state();
+    next.v = keep_short(next.v);
+    next.z = keep_short(next.z);
+    const bool fixed = same(next.v, s.v) && same(next.z, s.z) && same(next.v_leader, s.v_leader);
+    s = next;
+    if (fixed) break;  // at rest for good: nothing changes any more
+  }
+  return out;
+}
+
+}  // namespace
+
+AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& initial, const LeaderScript& script,
+                               const AllTimeOptions& options, const CertifyBudget& budget) {
+  const auto t0 = Clock::now();
+  AllTimeResult out;
+  if (initial.kind == InitialKind::box &&
+      (!within(initial.v, problem.domain[vi(Var::v)]) || !within(initial.z, problem.domain[vi(Var::z)])))
+    throw std::invalid_argument("the initial box does not lie in the domain");
+  if (initial.kind == InitialKind::equilibrium) {
+    const Rational zeta = problem.parameters[ParameterId::zeta], tau = problem.parameters[ParameterId::tau];
+    const Range z{zeta + tau * initial.v.lo, zeta + tau * initial.v.hi};
+    if (!within(initial.v, problem.domain[vi(Var::v)]) || !within(z, problem.domain[vi(Var::z)]))
+      throw std::invalid_argument("the initial equilibrium states do not lie in the domain");
+  }
+
+  // 1. An inductive invariant: the premises, then with each template.
+  std::vector<std::vector<Template>> candidates = {{}};
+  if (initial.kind != InitialKind::premises) {
+    candidates.push_back({Template{Template::time_gap, Rational(0)}});
+    candidates.push_back({Template{Template::stopping_distance, Rational(0)}});
+    candidates.push_back({Template{Template::braking_envelope, problem.parameters[ParameterId::beta]}});
+  }
+  // Failing questions fail fast (a counterexample), so a capped budget
+  // keeps an undecidable one from delaying the trace search.
+  CertifyBudget capped = budget;
+  capped.max_boxes = std::min<std::uint64_t>(budget.max_boxes, 20000);
+  if (capped.time_limit <= 0 || capped.time_limit > 5) capped.time_limit = 5;
+  for (const auto& templates : candidates) {
+    std::string failure;
+    auto certified = [&](CertifyProblem q) {
+      q.templates = templates;
+      const CertifyResult r = certify(q, capped);
+      out.boxes += r.stats.boxes;
+      if (r.counterexample) {
+        const Counterexample& cx = *r.counterexample;
+        const Rational z = q.equilibrium_line ? q.parameters[ParameterId::zeta] +
+                                                    q.parameters[ParameterId::tau] * cx.point[vi(Var::v)]
+                                              : cx.point[vi(Var::z)];
+        failure = ": " + cx.obligation + " fails at v = " + to_exact_string(cx.point[vi(Var::v)]) +
+                  ", z = " + to_exact_string(z);
+      } else if (r.verdict == Verdict::inconclusive) {
+        failure = ": undecided within the budget";
+      }
+      return r.verdict == Verdict::certified;
+    };
+    std::string why;
+    bool holds = true;
+    if (initial.kind != InitialKind::premises) {
+      CertifyProblem ini = problem;
+      ini.question = Question::initial;
+      ini.domain[vi(Var::v)] = initial.v;
+      ini.domain[vi(Var::z)] = initial.z;
+      if (problem.leader.kind != LeaderClass::stationary) ini.domain[vi(Var::v_leader)] = initial.v_leader;
+      ini.equilibrium_line = initial.kind == InitialKind::equilibrium;
+      holds = certified(ini);
+      if (!holds) why = "the initial set is not inside it";
+    }
+    if (holds) {
+      CertifyProblem inv = problem;
+      inv.question = Question::invariance;
+      holds = certified(inv);
+      if (!holds) why = "it is not inductive";
+    }
+    if (holds) {
+      holds = certified(problem);
+      if (!holds) why = "the principle does not hold one step ahead on it";
+    }
+    std::string name = "premises";
+    for (const auto& t : templates) name += " and " + to_string(t);
+    if (holds) {
+      out.verdict = Verdict::certified;
+      out.method = "inductive invariant";
+      out.templates = templates;
+      out.invariant_premises = problem.premises;
+      out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      return out;
+    }
+    out.notes.push_back("invariant (" + name + "): " + why + failure);
+  }
+
+  // 2. A trace that violates it.
+  const Range e = problem.domain[vi(Var::e)];
+  std::vector<Rational> steps;
+  if (Rational(0) < e.hi) steps.push_back(e.hi);
+  if (Rational(0) < e.lo && e.lo != e.hi) steps.push_back(e.lo);
+  LeaderScript leader = script;
+  if (problem.leader.kind == LeaderClass::bounded) {
+    leader.kind = LeaderKind::braking;
+    leader.decel = problem.leader.max_decel ? *problem.leader.max_decel : Rational(1000);
+  }
+  const Rational dawdle(0);
+  for (const Rational& step : steps) {
+    for (const Start& s : starts(problem, initial, options.grid)) {
+      TraceOutcome t = run_trace<Interval>(problem, s, step, leader, options, dawdle);
+      ++out.traces;
+      out.steps += t.steps;
+      if (t.end == TraceEnd::lost) {  // the interval enclosure grew too wide: run it exactly
+        t = run_trace<RationalInterval>(problem, s, step, leader, options, dawdle);
+        out.steps += t.steps;
+        if (t.end == TraceEnd::lost) out.notes.push_back("a trace left the model's domain undecided");
+      }
+      if (t.violation) {
+        out.verdict = Verdict::violated;
+        out.method = "trace";
+        out.violation = t.violation;
+        out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        return out;
+      }
+    }
+  }
+  out.notes.push_back("no violation on " + std::to_string(out.traces) + " traces from the initial set");
+  out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace cfcert

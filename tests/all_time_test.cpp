@@ -1,0 +1,116 @@
+// For-all-time verdicts: the paper's Section 3.3 and Figures 5-7 behind a
+// stationary leader, checked against independent simulation.
+#include <doctest/doctest.h>
+
+#include <random>
+#include <string>
+
+#include "cfcert/engine/all_time.hpp"
+#include "cfcert/io/spec.hpp"
+
+using namespace cfcert;
+
+namespace {
+std::string spec_path(const char* name) { return std::string(CFCERT_SPECS_DIR) + "/" + name; }
+Rational q(const char* s) { return *parse_rational(s); }
+
+struct Case {
+  Spec spec;
+  std::vector<CertifyProblem> problems;
+};
+Case load(const char* name) {
+  Case c{read_spec_file(spec_path(name)), {}};
+  c.problems = certify_problems(c.spec);
+  return c;
+}
+const CertifyProblem& problem(const Case& c, PrincipleId id) {
+  for (const auto& p : c.problems)
+    if (p.principle == id) return p;
+  throw std::logic_error("principle not in spec");
+}
+AllTimeResult run(const Case& c, PrincipleId id) {
+  AllTimeOptions o;
+  if (c.spec.horizon) o.horizon = *c.spec.horizon;
+  return certify_all_time(problem(c, id), *c.spec.initial, c.spec.leader, o);
+}
+}  // namespace
+
+TEST_CASE("BA-Newell and simplified Gipps keep comfort jam spacing and forward travel for all time") {
+  for (const char* name : {"ba-newell-all-time.json", "gipps-simplified-all-time.json"}) {
+    const Case c = load(name);
+    for (PrincipleId id : {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel}) {
+      INFO(name << " " << principle_info(id).name);
+      const AllTimeResult r = run(c, id);
+      REQUIRE(r.verdict == Verdict::certified);
+      CHECK(r.method == "inductive invariant");
+      CHECK(r.invariant_premises.size() == 2);
+    }
+    // Independently: double-precision runs from random states with z >= zeta stay there.
+    std::mt19937_64 rng(7);
+    const Box& d = problem(c, PrincipleId::comfort_jam_spacing).domain;
+    for (int k = 0; k < 20; ++k) {
+      SimulationSetup s;
+      s.model = c.spec.model;
+      s.parameters = c.spec.parameters;
+      s.dt = Rational(1, 1000);
+      s.duration = Rational(60);
+      s.v0 = d[static_cast<int>(Var::v)].hi * Rational(static_cast<int>(rng() % 1000), 1000);
+      s.z0 = Rational(7) + (d[static_cast<int>(Var::z)].hi - Rational(7)) * Rational(static_cast<int>(rng() % 1000), 1000);
+      const SimulationSummary sum = simulate(s, Arithmetic::double_precision);
+      CHECK(sum.min_spacing >= 7 - 1e-9);
+      CHECK(sum.min_speed >= -1e-12);
+    }
+  }
+}
+
+TEST_CASE("BDA-Newell from the equilibrium line: collision, and the paper's trace from (30, 55)") {
+  const Case c = load("bda-newell-all-time.json");
+  for (PrincipleId id : {PrincipleId::comfort_jam_spacing, PrincipleId::minimum_jam_spacing, PrincipleId::forward_travel}) {
+    INFO(principle_info(id).name);
+    const AllTimeResult r = run(c, id);
+    REQUIRE(r.verdict == Verdict::violated);
+    REQUIRE(r.violation);
+    CHECK(r.violation->v0 == Rational(30));
+    CHECK(r.violation->z0 == Rational(55));
+  }
+  const AllTimeResult css = run(c, PrincipleId::comfort_jam_spacing);
+  // z(t+e) = z - e v(t+e) < 7 at the reported step; the enclosure shows it.
+  CHECK(css.violation->lhs.hi < 7);
+  // The reproduction, run on: the paper's collision 214.5 m deep.
+  SimulationSetup s = css.violation->setup;
+  s.duration = Rational(60);
+  const SimulationSummary sum = simulate(s, Arithmetic::double_precision);
+  CHECK(sum.min_spacing == doctest::Approx(-214.5).epsilon(0.002));
+}
+
+TEST_CASE("BDA-Newell's deceleration bound: beta below the paper's 9.375 m/s^2 collides from (30, 55)") {
+  Case c = load("bda-newell-all-time.json");
+  for (const char* beta : {"9", "9.3"}) {
+    apply_assignment(c.spec, std::string("beta=") + beta);
+    c.problems = certify_problems(c.spec);
+    const AllTimeResult r = run(c, PrincipleId::comfort_jam_spacing);
+    INFO("beta " << beta);
+    REQUIRE(r.verdict == Verdict::violated);
+    CHECK(r.violation->v0 == Rational(30));
+  }
+}
+
+TEST_CASE("The IDM travels backward near the end of Treiber's Figure 2 approach") {
+  const Case c = load("idm-all-time.json");
+  const AllTimeResult r = run(c, PrincipleId::forward_travel);
+  REQUIRE(r.verdict == Verdict::violated);
+  CHECK(q("100") < r.violation->time);
+  CHECK(r.violation->lhs.hi < 0);
+  // Braking starts more than 1000 m before the leader, long before B(v).
+  const AllTimeResult ssd = run(c, PrincipleId::safe_stopping_distance);
+  REQUIRE(ssd.verdict == Verdict::violated);
+  CHECK(ssd.violation->obligation == "no-early-braking");
+  CHECK(ssd.violation->z.lo > 1000);
+}
+
+TEST_CASE("An initial set outside the domain is rejected") {
+  Case c = load("idm-all-time.json");
+  InitialSet far = *c.spec.initial;
+  far.z = {Rational(5000), Rational(5000)};
+  CHECK_THROWS_AS(certify_all_time(c.problems.front(), far, c.spec.leader), std::invalid_argument);
+}
