@@ -45,6 +45,8 @@ add_library(cfcert_lib
   src/engine/linearize.cpp
   src/engine/certify.cpp
   src/engine/all_time.cpp
+  src/engine/equilibria.cpp
+  src/engine/diagram.cpp
   src/principle/principles.cpp
   src/io/errors.cpp
   src/io/json_exact.cpp

@@ -15,6 +15,7 @@ set(CFCERT_TEST_UNITS
   certify_test
   expr_test
   all_time_test
+  diagram_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

@@ -155,5 +155,17 @@ printf '{"model": "newell", "initial": {"type": "line"}}' >"$work/badinit.json"
 expect 2 "unknown initial type" -- "$CFCERT" certify "$work/badinit.json"
 has "$work/err" '/initial/type: expected one of "box", "equilibrium", "premises"'
 
+# The fundamental diagram and the stop.
+expect 0 "diagram" -- "$CFCERT" diagram "$SPECS/gipps-simplified.json" --json "$work/fd.json"
+has "$work/out" "certified"
+has "$work/out" "triangular: V = min(v_f, (z - zeta)/T), T = 1 s"
+has "$work/fd.json" '"wave_speed": -6.99'
+expect 2 "diagram with a bad z-max" -- "$CFCERT" diagram --model newell --z-max 3
+has "$work/err" "--z-max: expected a spacing in (zeta, 100000] m, got 3"
+expect 0 "equilibria" -- "$CFCERT" equilibria "$SPECS/idm.json"
+has "$work/out" "stable spiral; the approach spirals through v < 0"
+expect 3 "equilibria without an isolated stop" -- "$CFCERT" equilibria --model krauss
+has "$work/out" "no isolated stop"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

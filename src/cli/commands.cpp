@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <complex>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -14,6 +16,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cfcert/engine/certify.hpp"
+#include "cfcert/engine/diagram.hpp"
+#include "cfcert/engine/equilibria.hpp"
 #include "cfcert/engine/simulate.hpp"
 #include "cfcert/io/certify_report.hpp"
 #include "cfcert/io/atomic_file.hpp"
@@ -247,6 +251,118 @@ int replay_command(const std::string& path) {
   return all ? code(ExitCode::ok) : code(ExitCode::violated);
 }
 
+struct ModelOptions {
+  std::string spec_path, model, json;
+  std::vector<std::string> assignments;
+};
+
+Spec spec_of(const ModelOptions& o, const char* command) {
+  if (o.spec_path.empty() == o.model.empty())
+    throw InputError("command line", command, "either a spec file or --model NAME (exactly one)");
+  Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
+  for (const auto& a : o.assignments) apply_assignment(spec, a);
+  validate_spec(spec);
+  return spec;
+}
+
+Rational single_step(const Spec& spec) {
+  if (!spec.dt) return Rational(1, 1000);
+  return spec.dt->hi;  // the largest step of a range
+}
+
+// Six significant digits, for the text output (the JSON keeps all).
+std::string g6(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsigned samples) {
+  const Spec spec = spec_of(o, "diagram");
+  const auto z_max = parse_rational(z_max_text);
+  const Rational zeta = spec.parameters[ParameterId::zeta];
+  if (!z_max || !(zeta < *z_max) || Rational(100000) < *z_max)
+    throw InputError("command line", "--z-max", "a spacing in (zeta, 100000] m", z_max_text);
+  const Rational e = single_step(spec);
+  const DiagramResult r = fundamental_diagram(spec.model, spec.parameters, e, *z_max, samples);
+  std::ostream& text = o.json == "-" ? std::cerr : std::cout;
+  const DiagramShape& sh = r.shape;
+  text << "fundamental diagram of " << model_info(spec.model).name << " (e = " << to_exact_string(e)
+       << " s), spacings [" << to_exact_string(r.z_range.lo) << ", " << to_exact_string(r.z_range.hi) << "] m: "
+       << to_string(r.verdict) << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n"
+       << "  free-flow speed " << g6(sh.free_flow_speed) << " m/s, critical density "
+       << g6(sh.critical_density) << " 1/m (spacing " << g6(sh.critical_spacing)
+       << " m), capacity " << g6(sh.capacity) << " 1/s, jam density " << g6(sh.jam_density)
+       << " 1/m, wave speed " << g6(sh.wave_speed) << " m/s\n"
+       << "  " << (sh.triangular ? "triangular: V = min(v_f, (z - zeta)/T), T = " + g6(sh.time_gap) + " s"
+                                 : std::string("not triangular")) << "\n";
+  if (!o.json.empty()) {
+    nlohmann::json samples_json = nlohmann::json::array();
+    for (const auto& d : r.samples)
+      samples_json.push_back({{"z", to_exact_string(d.z)}, {"k", d.k}, {"v", {{"lower", d.v.lo}, {"upper", d.v.hi}}},
+                              {"q", {{"lower", d.q.lo}, {"upper", d.q.hi}}}});
+    const nlohmann::json report = {
+        {"tool", {{"name", "cfcert"}, {"version", CFCERT_VERSION}}},
+        {"spec", spec_to_json(spec)},
+        {"e", to_exact_string(e)},
+        {"fundamental_diagram",
+         {{"verdict", to_string(r.verdict)}, {"reason", r.reason},
+          {"spacings", {{"min", to_exact_string(r.z_range.lo)}, {"max", to_exact_string(r.z_range.hi)}}},
+          {"shape", {{"free_flow_speed", sh.free_flow_speed}, {"critical_spacing", sh.critical_spacing},
+                     {"critical_density", sh.critical_density}, {"capacity", sh.capacity},
+                     {"jam_density", sh.jam_density}, {"wave_speed", sh.wave_speed},
+                     {"triangular", sh.triangular}, {"time_gap", sh.time_gap}}},
+          {"samples", samples_json}, {"boxes", r.boxes}, {"seconds", r.seconds}}}};
+    write_file_atomically(o.json, report.dump(2) + "\n");
+  }
+  switch (r.verdict) {
+    case Verdict::certified: return code(ExitCode::ok);
+    case Verdict::violated: return code(ExitCode::violated);
+    case Verdict::inconclusive: return code(ExitCode::inconclusive);
+  }
+  return code(ExitCode::usage);
+}
+
+int equilibria_command(const ModelOptions& o) {
+  const Spec spec = spec_of(o, "equilibria");
+  const Rational e = single_step(spec);
+  StopEquilibrium s;
+  try {
+    s = stop_equilibrium(spec.model, spec.parameters, e);
+  } catch (const std::domain_error& err) {
+    std::cout << model_info(spec.model).name << ": " << err.what() << "\n";
+    return code(ExitCode::inconclusive);
+  }
+  auto complex_text = [](const std::complex<double>& c) {
+    std::string t = g6(c.real());
+    if (c.imag() != 0) t += (c.imag() > 0 ? " + " : " - ") + g6(std::fabs(c.imag())) + "i";
+    return t;
+  };
+  std::ostream& text = o.json == "-" ? std::cerr : std::cout;
+  text << model_info(spec.model).name << ": stop behind a stationary leader at v = 0, z = "
+       << g6(to_nearest_double(s.z)) << " m (e = " << to_exact_string(e) << " s)\n"
+       << "  Jacobian of (a, -v): [[" << g6(s.a_v.mid()) << ", " << g6(s.a_z.mid())
+       << "], [-1, 0]]  (da/dv in [" << g6(s.a_v.lo) << ", " << g6(s.a_v.hi) << "])\n"
+       << "  eigenvalues " << complex_text(s.eigenvalues[0]) << ", " << complex_text(s.eigenvalues[1]) << ": "
+       << s.classification << (s.backward_travel ? "; the approach spirals through v < 0 (backward travel)" : "")
+       << "\n";
+  if (!o.json.empty()) {
+    const nlohmann::json report = {
+        {"tool", {{"name", "cfcert"}, {"version", CFCERT_VERSION}}},
+        {"spec", spec_to_json(spec)},
+        {"stop", {{"v", 0}, {"z", to_nearest_double(s.z)}, {"e", to_exact_string(e)},
+                  {"a_v", {{"lower", s.a_v.lo}, {"upper", s.a_v.hi}}},
+                  {"a_z", {{"lower", s.a_z.lo}, {"upper", s.a_z.hi}}},
+                  {"differentiable", s.differentiable},
+                  {"eigenvalues", {{{"re", s.eigenvalues[0].real()}, {"im", s.eigenvalues[0].imag()}},
+                                   {{"re", s.eigenvalues[1].real()}, {"im", s.eigenvalues[1].imag()}}}},
+                  {"classification", s.classification},
+                  {"backward_travel", s.backward_travel}}}};
+    write_file_atomically(o.json, report.dump(2) + "\n");
+  }
+  return code(ExitCode::ok);
+}
+
 int principles_command() {
   for (const auto& p : principle_table()) {
     std::cout << p.name << "  (order " << p.order << "; " << p.equation << ")\n"
@@ -306,6 +422,26 @@ int run(int argc, char** argv) {
 
   app.add_subcommand("principles", "List the principles: id, order, formula, equation, premise form");
 
+  ModelOptions diag;
+  std::string z_max = "200";
+  unsigned samples = 64;
+  CLI::App* diagram = app.add_subcommand("diagram", "The fundamental diagram: one steady speed per density, and its shape");
+  diagram->add_option("spec", diag.spec_path, "Spec file (JSON; docs/spec.md)");
+  diagram->add_option("--model", diag.model, "Model name, instead of a spec file");
+  diagram->add_option("--set", diag.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
+  diagram->add_option("--z-max", z_max, "Largest spacing covered, m (default 200)");
+  diagram->add_option("--samples", samples, "Spacings at which V is enclosed (default 64)")->check(CLI::Range(3u, 100000u));
+  diagram->add_option("--json", diag.json, "Write the JSON report to FILE ('-' for standard output)");
+  diagram->footer("Exit codes: 0 well defined (one steady speed at every spacing), 1 not, 3 undecided, 2 bad input.");
+
+  ModelOptions eq;
+  CLI::App* equilibria = app.add_subcommand("equilibria", "The stop behind a stationary leader: Jacobian, eigenvalues, kind");
+  equilibria->add_option("spec", eq.spec_path, "Spec file (JSON; docs/spec.md)");
+  equilibria->add_option("--model", eq.model, "Model name, instead of a spec file");
+  equilibria->add_option("--set", eq.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
+  equilibria->add_option("--json", eq.json, "Write the JSON report to FILE ('-' for standard output)");
+  equilibria->footer("Exit codes: 0 the stop found and classified, 3 no isolated stop, 2 bad input.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -319,6 +455,8 @@ int run(int argc, char** argv) {
     if (certify->parsed()) return certify_command(cert);
     if (replay->parsed()) return replay_command(replay_path);
     if (app.got_subcommand("principles")) return principles_command();
+    if (diagram->parsed()) return diagram_command(diag, z_max, samples);
+    if (equilibria->parsed()) return equilibria_command(eq);
   } catch (const InputError& e) {
     std::cerr << "cfcert: error: " << e.what() << "\n";
     return code(ExitCode::usage);

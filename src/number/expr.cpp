@@ -80,6 +80,9 @@ int Program::sub(int a, int b) {
   // (x + y) - x = y and x - (x + y) = -y: v(t) + e alpha (...) - v(t).
   if (na.op == Op::add && (na.args[0] == b || na.args[1] == b)) return na.args[0] == b ? na.args[1] : na.args[0];
   if (nb.op == Op::add && (nb.args[0] == a || nb.args[1] == a)) return neg(nb.args[0] == a ? nb.args[1] : nb.args[0]);
+  // (x - y) - x = -y and x - (x - y) = y: a branch minus the state it starts from.
+  if (na.op == Op::sub && na.args[0] == b) return neg(na.args[1]);
+  if (nb.op == Op::sub && nb.args[0] == a) return nb.args[1];
   // (x + y) - (x - w) = y + w: a bound minus the model's other branch.
   if (na.op == Op::add && nb.op == Op::sub && (na.args[0] == nb.args[0] || na.args[1] == nb.args[0])) {
     const int y = na.args[0] == nb.args[0] ? na.args[1] : na.args[0], w = nb.args[1];
