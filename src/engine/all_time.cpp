@@ -88,10 +88,10 @@ template <class N> N leader_speed(const LeaderScript& script, const Rational& v0
 
 Bounds bounds_of(const RationalInterval& x) { return {num::lower(x), num::upper(x)}; }
 
-// Exact runs keep their numbers short: beyond 1024 bits each end is rounded
-// outward to 192 significant bits, so the enclosure stays rigorous.
+// Exact runs keep their numbers short: beyond 512 bits each end is rounded
+// outward to 128 significant bits, so the enclosure stays rigorous.
 Interval keep_short(const Interval& x) { return x; }
-RationalInterval keep_short(const RationalInterval& x) { return x.bounded(1024, 192); }
+RationalInterval keep_short(const RationalInterval& x) { return x.bounded(512, 128); }
 
 bool same(const Interval& a, const Interval& b) { return a.inf() == b.inf() && a.sup() == b.sup(); }
 bool same(const RationalInterval& a, const RationalInterval& b) {
@@ -113,7 +113,8 @@ struct TraceOutcome {
 // undefined on it).
 template <class N>
 TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Rational& e_exact,
-                       const LeaderScript& script, const AllTimeOptions& options, const Rational& dawdle) {
+                       const LeaderScript& script, const AllTimeOptions& options, const Rational& dawdle,
+                       Clock::time_point deadline = Clock::time_point::max()) {
   TraceOutcome out;
   const Params<N> p = lift_params<N>(pr.parameters);
   const N e = num::lift<N>(e_exact), eta = num::lift<N>(dawdle);
@@ -123,6 +124,10 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       options.max_steps, static_cast<std::uint64_t>(floor_to_long(options.horizon / e_exact)));
   const bool two = is_two_step(pr.principle);
   for (std::uint64_t k = 0; k < limit; ++k) {
+    if (k % 256 == 0 && Clock::now() > deadline) {
+      out.end = TraceEnd::lost;
+      return out;
+    }
     const Update<N> u = evaluate(pr.model, p, s, e, eta);
     auto violation = [&](const std::string& name, const std::string& formula, Bounds lhs, Bounds rhs) {
       TraceViolation v;
@@ -176,6 +181,13 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
     State<N> next = t.next_state();
     next.v = keep_short(next.v);
     next.z = keep_short(next.z);
+    // A discrete-time blow-up (the IDM's braking as z -> zeta' can fling the
+    // state to absurd values, whose exact numbers then grow without bound):
+    // past 1e4 m/s or 1e7 m the trace says nothing more about the principle.
+    if (num::upper(next.v) > 1e4 || num::lower(next.v) < -1e4 || num::upper(next.z) > 1e7 || num::lower(next.z) < -1e7) {
+      out.end = TraceEnd::lost;
+      return out;
+    }
     const bool fixed = same(next.v, s.v) && same(next.z, s.z) && same(next.v_leader, s.v_leader);
     s = next;
     if (fixed) break;  // at rest for good: nothing changes any more
@@ -199,22 +211,39 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       throw std::invalid_argument("the initial equilibrium states do not lie in the domain");
   }
 
-  // 1. An inductive invariant: the premises, then with each template.
-  std::vector<std::vector<Template>> candidates = {{}};
+  // 1. An inductive invariant: the premises; then, for box and equilibrium
+  // initial sets, the premises with comfort jam spacing and forward travel
+  // (a stronger set is fine if the initial set lies in it), alone and with
+  // each template.
+  struct Candidate {
+    std::vector<PrincipleId> premises;
+    std::vector<Template> templates;
+  };
+  std::vector<Candidate> candidates = {{problem.premises, {}}};
   if (initial.kind != InitialKind::premises) {
-    candidates.push_back({Template{Template::time_gap, Rational(0)}});
-    candidates.push_back({Template{Template::stopping_distance, Rational(0)}});
-    candidates.push_back({Template{Template::braking_envelope, problem.parameters[ParameterId::beta]}});
+    std::vector<PrincipleId> stronger = problem.premises;
+    for (PrincipleId id : {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel})
+      if (std::find(stronger.begin(), stronger.end(), id) == stronger.end()) stronger.push_back(id);
+    if (stronger != problem.premises) candidates.push_back({stronger, {}});
+    // The principle's own premise form need not be inductive (Newell's
+    // minimum time gap at t+e compares with the shrunken z(t+e)).
+    const std::vector<PrincipleId> base = {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel};
+    if (base != stronger && base != problem.premises) candidates.push_back({base, {}});
+    for (const Template& t : {Template{Template::time_gap, Rational(0)}, Template{Template::stopping_distance, Rational(0)},
+                              Template{Template::braking_envelope, problem.parameters[ParameterId::beta]}})
+      candidates.push_back({stronger, {t}});
   }
   // Failing questions fail fast (a counterexample), so a capped budget
   // keeps an undecidable one from delaying the trace search.
   CertifyBudget capped = budget;
   capped.max_boxes = std::min<std::uint64_t>(budget.max_boxes, 20000);
   if (capped.time_limit <= 0 || capped.time_limit > 5) capped.time_limit = 5;
-  for (const auto& templates : candidates) {
+  for (const auto& candidate : candidates) {
+    const auto& templates = candidate.templates;
     std::string failure;
     auto certified = [&](CertifyProblem q) {
       q.templates = templates;
+      q.premises = candidate.premises;
       const CertifyResult r = certify(q, capped);
       out.boxes += r.stats.boxes;
       if (r.counterexample) {
@@ -251,13 +280,15 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       holds = certified(problem);
       if (!holds) why = "the principle does not hold one step ahead on it";
     }
-    std::string name = "premises";
+    std::string name;
+    for (PrincipleId id : candidate.premises) name += std::string(name.empty() ? "" : " and ") + principle_info(id).premise_form;
+    if (name.empty()) name = "the domain";
     for (const auto& t : templates) name += " and " + to_string(t);
     if (holds) {
       out.verdict = Verdict::certified;
       out.method = "inductive invariant";
       out.templates = templates;
-      out.invariant_premises = problem.premises;
+      out.invariant_premises = candidate.premises;
       out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       return out;
     }
@@ -275,16 +306,24 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     leader.decel = problem.leader.max_decel ? *problem.leader.max_decel : Rational(1000);
   }
   const Rational dawdle(0);
+  std::uint64_t exact_left = options.exact_steps;
+  const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                 std::chrono::duration<double>(options.exact_seconds));
   for (const Rational& step : steps) {
     for (const Start& s : starts(problem, initial, options.grid)) {
       TraceOutcome t = run_trace<Interval>(problem, s, step, leader, options, dawdle);
       ++out.traces;
       out.steps += t.steps;
-      if (t.end == TraceEnd::lost) {  // the interval enclosure grew too wide: run it exactly
-        t = run_trace<RationalInterval>(problem, s, step, leader, options, dawdle);
+      if (t.end == TraceEnd::lost && exact_left > 0) {  // the interval enclosure grew too wide: run it exactly
+        AllTimeOptions exact = options;
+        exact.max_steps = std::min(options.max_steps, exact_left);
+        t = run_trace<RationalInterval>(problem, s, step, leader, exact, dawdle, exact_deadline);
         out.steps += t.steps;
-        if (t.end == TraceEnd::lost) out.notes.push_back("a trace left the model's domain undecided");
+        exact_left -= std::min(exact_left, t.steps);
       }
+      if (t.end == TraceEnd::lost)
+        out.notes.push_back("the trace from v = " + to_exact_string(s.v) + ", z = " + to_exact_string(s.z) +
+                            " could not be enclosed to its end");
       if (t.violation) {
         out.verdict = Verdict::violated;
         out.method = "trace";

@@ -39,6 +39,8 @@ struct AllTimeOptions {
   Rational horizon{300};            // s of simulated time per trace
   std::uint64_t max_steps = 2'000'000;  // per trace
   unsigned grid = 5;                // initial states per side of the initial set
+  std::uint64_t exact_steps = 150'000;  // exact re-runs of traces, per question, at most
+  double exact_seconds = 10;             // and at most this long
 };
 
 // The first certain violation on a trace.
