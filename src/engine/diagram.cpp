@@ -171,7 +171,7 @@ bool unique_holds(Prover& pr, const Range& v0, const Range& z0, std::uint64_t& b
 // V(z) by bisection on the sign of g (decreasing in v), to a relative 1e-10.
 Bounds steady_speed(Prover& pr, const Rational& z, const Rational& mu) {
   Rational lo(0), hi = mu;
-  for (int i = 0; i < 200 && Rational(1, 10000000000LL) * (mu + Rational(1)) < hi - lo; ++i) {
+  for (int i = 0; i < 200 && *parse_rational("1e-10") * (mu + Rational(1)) < hi - lo; ++i) {
     const Rational c = (lo + hi) / Rational(2);
     const auto g = pr.exact(c, z);
     if (!g) break;

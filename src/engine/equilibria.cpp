@@ -35,7 +35,7 @@ StopEquilibrium stop_equilibrium(ModelId model, const ParameterSet& ps, const Ra
     throw std::domain_error("no isolated stop: a(0, z) is not negative just below zeta (Krauss's max(0, .) stops at every z <= zeta)");
   if (!(Rational(0) <= a_at(hi).lower()))
     throw std::domain_error("no stop with a(0, z) = 0 for z in [zeta - 0.001, zeta + mu tau]");
-  for (int i = 0; i < 200 && Rational(1, 1000000000000LL) < hi - lo; ++i) {
+  for (int i = 0; i < 200 && *parse_rational("1e-12") < hi - lo; ++i) {
     const Rational c = (lo + hi) / Rational(2);
     const RationalInterval a = a_at(c);
     if (!(Rational(0) < a.lower()) && !(a.upper() < Rational(0))) {  // 0 inside: the root's enclosure is c
