@@ -114,3 +114,16 @@ TEST_CASE("An initial set outside the domain is rejected") {
   far.z = {Rational(5000), Rational(5000)};
   CHECK_THROWS_AS(certify_all_time(c.problems.front(), far, c.spec.leader), std::invalid_argument);
 }
+
+TEST_CASE("An invariant must keep a moving leader's speed inside the domain") {
+  Spec spec = default_spec("ba-newell");
+  spec.leader.kind = LeaderKind::braking;
+  spec.leader.decel = Rational(3);
+  spec.domain[Var::v_leader] = RationalRange{Rational(5), Rational(30)};
+  CertifyProblem p = certify_problems(spec).front();
+  p.question = Question::invariance;
+  p.premises = {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel};
+  const CertifyResult r = certify(p);
+  REQUIRE(r.verdict == Verdict::violated);
+  CHECK(r.counterexample->obligation == "stays-v_leader-min");
+}

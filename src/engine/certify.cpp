@@ -160,6 +160,10 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
       bound("stays-z-min", "z(t+e) >= the domain's least z", at.z, Var::z, false);
       bound("stays-z-max", "z(t+e) <= the domain's largest z", at.z, Var::z, true);
     }
+    if (pr.leader.kind != LeaderClass::stationary) {
+      bound("stays-v_leader-min", "v_L(t+e) >= the domain's least v_L", at.v_leader, Var::v_leader, false);
+      bound("stays-v_leader-max", "v_L(t+e) <= the domain's largest v_L", at.v_leader, Var::v_leader, true);
+    }
   }
   return out;
 }
