@@ -2,6 +2,7 @@
 // stationary leader, checked against independent simulation.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -123,7 +124,17 @@ TEST_CASE("An invariant must keep a moving leader's speed inside the domain") {
   CertifyProblem p = certify_problems(spec).front();
   p.question = Question::invariance;
   p.premises = {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel};
-  const CertifyResult r = certify(p);
-  REQUIRE(r.verdict == Verdict::violated);
-  CHECK(r.counterexample->obligation == "stays-v_leader-min");
+  const auto names = obligation_names(p);
+  CHECK(std::find(names.begin(), names.end(), "stays-v_leader-min") != names.end());
+  CHECK(certify(p).verdict == Verdict::violated);
+  // From v_L = 5 m/s the leader brakes below the domain's 5 m/s.
+  Point pt;
+  for (auto& x : pt) x = Rational(0);
+  pt[static_cast<int>(Var::v)] = Rational(10);
+  pt[static_cast<int>(Var::z)] = Rational(100);
+  pt[static_cast<int>(Var::v_leader)] = Rational(5);
+  pt[static_cast<int>(Var::e)] = Rational(1, 1000);
+  CHECK(check_point(p, "stays-v_leader-min", pt).violated());
+  pt[static_cast<int>(Var::v_leader)] = Rational(20);
+  CHECK_FALSE(check_point(p, "stays-v_leader-min", pt).violated());
 }
