@@ -43,7 +43,7 @@ struct Start {
 std::vector<Start> starts(const CertifyProblem& pr, const InitialSet& init, unsigned n) {
   std::vector<Start> out;
   const ParameterSet& ps = pr.parameters;
-  const Range vl = init.kind == InitialKind::premises ? pr.domain[vi(Var::v_leader)] : init.v_leader;
+  const Range vl = init.kind != InitialKind::premises && init.v_leader ? *init.v_leader : pr.domain[vi(Var::v_leader)];
   if (init.kind == InitialKind::equilibrium) {
     std::vector<Rational> vs = grid(init.v, n);
     std::reverse(vs.begin(), vs.end());  // fastest first
@@ -265,7 +265,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       ini.question = Question::initial;
       ini.domain[vi(Var::v)] = initial.v;
       ini.domain[vi(Var::z)] = initial.z;
-      if (problem.leader.kind != LeaderClass::stationary) ini.domain[vi(Var::v_leader)] = initial.v_leader;
+      if (problem.leader.kind != LeaderClass::stationary && initial.v_leader)
+        ini.domain[vi(Var::v_leader)] = *initial.v_leader;
       ini.equilibrium_line = initial.kind == InitialKind::equilibrium;
       holds = certified(ini);
       if (!holds) why = "the initial set is not inside it";

@@ -279,19 +279,21 @@ void parse_initial(const ExactJson& doc, const json& node, Spec& spec) {
   } else {
     throw InputError(doc.source, "/initial/type", "one of \"box\", \"equilibrium\", \"premises\"", "\"" + type + "\"");
   }
-  auto range = [&](const char* key, Range& out, bool required) {
+  auto range = [&](const char* key) -> std::optional<Range> {
     const std::string path = std::string("/initial/") + key;
-    if (!node.contains(key)) {
-      if (required) throw InputError(doc.source, path, "a number or {\"min\", \"max\"}", "nothing (the key is missing)");
-      return;
-    }
+    if (!node.contains(key)) return std::nullopt;
     const RationalRange r = parse_range(doc, node[key], path);
-    out = {r.lo, r.hi};
+    return Range{r.lo, r.hi};
+  };
+  auto required = [&](const char* key) {
+    if (auto r = range(key)) return *r;
+    throw InputError(doc.source, std::string("/initial/") + key, "a number or {\"min\", \"max\"}",
+                     "nothing (the key is missing)");
   };
   if (init.kind != InitialKind::premises) {
-    range("v", init.v, true);
-    if (init.kind == InitialKind::box) range("z", init.z, true);
-    range("v_leader", init.v_leader, false);
+    init.v = required("v");
+    if (init.kind == InitialKind::box) init.z = required("z");
+    init.v_leader = range("v_leader");
   }
   spec.initial = init;
 }
@@ -577,7 +579,8 @@ json spec_to_json(const Spec& spec) {
     if (spec.initial->kind != InitialKind::premises) {
       init["v"] = range(spec.initial->v);
       if (spec.initial->kind == InitialKind::box) init["z"] = range(spec.initial->z);
-      if (spec.leader.kind != LeaderKind::stationary) init["v_leader"] = range(spec.initial->v_leader);
+      if (spec.leader.kind != LeaderKind::stationary && spec.initial->v_leader)
+        init["v_leader"] = range(*spec.initial->v_leader);
     }
     out["initial"] = init;
   }

@@ -32,7 +32,8 @@ const char* to_string(InitialKind k);
 
 struct InitialSet {
   InitialKind kind = InitialKind::premises;
-  Range v{Rational(0), Rational(0)}, z{Rational(0), Rational(0)}, v_leader{Rational(0), Rational(0)};
+  Range v{Rational(0), Rational(0)}, z{Rational(0), Rational(0)};
+  std::optional<Range> v_leader;  // moving leaders; default: the domain's v_L range
 };
 
 struct AllTimeOptions {
