@@ -204,6 +204,9 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   if (initial.kind == InitialKind::box &&
       (!within(initial.v, problem.domain[vi(Var::v)]) || !within(initial.z, problem.domain[vi(Var::z)])))
     throw std::invalid_argument("the initial box does not lie in the domain");
+  if (initial.v_leader && problem.leader.kind != LeaderClass::stationary &&
+      !within(*initial.v_leader, problem.domain[vi(Var::v_leader)]))
+    throw std::invalid_argument("the initial leader speeds do not lie in the domain");
   if (initial.kind == InitialKind::equilibrium) {
     const Rational zeta = problem.parameters[ParameterId::zeta], tau = problem.parameters[ParameterId::tau];
     const Range z{zeta + tau * initial.v.lo, zeta + tau * initial.v.hi};
