@@ -40,6 +40,10 @@ const char* to_string(Verdict v) {
   return "?";
 }
 
+Interval enclosing_interval(const Range& r) {
+  return Interval(enclosing_doubles(r.lo).first, enclosing_doubles(r.hi).second);
+}
+
 bool PointCheck::violated() const {
   return certainly(in_domain) && certainly(premises) && certainly_not(holds);
 }
@@ -333,9 +337,6 @@ struct BoxResult {
   std::string reason;
 };
 
-Interval to_interval(const Range& r) {
-  return Interval(enclosing_doubles(r.lo).first, enclosing_doubles(r.hi).second);
-}
 
 Rational mid(const Range& r) { return short_rational_near_middle(r.lo, r.hi); }
 
@@ -350,7 +351,7 @@ class BoxProcessor {
   BoxResult process(const Box& box) {
     BoxResult r;
     std::vector<Interval> x;
-    for (const Range& range : box) x.push_back(to_interval(range));
+    for (const Range& range : box) x.push_back(enclosing_interval(range));
     // Premises.
     std::vector<Interval> values;
     const sym::EvalStatus st = interval_.run(x, values);
@@ -503,7 +504,7 @@ class BoxProcessor {
     return exact;
   }
 
-  static Interval make_range(const Range& r, Interval*) { return to_interval(r); }
+  static Interval make_range(const Range& r, Interval*) { return enclosing_interval(r); }
   static RationalInterval make_range(const Range& r, RationalInterval*) { return RationalInterval(r.lo, r.hi); }
 
   template <class C>

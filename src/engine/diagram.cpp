@@ -32,22 +32,21 @@ SteadyState build(ModelId model, const ParameterSet& ps, const Rational& e) {
   return s;
 }
 
-Interval enclose(const Range& r) { return Interval(enclosing_doubles(r.lo).first, enclosing_doubles(r.hi).second); }
 
 class Prover {
  public:
   Prover(const SteadyState& s) : s_(s), iv_(s.program), gv_(s.program), ex_(s.program) {}
 
-  // Sign of g on the box: +1 certainly > 0 (or >= 0 with want_nonneg), ...
-  // Returns the enclosure of g over the box, or nothing when undefined.
+  // Each returns nothing unless the evaluation is defined on all of the box:
+  // the diagram must exist at every spacing, so "where defined" is not enough.
   std::optional<Interval> value(const Range& v, const Range& z) {
-    std::vector<Interval> x = {enclose(v), enclose(z)}, out;
-    if (iv_.run(x, out) == sym::EvalStatus::failed) return std::nullopt;
+    std::vector<Interval> x = {enclosing_interval(v), enclosing_interval(z)}, out;
+    if (iv_.run(x, out) != sym::EvalStatus::ok) return std::nullopt;
     return out[static_cast<std::size_t>(s_.g)];
   }
   std::optional<Grad<Interval>> gradient(const Range& v, const Range& z, bool peeled = false) {
-    std::vector<Grad<Interval>> x = {Grad<Interval>::variable(enclose(v), 0, 2), Grad<Interval>::variable(enclose(z), 1, 2)}, out;
-    if (gv_.run(x, out) == sym::EvalStatus::failed) return std::nullopt;
+    std::vector<Grad<Interval>> x = {Grad<Interval>::variable(enclosing_interval(v), 0, 2), Grad<Interval>::variable(enclosing_interval(z), 1, 2)}, out;
+    if (gv_.run(x, out) != sym::EvalStatus::ok) return std::nullopt;
     return out[static_cast<std::size_t>(peeled ? peel(out) : s_.g)];
   }
 
@@ -72,7 +71,7 @@ class Prover {
   }
   std::optional<RationalInterval> exact(const Rational& v, const Rational& z) {
     std::vector<RationalInterval> x = {RationalInterval(v), RationalInterval(z)}, out;
-    if (ex_.run(x, out) == sym::EvalStatus::failed) return std::nullopt;
+    if (ex_.run(x, out) != sym::EvalStatus::ok) return std::nullopt;
     return out[static_cast<std::size_t>(s_.g)];
   }
 

@@ -58,6 +58,8 @@ struct Range {
   Rational lo, hi;
 };
 using Box = std::array<Range, var_count>;
+// The tightest interval of doubles that encloses the range.
+Interval enclosing_interval(const Range& r);
 using Point = std::array<Rational, var_count>;
 
 // A set-shaping condition on the clearance c = z - zeta + v_L^2/(2 beta)
