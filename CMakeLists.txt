@@ -44,6 +44,8 @@ add_library(cfcert_lib
   src/engine/simulate.cpp
   src/engine/linearize.cpp
   src/engine/certify.cpp
+  src/check/checker.cpp
+  src/io/certificate.cpp
   src/engine/all_time.cpp
   src/engine/equilibria.cpp
   src/engine/diagram.cpp

@@ -19,6 +19,7 @@
 #include "cfcert/engine/diagram.hpp"
 #include "cfcert/engine/equilibria.hpp"
 #include "cfcert/engine/simulate.hpp"
+#include "cfcert/io/certificate.hpp"
 #include "cfcert/io/certify_report.hpp"
 #include "cfcert/io/atomic_file.hpp"
 #include "cfcert/io/errors.hpp"
@@ -134,6 +135,7 @@ struct CertifyOptions {
   std::vector<std::string> principles;
   std::string json;
   std::string traces;  // directory for the CSV of violating traces
+  std::string certificate;
   std::optional<std::uint64_t> max_boxes;
   std::optional<int> max_depth;
   std::optional<double> time_limit;
@@ -160,6 +162,7 @@ int certify_command(const CertifyOptions& o) {
   if (o.max_depth) budget.max_depth = *o.max_depth;
   if (o.time_limit) budget.time_limit = *o.time_limit;
   budget.threads = o.threads;
+  budget.record_cover = !o.certificate.empty();
   const std::vector<CertifyProblem> problems = certify_problems(spec);
   std::ostream& text = o.json == "-" ? std::cerr : std::cout;
   const Box& d = problems.front().domain;
@@ -215,6 +218,11 @@ int certify_command(const CertifyOptions& o) {
   }
   if (!o.json.empty())
     write_file_atomically(o.json, certify_report(spec, budget, problems, results, all_time).dump(2) + "\n");
+  if (!o.certificate.empty()) {
+    const std::string name = o.spec_path.empty() ? "--model " + o.model : o.spec_path;
+    write_file_atomically(o.certificate,
+                          certificate_to_json(name, problems, results, spec.initial, all_time).dump(1) + "\n");
+  }
   text << verdict_table(problems, results);
   if (spec.initial) {
     text << "\nfor all time from " << to_string(spec.initial->kind) << " initial states:\n"
@@ -249,6 +257,47 @@ int replay_command(const std::string& path) {
     std::cout << "\n";
   }
   return all ? code(ExitCode::ok) : code(ExitCode::violated);
+}
+
+int check_command(const std::string& path, const std::string& spec_path) {
+  const auto start = std::chrono::steady_clock::now();
+  const CertificateFile certificate = read_certificate_file(path);
+  std::cout << "check " << path << ": " << certificate.claims.size() << " principle"
+            << (certificate.claims.size() == 1 ? "" : "s") << (certificate.spec.empty() ? "" : ", made from " + certificate.spec)
+            << "\n";
+  if (!spec_path.empty()) {
+    Spec spec = read_spec_file(spec_path);
+    validate_spec(spec);
+    const std::string drift = certificate_drift(certificate, spec);
+    if (!drift.empty()) {
+      std::cout << "rejected: the certificate does not match " << spec_path << ": " << drift << "\n";
+      return code(ExitCode::rejected);
+    }
+  }
+  std::uint64_t leaves = 0;
+  for (const auto& claim : certificate.claims) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const check::CheckOutcome c = check::check_claim(claim);
+    leaves += c.leaves;
+    if (!c.valid) {
+      std::cout << "rejected: " << c.failure << "\n";
+      return code(ExitCode::rejected);
+    }
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-24s %-22s valid  %8llu boxes %9.1f ms\n",
+                  principle_info(claim.problem.principle).name,
+                  claim.one_step && claim.all_time ? "one step, for all time" : claim.one_step ? "one step" : "for all time",
+                  static_cast<unsigned long long>(c.leaves), ms);
+    std::cout << line;
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  char line[120];
+  std::snprintf(line, sizeof line, "valid: %zu principle%s, %llu boxes, %.2f s\n", certificate.claims.size(),
+                certificate.claims.size() == 1 ? "" : "s",
+                static_cast<unsigned long long>(leaves), s);
+  std::cout << line;
+  return code(ExitCode::ok);
 }
 
 struct ModelOptions {
@@ -404,6 +453,8 @@ int run(int argc, char** argv) {
   certify->add_option("--json", cert.json, "Write the JSON report to FILE ('-' for standard output)");
   certify->add_option("--traces", cert.traces, "Write the CSV of every violating for-all-time trace into DIR")
       ->check(CLI::ExistingDirectory);
+  certify->add_option("--certificate", cert.certificate,
+                      "Write the proof of every certified verdict to FILE, for cfcert check (docs/certificate.md)");
   certify->add_option("--max-boxes", cert.max_boxes, "Boxes per obligation before giving up (default 200000)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
   certify->add_option("--max-depth", cert.max_depth, "Splits per box before giving up (default 64)")
@@ -419,6 +470,12 @@ int run(int argc, char** argv) {
   CLI::App* replay = app.add_subcommand("replay", "Re-check counterexamples exactly (a certify report or one counterexample)");
   replay->add_option("file", replay_path, "JSON file")->required();
   replay->footer("Exit codes: 0 every counterexample confirmed, 1 one is not, 2 bad input.");
+
+  std::string check_path, check_spec;
+  CLI::App* check = app.add_subcommand("check", "Re-validate a certificate without the search engines (docs/certificate.md)");
+  check->add_option("certificate", check_path, "Certificate file (JSON)")->required();
+  check->add_option("--spec", check_spec, "Also reject the certificate if it does not match this spec");
+  check->footer("Exit codes: 0 valid, 6 rejected (the first failing obligation is named), 2 bad input.");
 
   app.add_subcommand("principles", "List the principles: id, order, formula, equation, premise form");
 
@@ -454,6 +511,7 @@ int run(int argc, char** argv) {
     if (simulate->parsed()) return simulate_command(sim);
     if (certify->parsed()) return certify_command(cert);
     if (replay->parsed()) return replay_command(replay_path);
+    if (check->parsed()) return check_command(check_path, check_spec);
     if (app.got_subcommand("principles")) return principles_command();
     if (diagram->parsed()) return diagram_command(diag, z_max, samples);
     if (equilibria->parsed()) return equilibria_command(eq);

@@ -197,6 +197,30 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
 
 }  // namespace
 
+std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
+                                                   const std::vector<PrincipleId>& premises,
+                                                   const std::vector<Template>& templates) {
+  std::vector<InvariantQuestion> out;
+  CertifyProblem base = problem;
+  base.premises = premises;
+  base.templates = templates;
+  if (initial.kind != InitialKind::premises) {
+    CertifyProblem ini = base;
+    ini.question = Question::initial;
+    ini.domain[vi(Var::v)] = initial.v;
+    ini.domain[vi(Var::z)] = initial.z;
+    if (problem.leader.kind != LeaderClass::stationary && initial.v_leader)
+      ini.domain[vi(Var::v_leader)] = *initial.v_leader;
+    ini.equilibrium_line = initial.kind == InitialKind::equilibrium;
+    out.push_back({"initial", ini});
+  }
+  CertifyProblem inv = base;
+  inv.question = Question::invariance;
+  out.push_back({"inductive", inv});
+  out.push_back({"principle", base});
+  return out;
+}
+
 AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& initial, const LeaderScript& script,
                                const AllTimeOptions& options, const CertifyBudget& budget) {
   const auto t0 = Clock::now();
@@ -244,10 +268,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   for (const auto& candidate : candidates) {
     const auto& templates = candidate.templates;
     std::string failure;
-    auto certified = [&](CertifyProblem q) {
-      q.templates = templates;
-      q.premises = candidate.premises;
-      const CertifyResult r = certify(q, capped);
+    auto certified = [&](const CertifyProblem& q, CertifyResult& r) {
+      r = certify(q, capped);
       out.boxes += r.stats.boxes;
       if (r.counterexample) {
         const Counterexample& cx = *r.counterexample;
@@ -263,26 +285,18 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     };
     std::string why;
     bool holds = true;
-    if (initial.kind != InitialKind::premises) {
-      CertifyProblem ini = problem;
-      ini.question = Question::initial;
-      ini.domain[vi(Var::v)] = initial.v;
-      ini.domain[vi(Var::z)] = initial.z;
-      if (problem.leader.kind != LeaderClass::stationary && initial.v_leader)
-        ini.domain[vi(Var::v_leader)] = *initial.v_leader;
-      ini.equilibrium_line = initial.kind == InitialKind::equilibrium;
-      holds = certified(ini);
-      if (!holds) why = "the initial set is not inside it";
-    }
-    if (holds) {
-      CertifyProblem inv = problem;
-      inv.question = Question::invariance;
-      holds = certified(inv);
-      if (!holds) why = "it is not inductive";
-    }
-    if (holds) {
-      holds = certified(problem);
-      if (!holds) why = "the principle does not hold one step ahead on it";
+    std::vector<CertifyResult> proofs;
+    for (const InvariantQuestion& q : invariant_questions(problem, initial, candidate.premises, templates)) {
+      CertifyResult r;
+      holds = certified(q.problem, r);
+      proofs.push_back(std::move(r));
+      if (!holds) {
+        const std::string role = q.role;
+        why = role == "initial"     ? "the initial set is not inside it"
+              : role == "inductive" ? "it is not inductive"
+                                    : "the principle does not hold one step ahead on it";
+        break;
+      }
     }
     std::string name;
     for (PrincipleId id : candidate.premises) name += std::string(name.empty() ? "" : " and ") + principle_info(id).premise_form;
@@ -293,6 +307,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       out.method = "inductive invariant";
       out.templates = templates;
       out.invariant_premises = candidate.premises;
+      out.proofs = std::move(proofs);
       out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       return out;
     }

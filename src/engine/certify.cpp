@@ -11,6 +11,7 @@
 #include "cfcert/number/expr.hpp"
 #include "cfcert/number/expr_eval.hpp"
 #include "cfcert/number/gradient.hpp"
+#include "cfcert/engine/problem.hpp"
 
 namespace cfcert {
 
@@ -78,112 +79,8 @@ std::array<bool, var_count> free_variables(const CertifyProblem& p) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr int vi(Var x) { return static_cast<int>(x); }
 
-// ---- the transition, in any number type ----------------------------------
-
-template <class N> struct Built {
-  Transition<N> t;
-  Tri defined{true};
-  DomainIssue issue = DomainIssue::none;
-  std::vector<Condition<N>> leader_conditions;
-};
-
-template <class N>
-N leader_next(const LeaderAssumption& l, const N& v_leader, const N& e, const N& free_value,
-              std::vector<Condition<N>>& conditions) {
-  switch (l.kind) {
-    case LeaderClass::stationary: return N(0);
-    case LeaderClass::constant: return v_leader;
-    case LeaderClass::braking: return num::max(N(0), v_leader - e * num::lift<N>(l.decel));
-    case LeaderClass::bounded:
-      if (l.max_accel) conditions.push_back({e * num::lift<N>(*l.max_accel), free_value - v_leader});
-      if (l.max_decel) conditions.push_back({free_value - v_leader + e * num::lift<N>(*l.max_decel), N(0)});
-      return free_value;
-  }
-  return N(0);
-}
-
-template <class N>
-Built<N> build(const CertifyProblem& pr, const Params<N>& p, const std::vector<N>& x) {
-  Built<N> b;
-  const N& e = x[vi(Var::e)];
-  const N v_leader = pr.leader.kind == LeaderClass::stationary ? N(0) : x[vi(Var::v_leader)];
-  const N z = pr.equilibrium_line
-                  ? num::lift<N>(pr.parameters[ParameterId::zeta]) + num::lift<N>(pr.parameters[ParameterId::tau]) * x[vi(Var::v)]
-                  : x[vi(Var::z)];
-  const State<N> now{x[vi(Var::v)], z, v_leader};
-  const N vl1 = leader_next(pr.leader, v_leader, e, x[vi(Var::v_leader_next)], b.leader_conditions);
-  const Update<N> u1 = evaluate(pr.model, p, now, e, x[vi(Var::dawdle)]);
-  b.t = Transition<N>{now, e, u1.v_next, vl1};
-  b.defined = u1.defined;
-  b.issue = u1.issue;
-  if (is_two_step(pr.principle) && !certainly_not(u1.defined)) {
-    const State<N> next = b.t.next_state();
-    const N vl2 = leader_next(pr.leader, vl1, e, x[vi(Var::v_leader_next2)], b.leader_conditions);
-    const Update<N> u2 = evaluate(pr.model, p, next, e, x[vi(Var::dawdle2)]);
-    b.t.v_next2 = u2.v_next;
-    b.t.v_leader_next2 = vl2;
-    b.defined = b.defined & u2.defined;
-    if (b.issue == DomainIssue::none) b.issue = u2.issue;
-  }
-  return b;
-}
-
-template <class N> Condition<N> template_condition(const Template& t, const Params<N>& p, const State<N>& s) {
-  const N c = principle_detail::clearance(p, s);
-  switch (t.kind) {
-    case Template::time_gap: return {c, p.tau * s.v};
-    case Template::stopping_distance: return {c, principle_detail::stopping_distance(p, s.v)};
-    case Template::braking_envelope: return {c, num::square(s.v) / (N(2) * num::lift<N>(t.b))};
-  }
-  return {c, c};
-}
-
-// The obligations of a problem: its principle's, or its question's.
-template <class N>
-std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const Params<N>& p, const Built<N>& b) {
-  if (pr.question == Question::principle) return obligations(pr.principle, p, b.t, pr.options);
-  std::vector<Obligation<N>> out;
-  const State<N> at = pr.question == Question::initial ? b.t.now : b.t.next_state();
-  for (PrincipleId id : pr.premises)
-    if (auto c = premise_condition(id, p, at)) out.push_back({principle_info(id).name, principle_info(id).premise_form, {}, false, *c});
-  static const char* template_names[] = {"template-1", "template-2", "template-3", "template-4"};
-  if (pr.templates.size() > 4) throw std::invalid_argument("at most 4 templates");
-  for (std::size_t i = 0; i < pr.templates.size(); ++i)
-    out.push_back({template_names[i], "the invariant's template", {}, false, template_condition(pr.templates[i], p, at)});
-  if (pr.question == Question::invariance) {
-    const Box& d = pr.domain;
-    auto bound = [&](const char* name, const char* formula, const N& value, Var x, bool upper) {
-      const N edge = num::lift<N>(upper ? d[vi(x)].hi : d[vi(x)].lo);
-      out.push_back({name, formula, {}, false, upper ? Condition<N>{edge, value} : Condition<N>{value, edge}});
-    };
-    bound("stays-v-min", "v(t+e) >= the domain's least v", at.v, Var::v, false);
-    bound("stays-v-max", "v(t+e) <= the domain's largest v", at.v, Var::v, true);
-    if (!pr.equilibrium_line) {
-      bound("stays-z-min", "z(t+e) >= the domain's least z", at.z, Var::z, false);
-      bound("stays-z-max", "z(t+e) <= the domain's largest z", at.z, Var::z, true);
-    }
-    if (pr.leader.kind != LeaderClass::stationary) {
-      bound("stays-v_leader-min", "v_L(t+e) >= the domain's least v_L", at.v_leader, Var::v_leader, false);
-      bound("stays-v_leader-max", "v_L(t+e) <= the domain's largest v_L", at.v_leader, Var::v_leader, true);
-    }
-  }
-  return out;
-}
-
-template <class N> std::vector<Condition<N>> premise_conditions(const CertifyProblem& pr, const Params<N>& p,
-                                                                const Built<N>& b, const Obligation<N>& o) {
-  std::vector<Condition<N>> out;
-  if (pr.question == Question::initial) return o.premises;  // the premises are what is checked
-  for (PrincipleId id : pr.premises)
-    if (auto c = premise_condition(id, p, b.t.now)) out.push_back(*c);
-  for (const auto& c : o.premises) out.push_back(c);
-  for (const auto& c : b.leader_conditions) out.push_back(c);
-  if (pr.question != Question::initial)
-    for (const Template& t : pr.templates) out.push_back(template_condition(t, p, b.t.now));
-  return out;
-}
+using namespace problem;  // build, problem_obligations, premise_conditions
 
 std::size_t obligation_index(const CertifyProblem& pr, const std::string& name) {
   const auto names = obligation_names(pr);
@@ -329,6 +226,9 @@ enum class Outcome { proved, discarded, undefined, counterexample, split, unreso
 
 struct BoxResult {
   Outcome outcome = Outcome::unresolved;
+  CoverNode::Kind proof = CoverNode::interval;  // how, when proved
+  int split_var = -1;
+  Rational cut{0};
   bool partly_undefined = false;
   bool monotone = false;
   std::uint64_t exact_checks = 0;
@@ -377,6 +277,7 @@ class BoxProcessor {
     if (c_.definedness) {
       if (certainly(defined)) {
         r.outcome = Outcome::proved;
+        r.proof = CoverNode::interval;
         return r;
       }
     } else {
@@ -391,6 +292,7 @@ class BoxProcessor {
           if (std::none_of(ways.begin(), ways.end(), proved)) pending.push_back(&ways);
         if (pending.empty()) {
           r.outcome = Outcome::proved;
+          r.proof = CoverNode::interval;
           r.partly_undefined = !certainly(defined);
           return r;
         }
@@ -400,9 +302,11 @@ class BoxProcessor {
         r.exact_checks += g.exact_checks;
         bool proved = g.proved;
         bool monotone = g.monotone;
+        r.proof = CoverNode::gradient;
         if (!proved && st != sym::EvalStatus::failed && (pending.size() < c_.branches.size() || c_.branches[0].size() > 1)) {
           // Branch by branch, each in any of its ways.
           proved = true;
+          r.proof = CoverNode::branches;
           for (const auto* ways : pending) {
             bool branch = false;
             for (int node : *ways) {
@@ -469,6 +373,8 @@ class BoxProcessor {
     }
     const Rational cut = mid(box[best]);
     r.outcome = Outcome::split;
+    r.split_var = best;
+    r.cut = cut;
     r.first = box;
     r.second = box;
     r.first[best].hi = cut;
@@ -616,8 +522,9 @@ struct ObligationRun {
 // growing budgets without redoing work.
 class ObligationSearch {
  public:
-  ObligationSearch(const CertifyProblem& pr, std::size_t k, unsigned threads)
+  ObligationSearch(const CertifyProblem& pr, std::size_t k, unsigned threads, bool record_cover)
       : pr_(pr), free_(free_variables(pr)), threads_(threads) {
+    record_ = record_cover;
     Box box = pr.domain;
     compiled_ = std::make_unique<Compiled>(compile(pr, k, box));
     run_.result.name = compiled_->name;
@@ -629,7 +536,7 @@ class ObligationSearch {
       processors_.push_back(std::make_unique<BoxProcessor>(pr, *compiled_, k, pr.domain));
     // Each box carries why its parent was split, so that unresolved boxes
     // say what was undecided, not just that the budget ran out.
-    pending_.push_back({box, "not examined", 0});
+    pending_.push_back({box, "not examined", 0, new_node()});
   }
 
   bool finished() const { return run_.vacuous || run_.counterexample || pending_.empty(); }
@@ -675,12 +582,19 @@ class ObligationSearch {
         st.exact_checks += r.exact_checks;
         switch (r.outcome) {
           case Outcome::proved:
+            set_node(from.node, {r.proof, -1, Rational(0)});
             ++st.proved;
             if (r.partly_undefined) ++st.partly_undefined;
             if (r.monotone) ++st.monotone_decisions;
             break;
-          case Outcome::discarded: ++st.discarded; break;
-          case Outcome::undefined: ++st.undefined; break;
+          case Outcome::discarded:
+            set_node(from.node, {CoverNode::discarded, -1, Rational(0)});
+            ++st.discarded;
+            break;
+          case Outcome::undefined:
+            set_node(from.node, {CoverNode::undefined, -1, Rational(0)});
+            ++st.undefined;
+            break;
           case Outcome::counterexample:
             // The most violating of the round (the first among equals).
             if (!best || (!compiled_->definedness &&
@@ -689,8 +603,13 @@ class ObligationSearch {
             break;
           case Outcome::split:
             ++st.split;
-            next.push_back({std::move(r.first), r.reason, from.depth + 1});
-            next.push_back({std::move(r.second), r.reason, from.depth + 1});
+            set_node(from.node, {CoverNode::split, r.split_var, r.cut});
+            if (record_) {
+              tree_[from.node].first = new_node();
+              tree_[from.node].second = new_node();
+            }
+            next.push_back({std::move(r.first), r.reason, from.depth + 1, record_ ? tree_[from.node].first : 0});
+            next.push_back({std::move(r.second), r.reason, from.depth + 1, record_ ? tree_[from.node].second : 0});
             break;
           case Outcome::unresolved: leftover_.push_back({from.box, r.reason}); break;
         }
@@ -708,6 +627,7 @@ class ObligationSearch {
 
   ObligationRun result() {
     ObligationRun run = run_;
+    if (record_ && finished() && !run.counterexample && leftover_.empty()) run.result.cover = run.vacuous ? Cover{} : preorder();
     if (run.counterexample || run.vacuous) return run;
     std::vector<std::pair<Box, std::string>> left = leftover_;
     const char* cause = timed_out_ ? "; time limit reached" : "; box budget spent";
@@ -728,7 +648,35 @@ class ObligationSearch {
     Box box;
     std::string why;
     int depth;
+    std::size_t node;  // in tree_, when recording
   };
+  struct TreeNode {
+    CoverNode node;
+    std::size_t first = 0, second = 0;  // children of a split
+  };
+  std::size_t new_node() {
+    if (!record_) return 0;
+    tree_.push_back({});
+    return tree_.size() - 1;
+  }
+  void set_node(std::size_t i, const CoverNode& n) {
+    if (record_) tree_[i].node = n;
+  }
+  // The tree in preorder: a split, its first subtree, its second.
+  Cover preorder() const {
+    Cover out;
+    out.reserve(tree_.size());
+    std::vector<std::size_t> stack = {0};
+    while (!stack.empty()) {
+      const TreeNode& t = tree_[stack.back()];
+      stack.pop_back();
+      out.push_back(t.node);
+      if (t.node.kind == CoverNode::split) stack.push_back(t.second), stack.push_back(t.first);
+    }
+    return out;
+  }
+  bool record_ = false;
+  std::vector<TreeNode> tree_;
   const CertifyProblem& pr_;
   std::array<bool, var_count> free_;
   unsigned threads_;
@@ -805,7 +753,7 @@ CertifyResult certify(const CertifyProblem& problem, const CertifyBudget& budget
   // the whole budget), resuming where they stopped, until one is violated.
   const unsigned threads = std::max(1u, budget.threads ? budget.threads : std::thread::hardware_concurrency());
   std::vector<std::unique_ptr<ObligationSearch>> searches;
-  for (std::size_t k = 0; k < count; ++k) searches.push_back(std::make_unique<ObligationSearch>(problem, k, threads));
+  for (std::size_t k = 0; k < count; ++k) searches.push_back(std::make_unique<ObligationSearch>(problem, k, threads, budget.record_cover));
   bool violated = false;
   for (std::uint64_t stage = 256;; stage *= 2) {
     const std::uint64_t limit = std::min(stage, budget.max_boxes);

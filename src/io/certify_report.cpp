@@ -28,7 +28,7 @@ json names(const std::vector<PrincipleId>& ids) {
   return out;
 }
 
-json leader_to_json(const LeaderAssumption& l) {
+json leader_to_json_impl(const LeaderAssumption& l) {
   json out = {{"type", to_string(l.kind)}};
   if (l.kind == LeaderClass::braking) out["decel"] = to_exact_string(l.decel);
   if (l.kind == LeaderClass::bounded) {
@@ -83,6 +83,8 @@ std::string value_text(const RationalInterval& x) {
 }
 
 }  // namespace
+
+json leader_to_json(const LeaderAssumption& l) { return leader_to_json_impl(l); }
 
 json value_to_json(const RationalInterval& x) {
   if (x.is_point()) return {{"exact", to_exact_string(x.lower())}, {"decimal", decimal(x.lower())}};
@@ -334,6 +336,27 @@ Rational exact_at(const ExactJson& doc, const json& node, const std::string& pat
   return exact_number(doc, node, path);
 }
 
+}  // namespace
+
+LeaderAssumption leader_from_json(const ExactJson& doc, const json& leader, const std::string& lpath) {
+  LeaderAssumption l;
+  const std::string type = string_at(doc, member(doc, leader, lpath, "type", "a leader type"), lpath + "/type");
+  bool found = false;
+  for (LeaderClass k : {LeaderClass::stationary, LeaderClass::constant, LeaderClass::braking, LeaderClass::bounded})
+    if (type == to_string(k)) l.kind = k, found = true;
+  if (!found) throw InputError(doc.source, lpath + "/type", "stationary, constant, braking or bounded", "\"" + type + "\"");
+  if (l.kind == LeaderClass::braking)
+    l.decel = exact_number(doc, member(doc, leader, lpath, "decel", "a deceleration"), lpath + "/decel");
+  if (l.kind == LeaderClass::bounded) {
+    l.max_speed = exact_number(doc, member(doc, leader, lpath, "max_speed", "a speed"), lpath + "/max_speed");
+    if (leader.contains("max_accel")) l.max_accel = exact_number(doc, leader["max_accel"], lpath + "/max_accel");
+    if (leader.contains("max_decel")) l.max_decel = exact_number(doc, leader["max_decel"], lpath + "/max_decel");
+  }
+  return l;
+}
+
+namespace {
+
 ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& path) {
   ReplayCase c;
   c.where = path.empty() ? "/" : path;
@@ -362,20 +385,7 @@ ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& pa
     if (auto expected = check_parameter(*info, q)) throw InputError(doc.source, ppath, *expected, to_exact_string(q));
     p.parameters.set(info->id, q);
   }
-  const json& leader = member(doc, cx, path, "leader", "a leader object");
-  const std::string lpath = path + "/leader";
-  const std::string type = string_at(doc, member(doc, leader, lpath, "type", "a leader type"), lpath + "/type");
-  bool found = false;
-  for (LeaderClass k : {LeaderClass::stationary, LeaderClass::constant, LeaderClass::braking, LeaderClass::bounded})
-    if (type == to_string(k)) p.leader.kind = k, found = true;
-  if (!found) throw InputError(doc.source, lpath + "/type", "stationary, constant, braking or bounded", "\"" + type + "\"");
-  if (p.leader.kind == LeaderClass::braking)
-    p.leader.decel = exact_number(doc, member(doc, leader, lpath, "decel", "a deceleration"), lpath + "/decel");
-  if (p.leader.kind == LeaderClass::bounded) {
-    p.leader.max_speed = exact_number(doc, member(doc, leader, lpath, "max_speed", "a speed"), lpath + "/max_speed");
-    if (leader.contains("max_accel")) p.leader.max_accel = exact_number(doc, leader["max_accel"], lpath + "/max_accel");
-    if (leader.contains("max_decel")) p.leader.max_decel = exact_number(doc, leader["max_decel"], lpath + "/max_decel");
-  }
+  p.leader = leader_from_json(doc, member(doc, cx, path, "leader", "a leader object"), path + "/leader");
   const json& premises = member(doc, cx, path, "premises", "an array of principle names");
   if (!premises.is_array()) throw InputError(doc.source, path + "/premises", "an array", describe_json(premises));
   for (std::size_t i = 0; i < premises.size(); ++i) {

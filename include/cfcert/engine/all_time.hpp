@@ -65,7 +65,23 @@ struct AllTimeResult {
   std::uint64_t traces = 0, steps = 0;  // simulated
   std::uint64_t boxes = 0;             // of the one-step questions
   double seconds = 0;
+  // Certified: the one-step results of invariant_questions(), in order,
+  // with their covers when CertifyBudget::record_cover.
+  std::vector<CertifyResult> proofs;
 };
+
+// The one-step questions that together prove a principle for all time on
+// an invariant I (the premises and templates): "initial", the initial set
+// lies in I (box and equilibrium initial sets; the premises' states are I);
+// "inductive", I keeps its conditions and the domain's bounds one step
+// later; "principle", the principle holds one step ahead everywhere on I.
+struct InvariantQuestion {
+  const char* role;
+  CertifyProblem problem;
+};
+std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
+                                                   const std::vector<PrincipleId>& premises,
+                                                   const std::vector<Template>& templates);
 
 // problem: the one-step problem of the principle (its premises, domain,
 // leader). script: the leader of the traces (for a bounded leader class,

@@ -101,6 +101,7 @@ struct CertifyBudget {
   int max_depth = 64;
   double time_limit = 60;  // s per principle; 0: none
   unsigned threads = 0;    // 0: the machine's hardware threads
+  bool record_cover = false;  // keep each certified obligation's cover (certificates)
 };
 
 enum class Verdict { certified, violated, inconclusive };
@@ -133,10 +134,30 @@ struct CertifyStats {
   double seconds = 0;
 };
 
+// The proof of a certified obligation (docs/certificate.md): the tree of
+// box splits from the domain, in preorder, each leaf saying how its box was
+// decided. A split's first child is [lo, cut] in its variable, the second
+// [cut, hi].
+struct CoverNode {
+  enum Kind : char {
+    split = 's',
+    interval = 'i',   // every branch of the margin >= 0 by interval evaluation
+    gradient = 'g',   // the margin >= 0 by exact derivatives (monotone faces, mean value)
+    branches = 'b',   // each branch >= 0, by intervals or by exact derivatives
+    discarded = 'd',  // the premises certainly fail
+    undefined = 'u',  // the model is certainly undefined
+  };
+  Kind kind = interval;
+  int var = -1;  // split: the variable cut
+  Rational cut{0};
+};
+using Cover = std::vector<CoverNode>;
+
 struct ObligationResult {
   std::string name, formula;
   Verdict verdict = Verdict::certified;
   CertifyStats stats;
+  std::optional<Cover> cover;  // certified, when CertifyBudget::record_cover
 };
 
 struct CertifyResult {

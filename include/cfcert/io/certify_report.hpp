@@ -16,6 +16,11 @@ namespace cfcert {
 // {"lower": ..., "upper": ..., "decimal": ...} for an enclosure.
 nlohmann::json value_to_json(const RationalInterval& x);
 
+// A leader class as {"type": ..., "decel" | "max_speed", ...}, and back
+// (throws InputError naming the file and JSON path).
+nlohmann::json leader_to_json(const LeaderAssumption& l);
+LeaderAssumption leader_from_json(const ExactJson& doc, const nlohmann::json& node, const std::string& path);
+
 // Everything needed to replay a violation without the spec.
 nlohmann::json counterexample_to_json(const CertifyProblem& problem, const Counterexample& cx);
 

@@ -13,6 +13,7 @@ enum class ExitCode : int {
   inconclusive = 3,  // certify: none violated, some inconclusive
   io_error = 4,      // a file could not be written
   undefined = 5,     // simulate: the model became undefined during the run
+  rejected = 6,      // check: the certificate does not prove what it claims
 };
 
 // Bad input: names where (a file or "command line"), the JSON path or

@@ -1,0 +1,65 @@
+#pragma once
+// The certificate checker (docs/certificate.md): re-validates what a
+// certificate claims without the search engines. Its trust base is the
+// statement of the questions (the model and principle templates, the
+// symbolic form they are built in, engine/problem.hpp) and exact rational
+// interval arithmetic; not the branch and bound, its heuristics, its
+// double-precision tiers or its bookkeeping.
+//
+// A cover is checked by walking its split tree from the domain: every
+// split must cut a free variable strictly inside its range, the leaves
+// must come out exactly when the tree closes, and every leaf must be
+// decided again, in exact rational intervals (square roots enclosed to
+// 128 bits), by the method it names.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cfcert/engine/all_time.hpp"
+#include "cfcert/engine/certify.hpp"
+
+namespace cfcert::check {
+
+// One question's proof: a cover per obligation, by name, in the
+// question's own order.
+struct QuestionProof {
+  std::string role;  // "one_step", or invariant_questions()'s roles
+  std::vector<std::pair<std::string, Cover>> obligations;
+};
+
+// What a certificate claims of one principle: it holds one step ahead on
+// the problem's domain (one_step), and/or for all time from an initial set,
+// by an invariant (all_time).
+struct PrincipleClaim {
+  CertifyProblem problem;
+  std::optional<QuestionProof> one_step;
+  struct AllTime {
+    InitialSet initial;
+    std::vector<PrincipleId> premises;  // the invariant's
+    std::vector<Template> templates;
+    std::vector<QuestionProof> questions;  // in invariant_questions() order
+  };
+  std::optional<AllTime> all_time;
+};
+
+struct CheckOutcome {
+  bool valid = false;
+  std::string failure;  // the first failing obligation: where, and why
+  std::uint64_t leaves = 0, splits = 0;
+};
+
+// Re-validates one obligation's cover.
+CheckOutcome check_cover(const CertifyProblem& problem, const std::string& obligation, const Cover& cover);
+
+// Re-validates a question's proof: every obligation of the problem is
+// present, in order, and its cover checks.
+CheckOutcome check_question(const CertifyProblem& problem, const QuestionProof& proof);
+
+// Re-validates a principle's claims; the for-all-time questions are
+// rebuilt from the claim (invariant_questions), not read from the
+// certificate, and the initial set must lie in the domain.
+CheckOutcome check_claim(const PrincipleClaim& claim);
+
+}  // namespace cfcert::check

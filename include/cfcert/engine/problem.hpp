@@ -1,0 +1,119 @@
+#pragma once
+// The statement of a one-step question, in any number type: the
+// transition from the free variables, the obligations of the problem
+// (its principle's, or its invariant question's) and their premises.
+// Shared by the search (engine/certify.cpp) and the certificate checker
+// (check/checker.cpp), which must agree on what is proved, not on how.
+#include <stdexcept>
+#include <vector>
+
+#include "cfcert/engine/certify.hpp"
+
+namespace cfcert::problem {
+
+constexpr int vi(Var x) { return static_cast<int>(x); }
+
+template <class N> struct Built {
+  Transition<N> t;
+  Tri defined{true};
+  DomainIssue issue = DomainIssue::none;
+  std::vector<Condition<N>> leader_conditions;
+};
+
+template <class N>
+N leader_next(const LeaderAssumption& l, const N& v_leader, const N& e, const N& free_value,
+              std::vector<Condition<N>>& conditions) {
+  switch (l.kind) {
+    case LeaderClass::stationary: return N(0);
+    case LeaderClass::constant: return v_leader;
+    case LeaderClass::braking: return num::max(N(0), v_leader - e * num::lift<N>(l.decel));
+    case LeaderClass::bounded:
+      if (l.max_accel) conditions.push_back({e * num::lift<N>(*l.max_accel), free_value - v_leader});
+      if (l.max_decel) conditions.push_back({free_value - v_leader + e * num::lift<N>(*l.max_decel), N(0)});
+      return free_value;
+  }
+  return N(0);
+}
+
+template <class N>
+Built<N> build(const CertifyProblem& pr, const Params<N>& p, const std::vector<N>& x) {
+  Built<N> b;
+  const N& e = x[vi(Var::e)];
+  const N v_leader = pr.leader.kind == LeaderClass::stationary ? N(0) : x[vi(Var::v_leader)];
+  const N z = pr.equilibrium_line
+                  ? num::lift<N>(pr.parameters[ParameterId::zeta]) + num::lift<N>(pr.parameters[ParameterId::tau]) * x[vi(Var::v)]
+                  : x[vi(Var::z)];
+  const State<N> now{x[vi(Var::v)], z, v_leader};
+  const N vl1 = leader_next(pr.leader, v_leader, e, x[vi(Var::v_leader_next)], b.leader_conditions);
+  const Update<N> u1 = evaluate(pr.model, p, now, e, x[vi(Var::dawdle)]);
+  b.t = Transition<N>{now, e, u1.v_next, vl1};
+  b.defined = u1.defined;
+  b.issue = u1.issue;
+  if (is_two_step(pr.principle) && !certainly_not(u1.defined)) {
+    const State<N> next = b.t.next_state();
+    const N vl2 = leader_next(pr.leader, vl1, e, x[vi(Var::v_leader_next2)], b.leader_conditions);
+    const Update<N> u2 = evaluate(pr.model, p, next, e, x[vi(Var::dawdle2)]);
+    b.t.v_next2 = u2.v_next;
+    b.t.v_leader_next2 = vl2;
+    b.defined = b.defined & u2.defined;
+    if (b.issue == DomainIssue::none) b.issue = u2.issue;
+  }
+  return b;
+}
+
+template <class N> Condition<N> template_condition(const Template& t, const Params<N>& p, const State<N>& s) {
+  const N c = principle_detail::clearance(p, s);
+  switch (t.kind) {
+    case Template::time_gap: return {c, p.tau * s.v};
+    case Template::stopping_distance: return {c, principle_detail::stopping_distance(p, s.v)};
+    case Template::braking_envelope: return {c, num::square(s.v) / (N(2) * num::lift<N>(t.b))};
+  }
+  return {c, c};
+}
+
+// The obligations of a problem: its principle's, or its question's.
+template <class N>
+std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const Params<N>& p, const Built<N>& b) {
+  if (pr.question == Question::principle) return obligations(pr.principle, p, b.t, pr.options);
+  std::vector<Obligation<N>> out;
+  const State<N> at = pr.question == Question::initial ? b.t.now : b.t.next_state();
+  for (PrincipleId id : pr.premises)
+    if (auto c = premise_condition(id, p, at)) out.push_back({principle_info(id).name, principle_info(id).premise_form, {}, false, *c});
+  static const char* template_names[] = {"template-1", "template-2", "template-3", "template-4"};
+  if (pr.templates.size() > 4) throw std::invalid_argument("at most 4 templates");
+  for (std::size_t i = 0; i < pr.templates.size(); ++i)
+    out.push_back({template_names[i], "the invariant's template", {}, false, template_condition(pr.templates[i], p, at)});
+  if (pr.question == Question::invariance) {
+    const Box& d = pr.domain;
+    auto bound = [&](const char* name, const char* formula, const N& value, Var x, bool upper) {
+      const N edge = num::lift<N>(upper ? d[vi(x)].hi : d[vi(x)].lo);
+      out.push_back({name, formula, {}, false, upper ? Condition<N>{edge, value} : Condition<N>{value, edge}});
+    };
+    bound("stays-v-min", "v(t+e) >= the domain's least v", at.v, Var::v, false);
+    bound("stays-v-max", "v(t+e) <= the domain's largest v", at.v, Var::v, true);
+    if (!pr.equilibrium_line) {
+      bound("stays-z-min", "z(t+e) >= the domain's least z", at.z, Var::z, false);
+      bound("stays-z-max", "z(t+e) <= the domain's largest z", at.z, Var::z, true);
+    }
+    if (pr.leader.kind != LeaderClass::stationary) {
+      bound("stays-v_leader-min", "v_L(t+e) >= the domain's least v_L", at.v_leader, Var::v_leader, false);
+      bound("stays-v_leader-max", "v_L(t+e) <= the domain's largest v_L", at.v_leader, Var::v_leader, true);
+    }
+  }
+  return out;
+}
+
+template <class N> std::vector<Condition<N>> premise_conditions(const CertifyProblem& pr, const Params<N>& p,
+                                                                const Built<N>& b, const Obligation<N>& o) {
+  std::vector<Condition<N>> out;
+  if (pr.question == Question::initial) return o.premises;  // the premises are what is checked
+  for (PrincipleId id : pr.premises)
+    if (auto c = premise_condition(id, p, b.t.now)) out.push_back(*c);
+  for (const auto& c : o.premises) out.push_back(c);
+  for (const auto& c : b.leader_conditions) out.push_back(c);
+  if (pr.question != Question::initial)
+    for (const Template& t : pr.templates) out.push_back(template_condition(t, p, b.t.now));
+  return out;
+}
+
+}  // namespace cfcert::problem

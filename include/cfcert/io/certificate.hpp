@@ -1,0 +1,42 @@
+#pragma once
+// Certificate files (docs/certificate.md, specs/certificate.schema.json):
+// what proves each certified verdict of a spec, every number exact, read
+// back for `cfcert check`.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cfcert/check/checker.hpp"
+#include "cfcert/io/certify_report.hpp"
+#include "cfcert/io/spec.hpp"
+
+namespace cfcert {
+
+struct CertificateFile {
+  std::string source;  // the certificate's file name
+  std::string spec;    // the spec it was made from, as named when made
+  std::vector<check::PrincipleClaim> claims;
+};
+
+// The certificate of a certify run: one entry per principle with a
+// certified verdict (one step, for all time, or both) whose covers were
+// recorded (CertifyBudget::record_cover); other verdicts are left out.
+nlohmann::json certificate_to_json(const std::string& spec_name, const std::vector<CertifyProblem>& problems,
+                                   const std::vector<CertifyResult>& results,
+                                   const std::optional<InitialSet>& initial,
+                                   const std::vector<AllTimeReport>& all_time);
+
+// Reads a certificate. Throws InputError naming the file, the JSON path and
+// what was expected.
+CertificateFile read_certificate_file(const std::string& path);
+
+// Where a certificate and a spec disagree on what is claimed (model,
+// parameters, domain, leader, premises, initial set): the first
+// difference, as "JSON path: what differs"; empty if they agree.
+std::string certificate_drift(const CertificateFile& certificate, const Spec& spec);
+
+// The cover as text: splits "VAR:CUT", leaves one letter (i g b d u).
+std::string cover_to_text(const Cover& cover);
+
+}  // namespace cfcert

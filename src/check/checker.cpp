@@ -1,0 +1,367 @@
+#include "cfcert/check/checker.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include "cfcert/engine/problem.hpp"
+#include "cfcert/number/expr.hpp"
+#include "cfcert/number/expr_eval.hpp"
+#include "cfcert/number/gradient.hpp"
+
+namespace cfcert::check {
+
+namespace {
+
+using RI = RationalInterval;
+constexpr unsigned sqrt_precision = 128;  // bits: finer than any tier of the search
+
+// The symbolic statement of one obligation, built from the problem alone.
+struct Statement {
+  sym::Program program;
+  bool definedness = false;
+  int margin = -1;
+  std::vector<std::pair<int, bool>> premises;  // margin node, strict
+  // margin = min(branches); each branch with its ways: b, and b - p for each
+  // premise margin p (b >= p >= 0 where the premise holds).
+  std::vector<std::vector<int>> branches;
+  Box root;  // the domain, cut down by premises that bound one variable
+};
+
+void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
+  sym::ScopedProgram scope(st.program);
+  using sym::Expr;
+  const Params<Expr> p = lift_params<Expr>(pr.parameters);
+  std::vector<Expr> x;
+  for (int i = 0; i < var_count; ++i) x.push_back(Expr::variable(i));
+  const problem::Built<Expr> b = problem::build(pr, p, x);
+  const auto obs = problem::problem_obligations(pr, p, b);
+  const Obligation<Expr>& o = obs.at(k);
+  st.definedness = o.definedness;
+  st.root = pr.domain;
+  const auto free = free_variables(pr);
+  const sym::Program& g = st.program;
+  for (const auto& cond : problem::premise_conditions(pr, p, b, o)) {
+    const int m = cond.margin().id;
+    st.premises.push_back({m, cond.strict});
+    // x - c >= 0 or c - x >= 0: the root box starts at the bound.
+    const sym::Node& n = g.node(m);
+    int var = -1;
+    bool lower = true;
+    Rational bound(0);
+    if (n.op == sym::Op::variable) {
+      var = n.index;
+    } else if (n.op == sym::Op::sub && g.node(n.args[0]).op == sym::Op::variable &&
+               g.node(n.args[1]).op == sym::Op::constant) {
+      var = g.node(n.args[0]).index, bound = g.node(n.args[1]).value;
+    } else if (n.op == sym::Op::sub && g.node(n.args[0]).op == sym::Op::constant &&
+               g.node(n.args[1]).op == sym::Op::variable) {
+      var = g.node(n.args[1]).index, bound = g.node(n.args[0]).value, lower = false;
+    }
+    if (var >= 0 && free[static_cast<std::size_t>(var)]) {
+      Range& r = st.root[static_cast<std::size_t>(var)];
+      if (lower && r.lo < bound) r.lo = bound;
+      if (!lower && bound < r.hi) r.hi = bound;
+    }
+  }
+  if (st.definedness) return;
+  st.margin = o.conclusion.margin().id;
+  std::vector<int> parts = {st.margin};
+  if (g.node(st.margin).op == sym::Op::min) parts = g.node(st.margin).args;
+  for (int part : parts) {
+    std::vector<int> ways = {part};
+    for (const auto& prem : st.premises) ways.push_back(st.program.sub(part, prem.first));
+    st.branches.push_back(std::move(ways));
+  }
+}
+
+std::string box_text(const CertifyProblem& pr, const Box& box) {
+  std::ostringstream out;
+  const auto free = free_variables(pr);
+  bool first = true;
+  for (int i = 0; i < var_count; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    out << (first ? "" : ", ") << var_name(static_cast<Var>(i)) << " in [" << to_exact_string(box[i].lo) << ", "
+        << to_exact_string(box[i].hi) << "]";
+    first = false;
+  }
+  return out.str();
+}
+
+class LeafChecker {
+ public:
+  LeafChecker(const CertifyProblem& pr, const Statement& st)
+      : pr_(pr), st_(st), free_(free_variables(pr)), values_(st.program), doubles_(st.program), grads_(st.program),
+        params_(lift_params<RI>(pr.parameters)) {}
+
+  // Empty when the leaf is decided as it says; else why not.
+  std::string check(CoverNode::Kind kind, const Box& box) {
+    std::vector<RI> x;
+    for (const Range& r : box) x.emplace_back(r.lo, r.hi);
+    std::vector<RI> v;
+    const sym::EvalStatus status = values_.run(x, v);
+    const bool evaluated = status != sym::EvalStatus::failed;
+    // A divisor that touches 0 ends exact evaluation (a rational interval
+    // cannot hold the half-line x / (0, w]); CGAL's outward-rounded double
+    // intervals can, so they decide such boxes, counting only the
+    // quotients where the model is defined.
+    std::vector<Interval> w;
+    bool widened = false;
+    if (!evaluated) {
+      std::vector<Interval> xi;
+      for (const Range& r : box) xi.push_back(enclosing_interval(r));
+      widened = doubles_.run(xi, w) != sym::EvalStatus::failed;
+    }
+    auto nonnegative = [&](int node) {
+      const auto i = static_cast<std::size_t>(node);
+      return evaluated ? certainly(v[i] >= RI(0)) : widened && certainly(w[i] >= Interval(0));
+    };
+    switch (kind) {
+      case CoverNode::discarded:
+        for (const auto& [m, strict] : st_.premises) {
+          const auto i = static_cast<std::size_t>(m);
+          if (evaluated && certainly_not(strict ? v[i] > RI(0) : v[i] >= RI(0))) return {};
+          if (widened && certainly_not(strict ? w[i] > Interval(0) : w[i] >= Interval(0))) return {};
+        }
+        return "no premise is shown to fail on it";
+      case CoverNode::undefined:
+        if (certainly_not(defined(x))) return {};
+        return "the model is not shown undefined on all of it";
+      case CoverNode::interval:
+        if (st_.definedness) return certainly(defined(x)) ? std::string() : "the model is not shown defined on all of it";
+        for (const auto& ways : st_.branches)
+          if (std::none_of(ways.begin(), ways.end(), nonnegative))
+            return "interval evaluation does not show the margin >= 0";
+        return {};
+      case CoverNode::gradient:
+        if (st_.definedness) return "a definedness obligation has no margin";
+        if (!certainly(defined(x))) return "the model is not shown defined on all of it";
+        if (by_derivatives(box, st_.margin)) return {};
+        return "exact derivatives do not show the margin >= 0";
+      case CoverNode::branches:
+        if (st_.definedness) return "a definedness obligation has no margin";
+        if (!certainly(defined(x))) return "the model is not shown defined on all of it";
+        if (!evaluated && !widened) return "the margin cannot be evaluated on it";
+        for (const auto& ways : st_.branches) {
+          if (std::any_of(ways.begin(), ways.end(), nonnegative)) continue;
+          if (std::none_of(ways.begin(), ways.end(), [&](int node) { return by_derivatives(box, node); }))
+            return "a branch of the margin is not shown >= 0";
+        }
+        return {};
+      case CoverNode::split: break;
+    }
+    return "not a leaf";
+  }
+
+ private:
+  Tri defined(const std::vector<RI>& x) const {
+    try {
+      return problem::build(pr_, params_, x).defined;
+    } catch (const std::domain_error&) {
+      return tri_unknown();
+    }
+  }
+
+  // node >= 0 on the box: where a partial derivative has a certain sign
+  // the minimum lies on that face; repeat on the face; then the value on
+  // the face, or its mean-value form about a short rational centre.
+  bool by_derivatives(const Box& box, int node) const {
+    Box face = box;
+    std::vector<Grad<RI>> x(var_count), values;
+    Grad<RI> g;
+    const RI zero(0);
+    for (int round = 0; round <= var_count; ++round) {
+      for (int i = 0; i < var_count; ++i) {
+        const RI range(face[i].lo, face[i].hi);
+        x[static_cast<std::size_t>(i)] = open(face, i) ? Grad<RI>::variable(range, static_cast<std::size_t>(i), var_count)
+                                                       : Grad<RI>::constant(range);
+      }
+      if (grads_.run(x, values) == sym::EvalStatus::failed) return false;
+      g = values[static_cast<std::size_t>(node)];
+      if (certainly(g.v >= zero)) return true;
+      bool fixed = false;
+      for (int i = 0; i < var_count; ++i) {
+        if (!open(face, i)) continue;
+        const RI d = g.partial(static_cast<std::size_t>(i));
+        if (certainly(d >= zero)) face[i].hi = face[i].lo, fixed = true;
+        else if (certainly(d <= zero)) face[i].lo = face[i].hi, fixed = true;
+      }
+      if (!fixed) break;
+    }
+    bool point = true;
+    std::vector<RI> centre;
+    for (int i = 0; i < var_count; ++i) {
+      point = point && !open(face, i);
+      centre.emplace_back(open(face, i) ? short_rational_near_middle(face[i].lo, face[i].hi) : face[i].lo);
+    }
+    if (point) return false;
+    std::vector<RI> at_centre;
+    if (values_.run(centre, at_centre) == sym::EvalStatus::failed) return false;
+    RI mv = at_centre[static_cast<std::size_t>(node)];
+    for (int i = 0; i < var_count; ++i)
+      if (open(face, i))
+        mv = mv + g.partial(static_cast<std::size_t>(i)) * RI(face[i].lo - centre[static_cast<std::size_t>(i)].lower(),
+                                                              face[i].hi - centre[static_cast<std::size_t>(i)].lower());
+    return certainly(mv >= zero);
+  }
+
+  bool open(const Box& face, int i) const { return free_[static_cast<std::size_t>(i)] && face[i].lo < face[i].hi; }
+
+  const CertifyProblem& pr_;
+  const Statement& st_;
+  std::array<bool, var_count> free_;
+  sym::Evaluator<RI> values_;
+  sym::Evaluator<Interval> doubles_;
+  sym::Evaluator<Grad<RI>> grads_;
+  Params<RI> params_;
+};
+
+}  // namespace
+
+CheckOutcome check_cover(const CertifyProblem& problem, const std::string& obligation, const Cover& cover) {
+  CheckOutcome out;
+  const auto names = obligation_names(problem);
+  const auto at = std::find(names.begin(), names.end(), obligation);
+  if (at == names.end()) {
+    out.failure = "obligation " + obligation + ": not an obligation of this question";
+    return out;
+  }
+  ScopedSqrtBits precision(sqrt_precision);
+  Statement st;
+  build_statement(problem, static_cast<std::size_t>(at - names.begin()), st);
+  const auto free = free_variables(problem);
+  const std::string where = "obligation " + obligation + ": ";
+  bool empty = false;
+  for (int i = 0; i < var_count; ++i)
+    if (free[static_cast<std::size_t>(i)] && st.root[i].hi < st.root[i].lo) empty = true;
+  if (empty) {
+    // The premises leave no state: nothing to cover.
+    out.valid = cover.empty();
+    if (!out.valid) out.failure = where + "the premises leave no state, yet the cover has boxes";
+    return out;
+  }
+  LeafChecker leaves(problem, st);
+  std::vector<Box> stack = {st.root};
+  std::size_t index = 0;
+  for (; index < cover.size(); ++index) {
+    if (stack.empty()) {
+      out.failure = where + "entries left after the domain is covered (entry " + std::to_string(index) + ")";
+      return out;
+    }
+    const Box box = stack.back();
+    stack.pop_back();
+    const CoverNode& n = cover[index];
+    const std::string here = where + "entry " + std::to_string(index) + " (" + box_text(problem, box) + "): ";
+    if (n.kind == CoverNode::split) {
+      if (n.var < 0 || n.var >= var_count || !free[static_cast<std::size_t>(n.var)]) {
+        out.failure = here + "a split of a variable the question does not have";
+        return out;
+      }
+      const Range& r = box[static_cast<std::size_t>(n.var)];
+      if (!(r.lo < n.cut && n.cut < r.hi)) {
+        out.failure = here + "split at " + var_name(static_cast<Var>(n.var)) + " = " + to_exact_string(n.cut) +
+                      ", not inside the box";
+        return out;
+      }
+      Box first = box, second = box;
+      first[static_cast<std::size_t>(n.var)].hi = n.cut;
+      second[static_cast<std::size_t>(n.var)].lo = n.cut;
+      stack.push_back(second);
+      stack.push_back(first);
+      ++out.splits;
+      continue;
+    }
+    const std::string why = leaves.check(n.kind, box);
+    if (!why.empty()) {
+      out.failure = here + why;
+      return out;
+    }
+    ++out.leaves;
+  }
+  if (!stack.empty()) {
+    out.failure = where + "the cover ends before the domain is covered (" + std::to_string(stack.size()) +
+                  " boxes missing, the next " + box_text(problem, stack.back()) + ")";
+    return out;
+  }
+  out.valid = true;
+  return out;
+}
+
+CheckOutcome check_question(const CertifyProblem& problem, const QuestionProof& proof) {
+  CheckOutcome out;
+  const auto names = obligation_names(problem);
+  if (proof.obligations.size() != names.size()) {
+    out.failure = "the question has " + std::to_string(names.size()) + " obligations, the proof " +
+                  std::to_string(proof.obligations.size());
+    return out;
+  }
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (proof.obligations[k].first != names[k]) {
+      out.failure = "obligation " + std::to_string(k) + " is " + names[k] + ", not " + proof.obligations[k].first;
+      return out;
+    }
+    const CheckOutcome c = check_cover(problem, names[k], proof.obligations[k].second);
+    out.leaves += c.leaves, out.splits += c.splits;
+    if (!c.valid) {
+      out.failure = c.failure;
+      return out;
+    }
+  }
+  out.valid = true;
+  return out;
+}
+
+namespace {
+bool within(const Range& inner, const Range& outer) { return !(inner.lo < outer.lo) && !(outer.hi < inner.hi); }
+}  // namespace
+
+CheckOutcome check_claim(const PrincipleClaim& claim) {
+  CheckOutcome out;
+  const char* name = principle_info(claim.problem.principle).name;
+  if (claim.problem.question != Question::principle) {
+    out.failure = std::string(name) + ": the claim is not a principle's question";
+    return out;
+  }
+  auto add = [&](const CheckOutcome& c, const std::string& what) {
+    out.leaves += c.leaves, out.splits += c.splits;
+    if (!c.valid) out.failure = std::string(name) + ", " + what + ", " + c.failure;
+    return c.valid;
+  };
+  if (claim.one_step && !add(check_question(claim.problem, *claim.one_step), "one step")) return out;
+  if (claim.all_time) {
+    const auto& a = *claim.all_time;
+    const Box& d = claim.problem.domain;
+    constexpr int v = static_cast<int>(Var::v), z = static_cast<int>(Var::z), vl = static_cast<int>(Var::v_leader);
+    bool inside = true;
+    if (a.initial.kind == InitialKind::box) inside = within(a.initial.v, d[v]) && within(a.initial.z, d[z]);
+    if (a.initial.kind == InitialKind::equilibrium) {
+      const Rational zeta = claim.problem.parameters[ParameterId::zeta], tau = claim.problem.parameters[ParameterId::tau];
+      inside = within(a.initial.v, d[v]) && within({zeta + tau * a.initial.v.lo, zeta + tau * a.initial.v.hi}, d[z]);
+    }
+    if (a.initial.kind != InitialKind::premises && a.initial.v_leader && claim.problem.leader.kind != LeaderClass::stationary)
+      inside = inside && within(*a.initial.v_leader, d[vl]);
+    if (!inside) {
+      out.failure = std::string(name) + ", for all time: the initial set does not lie in the domain";
+      return out;
+    }
+    const auto questions = invariant_questions(claim.problem, a.initial, a.premises, a.templates);
+    if (questions.size() != a.questions.size()) {
+      out.failure = std::string(name) + ", for all time: " + std::to_string(questions.size()) +
+                    " questions to prove, the certificate has " + std::to_string(a.questions.size());
+      return out;
+    }
+    for (std::size_t i = 0; i < questions.size(); ++i) {
+      if (a.questions[i].role != questions[i].role) {
+        out.failure = std::string(name) + ", for all time: question " + std::to_string(i) + " is \"" +
+                      questions[i].role + "\", not \"" + a.questions[i].role + "\"";
+        return out;
+      }
+      if (!add(check_question(questions[i].problem, a.questions[i]), std::string("for all time (") + questions[i].role + ")"))
+        return out;
+    }
+  }
+  out.valid = true;
+  return out;
+}
+
+}  // namespace cfcert::check

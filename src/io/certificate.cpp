@@ -1,0 +1,370 @@
+#include "cfcert/io/certificate.hpp"
+
+#include <sstream>
+
+#include "cfcert/io/errors.hpp"
+#include "cfcert/io/json_exact.hpp"
+
+namespace cfcert {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* format_name = "cfcert-certificate";
+constexpr int format_version = 1;
+
+json names_json(const std::vector<PrincipleId>& ids) {
+  json out = json::array();
+  for (PrincipleId id : ids) out.push_back(principle_info(id).name);
+  return out;
+}
+
+json range_json(const Range& r) { return {{"min", to_exact_string(r.lo)}, {"max", to_exact_string(r.hi)}}; }
+
+json problem_json(const CertifyProblem& p) {
+  json params = json::object();
+  for (const auto& info : parameter_table()) params[info.name] = to_exact_string(p.parameters[info.id]);
+  json domain = json::object();
+  for (int i = 0; i < var_count; ++i) domain[var_name(static_cast<Var>(i))] = range_json(p.domain[i]);
+  json out = {{"model", model_info(p.model).name},
+              {"parameters", params},
+              {"leader", leader_to_json(p.leader)},
+              {"premises", names_json(p.premises)},
+              {"domain", domain}};
+  if (p.principle == PrincipleId::maximum_speed) out["constraints"] = names_json(p.options.maximum_speed_constraints);
+  return out;
+}
+
+const char* template_kind(Template::Kind k) {
+  switch (k) {
+    case Template::time_gap: return "time_gap";
+    case Template::stopping_distance: return "stopping_distance";
+    case Template::braking_envelope: return "braking_envelope";
+  }
+  return "?";
+}
+
+json question_json(const CertifyResult& r) {
+  json obligations = json::array();
+  for (const auto& o : r.obligations) {
+    std::uint64_t leaves = 0;
+    for (const auto& n : *o.cover) leaves += n.kind != CoverNode::split;
+    obligations.push_back({{"name", o.name}, {"boxes", leaves}, {"cover", cover_to_text(*o.cover)}});
+  }
+  return {{"obligations", obligations}};
+}
+
+bool has_covers(const CertifyResult& r) {
+  if (r.verdict != Verdict::certified) return false;
+  for (const auto& o : r.obligations)
+    if (!o.cover) return false;
+  return true;
+}
+
+// ---- reading ---------------------------------------------------------------
+
+struct Reader {
+  const ExactJson& doc;
+
+  [[noreturn]] void fail(const std::string& path, const std::string& expected, const json& got) const {
+    throw InputError(doc.source, path.empty() ? "/" : path, expected, describe_json(got));
+  }
+  const json& member(const json& node, const std::string& path, const char* key, const char* expected) const {
+    if (!node.is_object()) fail(path, "an object", node);
+    if (!node.contains(key)) throw InputError(doc.source, child_pointer(path, key), expected, "nothing (the key is missing)");
+    return node[key];
+  }
+  std::string text(const json& node, const std::string& path, const char* expected = "a string") const {
+    if (!node.is_string()) fail(path, expected, node);
+    return node.get<std::string>();
+  }
+  const json& array(const json& node, const std::string& path, const char* expected) const {
+    if (!node.is_array()) fail(path, expected, node);
+    return node;
+  }
+  Rational number(const json& node, const std::string& path) const { return exact_number(doc, node, path); }
+  Range range(const json& node, const std::string& path) const {
+    Range r{number(member(node, path, "min", "a number"), path + "/min"),
+            number(member(node, path, "max", "a number"), path + "/max")};
+    if (r.hi < r.lo) throw InputError(doc.source, path, "min <= max", to_exact_string(r.lo) + " > " + to_exact_string(r.hi));
+    return r;
+  }
+  std::vector<PrincipleId> principles(const json& node, const std::string& path) const {
+    std::vector<PrincipleId> out;
+    const json& a = array(node, path, "an array of principle names");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string ip = path + "/" + std::to_string(i);
+      out.push_back(parse_principle_name(doc.source, ip, text(a[i], ip)));
+    }
+    return out;
+  }
+
+  CertifyProblem problem(const json& node, const std::string& path, PrincipleId principle) const {
+    CertifyProblem p;
+    p.principle = principle;
+    const std::string model = text(member(node, path, "model", "a model name"), path + "/model");
+    const ModelInfo* m = find_model(model);
+    if (!m) throw InputError(doc.source, path + "/model", "a model name", "\"" + model + "\"");
+    p.model = m->id;
+    const std::string pp = path + "/parameters";
+    const json& params = member(node, path, "parameters", "an object of every parameter");
+    if (!params.is_object()) fail(pp, "an object", params);
+    for (const auto& info : parameter_table()) {
+      const std::string ip = child_pointer(pp, info.name);
+      const Rational q = number(member(params, pp, info.name, "an exact number"), ip);
+      if (auto expected = check_parameter(info, q)) throw InputError(doc.source, ip, *expected, to_exact_string(q));
+      p.parameters.set(info.id, q);
+    }
+    for (const auto& item : params.items())
+      if (!find_parameter(item.key())) throw InputError(doc.source, child_pointer(pp, item.key()), "a parameter name", "\"" + item.key() + "\"");
+    p.leader = leader_from_json(doc, member(node, path, "leader", "a leader object"), path + "/leader");
+    p.premises = principles(member(node, path, "premises", "an array of principle names"), path + "/premises");
+    if (principle == PrincipleId::maximum_speed)
+      p.options.maximum_speed_constraints =
+          principles(member(node, path, "constraints", "an array of principle names"), path + "/constraints");
+    const std::string dp = path + "/domain";
+    const json& domain = member(node, path, "domain", "an object of ranges, one per variable");
+    for (int i = 0; i < var_count; ++i) {
+      const char* name = var_name(static_cast<Var>(i));
+      p.domain[i] = range(member(domain, dp, name, "a range {min, max}"), child_pointer(dp, name));
+    }
+    return p;
+  }
+
+  Cover cover(const json& node, const std::string& path) const {
+    Cover out;
+    std::istringstream in(text(node, path, "a cover (text)"));
+    std::string token;
+    for (std::size_t index = 0; in >> token; ++index) {
+      const std::string where = path + " (entry " + std::to_string(index) + ", \"" + token + "\")";
+      CoverNode n;
+      const auto colon = token.find(':');
+      if (colon != std::string::npos) {
+        n.kind = CoverNode::split;
+        const std::string var = token.substr(0, colon);
+        for (int i = 0; i < var_count; ++i)
+          if (var == var_name(static_cast<Var>(i))) n.var = i;
+        if (n.var < 0) throw InputError(doc.source, where, "a split VAR:CUT with a variable name", "\"" + var + "\"");
+        const auto cut = parse_rational(token.substr(colon + 1));
+        if (!cut) throw InputError(doc.source, where, "a split VAR:CUT with an exact number", "\"" + token.substr(colon + 1) + "\"");
+        n.cut = *cut;
+      } else if (token.size() == 1 && std::string("igbdu").find(token[0]) != std::string::npos) {
+        n.kind = static_cast<CoverNode::Kind>(token[0]);
+      } else {
+        throw InputError(doc.source, where, "a split VAR:CUT or a leaf (i, g, b, d or u)", "\"" + token + "\"");
+      }
+      out.push_back(std::move(n));
+    }
+    return out;
+  }
+
+  check::QuestionProof question(const json& node, const std::string& path, std::string role) const {
+    check::QuestionProof q;
+    q.role = std::move(role);
+    const std::string op = path + "/obligations";
+    const json& obs = array(member(node, path, "obligations", "an array of obligations"), op, "an array of obligations");
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const std::string ip = op + "/" + std::to_string(i);
+      q.obligations.push_back({text(member(obs[i], ip, "name", "an obligation name"), ip + "/name"),
+                               cover(member(obs[i], ip, "cover", "a cover"), ip + "/cover")});
+    }
+    return q;
+  }
+
+  InitialSet initial(const json& node, const std::string& path) const {
+    InitialSet s;
+    const std::string kind = text(member(node, path, "kind", "box, equilibrium or premises"), path + "/kind");
+    bool found = false;
+    for (InitialKind k : {InitialKind::box, InitialKind::equilibrium, InitialKind::premises})
+      if (kind == to_string(k)) s.kind = k, found = true;
+    if (!found) throw InputError(doc.source, path + "/kind", "box, equilibrium or premises", "\"" + kind + "\"");
+    if (s.kind != InitialKind::premises) s.v = range(member(node, path, "v", "a range {min, max}"), path + "/v");
+    if (s.kind == InitialKind::box) s.z = range(member(node, path, "z", "a range {min, max}"), path + "/z");
+    if (s.kind == InitialKind::equilibrium && node.contains("z")) s.z = range(node["z"], path + "/z");
+    if (node.contains("v_leader")) s.v_leader = range(node["v_leader"], path + "/v_leader");
+    return s;
+  }
+
+  std::vector<Template> templates(const json& node, const std::string& path) const {
+    std::vector<Template> out;
+    const json& a = array(node, path, "an array of templates");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string ip = path + "/" + std::to_string(i);
+      Template t;
+      const std::string kind = text(member(a[i], ip, "kind", "a template kind"), ip + "/kind");
+      bool found = false;
+      for (Template::Kind k : {Template::time_gap, Template::stopping_distance, Template::braking_envelope})
+        if (kind == template_kind(k)) t.kind = k, found = true;
+      if (!found) throw InputError(doc.source, ip + "/kind", "time_gap, stopping_distance or braking_envelope", "\"" + kind + "\"");
+      if (t.kind == Template::braking_envelope) {
+        t.b = number(member(a[i], ip, "b", "a deceleration, m/s^2"), ip + "/b");
+        if (!(Rational(0) < t.b)) throw InputError(doc.source, ip + "/b", "a positive deceleration", to_exact_string(t.b));
+      }
+      out.push_back(t);
+    }
+    return out;
+  }
+};
+
+std::string names_text(const std::vector<PrincipleId>& ids) {
+  std::string out;
+  for (PrincipleId id : ids) out += std::string(out.empty() ? "" : ", ") + principle_info(id).name;
+  return "[" + out + "]";
+}
+
+bool same_range(const Range& a, const Range& b) { return a.lo == b.lo && a.hi == b.hi; }
+std::string range_text(const Range& r) { return "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]"; }
+
+}  // namespace
+
+std::string cover_to_text(const Cover& cover) {
+  std::string out;
+  for (const auto& n : cover) {
+    if (!out.empty()) out += ' ';
+    if (n.kind == CoverNode::split) out += std::string(var_name(static_cast<Var>(n.var))) + ":" + to_exact_string(n.cut);
+    else out += static_cast<char>(n.kind);
+  }
+  return out;
+}
+
+json certificate_to_json(const std::string& spec_name, const std::vector<CertifyProblem>& problems,
+                         const std::vector<CertifyResult>& results, const std::optional<InitialSet>& initial,
+                         const std::vector<AllTimeReport>& all_time) {
+  json principles = json::array();
+  for (std::size_t i = 0; i < problems.size() && i < results.size(); ++i) {
+    const CertifyProblem& p = problems[i];
+    json entry = {{"principle", principle_info(p.principle).name}, {"problem", problem_json(p)}};
+    if (has_covers(results[i])) entry["one_step"] = question_json(results[i]);
+    if (initial && i < all_time.size() && all_time[i].result.verdict == Verdict::certified) {
+      const AllTimeResult& a = all_time[i].result;
+      bool complete = !a.proofs.empty();
+      for (const auto& r : a.proofs) complete = complete && has_covers(r);
+      if (complete) {
+        json templates = json::array();
+        for (const auto& t : a.templates) {
+          json tj = {{"kind", template_kind(t.kind)}};
+          if (t.kind == Template::braking_envelope) tj["b"] = to_exact_string(t.b);
+          templates.push_back(tj);
+        }
+        json questions = json::array();
+        const auto roles = invariant_questions(p, *initial, a.invariant_premises, a.templates);
+        for (std::size_t q = 0; q < a.proofs.size() && q < roles.size(); ++q) {
+          json qj = question_json(a.proofs[q]);
+          qj["role"] = roles[q].role;
+          questions.push_back(std::move(qj));
+        }
+        json init = {{"kind", to_string(initial->kind)}};
+        if (initial->kind != InitialKind::premises) init["v"] = range_json(initial->v);
+        if (initial->kind == InitialKind::box) init["z"] = range_json(initial->z);
+        if (initial->kind != InitialKind::premises && initial->v_leader) init["v_leader"] = range_json(*initial->v_leader);
+        entry["all_time"] = {{"initial", init},
+                             {"invariant", {{"premises", names_json(a.invariant_premises)}, {"templates", templates}}},
+                             {"questions", questions}};
+      }
+    }
+    if (entry.contains("one_step") || entry.contains("all_time")) principles.push_back(std::move(entry));
+  }
+  return {{"format", format_name},
+          {"version", format_version},
+          {"tool", std::string("cfcert ") + CFCERT_VERSION},
+          {"spec", spec_name},
+          {"principles", principles}};
+}
+
+CertificateFile read_certificate_file(const std::string& path) {
+  const ExactJson doc = read_exact_json_file(path);
+  const Reader r{doc};
+  CertificateFile out;
+  out.source = doc.source;
+  const json& root = doc.value;
+  const std::string format = r.text(r.member(root, "", "format", "\"cfcert-certificate\""), "/format");
+  if (format != format_name) throw InputError(doc.source, "/format", "\"cfcert-certificate\"", "\"" + format + "\"");
+  const json& version = r.member(root, "", "version", "a format version");
+  if (!version.is_number_integer() || version.get<int>() != format_version)
+    r.fail("/version", "format version " + std::to_string(format_version), version);
+  if (root.contains("spec")) out.spec = r.text(root["spec"], "/spec");
+  const json& principles = r.array(r.member(root, "", "principles", "an array of principle entries"), "/principles",
+                                   "an array of principle entries");
+  for (std::size_t i = 0; i < principles.size(); ++i) {
+    const std::string ip = "/principles/" + std::to_string(i);
+    const json& e = principles[i];
+    check::PrincipleClaim c;
+    const PrincipleId id = parse_principle_name(doc.source, ip + "/principle",
+                                                r.text(r.member(e, ip, "principle", "a principle name"), ip + "/principle"));
+    c.problem = r.problem(r.member(e, ip, "problem", "the principle's problem"), ip + "/problem", id);
+    if (e.contains("one_step")) c.one_step = r.question(e["one_step"], ip + "/one_step", "one_step");
+    if (e.contains("all_time")) {
+      const std::string ap = ip + "/all_time";
+      const json& a = e["all_time"];
+      check::PrincipleClaim::AllTime at;
+      at.initial = r.initial(r.member(a, ap, "initial", "an initial set"), ap + "/initial");
+      const std::string inv = ap + "/invariant";
+      const json& invariant = r.member(a, ap, "invariant", "the invariant {premises, templates}");
+      at.premises = r.principles(r.member(invariant, inv, "premises", "an array of principle names"), inv + "/premises");
+      at.templates = r.templates(r.member(invariant, inv, "templates", "an array of templates"), inv + "/templates");
+      const std::string qp = ap + "/questions";
+      const json& qs = r.array(r.member(a, ap, "questions", "an array of questions"), qp, "an array of questions");
+      for (std::size_t q = 0; q < qs.size(); ++q) {
+        const std::string p = qp + "/" + std::to_string(q);
+        at.questions.push_back(r.question(qs[q], p, r.text(r.member(qs[q], p, "role", "a question role"), p + "/role")));
+      }
+      c.all_time = std::move(at);
+    }
+    if (!c.one_step && !c.all_time) throw InputError(doc.source, ip, "a one_step or an all_time proof", "neither");
+    out.claims.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::string certificate_drift(const CertificateFile& certificate, const Spec& spec) {
+  const std::vector<CertifyProblem> problems = certify_problems(spec);
+  for (std::size_t i = 0; i < certificate.claims.size(); ++i) {
+    const check::PrincipleClaim& c = certificate.claims[i];
+    const std::string ip = "/principles/" + std::to_string(i);
+    const std::string name = principle_info(c.problem.principle).name;
+    const CertifyProblem* s = nullptr;
+    for (const auto& p : problems)
+      if (p.principle == c.problem.principle) s = &p;
+    if (!s) return ip + ": the spec does not select " + name;
+    const std::string pp = ip + "/problem";
+    const CertifyProblem& a = c.problem;
+    if (a.model != s->model)
+      return pp + "/model: the certificate has " + model_info(a.model).name + ", the spec " + model_info(s->model).name;
+    for (const auto& info : parameter_table())
+      if (a.parameters[info.id] != s->parameters[info.id])
+        return pp + "/parameters/" + info.name + ": the certificate has " + to_exact_string(a.parameters[info.id]) +
+               ", the spec " + to_exact_string(s->parameters[info.id]);
+    if (leader_to_json(a.leader) != leader_to_json(s->leader))
+      return pp + "/leader: the certificate has " + leader_to_json(a.leader).dump() + ", the spec " +
+             leader_to_json(s->leader).dump();
+    if (a.premises != s->premises)
+      return pp + "/premises: the certificate has " + names_text(a.premises) + ", the spec " + names_text(s->premises);
+    if (a.principle == PrincipleId::maximum_speed &&
+        a.options.maximum_speed_constraints != s->options.maximum_speed_constraints)
+      return pp + "/constraints: the certificate has " + names_text(a.options.maximum_speed_constraints) +
+             ", the spec " + names_text(s->options.maximum_speed_constraints);
+    for (int v = 0; v < var_count; ++v)
+      if (!same_range(a.domain[v], s->domain[v]))
+        return pp + "/domain/" + var_name(static_cast<Var>(v)) + ": the certificate has " + range_text(a.domain[v]) +
+               ", the spec " + range_text(s->domain[v]);
+    if (c.all_time) {
+      const std::string ap = ip + "/all_time/initial";
+      if (!spec.initial) return ap + ": the spec has no initial set";
+      const InitialSet& x = c.all_time->initial;
+      const InitialSet& y = *spec.initial;
+      if (x.kind != y.kind)
+        return ap + "/kind: the certificate has " + to_string(x.kind) + ", the spec " + to_string(y.kind);
+      if (x.kind != InitialKind::premises && !same_range(x.v, y.v))
+        return ap + "/v: the certificate has " + range_text(x.v) + ", the spec " + range_text(y.v);
+      if (x.kind == InitialKind::box && !same_range(x.z, y.z))
+        return ap + "/z: the certificate has " + range_text(x.z) + ", the spec " + range_text(y.z);
+      if (x.kind != InitialKind::premises && (x.v_leader.has_value() != y.v_leader.has_value() ||
+                                             (x.v_leader && !same_range(*x.v_leader, *y.v_leader))))
+        return ap + "/v_leader: the certificate and the spec differ";
+    }
+  }
+  return {};
+}
+
+}  // namespace cfcert
