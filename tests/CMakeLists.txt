@@ -16,6 +16,7 @@ set(CFCERT_TEST_UNITS
   expr_test
   all_time_test
   diagram_test
+  checker_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

@@ -129,10 +129,22 @@ has "$work/out" "colour"
 # Every bundled spec: certify, validate the report, replay its counterexamples.
 for f in "${specs[@]}"; do
   name=$(basename "$f" .json)
-  "$CFCERT" certify "$f" --time-limit 1 --json "$work/$name.report.json" >/dev/null 2>&1
+  "$CFCERT" certify "$f" --time-limit 1 --json "$work/$name.report.json" --certificate "$work/$name.cert.json" >/dev/null 2>&1
   rc=$?
   case $rc in 0|1|3) ok ;; *) bad "certify $name: exit $rc" ;; esac
   expect 0 "$name report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/$name.report.json"
+  # Its certificate: valid, matching the spec, and proving every certified verdict of the report.
+  expect 0 "$name certificate matches the schema" -- validate "$SPECS/certificate.schema.json" "$work/$name.cert.json"
+  expect 0 "$name certificate checks" -- "$CFCERT" check "$work/$name.cert.json" --spec "$f"
+  expect 0 "$name certificate proves every certified verdict" -- /usr/bin/python3 -c '
+import json, sys
+report, cert = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+claims = {c["principle"]: c for c in cert["principles"]}
+for p in report["principles"]:
+    for kind in ("one_step", "all_time"):
+        if p.get(kind, {}).get("verdict") == "certified" and kind not in claims.get(p["id"], {}):
+            sys.exit(p["id"] + ": " + kind + " certified but not in the certificate")
+' "$work/$name.report.json" "$work/$name.cert.json"
   if grep -q '"counterexample"' "$work/$name.report.json"; then
     expect 0 "$name counterexamples replay" -- "$CFCERT" replay "$work/$name.report.json"
   fi
@@ -154,6 +166,35 @@ has "$work/err" "farinit.json: /initial: expected an initial set inside the doma
 printf '{"model": "newell", "initial": {"type": "line"}}' >"$work/badinit.json"
 expect 2 "unknown initial type" -- "$CFCERT" certify "$work/badinit.json"
 has "$work/err" '/initial/type: expected one of "box", "equilibrium", "premises"'
+
+# Certificates: tampering, drift from the spec, bad files.
+expect 0 "certificate of Lemma 3.1" -- "$CFCERT" certify "$SPECS/newell-lemma-3-1.json" --certificate "$work/l31.cert.json"
+expect 0 "check Lemma 3.1" -- "$CFCERT" check "$work/l31.cert.json" --spec "$SPECS/newell-lemma-3-1.json" --require-all
+has "$work/out" "^valid: 5 principles"
+has "$work/out" "claims on model newell, leader bounded, e in \[0, 1.6\] s"
+sed 's/"max": "1.6"/"max": "1.7"/' "$work/l31.cert.json" >"$work/l31-e.cert.json"
+expect 6 "a step range nudged past tau is rejected" -- "$CFCERT" check "$work/l31-e.cert.json"
+has "$work/out" "^rejected: comfort-jam-spacing, one step, obligation spacing: entry 0"
+sed 's/"alpha": "0.73"/"alpha": "0.8"/' "$work/l31.cert.json" >"$work/l31-a.cert.json"
+expect 0 "a parameter the proof does not read: valid on its own" -- "$CFCERT" check "$work/l31-a.cert.json"
+expect 6 "... but not the spec's" -- "$CFCERT" check "$work/l31-a.cert.json" --spec "$SPECS/newell-lemma-3-1.json"
+has "$work/out" "/principles/0/problem/parameters/alpha: the certificate has 0.8, the spec 0.73"
+expect 6 "a spec principle left unproved" -- "$CFCERT" check "$work/l31.cert.json" --spec "$SPECS/newell.json" --require-all
+# A box removed from the longest cover of simplified Gipps (made in the loop above).
+/usr/bin/python3 -c '
+import json, sys
+c = json.load(open(sys.argv[1]))
+o = max((o for p in c["principles"] for o in p.get("one_step", {}).get("obligations", [])), key=lambda o: len(o["cover"]))
+o["cover"] = o["cover"].rsplit(" ", 1)[0]
+json.dump(c, open(sys.argv[2], "w"))
+' "$work/gipps-simplified.cert.json" "$work/gs-cut.cert.json"
+expect 6 "a cover with a box removed" -- "$CFCERT" check "$work/gs-cut.cert.json"
+has "$work/out" "^rejected: minimum-jam-spacing, one step, obligation spacing: the cover ends before the domain is covered (1 boxes missing"
+printf '{"format": "cfcert-certificate", "version": 1, "tool": "x", "principles": [{"principle": "speed-limit", "problem": {}}]}' >"$work/badcert.json"
+expect 2 "a malformed certificate" -- "$CFCERT" check "$work/badcert.json"
+has "$work/err" "badcert.json: /principles/0/problem/model: expected a model name"
+expect 2 "check without a file" -- "$CFCERT" check
+expect 2 "--require-all needs --spec" -- "$CFCERT" check "$work/l31.cert.json" --require-all
 
 # The fundamental diagram and the stop.
 expect 0 "diagram" -- "$CFCERT" diagram "$SPECS/gipps-simplified.json" --json "$work/fd.json"

@@ -259,18 +259,35 @@ int replay_command(const std::string& path) {
   return all ? code(ExitCode::ok) : code(ExitCode::violated);
 }
 
-int check_command(const std::string& path, const std::string& spec_path) {
+int check_command(const std::string& path, const std::string& spec_path, bool require_all) {
   const auto start = std::chrono::steady_clock::now();
   const CertificateFile certificate = read_certificate_file(path);
   std::cout << "check " << path << ": " << certificate.claims.size() << " principle"
             << (certificate.claims.size() == 1 ? "" : "s") << (certificate.spec.empty() ? "" : ", made from " + certificate.spec)
             << "\n";
+  for (const auto& claim : certificate.claims) {
+    // What is claimed, so that a valid certificate is read for what it proves.
+    const Box& d = claim.problem.domain;
+    auto range = [&](Var x) {
+      const Range& r = d[static_cast<int>(x)];
+      return r.lo == r.hi ? to_exact_string(r.lo) : "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]";
+    };
+    std::cout << "  claims on model " << model_info(claim.problem.model).name << ", leader "
+              << to_string(claim.problem.leader.kind) << ", e in " << range(Var::e) << " s, v in " << range(Var::v)
+              << " m/s, z in " << range(Var::z) << " m\n";
+    break;
+  }
   if (!spec_path.empty()) {
     Spec spec = read_spec_file(spec_path);
     validate_spec(spec);
     const std::string drift = certificate_drift(certificate, spec);
     if (!drift.empty()) {
       std::cout << "rejected: the certificate does not match " << spec_path << ": " << drift << "\n";
+      return code(ExitCode::rejected);
+    }
+    const std::string missing = require_all ? certificate_missing(certificate, spec) : std::string();
+    if (!missing.empty()) {
+      std::cout << "rejected: " << spec_path << " selects principles the certificate does not prove: " << missing << "\n";
       return code(ExitCode::rejected);
     }
   }
@@ -472,9 +489,12 @@ int run(int argc, char** argv) {
   replay->footer("Exit codes: 0 every counterexample confirmed, 1 one is not, 2 bad input.");
 
   std::string check_path, check_spec;
+  bool check_all = false;
   CLI::App* check = app.add_subcommand("check", "Re-validate a certificate without the search engines (docs/certificate.md)");
   check->add_option("certificate", check_path, "Certificate file (JSON)")->required();
   check->add_option("--spec", check_spec, "Also reject the certificate if it does not match this spec");
+  check->add_flag("--require-all", check_all, "With --spec: also reject it if a principle of the spec is not proved")
+      ->needs(check->get_option("--spec"));
   check->footer("Exit codes: 0 valid, 6 rejected (the first failing obligation is named), 2 bad input.");
 
   app.add_subcommand("principles", "List the principles: id, order, formula, equation, premise form");
@@ -511,7 +531,7 @@ int run(int argc, char** argv) {
     if (simulate->parsed()) return simulate_command(sim);
     if (certify->parsed()) return certify_command(cert);
     if (replay->parsed()) return replay_command(replay_path);
-    if (check->parsed()) return check_command(check_path, check_spec);
+    if (check->parsed()) return check_command(check_path, check_spec, check_all);
     if (app.got_subcommand("principles")) return principles_command();
     if (diagram->parsed()) return diagram_command(diag, z_max, samples);
     if (equilibria->parsed()) return equilibria_command(eq);

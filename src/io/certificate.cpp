@@ -317,6 +317,18 @@ CertificateFile read_certificate_file(const std::string& path) {
   return out;
 }
 
+std::string certificate_missing(const CertificateFile& certificate, const Spec& spec) {
+  for (const auto& p : certify_problems(spec)) {
+    const char* name = principle_info(p.principle).name;
+    const check::PrincipleClaim* c = nullptr;
+    for (const auto& claim : certificate.claims)
+      if (claim.problem.principle == p.principle) c = &claim;
+    if (!c || !c->one_step) return std::string(name) + " is not proved one step ahead";
+    if (spec.initial && !c->all_time) return std::string(name) + " is not proved for all time";
+  }
+  return {};
+}
+
 std::string certificate_drift(const CertificateFile& certificate, const Spec& spec) {
   const std::vector<CertifyProblem> problems = certify_problems(spec);
   for (std::size_t i = 0; i < certificate.claims.size(); ++i) {

@@ -36,6 +36,11 @@ CertificateFile read_certificate_file(const std::string& path);
 // difference, as "JSON path: what differs"; empty if they agree.
 std::string certificate_drift(const CertificateFile& certificate, const Spec& spec);
 
+// The first principle the spec selects that the certificate does not
+// prove one step ahead (or, when the spec has an initial set, for all
+// time); empty if it proves them all.
+std::string certificate_missing(const CertificateFile& certificate, const Spec& spec);
+
 // The cover as text: splits "VAR:CUT", leaves one letter (i g b d u).
 std::string cover_to_text(const Cover& cover);
 

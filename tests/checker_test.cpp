@@ -1,0 +1,287 @@
+// Certificates and their checker: every certified verdict of a bundled spec
+// comes with a certificate that checks, and tampered certificates or false
+// claims are rejected with the failing obligation named.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <string>
+
+#include "cfcert/check/checker.hpp"
+#include "cfcert/io/certificate.hpp"
+#include "cfcert/io/errors.hpp"
+#include "cfcert/io/spec.hpp"
+
+using namespace cfcert;
+using check::CheckOutcome;
+using check::PrincipleClaim;
+
+namespace {
+std::string spec_path(const char* name) { return std::string(CFCERT_SPECS_DIR) + "/" + name; }
+
+struct Made {
+  Spec spec;
+  std::vector<CertifyProblem> problems;
+  std::vector<CertifyResult> results;
+  std::vector<AllTimeReport> all_time;
+  CertificateFile certificate;
+};
+
+CertificateFile round_trip(const nlohmann::json& j, const std::string& stem) {
+  const auto path = std::filesystem::temp_directory_path() / ("cfcert-" + stem + "-certificate.json");
+  std::ofstream(path) << j.dump(1);
+  CertificateFile c = read_certificate_file(path.string());
+  std::filesystem::remove(path);
+  return c;
+}
+
+Made make(const Spec& spec, const std::string& stem) {
+  Made m{spec, certify_problems(spec), {}, {}, {}};
+  CertifyBudget budget;
+  budget.record_cover = true;
+  budget.threads = 1;
+  for (const auto& p : m.problems) m.results.push_back(certify(p, budget));
+  if (spec.initial)
+    for (const auto& p : m.problems) {
+      AllTimeReport a;
+      a.result = certify_all_time(p, *spec.initial, spec.leader, {}, budget);
+      m.all_time.push_back(std::move(a));
+    }
+  m.certificate = round_trip(certificate_to_json(stem, m.problems, m.results, spec.initial, m.all_time), stem);
+  return m;
+}
+Made make(const char* name) { return make(read_spec_file(spec_path(name)), name); }
+
+PrincipleClaim claim(const Made& m, PrincipleId id) {
+  for (const auto& c : m.certificate.claims)
+    if (c.problem.principle == id) return c;
+  FAIL("no claim for " << principle_info(id).name);
+  return {};
+}
+
+// The claim's one-step cover with the most entries.
+Cover& largest_cover(PrincipleClaim& c) {
+  Cover* best = nullptr;
+  for (auto& o : c.one_step->obligations)
+    if (!best || o.second.size() > best->size()) best = &o.second;
+  return *best;
+}
+
+bool rejected_naming(const CheckOutcome& out, const std::string& what) {
+  INFO("failure: " << out.failure);
+  return !out.valid && out.failure.find(what) != std::string::npos;
+}
+}  // namespace
+
+TEST_CASE("Every certified verdict of the bundled specs has a certificate that checks") {
+  for (const char* name : {"newell-lemma-3-1.json", "ba-newell-lemma-3-3.json", "newell.json", "ba-newell.json",
+                           "bda-newell.json", "gipps-simplified.json", "gipps.json", "krauss.json",
+                           "ba-newell-all-time.json", "gipps-simplified-all-time.json"}) {
+    CAPTURE(name);
+    const Made m = make(name);
+    std::size_t certified = 0;
+    for (std::size_t i = 0; i < m.problems.size(); ++i) {
+      const bool one = m.results[i].verdict == Verdict::certified;
+      const bool all = !m.all_time.empty() && m.all_time[i].result.verdict == Verdict::certified;
+      if (!one && !all) continue;
+      ++certified;
+      const PrincipleClaim c = claim(m, m.problems[i].principle);
+      CHECK(c.one_step.has_value() == one);
+      CHECK(c.all_time.has_value() == all);
+      const CheckOutcome out = check::check_claim(c);
+      INFO(principle_info(m.problems[i].principle).name << ": " << out.failure);
+      CHECK(out.valid);
+      CHECK(out.leaves >= 1);
+    }
+    CHECK(m.certificate.claims.size() == certified);
+    CHECK(certificate_drift(m.certificate, m.spec).empty());
+  }
+}
+
+TEST_CASE("A cover with a box removed, added, moved or mislabelled is rejected, naming the obligation") {
+  const Made m = make("gipps-simplified.json");
+  PrincipleClaim base = claim(m, PrincipleId::minimum_jam_spacing);
+  REQUIRE(check::check_claim(base).valid);
+  const Cover& original = largest_cover(base);
+  REQUIRE(original.size() > 10);
+  std::string name;
+  for (const auto& o : base.one_step->obligations)
+    if (&o.second == &original) name = o.first;
+  const std::string obligation = "obligation " + name + ": ";
+  std::size_t first_leaf = 0, first_split = 0;
+  while (original[first_leaf].kind == CoverNode::split) ++first_leaf;
+  REQUIRE(original[first_split].kind == CoverNode::split);
+
+  SUBCASE("a box removed") {
+    PrincipleClaim c = base;
+    Cover& cover = largest_cover(c);
+    cover.erase(cover.begin() + static_cast<std::ptrdiff_t>(first_leaf));
+    CHECK(rejected_naming(check::check_claim(c), obligation));
+  }
+  SUBCASE("the last box removed: the domain is not covered") {
+    PrincipleClaim c = base;
+    largest_cover(c).pop_back();
+    CHECK(rejected_naming(check::check_claim(c), "the cover ends before the domain is covered"));
+  }
+  SUBCASE("a box added") {
+    PrincipleClaim c = base;
+    largest_cover(c).push_back({CoverNode::interval, -1, Rational(0)});
+    CHECK(rejected_naming(check::check_claim(c), "entries left after the domain is covered"));
+  }
+  SUBCASE("a split moved outside its box") {
+    PrincipleClaim c = base;
+    CoverNode& split = largest_cover(c)[first_split];
+    split.cut = split.cut + Rational(100000);
+    CHECK(rejected_naming(check::check_claim(c), "not inside the box"));
+  }
+  SUBCASE("a proved box relabelled as discarded or undefined") {
+    for (CoverNode::Kind k : {CoverNode::discarded, CoverNode::undefined}) {
+      PrincipleClaim c = base;
+      Cover& cover = largest_cover(c);
+      std::size_t i = 0;
+      while (cover[i].kind == CoverNode::split || cover[i].kind == k || cover[i].kind == CoverNode::undefined ||
+             cover[i].kind == CoverNode::discarded)
+        ++i;
+      cover[i].kind = k;
+      CHECK(rejected_naming(check::check_claim(c), obligation));
+    }
+  }
+  SUBCASE("every box of the cover collapsed into one") {
+    PrincipleClaim c = base;
+    largest_cover(c) = Cover{{CoverNode::branches, -1, Rational(0)}};
+    CHECK(rejected_naming(check::check_claim(c), obligation + "entry 0"));
+  }
+}
+
+TEST_CASE("A claim the model does not satisfy is rejected, whatever the cover") {
+  // A principle BDA-Newell violates one step ahead (the last with a counterexample).
+  const Made m = make("bda-newell.json");
+  const CertifyProblem* problem = nullptr;
+  for (std::size_t i = 0; i < m.problems.size(); ++i)
+    if (m.results[i].verdict == Verdict::violated && m.results[i].counterexample) problem = &m.problems[i];
+  REQUIRE(problem);
+  const auto names = obligation_names(*problem);
+  // A uniform grid of 2^8 boxes in (v, z), every leaf claimed by each method.
+  for (CoverNode::Kind k : {CoverNode::interval, CoverNode::gradient, CoverNode::branches, CoverNode::discarded}) {
+    check::QuestionProof proof{"one_step", {}};
+    for (const auto& n : names) {
+      Cover cover;
+      std::vector<Box> stack;
+      // Preorder of a tree that halves v then z, four times each.
+      std::function<void(const Box&, int)> grid = [&](const Box& b, int depth) {
+        if (depth == 8) {
+          cover.push_back({k, -1, Rational(0)});
+          return;
+        }
+        const int var = depth % 2 == 0 ? 0 : 1;
+        const Rational cut = (b[var].lo + b[var].hi) / Rational(2);
+        cover.push_back({CoverNode::split, var, cut});
+        Box lo = b, hi = b;
+        lo[var].hi = cut, hi[var].lo = cut;
+        grid(lo, depth + 1);
+        grid(hi, depth + 1);
+      };
+      Box root = problem->domain;
+      if (root[1].lo < problem->parameters[ParameterId::zeta] &&
+          std::find(problem->premises.begin(), problem->premises.end(), PrincipleId::comfort_jam_spacing) != problem->premises.end())
+        root[1].lo = problem->parameters[ParameterId::zeta];
+      grid(root, 0);
+      proof.obligations.push_back({n, cover});
+    }
+    PrincipleClaim c{*problem, proof, std::nullopt};
+    const CheckOutcome out = check::check_claim(c);
+    CAPTURE(static_cast<char>(k));
+    CHECK_FALSE(out.valid);
+    CHECK(out.failure.find("obligation ") != std::string::npos);
+  }
+}
+
+TEST_CASE("A nudged bound or a changed parameter: rejected by the proof, or as drift from the spec") {
+  const Made m = make("newell-lemma-3-1.json");
+  const PrincipleClaim base = claim(m, PrincipleId::comfort_jam_spacing);
+  REQUIRE(check::check_claim(base).valid);
+  constexpr int e = static_cast<int>(Var::e);
+  SUBCASE("the step range nudged past tau: Lemma 3.1 needs e <= tau") {
+    PrincipleClaim c = base;
+    c.problem.domain[e].hi = *parse_rational("1.61");
+    CHECK(rejected_naming(check::check_claim(c), "obligation "));
+  }
+  SUBCASE("tau lowered below the step range") {
+    PrincipleClaim c = base;
+    c.problem.parameters.set(ParameterId::tau, *parse_rational("1.5"));
+    CHECK(rejected_naming(check::check_claim(c), "obligation "));
+  }
+  SUBCASE("a parameter the proof does not depend on: valid, but not the spec's") {
+    CertificateFile f = m.certificate;
+    for (auto& c : f.claims) c.problem.parameters.set(ParameterId::alpha, *parse_rational("0.8"));
+    CHECK(check::check_claim(f.claims.front()).valid);
+    const std::string drift = certificate_drift(f, m.spec);
+    INFO(drift);
+    CHECK(drift.find("/principles/0/problem/parameters/alpha: the certificate has 0.8, the spec 0.73") == 0);
+  }
+  SUBCASE("a shrunken domain is drift") {
+    CertificateFile f = m.certificate;
+    f.claims[1].problem.domain[static_cast<int>(Var::v)].hi = Rational(20);
+    CHECK(certificate_drift(f, m.spec).find("/principles/1/problem/domain/v:") == 0);
+  }
+}
+
+TEST_CASE("For all time: the initial set, the invariant and its questions are checked") {
+  Spec spec = read_spec_file(spec_path("ba-newell-all-time.json"));
+  InitialSet box;
+  box.kind = InitialKind::box;
+  box.v = {Rational(0), Rational(30)};
+  box.z = {Rational(7), Rational(100)};
+  spec.initial = box;
+  const Made m = make(spec, "ba-newell-box");
+  const PrincipleClaim base = claim(m, PrincipleId::comfort_jam_spacing);
+  REQUIRE(base.all_time);
+  REQUIRE(base.all_time->questions.size() == 3);
+  REQUIRE(check::check_claim(base).valid);
+  SUBCASE("an initial state below zeta") {
+    PrincipleClaim c = base;
+    c.all_time->initial.z.lo = *parse_rational("6.9");
+    CHECK(rejected_naming(check::check_claim(c), "for all time (initial), obligation comfort-jam-spacing"));
+  }
+  SUBCASE("an initial set outside the domain") {
+    PrincipleClaim c = base;
+    c.all_time->initial.v.hi = Rational(31);
+    CHECK(rejected_naming(check::check_claim(c), "the initial set does not lie in the domain"));
+  }
+  SUBCASE("a condition dropped from the invariant") {
+    PrincipleClaim c = base;
+    c.all_time->premises.pop_back();
+    CHECK_FALSE(check::check_claim(c).valid);
+  }
+  SUBCASE("a question left out") {
+    PrincipleClaim c = base;
+    c.all_time->questions.erase(c.all_time->questions.begin() + 1);
+    CHECK(rejected_naming(check::check_claim(c), "3 questions to prove, the certificate has 2"));
+  }
+  SUBCASE("an obligation of the inductive question left out") {
+    PrincipleClaim c = base;
+    c.all_time->questions[1].obligations.pop_back();
+    CHECK(rejected_naming(check::check_claim(c), "obligations"));
+  }
+}
+
+TEST_CASE("Certificates read back exactly; bad files name the JSON path") {
+  const Made m = make("gipps-simplified-all-time.json");
+  const nlohmann::json j = certificate_to_json("x", m.problems, m.results, m.spec.initial, m.all_time);
+  const CertificateFile again = round_trip(j, "again");
+  REQUIRE(again.claims.size() == m.certificate.claims.size());
+  CHECK(cover_to_text(again.claims[0].one_step->obligations[0].second) ==
+        cover_to_text(m.certificate.claims[0].one_step->obligations[0].second));
+  nlohmann::json bad = j;
+  bad["principles"][0]["one_step"]["obligations"][0]["cover"] = "z:8 i q";
+  CHECK_THROWS_WITH_AS(round_trip(bad, "bad"), doctest::Contains("/principles/0/one_step/obligations/0/cover (entry 2, \"q\")"),
+                       InputError);
+  bad = j;
+  bad["principles"][0]["problem"]["parameters"]["zeta"] = -1;
+  CHECK_THROWS_AS(round_trip(bad, "bad"), InputError);
+  bad = j;
+  bad["version"] = 7;
+  CHECK_THROWS_WITH_AS(round_trip(bad, "bad"), doctest::Contains("/version"), InputError);
+}
