@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cfcert/check/checker.hpp"
+#include "cfcert/engine/diagram.hpp"
 #include "cfcert/io/certificate.hpp"
 #include "cfcert/io/errors.hpp"
 #include "cfcert/io/spec.hpp"
@@ -284,4 +285,52 @@ TEST_CASE("Certificates read back exactly; bad files name the JSON path") {
   bad = j;
   bad["version"] = 7;
   CHECK_THROWS_WITH_AS(round_trip(bad, "bad"), doctest::Contains("/version"), InputError);
+}
+
+TEST_CASE("Fundamental diagram certificates: Newell's and Gipps's check; tampered ones do not") {
+  for (ModelId model : {ModelId::newell, ModelId::gipps, ModelId::gipps_simplified, ModelId::krauss}) {
+    CAPTURE(model_info(model).name);
+    const Spec spec = default_spec(model_info(model).name);
+    const Rational e = single_step(spec);
+    const DiagramResult r = fundamental_diagram(model, spec.parameters, e, Rational(200), 8, 200000, true);
+    REQUIRE(r.verdict == Verdict::certified);
+    REQUIRE(r.cover);
+    const check::DiagramClaim claim{model, spec.parameters, e, r.z_range, *r.cover};
+    const nlohmann::json j = diagram_certificate_to_json("x", claim);
+    const CertificateFile f = round_trip(j, "fd");
+    REQUIRE(f.diagram);
+    const CheckOutcome out = check::check_diagram(*f.diagram);
+    INFO(out.failure);
+    CHECK(out.valid);
+    CHECK(certificate_drift(f, spec).empty());
+    if (model != ModelId::gipps) continue;
+    // Gipps's cover is deep enough to tamper with.
+    REQUIRE(claim.cover.unique.size() > 10);
+    SUBCASE("a uniqueness box relabelled") {
+      check::DiagramClaim c = claim;
+      bool changed = false;
+      for (auto& n : c.cover.unique)
+        if (n.kind == CoverNode::gradient) {
+          n.kind = CoverNode::interval;  // g != 0 by intervals: false where the steady speed is
+          changed = true;
+        }
+      REQUIRE(changed);
+      CHECK(rejected_naming(check::check_diagram(c), "fundamental diagram, uniqueness: entry"));
+    }
+    SUBCASE("a box removed") {
+      check::DiagramClaim c = claim;
+      c.cover.unique.pop_back();
+      CHECK(rejected_naming(check::check_diagram(c), "the cover ends before the range is covered"));
+    }
+    SUBCASE("spacings below zeta, where Gipps is ill-defined") {
+      check::DiagramClaim c = claim;
+      c.z.lo = Rational(6);
+      CHECK(rejected_naming(check::check_diagram(c), "zeta <= z_lo"));
+    }
+    SUBCASE("a step the spec does not have") {
+      CertificateFile g = f;
+      g.diagram->e = Rational(1, 100);
+      CHECK(certificate_drift(g, spec) == "/diagram/e: the certificate has 0.01, the spec 0.001");
+    }
+  }
 }

@@ -364,4 +364,162 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
   return out;
 }
 
+namespace {
+
+// Walks a split tree over `root` (slots 0 = v, 1 = z), calling leaf(kind,
+// box) at each leaf; the failure names the entry.
+template <class Leaf>
+CheckOutcome walk(const Cover& cover, const std::array<Range, 2>& root, const std::array<bool, 2>& splittable,
+                  const std::string& where, Leaf leaf) {
+  CheckOutcome out;
+  std::vector<std::array<Range, 2>> stack = {root};
+  auto text = [](const std::array<Range, 2>& b) {
+    return "v in [" + to_exact_string(b[0].lo) + ", " + to_exact_string(b[0].hi) + "], z in [" +
+           to_exact_string(b[1].lo) + ", " + to_exact_string(b[1].hi) + "]";
+  };
+  for (std::size_t i = 0; i < cover.size(); ++i) {
+    if (stack.empty()) {
+      out.failure = where + ": entries left after the range is covered (entry " + std::to_string(i) + ")";
+      return out;
+    }
+    const auto box = stack.back();
+    stack.pop_back();
+    const CoverNode& n = cover[i];
+    const std::string here = where + ": entry " + std::to_string(i) + " (" + text(box) + "): ";
+    if (n.kind == CoverNode::split) {
+      if (n.var < 0 || n.var > 1 || !splittable[static_cast<std::size_t>(n.var)] ||
+          !(box[static_cast<std::size_t>(n.var)].lo < n.cut && n.cut < box[static_cast<std::size_t>(n.var)].hi)) {
+        out.failure = here + "a split that does not cut the box";
+        return out;
+      }
+      auto a = box, b = box;
+      a[static_cast<std::size_t>(n.var)].hi = n.cut;
+      b[static_cast<std::size_t>(n.var)].lo = n.cut;
+      stack.push_back(b);
+      stack.push_back(a);
+      ++out.splits;
+      continue;
+    }
+    const std::string why = leaf(n.kind, box);
+    if (!why.empty()) {
+      out.failure = here + why;
+      return out;
+    }
+    ++out.leaves;
+  }
+  if (!stack.empty()) {
+    out.failure = where + ": the cover ends before the range is covered (next " + text(stack.back()) + ")";
+    return out;
+  }
+  out.valid = true;
+  return out;
+}
+
+}  // namespace
+
+CheckOutcome check_diagram(const DiagramClaim& claim) {
+  ScopedSqrtBits precision(sqrt_precision);
+  CheckOutcome out;
+  sym::Program program;
+  int g_node = -1;
+  {
+    sym::ScopedProgram scope(program);
+    using sym::Expr;
+    const Params<Expr> p = lift_params<Expr>(claim.parameters);
+    const Expr v = Expr::variable(0), z = Expr::variable(1);
+    const Update<Expr> u = evaluate(claim.model, p, State<Expr>{v, z, v}, Expr::constant(claim.e), Expr(0));
+    g_node = (u.v_next - v).id;
+  }
+  const auto g = static_cast<std::size_t>(g_node);
+  const sym::Evaluator<RI> values(program);
+  const sym::Evaluator<Grad<RI>> grads(program);
+  const Rational mu = claim.parameters[ParameterId::mu];
+  if (!(Rational(0) < claim.e)) {
+    out.failure = "fundamental diagram: the step e must be > 0";
+    return out;
+  }
+  if (!(claim.parameters[ParameterId::zeta] <= claim.z.lo) || !(claim.z.lo < claim.z.hi)) {
+    out.failure = "fundamental diagram: the spacings must be a range [z_lo, z_hi] with zeta <= z_lo < z_hi";
+    return out;
+  }
+  // Defined means ok: a partial evaluation does not prove V exists everywhere.
+  auto value = [&](const std::array<Range, 2>& b, RI& out_value) {
+    std::vector<RI> x = {RI(b[0].lo, b[0].hi), RI(b[1].lo, b[1].hi)}, vals;
+    if (values.run(x, vals) != sym::EvalStatus::ok) return false;
+    out_value = vals[g];
+    return true;
+  };
+  auto gradient = [&](const std::array<Range, 2>& b, std::vector<Grad<RI>>& vals) {
+    std::vector<Grad<RI>> x;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const RI r(b[i].lo, b[i].hi);
+      x.push_back(b[i].lo < b[i].hi ? Grad<RI>::variable(r, i, 2) : Grad<RI>::constant(r));
+    }
+    return grads.run(x, vals) == sym::EvalStatus::ok;
+  };
+  const RI zero(0);
+  for (int sign : {+1, -1}) {
+    const Rational v = sign > 0 ? Rational(0) : mu;
+    const Cover& cover = sign > 0 ? claim.cover.at_zero : claim.cover.at_mu;
+    auto holds = [&](const RI& x) { return certainly(sign > 0 ? x >= zero : x <= zero); };
+    const CheckOutcome c = walk(cover, {Range{v, v}, claim.z}, {false, true},
+                                sign > 0 ? "fundamental diagram, g(0, z) >= 0" : "fundamental diagram, g(mu, z) <= 0",
+                                [&](CoverNode::Kind kind, const std::array<Range, 2>& b) -> std::string {
+                                  RI x;
+                                  if (!value(b, x)) return "g is not shown defined on all of it";
+                                  if (kind == CoverNode::interval) return holds(x) ? "" : "intervals do not show the sign";
+                                  if (kind != CoverNode::gradient) return "not a leaf of an existence cover";
+                                  std::vector<Grad<RI>> d;
+                                  if (!gradient(b, d)) return "g's derivatives are not defined on all of it";
+                                  const RI dz = d[g].partial(1) * RI(sign);
+                                  Rational worst;
+                                  if (certainly(dz >= zero)) worst = b[1].lo;
+                                  else if (certainly(dz <= zero)) worst = b[1].hi;
+                                  else return "g is not shown monotone in z";
+                                  RI at;
+                                  if (!value({Range{v, v}, Range{worst, worst}}, at) || !holds(at))
+                                    return "the worst end does not have the sign";
+                                  return "";
+                                });
+    out.leaves += c.leaves, out.splits += c.splits;
+    if (!c.valid) {
+      out.failure = c.failure;
+      return out;
+    }
+  }
+  const CheckOutcome c = walk(
+      claim.cover.unique, {Range{Rational(0), mu}, claim.z}, {true, true}, "fundamental diagram, uniqueness",
+      [&](CoverNode::Kind kind, const std::array<Range, 2>& b) -> std::string {
+        RI x;
+        if (!value(b, x)) return "g is not shown defined on all of it";
+        if (kind == CoverNode::interval)
+          return certainly(x > zero) || certainly(x < zero) ? "" : "intervals do not show g != 0";
+        if (kind != CoverNode::gradient) return "not a leaf of a uniqueness cover";
+        std::vector<Grad<RI>> d;
+        if (!gradient(b, d)) return "g's derivatives are not defined on all of it";
+        // Where g = 0, a max equals its branches that are not certainly
+        // < 0 (a min, those not certainly > 0): while one is left, it is
+        // the node that decides g's zeros and their direction.
+        int node = g_node;
+        for (;;) {
+          const sym::Node& n = program.node(node);
+          if (n.op != sym::Op::max && n.op != sym::Op::min) break;
+          int left = -1, count = 0;
+          for (int a : n.args) {
+            const RI& y = d[static_cast<std::size_t>(a)].v;
+            if (!(n.op == sym::Op::max ? certainly(y < zero) : certainly(y > zero))) left = a, ++count;
+          }
+          if (count != 1) break;
+          node = left;
+        }
+        const Grad<RI>& h = d[static_cast<std::size_t>(node)];
+        if (certainly(h.v > zero) || certainly(h.v < zero) || certainly(h.partial(0) < zero)) return "";
+        return "neither g != 0 nor dg/dv < 0 is shown";
+      });
+  out.leaves += c.leaves, out.splits += c.splits;
+  out.valid = c.valid;
+  out.failure = c.failure;
+  return out;
+}
+
 }  // namespace cfcert::check

@@ -262,9 +262,10 @@ int replay_command(const std::string& path) {
 int check_command(const std::string& path, const std::string& spec_path, bool require_all) {
   const auto start = std::chrono::steady_clock::now();
   const CertificateFile certificate = read_certificate_file(path);
-  std::cout << "check " << path << ": " << certificate.claims.size() << " principle"
-            << (certificate.claims.size() == 1 ? "" : "s") << (certificate.spec.empty() ? "" : ", made from " + certificate.spec)
-            << "\n";
+  const std::size_t n = certificate.claims.size();
+  const std::string what = (n || !certificate.diagram ? std::to_string(n) + (n == 1 ? " principle" : " principles") : std::string()) +
+                           (n && certificate.diagram ? " and " : "") + (certificate.diagram ? "the fundamental diagram" : "");
+  std::cout << "check " << path << ": " << what << (certificate.spec.empty() ? "" : ", made from " + certificate.spec) << "\n";
   for (const auto& claim : certificate.claims) {
     // What is claimed, so that a valid certificate is read for what it proves.
     const Box& d = claim.problem.domain;
@@ -292,6 +293,21 @@ int check_command(const std::string& path, const std::string& spec_path, bool re
     }
   }
   std::uint64_t leaves = 0;
+  if (const auto& d = certificate.diagram) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const check::CheckOutcome c = check::check_diagram(*d);
+    leaves += c.leaves;
+    if (!c.valid) {
+      std::cout << "rejected: " << c.failure << "\n";
+      return code(ExitCode::rejected);
+    }
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    char line[200];
+    std::snprintf(line, sizeof line, "  fundamental diagram of %s, e = %s s, z in [%s, %s] m: one steady speed per spacing, valid  %llu boxes %.1f ms\n",
+                  model_info(d->model).name, to_exact_string(d->e).c_str(), to_exact_string(d->z.lo).c_str(),
+                  to_exact_string(d->z.hi).c_str(), static_cast<unsigned long long>(c.leaves), ms);
+    std::cout << line;
+  }
   for (const auto& claim : certificate.claims) {
     const auto t0 = std::chrono::steady_clock::now();
     const check::CheckOutcome c = check::check_claim(claim);
@@ -310,8 +326,7 @@ int check_command(const std::string& path, const std::string& spec_path, bool re
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   char line[120];
-  std::snprintf(line, sizeof line, "valid: %zu principle%s, %llu boxes, %.2f s\n", certificate.claims.size(),
-                certificate.claims.size() == 1 ? "" : "s",
+  std::snprintf(line, sizeof line, "valid: %s, %llu boxes, %.2f s\n", what.c_str(),
                 static_cast<unsigned long long>(leaves), s);
   std::cout << line;
   return code(ExitCode::ok);
@@ -331,10 +346,6 @@ Spec spec_of(const ModelOptions& o, const char* command) {
   return spec;
 }
 
-Rational single_step(const Spec& spec) {
-  if (!spec.dt) return Rational(1, 1000);
-  return spec.dt->hi;  // the largest step of a range
-}
 
 // Six significant digits, for the text output (the JSON keeps all).
 std::string g6(double x) {
@@ -343,14 +354,23 @@ std::string g6(double x) {
   return buf;
 }
 
-int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsigned samples) {
+int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsigned samples,
+                    const std::string& certificate) {
   const Spec spec = spec_of(o, "diagram");
   const auto z_max = parse_rational(z_max_text);
   const Rational zeta = spec.parameters[ParameterId::zeta];
   if (!z_max || !(zeta < *z_max) || Rational(100000) < *z_max)
     throw InputError("command line", "--z-max", "a spacing in (zeta, 100000] m", z_max_text);
   const Rational e = single_step(spec);
-  const DiagramResult r = fundamental_diagram(spec.model, spec.parameters, e, *z_max, samples);
+  const DiagramResult r =
+      fundamental_diagram(spec.model, spec.parameters, e, *z_max, samples, 200000, !certificate.empty());
+  if (!certificate.empty()) {
+    if (!r.cover) throw InputError("command line", "--certificate", "a certified diagram to write a certificate of",
+                                   std::string(to_string(r.verdict)));
+    const check::DiagramClaim claim{spec.model, spec.parameters, e, r.z_range, *r.cover};
+    write_file_atomically(certificate, diagram_certificate_to_json(o.spec_path.empty() ? "--model " + o.model : o.spec_path,
+                                                                   claim).dump(1) + "\n");
+  }
   std::ostream& text = o.json == "-" ? std::cerr : std::cout;
   const DiagramShape& sh = r.shape;
   text << "fundamental diagram of " << model_info(spec.model).name << " (e = " << to_exact_string(e)
@@ -509,6 +529,9 @@ int run(int argc, char** argv) {
   diagram->add_option("--z-max", z_max, "Largest spacing covered, m (default 200)");
   diagram->add_option("--samples", samples, "Spacings at which V is enclosed (default 64)")->check(CLI::Range(3u, 100000u));
   diagram->add_option("--json", diag.json, "Write the JSON report to FILE ('-' for standard output)");
+  std::string diagram_certificate;
+  diagram->add_option("--certificate", diagram_certificate,
+                      "Write the proof of a certified diagram to FILE, for cfcert check (docs/certificate.md)");
   diagram->footer("Exit codes: 0 well defined (one steady speed at every spacing), 1 not, 3 undecided, 2 bad input.");
 
   ModelOptions eq;
@@ -533,7 +556,7 @@ int run(int argc, char** argv) {
     if (replay->parsed()) return replay_command(replay_path);
     if (check->parsed()) return check_command(check_path, check_spec, check_all);
     if (app.got_subcommand("principles")) return principles_command();
-    if (diagram->parsed()) return diagram_command(diag, z_max, samples);
+    if (diagram->parsed()) return diagram_command(diag, z_max, samples, diagram_certificate);
     if (equilibria->parsed()) return equilibria_command(eq);
   } catch (const InputError& e) {
     std::cerr << "cfcert: error: " << e.what() << "\n";

@@ -84,30 +84,71 @@ class Prover {
 
 Rational mid(const Range& r) { return short_rational_near_middle(r.lo, r.hi); }
 
+// A split tree built breadth first, written out in preorder.
+class TreeRecorder {
+ public:
+  std::size_t root() { return add(); }
+  void leaf(std::size_t i, CoverNode::Kind k) { nodes_[i].node = {k, -1, Rational(0)}; }
+  std::pair<std::size_t, std::size_t> split(std::size_t i, int var, const Rational& cut) {
+    nodes_[i].node = {CoverNode::split, var, cut};
+    const std::size_t a = add(), b = add();
+    nodes_[i].first = a, nodes_[i].second = b;
+    return {a, b};
+  }
+  Cover preorder() const {
+    Cover out;
+    std::vector<std::size_t> stack = {0};
+    while (!stack.empty() && !nodes_.empty()) {
+      const Node& n = nodes_[stack.back()];
+      stack.pop_back();
+      out.push_back(n.node);
+      if (n.node.kind == CoverNode::split) stack.push_back(n.second), stack.push_back(n.first);
+    }
+    return out;
+  }
+
+ private:
+  struct Node {
+    CoverNode node;
+    std::size_t first = 0, second = 0;
+  };
+  std::size_t add() {
+    nodes_.push_back({});
+    return nodes_.size() - 1;
+  }
+  std::vector<Node> nodes_;
+};
+
 // sign * g(v_fixed, z) >= 0 for every z in the range; by intervals, or at
 // the worst end where g is monotone in z, exactly.
 bool edge_holds(Prover& pr, const Rational& v, Range z, int sign, std::uint64_t& boxes, std::uint64_t max_boxes,
-                std::string& why) {
-  std::deque<Range> todo = {z};
+                std::string& why, TreeRecorder& tree) {
+  std::deque<std::pair<Range, std::size_t>> todo = {{z, tree.root()}};
   while (!todo.empty()) {
     if (++boxes > max_boxes) {
       why = "budget spent";
       return false;
     }
-    const Range r = todo.front();
+    const auto [r, node] = todo.front();
     todo.pop_front();
     const auto g = pr.value({v, v}, r);
     if (!g) {
       why = "undefined at v = " + to_exact_string(v);
       return false;
     }
-    if (sign > 0 ? g->inf() >= 0 : g->sup() <= 0) continue;
+    if (sign > 0 ? g->inf() >= 0 : g->sup() <= 0) {
+      tree.leaf(node, CoverNode::interval);
+      continue;
+    }
     if (const auto d = pr.gradient({v, v}, r)) {
       const Interval dz = d->partial(1) * Interval(sign);
       if (dz.inf() >= 0 || dz.sup() <= 0) {  // sign * g monotone in z: its least value at one end
         const Rational worst = dz.inf() >= 0 ? r.lo : r.hi;
         const auto at = pr.exact(v, worst);
-        if (at && (sign > 0 ? !(at->lower() < Rational(0)) : !(Rational(0) < at->upper()))) continue;
+        if (at && (sign > 0 ? !(at->lower() < Rational(0)) : !(Rational(0) < at->upper()))) {
+          tree.leaf(node, CoverNode::gradient);
+          continue;
+        }
         if (at && (sign > 0 ? at->upper() < Rational(0) : Rational(0) < at->lower())) {
           why = "no steady speed in [0, mu] at z = " + to_exact_string(worst);
           return false;
@@ -119,28 +160,39 @@ bool edge_holds(Prover& pr, const Rational& v, Range z, int sign, std::uint64_t&
       return false;
     }
     const Rational c = mid(r);
-    todo.push_back({r.lo, c});
-    todo.push_back({c, r.hi});
+    const auto [a, b] = tree.split(node, slot_z, c);
+    todo.push_back({{r.lo, c}, a});
+    todo.push_back({{c, r.hi}, b});
   }
   return true;
 }
 
 // On every piece of the box, g != 0 or dg/dv < 0.
 bool unique_holds(Prover& pr, const Range& v0, const Range& z0, std::uint64_t& boxes, std::uint64_t max_boxes,
-                  std::string& why) {
-  std::deque<std::pair<Range, Range>> todo = {{v0, z0}};
+                  std::string& why, TreeRecorder& tree) {
+  struct Todo {
+    Range v, z;
+    std::size_t node;
+  };
+  std::deque<Todo> todo = {{v0, z0, tree.root()}};
   const double wv0 = to_nearest_double(v0.hi - v0.lo), wz0 = to_nearest_double(z0.hi - z0.lo);
   while (!todo.empty()) {
     if (++boxes > max_boxes) {
       why = "budget spent";
       return false;
     }
-    const auto [v, z] = todo.front();
+    const auto [v, z, node] = todo.front();
     todo.pop_front();
     const auto g = pr.value(v, z);
-    if (g && (g->inf() > 0 || g->sup() < 0)) continue;
+    if (g && (g->inf() > 0 || g->sup() < 0)) {
+      tree.leaf(node, CoverNode::interval);
+      continue;
+    }
     const auto d = pr.gradient(v, z, true);
-    if (d && (d->v.inf() > 0 || d->v.sup() < 0 || d->partial(0).sup() < 0)) continue;
+    if (d && (d->v.inf() > 0 || d->v.sup() < 0 || d->partial(0).sup() < 0)) {
+      tree.leaf(node, CoverNode::gradient);
+      continue;
+    }
     // A second root at an exact point? g(v, z) = 0 with dg/dv >= 0 is not
     // a proof of two, so only subdivision decides; give up at a tiny box.
     const double wv = to_nearest_double(v.hi - v.lo) / wv0, wz = to_nearest_double(z.hi - z.lo) / wz0;
@@ -156,12 +208,14 @@ bool unique_holds(Prover& pr, const Range& v0, const Range& z0, std::uint64_t& b
     }
     if (split_v) {
       const Rational c = mid(v);
-      todo.push_back({{v.lo, c}, z});
-      todo.push_back({{c, v.hi}, z});
+      const auto [a, b] = tree.split(node, slot_v, c);
+      todo.push_back({{v.lo, c}, z, a});
+      todo.push_back({{c, v.hi}, z, b});
     } else {
       const Rational c = mid(z);
-      todo.push_back({v, {z.lo, c}});
-      todo.push_back({v, {c, z.hi}});
+      const auto [a, b] = tree.split(node, slot_z, c);
+      todo.push_back({v, {z.lo, c}, a});
+      todo.push_back({v, {c, z.hi}, b});
     }
   }
   return true;
@@ -184,7 +238,7 @@ Bounds steady_speed(Prover& pr, const Rational& z, const Rational& mu) {
 }  // namespace
 
 DiagramResult fundamental_diagram(ModelId model, const ParameterSet& ps, const Rational& e, const Rational& z_max,
-                                  unsigned samples, std::uint64_t max_boxes) {
+                                  unsigned samples, std::uint64_t max_boxes, bool record_cover) {
   const auto t0 = Clock::now();
   DiagramResult out;
   const Rational zeta = ps[ParameterId::zeta], mu = ps[ParameterId::mu];
@@ -192,11 +246,13 @@ DiagramResult fundamental_diagram(ModelId model, const ParameterSet& ps, const R
   const SteadyState s = build(model, ps, e);
   Prover pr(s);
   std::string why;
-  const bool exists = edge_holds(pr, Rational(0), out.z_range, +1, out.boxes, max_boxes, why) &&
-                      edge_holds(pr, mu, out.z_range, -1, out.boxes, max_boxes, why);
-  const bool unique = exists && unique_holds(pr, {Rational(0), mu}, out.z_range, out.boxes, max_boxes, why);
+  TreeRecorder at_zero, at_mu, unique_tree;
+  const bool exists = edge_holds(pr, Rational(0), out.z_range, +1, out.boxes, max_boxes, why, at_zero) &&
+                      edge_holds(pr, mu, out.z_range, -1, out.boxes, max_boxes, why, at_mu);
+  const bool unique = exists && unique_holds(pr, {Rational(0), mu}, out.z_range, out.boxes, max_boxes, why, unique_tree);
   if (exists && unique) {
     out.verdict = Verdict::certified;
+    if (record_cover) out.cover = DiagramCover{at_zero.preorder(), at_mu.preorder(), unique_tree.preorder()};
   } else {
     out.verdict = why.rfind("no steady speed", 0) == 0 ? Verdict::violated : Verdict::inconclusive;
     out.reason = why;

@@ -100,24 +100,33 @@ struct Reader {
     return out;
   }
 
-  CertifyProblem problem(const json& node, const std::string& path, PrincipleId principle) const {
-    CertifyProblem p;
-    p.principle = principle;
-    const std::string model = text(member(node, path, "model", "a model name"), path + "/model");
-    const ModelInfo* m = find_model(model);
-    if (!m) throw InputError(doc.source, path + "/model", "a model name", "\"" + model + "\"");
-    p.model = m->id;
-    const std::string pp = path + "/parameters";
-    const json& params = member(node, path, "parameters", "an object of every parameter");
+  ParameterSet parameters(const json& params, const std::string& pp) const {
+    ParameterSet out;
     if (!params.is_object()) fail(pp, "an object", params);
     for (const auto& info : parameter_table()) {
       const std::string ip = child_pointer(pp, info.name);
       const Rational q = number(member(params, pp, info.name, "an exact number"), ip);
       if (auto expected = check_parameter(info, q)) throw InputError(doc.source, ip, *expected, to_exact_string(q));
-      p.parameters.set(info.id, q);
+      out.set(info.id, q);
     }
     for (const auto& item : params.items())
-      if (!find_parameter(item.key())) throw InputError(doc.source, child_pointer(pp, item.key()), "a parameter name", "\"" + item.key() + "\"");
+      if (!find_parameter(item.key()))
+        throw InputError(doc.source, child_pointer(pp, item.key()), "a parameter name", "\"" + item.key() + "\"");
+    return out;
+  }
+
+  ModelId model(const json& node, const std::string& path) const {
+    const std::string name = text(node, path, "a model name");
+    const ModelInfo* m = find_model(name);
+    if (!m) throw InputError(doc.source, path, "a model name", "\"" + name + "\"");
+    return m->id;
+  }
+
+  CertifyProblem problem(const json& node, const std::string& path, PrincipleId principle) const {
+    CertifyProblem p;
+    p.principle = principle;
+    p.model = model(member(node, path, "model", "a model name"), path + "/model");
+    p.parameters = parameters(member(node, path, "parameters", "an object of every parameter"), path + "/parameters");
     p.leader = leader_from_json(doc, member(node, path, "leader", "a leader object"), path + "/leader");
     p.premises = principles(member(node, path, "premises", "an array of principle names"), path + "/premises");
     if (principle == PrincipleId::maximum_speed)
@@ -218,6 +227,24 @@ std::string range_text(const Range& r) { return "[" + to_exact_string(r.lo) + ",
 
 }  // namespace
 
+json diagram_certificate_to_json(const std::string& spec_name, const check::DiagramClaim& claim) {
+  json params = json::object();
+  for (const auto& info : parameter_table()) params[info.name] = to_exact_string(claim.parameters[info.id]);
+  return {{"format", format_name},
+          {"version", format_version},
+          {"tool", std::string("cfcert ") + CFCERT_VERSION},
+          {"spec", spec_name},
+          {"principles", json::array()},
+          {"diagram",
+           {{"model", model_info(claim.model).name},
+            {"parameters", params},
+            {"e", to_exact_string(claim.e)},
+            {"z", range_json(claim.z)},
+            {"at_zero", cover_to_text(claim.cover.at_zero)},
+            {"at_mu", cover_to_text(claim.cover.at_mu)},
+            {"unique", cover_to_text(claim.cover.unique)}}}};
+}
+
 std::string cover_to_text(const Cover& cover) {
   std::string out;
   for (const auto& n : cover) {
@@ -314,6 +341,19 @@ CertificateFile read_certificate_file(const std::string& path) {
     if (!c.one_step && !c.all_time) throw InputError(doc.source, ip, "a one_step or an all_time proof", "neither");
     out.claims.push_back(std::move(c));
   }
+  if (root.contains("diagram")) {
+    const json& d = root["diagram"];
+    const std::string dp = "/diagram";
+    check::DiagramClaim c;
+    c.model = r.model(r.member(d, dp, "model", "a model name"), dp + "/model");
+    c.parameters = r.parameters(r.member(d, dp, "parameters", "an object of every parameter"), dp + "/parameters");
+    c.e = r.number(r.member(d, dp, "e", "the step, s"), dp + "/e");
+    c.z = r.range(r.member(d, dp, "z", "the spacings {min, max}, m"), dp + "/z");
+    c.cover.at_zero = r.cover(r.member(d, dp, "at_zero", "a cover"), dp + "/at_zero");
+    c.cover.at_mu = r.cover(r.member(d, dp, "at_mu", "a cover"), dp + "/at_mu");
+    c.cover.unique = r.cover(r.member(d, dp, "unique", "a cover"), dp + "/unique");
+    out.diagram = std::move(c);
+  }
   return out;
 }
 
@@ -330,6 +370,18 @@ std::string certificate_missing(const CertificateFile& certificate, const Spec& 
 }
 
 std::string certificate_drift(const CertificateFile& certificate, const Spec& spec) {
+  if (const auto& d = certificate.diagram) {
+    if (d->model != spec.model)
+      return "/diagram/model: the certificate has " + std::string(model_info(d->model).name) + ", the spec " +
+             model_info(spec.model).name;
+    for (const auto& info : parameter_table())
+      if (d->parameters[info.id] != spec.parameters[info.id])
+        return std::string("/diagram/parameters/") + info.name + ": the certificate has " +
+               to_exact_string(d->parameters[info.id]) + ", the spec " + to_exact_string(spec.parameters[info.id]);
+    if (d->e != single_step(spec))
+      return "/diagram/e: the certificate has " + to_exact_string(d->e) + ", the spec " + to_exact_string(single_step(spec));
+  }
+  if (certificate.claims.empty()) return {};
   const std::vector<CertifyProblem> problems = certify_problems(spec);
   for (std::size_t i = 0; i < certificate.claims.size(); ++i) {
     const check::PrincipleClaim& c = certificate.claims[i];

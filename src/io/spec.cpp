@@ -344,6 +344,8 @@ Box certify_domain(const Spec& spec) {
   return box;
 }
 
+Rational single_step(const Spec& spec) { return spec.dt ? spec.dt->hi : Rational(1, 1000); }
+
 std::vector<CertifyProblem> certify_problems(const Spec& spec) {
   LeaderAssumption leader;
   switch (spec.leader.kind) {

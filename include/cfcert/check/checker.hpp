@@ -19,6 +19,7 @@
 
 #include "cfcert/engine/all_time.hpp"
 #include "cfcert/engine/certify.hpp"
+#include "cfcert/engine/diagram.hpp"
 
 namespace cfcert::check {
 
@@ -61,5 +62,21 @@ CheckOutcome check_question(const CertifyProblem& problem, const QuestionProof& 
 // rebuilt from the claim (invariant_questions), not read from the
 // certificate, and the initial set must lie in the domain.
 CheckOutcome check_claim(const PrincipleClaim& claim);
+
+// What a diagram certificate claims: for every spacing z in the range
+// there is exactly one steady speed V(z) in [0, mu] at step e.
+struct DiagramClaim {
+  ModelId model = ModelId::newell;
+  ParameterSet parameters;
+  Rational e{0};
+  Range z{Rational(0), Rational(0)};
+  DiagramCover cover;
+};
+
+// Re-validates it: g(v, z) = F(v, z, v_L = v) - v is defined on the whole
+// box, g(0, z) >= 0 and g(mu, z) <= 0 on every piece of the two edge covers
+// (a steady speed exists), and on every piece of the (v, z) cover g != 0
+// or dg/dv < 0 where g's zeros are decided (it is unique).
+CheckOutcome check_diagram(const DiagramClaim& claim);
 
 }  // namespace cfcert::check

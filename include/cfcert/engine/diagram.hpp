@@ -41,6 +41,16 @@ struct DiagramShape {
   double time_gap = 0;          // s, T of the congested branch when triangular (else 0)
 };
 
+// The proof of a certified diagram (docs/certificate.md): split trees in
+// preorder, as for one-step covers. Existence, in z along v = 0 and v = mu:
+// a leaf is 'i' (the sign of g by intervals) or 'g' (g monotone in z, its
+// worst end decided exactly). Uniqueness, in (v, z): 'i' (g != 0 by
+// intervals) or 'g' (on the node that decides g's zeros there, value != 0
+// or dg/dv < 0).
+struct DiagramCover {
+  Cover at_zero, at_mu, unique;
+};
+
 struct DiagramResult {
   Verdict verdict = Verdict::inconclusive;
   std::string reason;           // what failed, or what was left undecided
@@ -49,6 +59,7 @@ struct DiagramResult {
   DiagramShape shape;
   std::uint64_t boxes = 0;
   double seconds = 0;
+  std::optional<DiagramCover> cover;  // certified, when asked for
 };
 
 // The diagram of a model behind its own speed (a platoon in steady state),
@@ -56,6 +67,6 @@ struct DiagramResult {
 // dawdling.
 DiagramResult fundamental_diagram(ModelId model, const ParameterSet& parameters, const Rational& e,
                                   const Rational& z_max, unsigned samples = 64,
-                                  std::uint64_t max_boxes = 200000);
+                                  std::uint64_t max_boxes = 200000, bool record_cover = false);
 
 }  // namespace cfcert

@@ -17,6 +17,7 @@ struct CertificateFile {
   std::string source;  // the certificate's file name
   std::string spec;    // the spec it was made from, as named when made
   std::vector<check::PrincipleClaim> claims;
+  std::optional<check::DiagramClaim> diagram;  // a `cfcert diagram` certificate
 };
 
 // The certificate of a certify run: one entry per principle with a
@@ -26,6 +27,9 @@ nlohmann::json certificate_to_json(const std::string& spec_name, const std::vect
                                    const std::vector<CertifyResult>& results,
                                    const std::optional<InitialSet>& initial,
                                    const std::vector<AllTimeReport>& all_time);
+
+// The certificate of a certified fundamental diagram (DiagramResult::cover).
+nlohmann::json diagram_certificate_to_json(const std::string& spec_name, const check::DiagramClaim& claim);
 
 // Reads a certificate. Throws InputError naming the file, the JSON path and
 // what was expected.

@@ -83,6 +83,10 @@ void validate_spec(const Spec& spec);
 // or the run would exceed the step limit.
 SimulationSetup simulation_setup(const Spec& spec);
 
+// The step of single-step commands (diagram, equilibria): the spec's dt,
+// the largest of a range, or 1/1000 s without one.
+Rational single_step(const Spec& spec);
+
 // The principles to certify: the spec's selection, or every principle with
 // its default premises.
 std::vector<PrincipleSelection> selected_principles(const Spec& spec);
