@@ -32,3 +32,6 @@ endforeach()
 # The command line, end to end.
 add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
          SPECS=${PROJECT_SOURCE_DIR}/specs bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+# proofs/: the certificates of the paper's results check against their specs.
+add_test(NAME proofs_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
+         ROOT=${PROJECT_SOURCE_DIR} bash ${CMAKE_CURRENT_SOURCE_DIR}/proofs_test.sh)

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The certificates of proofs/: `scripts/proofs.sh` regenerates every one
+# from its spec; `scripts/proofs.sh --check` checks every one against its
+# spec (what CI runs). Set CFCERT to use a given binary instead of building.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+if [ -z "${CFCERT:-}" ]; then
+  "$root/scripts/build.sh"
+  CFCERT="$root/build/cfcert"
+fi
+cd "$root"
+mode=${1:-make}
+# proof folder, then the command that proves it (run from the repository root).
+proofs=(
+  "lemma-3-1-newell|certify"
+  "lemma-3-2-newell-diagram|diagram --z-max 200"
+  "lemma-3-3-ba-newell|certify"
+  "lemma-3-4-ba-newell-diagram|diagram --z-max 200"
+  "gipps-simplified-diagram|diagram --z-max 200"
+  "gipps-simplified-stationary|certify"
+)
+status=0
+for entry in "${proofs[@]}"; do
+  dir=proofs/${entry%%|*}
+  read -r -a command <<<"${entry#*|}"
+  case $mode in
+    make)
+      "$CFCERT" "${command[0]}" "$dir/spec.json" "${command[@]:1}" --certificate "$dir/certificate.json" >/dev/null
+      echo "made $dir/certificate.json"
+      ;;
+    --check)
+      all=()
+      [ "${command[0]}" = certify ] && all=(--require-all)
+      if "$CFCERT" check "$dir/certificate.json" --spec "$dir/spec.json" "${all[@]}" >"$dir/.check.out" 2>&1; then
+        echo "valid    $dir"
+      else
+        echo "REJECTED $dir:"; cat "$dir/.check.out"; status=1
+      fi
+      rm -f "$dir/.check.out"
+      ;;
+    *) echo "usage: scripts/proofs.sh [--check]" >&2; exit 2 ;;
+  esac
+done
+exit $status
