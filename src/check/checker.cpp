@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <sstream>
+#include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include "cfcert/engine/problem.hpp"
 #include "cfcert/number/expr.hpp"
@@ -88,6 +90,36 @@ std::string box_text(const CertifyProblem& pr, const Box& box) {
   return out.str();
 }
 
+// The first failing leaf, by entry: leaves are decided on up to two
+// threads, each with its own checker from make() (which returns a callable
+// std::string(std::size_t leaf), empty when the leaf holds). A thread stops
+// at its first failure, so the lowest failing index over the threads is the
+// first failure overall.
+template <class Make>
+std::optional<std::pair<std::size_t, std::string>> first_failure(std::size_t count, const Make& make) {
+  const unsigned threads = count < 64 ? 1u : std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+  std::vector<std::optional<std::pair<std::size_t, std::string>>> found(threads);
+  auto work = [&](unsigned t) {
+    ScopedSqrtBits precision(sqrt_precision);  // per thread
+    auto check = make();
+    for (std::size_t i = t; i < count; i += threads) {
+      std::string why = check(i);
+      if (!why.empty()) {
+        found[t] = {i, std::move(why)};
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  std::optional<std::pair<std::size_t, std::string>> first;
+  for (auto& f : found)
+    if (f && (!first || f->first < first->first)) first = std::move(f);
+  return first;
+}
+
 class LeafChecker {
  public:
   LeafChecker(const CertifyProblem& pr, const Statement& st)
@@ -98,6 +130,12 @@ class LeafChecker {
   std::string check(CoverNode::Kind kind, const Box& box) {
     std::vector<RI> x;
     for (const Range& r : box) x.emplace_back(r.lo, r.hi);
+    if (kind == CoverNode::gradient) {  // derivatives carry their own values
+      if (st_.definedness) return "a definedness obligation has no margin";
+      if (!certainly(defined(x))) return "the model is not shown defined on all of it";
+      if (by_derivatives(box, st_.margin)) return {};
+      return "exact derivatives do not show the margin >= 0";
+    }
     std::vector<RI> v;
     const sym::EvalStatus status = values_.run(x, v);
     const bool evaluated = status != sym::EvalStatus::failed;
@@ -133,11 +171,7 @@ class LeafChecker {
           if (std::none_of(ways.begin(), ways.end(), nonnegative))
             return "interval evaluation does not show the margin >= 0";
         return {};
-      case CoverNode::gradient:
-        if (st_.definedness) return "a definedness obligation has no margin";
-        if (!certainly(defined(x))) return "the model is not shown defined on all of it";
-        if (by_derivatives(box, st_.margin)) return {};
-        return "exact derivatives do not show the margin >= 0";
+      case CoverNode::gradient: break;  // above
       case CoverNode::branches:
         if (st_.definedness) return "a definedness obligation has no margin";
         if (!certainly(defined(x))) return "the model is not shown defined on all of it";
@@ -240,49 +274,64 @@ CheckOutcome check_cover(const CertifyProblem& problem, const std::string& oblig
     if (!out.valid) out.failure = where + "the premises leave no state, yet the cover has boxes";
     return out;
   }
-  LeafChecker leaves(problem, st);
+  // The walk: the tree's shape, and each leaf's entry and box.
+  struct Leaf {
+    std::size_t entry;
+    Box box;
+  };
+  std::vector<Leaf> leaves;
+  std::optional<std::pair<std::size_t, std::string>> shape;  // the first error of the tree's shape
   std::vector<Box> stack = {st.root};
-  std::size_t index = 0;
-  for (; index < cover.size(); ++index) {
+  for (std::size_t index = 0; index < cover.size() && !shape; ++index) {
     if (stack.empty()) {
-      out.failure = where + "entries left after the domain is covered (entry " + std::to_string(index) + ")";
-      return out;
+      shape = {index, "entries left after the domain is covered (entry " + std::to_string(index) + ")"};
+      break;
     }
     const Box box = stack.back();
     stack.pop_back();
     const CoverNode& n = cover[index];
-    const std::string here = where + "entry " + std::to_string(index) + " (" + box_text(problem, box) + "): ";
-    if (n.kind == CoverNode::split) {
-      if (n.var < 0 || n.var >= var_count || !free[static_cast<std::size_t>(n.var)]) {
-        out.failure = here + "a split of a variable the question does not have";
-        return out;
-      }
-      const Range& r = box[static_cast<std::size_t>(n.var)];
-      if (!(r.lo < n.cut && n.cut < r.hi)) {
-        out.failure = here + "split at " + var_name(static_cast<Var>(n.var)) + " = " + to_exact_string(n.cut) +
-                      ", not inside the box";
-        return out;
-      }
-      Box first = box, second = box;
-      first[static_cast<std::size_t>(n.var)].hi = n.cut;
-      second[static_cast<std::size_t>(n.var)].lo = n.cut;
-      stack.push_back(second);
-      stack.push_back(first);
-      ++out.splits;
+    auto here = [&] { return "entry " + std::to_string(index) + " (" + box_text(problem, box) + "): "; };
+    if (n.kind != CoverNode::split) {
+      leaves.push_back({index, box});
       continue;
     }
-    const std::string why = leaves.check(n.kind, box);
-    if (!why.empty()) {
-      out.failure = here + why;
-      return out;
+    if (n.var < 0 || n.var >= var_count || !free[static_cast<std::size_t>(n.var)]) {
+      shape = {index, here() + "a split of a variable the question does not have"};
+      break;
     }
-    ++out.leaves;
+    const Range& r = box[static_cast<std::size_t>(n.var)];
+    if (!(r.lo < n.cut && n.cut < r.hi)) {
+      shape = {index, here() + "split at " + var_name(static_cast<Var>(n.var)) + " = " + to_exact_string(n.cut) +
+                          ", not inside the box"};
+      break;
+    }
+    Box first = box, second = box;
+    first[static_cast<std::size_t>(n.var)].hi = n.cut;
+    second[static_cast<std::size_t>(n.var)].lo = n.cut;
+    stack.push_back(second);
+    stack.push_back(first);
+    ++out.splits;
   }
-  if (!stack.empty()) {
-    out.failure = where + "the cover ends before the domain is covered (" + std::to_string(stack.size()) +
-                  " boxes missing, the next " + box_text(problem, stack.back()) + ")";
+  if (!shape && !stack.empty())
+    shape = {cover.size(), "the cover ends before the domain is covered (" + std::to_string(stack.size()) +
+                               " boxes missing, the next " + box_text(problem, stack.back()) + ")"};
+  // Every leaf, in exact arithmetic; the first failure by entry wins.
+  auto failed = first_failure(leaves.size(), [&] {
+    return [&, checker = std::make_shared<LeafChecker>(problem, st)](std::size_t i) {
+      return checker->check(cover[leaves[i].entry].kind, leaves[i].box);
+    };
+  });
+  if (failed) {
+    const Leaf& l = leaves[failed->first];
+    failed = std::pair<std::size_t, std::string>{
+        l.entry, "entry " + std::to_string(l.entry) + " (" + box_text(problem, l.box) + "): " + failed->second};
+  }
+  if (shape && (!failed || shape->first < failed->first)) failed = shape;
+  if (failed) {
+    out.failure = where + failed->second;
     return out;
   }
+  out.leaves = leaves.size();
   out.valid = true;
   return out;
 }
@@ -366,51 +415,61 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
 
 namespace {
 
-// Walks a split tree over `root` (slots 0 = v, 1 = z), calling leaf(kind,
-// box) at each leaf; the failure names the entry.
+// Walks a split tree over `root` (slots 0 = v, 1 = z), then decides each
+// leaf with leaf(kind, box) (on up to two threads); the failure names the
+// entry.
 template <class Leaf>
 CheckOutcome walk(const Cover& cover, const std::array<Range, 2>& root, const std::array<bool, 2>& splittable,
-                  const std::string& where, Leaf leaf) {
+                  const std::string& where, const Leaf& leaf) {
+  using Box2 = std::array<Range, 2>;
   CheckOutcome out;
-  std::vector<std::array<Range, 2>> stack = {root};
-  auto text = [](const std::array<Range, 2>& b) {
+  auto text = [](const Box2& b) {
     return "v in [" + to_exact_string(b[0].lo) + ", " + to_exact_string(b[0].hi) + "], z in [" +
            to_exact_string(b[1].lo) + ", " + to_exact_string(b[1].hi) + "]";
   };
-  for (std::size_t i = 0; i < cover.size(); ++i) {
+  std::vector<std::pair<std::size_t, Box2>> leaves;
+  std::optional<std::pair<std::size_t, std::string>> shape;
+  std::vector<Box2> stack = {root};
+  for (std::size_t i = 0; i < cover.size() && !shape; ++i) {
     if (stack.empty()) {
-      out.failure = where + ": entries left after the range is covered (entry " + std::to_string(i) + ")";
-      return out;
+      shape = {i, "entries left after the range is covered (entry " + std::to_string(i) + ")"};
+      break;
     }
-    const auto box = stack.back();
+    const Box2 box = stack.back();
     stack.pop_back();
     const CoverNode& n = cover[i];
-    const std::string here = where + ": entry " + std::to_string(i) + " (" + text(box) + "): ";
-    if (n.kind == CoverNode::split) {
-      if (n.var < 0 || n.var > 1 || !splittable[static_cast<std::size_t>(n.var)] ||
-          !(box[static_cast<std::size_t>(n.var)].lo < n.cut && n.cut < box[static_cast<std::size_t>(n.var)].hi)) {
-        out.failure = here + "a split that does not cut the box";
-        return out;
-      }
-      auto a = box, b = box;
-      a[static_cast<std::size_t>(n.var)].hi = n.cut;
-      b[static_cast<std::size_t>(n.var)].lo = n.cut;
-      stack.push_back(b);
-      stack.push_back(a);
-      ++out.splits;
+    if (n.kind != CoverNode::split) {
+      leaves.push_back({i, box});
       continue;
     }
-    const std::string why = leaf(n.kind, box);
-    if (!why.empty()) {
-      out.failure = here + why;
-      return out;
+    const auto var = static_cast<std::size_t>(n.var);
+    if (n.var < 0 || n.var > 1 || !splittable[var] || !(box[var].lo < n.cut && n.cut < box[var].hi)) {
+      shape = {i, "entry " + std::to_string(i) + " (" + text(box) + "): a split that does not cut the box"};
+      break;
     }
-    ++out.leaves;
+    Box2 a = box, b = box;
+    a[var].hi = n.cut;
+    b[var].lo = n.cut;
+    stack.push_back(b);
+    stack.push_back(a);
+    ++out.splits;
   }
-  if (!stack.empty()) {
-    out.failure = where + ": the cover ends before the range is covered (next " + text(stack.back()) + ")";
+  if (!shape && !stack.empty())
+    shape = {cover.size(), "the cover ends before the range is covered (next " + text(stack.back()) + ")"};
+  auto failed = first_failure(leaves.size(), [&] {
+    return [&](std::size_t i) { return leaf(cover[leaves[i].first].kind, leaves[i].second); };
+  });
+  if (failed) {
+    const auto& l = leaves[failed->first];
+    failed = std::pair<std::size_t, std::string>{
+        l.first, "entry " + std::to_string(l.first) + " (" + text(l.second) + "): " + failed->second};
+  }
+  if (shape && (!failed || shape->first < failed->first)) failed = shape;
+  if (failed) {
+    out.failure = where + ": " + failed->second;
     return out;
   }
+  out.leaves = leaves.size();
   out.valid = true;
   return out;
 }
@@ -490,13 +549,14 @@ CheckOutcome check_diagram(const DiagramClaim& claim) {
   const CheckOutcome c = walk(
       claim.cover.unique, {Range{Rational(0), mu}, claim.z}, {true, true}, "fundamental diagram, uniqueness",
       [&](CoverNode::Kind kind, const std::array<Range, 2>& b) -> std::string {
-        RI x;
-        if (!value(b, x)) return "g is not shown defined on all of it";
-        if (kind == CoverNode::interval)
+        if (kind == CoverNode::interval) {
+          RI x;
+          if (!value(b, x)) return "g is not shown defined on all of it";
           return certainly(x > zero) || certainly(x < zero) ? "" : "intervals do not show g != 0";
+        }
         if (kind != CoverNode::gradient) return "not a leaf of a uniqueness cover";
         std::vector<Grad<RI>> d;
-        if (!gradient(b, d)) return "g's derivatives are not defined on all of it";
+        if (!gradient(b, d)) return "g is not shown defined on all of it";
         // Where g = 0, a max equals its branches that are not certainly
         // < 0 (a min, those not certainly > 0): while one is left, it is
         // the node that decides g's zeros and their direction.
