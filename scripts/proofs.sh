@@ -18,6 +18,7 @@ proofs=(
   "lemma-3-4-ba-newell-diagram|diagram --z-max 200"
   "gipps-simplified-diagram|diagram --z-max 200"
   "gipps-simplified-stationary|certify"
+  "gipps-simplified-deceleration|certify"
 )
 status=0
 for entry in "${proofs[@]}"; do

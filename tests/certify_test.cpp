@@ -221,3 +221,19 @@ TEST_CASE("short_rational_near_middle keeps split points short") {
   CHECK(q("6.999999") < m);
   CHECK(m < Rational(7));
 }
+
+TEST_CASE("Simplified Gipps brakes no harder than beta wherever clearance >= B(v)") {
+  // The premise in its solved form (v <= the model's safe speed) cancels the
+  // model's branch, so one box decides it; sampling checks it independently.
+  CertifyProblem p = stationary(ModelId::gipps_simplified, PrincipleId::bounded_deceleration,
+                                {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel,
+                                 PrincipleId::safe_stopping_distance},
+                                Rational(1, 1000), Rational(1, 1000));
+  const CertifyResult r = certify(p);
+  expect(r, Verdict::certified);
+  CHECK(r.stats.boxes <= 4);
+  check_by_sampling(p, 4000);
+  // Without the premise, far from the braking curve, it brakes harder.
+  p.premises = css_ft;
+  expect(certify(p), Verdict::violated);
+}

@@ -75,3 +75,12 @@ TEST_CASE("evaluation reports square roots of negative and straddling arguments"
 TEST_CASE("building an Expr without a program is a logic error") {
   CHECK_THROWS_AS(Expr::variable(0), std::logic_error);
 }
+
+TEST_CASE("a margin minus a premise's margin on the same quantity cancels it") {
+  sym::Program p;
+  sym::ScopedProgram scope(p);
+  const Expr x = num::sqrt_checked(Expr::variable(0)).root - Expr::constant(Rational(2)), v = Expr::variable(1);
+  const Expr eb = Expr::constant(Rational(1, 600));
+  // (x - (v - e beta)) - (x - v) = v - (v - e beta) = e beta
+  CHECK(((x - (v - eb)) - (x - v)).id == eb.id);
+}

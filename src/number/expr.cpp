@@ -83,6 +83,13 @@ int Program::sub(int a, int b) {
   // (x - y) - x = -y and x - (x - y) = y: a branch minus the state it starts from.
   if (na.op == Op::sub && na.args[0] == b) return neg(na.args[1]);
   if (nb.op == Op::sub && nb.args[0] == a) return nb.args[1];
+  // (x - a) - (x - b) = b - a: a branch's margin minus a premise's margin
+  // on the same quantity (the simplified Gipps speed against its solved
+  // stopping-distance premise).
+  if (na.op == Op::sub && nb.op == Op::sub && na.args[0] == nb.args[0]) {
+    const int x_a = na.args[1], x_b = nb.args[1];
+    return sub(x_b, x_a);
+  }
   // (x + y) - (x - w) = y + w: a bound minus the model's other branch.
   if (na.op == Op::add && nb.op == Op::sub && (na.args[0] == nb.args[0] || na.args[1] == nb.args[0])) {
     const int y = na.args[0] == nb.args[0] ? na.args[1] : na.args[0], w = nb.args[1];

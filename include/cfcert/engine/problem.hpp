@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cfcert/engine/certify.hpp"
+#include "cfcert/model/gipps.hpp"
 
 namespace cfcert::problem {
 
@@ -103,16 +104,32 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
   return out;
 }
 
+// clearance >= v tau' + v^2/(2 beta), solved for v: v <= -beta tau' +
+// sqrt(beta^2 tau'^2 + 2 beta (z - zeta) + v_L^2). Implied by the premise
+// (the argument is then >= (v + beta tau')^2 >= 0), so adding it leaves the
+// premises' set unchanged; written as the simplified Gipps model writes its
+// safe speed, so that its difference with the model's branch cancels.
+template <class N> Condition<N> stopping_distance_speed_form(const Params<N>& p, const State<N>& s) {
+  return {models::gipps_safe_speed(p, s, p.tau_reaction).root, s.v};
+}
+
 template <class N> std::vector<Condition<N>> premise_conditions(const CertifyProblem& pr, const Params<N>& p,
                                                                 const Built<N>& b, const Obligation<N>& o) {
   std::vector<Condition<N>> out;
   if (pr.question == Question::initial) return o.premises;  // the premises are what is checked
+  const bool solved_form = pr.model == ModelId::gipps_simplified;
   for (PrincipleId id : pr.premises)
-    if (auto c = premise_condition(id, p, b.t.now)) out.push_back(*c);
+    if (auto c = premise_condition(id, p, b.t.now)) {
+      out.push_back(*c);
+      if (solved_form && id == PrincipleId::safe_stopping_distance) out.push_back(stopping_distance_speed_form(p, b.t.now));
+    }
   for (const auto& c : o.premises) out.push_back(c);
   for (const auto& c : b.leader_conditions) out.push_back(c);
   if (pr.question != Question::initial)
-    for (const Template& t : pr.templates) out.push_back(template_condition(t, p, b.t.now));
+    for (const Template& t : pr.templates) {
+      out.push_back(template_condition(t, p, b.t.now));
+      if (solved_form && t.kind == Template::stopping_distance) out.push_back(stopping_distance_speed_form(p, b.t.now));
+    }
   return out;
 }
 
