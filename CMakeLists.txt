@@ -46,6 +46,7 @@ add_library(cfcert_lib
   src/engine/certify.cpp
   src/check/checker.cpp
   src/io/certificate.cpp
+  src/io/junit.cpp
   src/engine/all_time.cpp
   src/engine/equilibria.cpp
   src/engine/diagram.cpp

@@ -196,6 +196,34 @@ has "$work/err" "badcert.json: /principles/0/problem/model: expected a model nam
 expect 2 "check without a file" -- "$CFCERT" check
 expect 2 "--require-all needs --spec" -- "$CFCERT" check "$work/l31.cert.json" --require-all
 
+# Gates for CI: several specs, the worst exit code, JUnit XML.
+expect 1 "several specs: the worst exit code" -- "$CFCERT" certify "$SPECS/newell-lemma-3-1.json" "$SPECS/bda-newell.json" --principle comfort-jam-spacing --junit "$work/j.xml"
+has "$work/out" "^summary of 2 specs:"
+has "$work/out" "^  certified       .*newell-lemma-3-1.json"
+has "$work/out" "^  violated        .*bda-newell.json"
+has "$work/out" "^exit 1$"
+expect 0 "the JUnit XML parses" -- /usr/bin/python3 -c '
+import sys, xml.etree.ElementTree as ET
+root = ET.parse(sys.argv[1]).getroot()
+assert root.tag == "testsuites" and root.get("tests") == "2" and root.get("failures") == "1", root.attrib
+suites = root.findall("testsuite")
+assert [len(s.findall("testcase")) for s in suites] == [1, 1]
+failure = suites[1].find("testcase/failure")
+assert failure.get("type") == "violated" and "z(t+e) >= zeta fails" in failure.get("message")
+assert "\"obligation\": \"spacing\"" in failure.text
+' "$work/j.xml"
+printf '{"model": "newell", "dt": -1}' >"$work/baddt.json"
+expect 2 "a bad spec among several: exit 2, the others still run" -- "$CFCERT" certify "$SPECS/newell-lemma-3-1.json" "$work/baddt.json" --principle speed-limit --junit "$work/j2.xml"
+has "$work/out" "^  certified       .*newell-lemma-3-1.json"
+has "$work/out" "^  bad input       .*baddt.json"
+has "$work/j2.xml" '<error type="bad input"'
+expect 2 "--json with several specs needs a directory" -- "$CFCERT" certify "$SPECS/newell.json" "$SPECS/krauss.json" --json "$work/x.json"
+has "$work/err" "--json: expected an existing directory when several specs are given"
+mkdir -p "$work/reports"
+expect 0 "--json DIR with several specs" -- "$CFCERT" certify "$SPECS/newell.json" "$SPECS/krauss.json" --principle comfort-jam-spacing --json "$work/reports" --certificate "$work/reports"
+has "$work/reports/newell.report.json" '"verdict"'
+has "$work/reports/krauss.certificate.json" '"cfcert-certificate"'
+
 # The fundamental diagram and the stop.
 expect 0 "diagram" -- "$CFCERT" diagram "$SPECS/gipps-simplified.json" --json "$work/fd.json"
 has "$work/out" "certified"

@@ -8,6 +8,7 @@
 #include <complex>
 #include <cstdio>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -23,6 +24,7 @@
 #include "cfcert/io/certify_report.hpp"
 #include "cfcert/io/atomic_file.hpp"
 #include "cfcert/io/errors.hpp"
+#include "cfcert/io/junit.hpp"
 #include "cfcert/io/simulation_report.hpp"
 #include "cfcert/io/spec.hpp"
 #include "cfcert/model/models.hpp"
@@ -129,20 +131,23 @@ int simulate_command(const SimulateOptions& o) {
 }
 
 struct CertifyOptions {
-  std::string spec_path;
+  std::vector<std::string> spec_paths;
+  std::string spec_path;  // the one being certified
   std::string model;
   std::vector<std::string> assignments;
   std::vector<std::string> principles;
   std::string json;
   std::string traces;  // directory for the CSV of violating traces
   std::string certificate;
+  std::string junit;
   std::optional<std::uint64_t> max_boxes;
   std::optional<int> max_depth;
   std::optional<double> time_limit;
   unsigned threads = 0;
 };
 
-int certify_command(const CertifyOptions& o) {
+// One spec (or --model); its JUnit test cases go to *suite.
+int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   if (o.spec_path.empty() == o.model.empty())
     throw InputError("command line", "certify", "either a spec file or --model NAME (exactly one)");
   Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
@@ -223,6 +228,38 @@ int certify_command(const CertifyOptions& o) {
     write_file_atomically(o.certificate,
                           certificate_to_json(name, problems, results, spec.initial, all_time).dump(1) + "\n");
   }
+  if (suite) {
+    const std::string spec_name = o.spec_path.empty() ? "--model " + o.model : o.spec_path;
+    suite->name = spec_name;
+    for (std::size_t i = 0; i < problems.size(); ++i) {
+      const char* name = principle_info(problems[i].principle).name;
+      JunitCase c{std::string(name) + " (one step)", spec_name, results[i].stats.seconds, JunitCase::passed, "", "", ""};
+      if (results[i].verdict != Verdict::certified) {
+        const bool violated = results[i].verdict == Verdict::violated;
+        c.outcome = violated ? JunitCase::failure : JunitCase::error;
+        c.type = to_string(results[i].verdict);
+        c.message = one_step_detail(problems[i], results[i]);
+        if (results[i].counterexample)
+          c.details = "replay with cfcert replay FILE, FILE holding:\n" +
+                      counterexample_to_json(problems[i], *results[i].counterexample).dump(2);
+        else
+          c.details = c.message;
+      }
+      suite->cases.push_back(std::move(c));
+      if (i >= all_time.size()) continue;
+      const AllTimeResult& a = all_time[i].result;
+      JunitCase t{std::string(name) + " (for all time)", spec_name, a.seconds, JunitCase::passed, "", "", ""};
+      if (a.verdict != Verdict::certified) {
+        t.outcome = a.verdict == Verdict::violated ? JunitCase::failure : JunitCase::error;
+        t.type = to_string(a.verdict);
+        t.message = all_time_detail(all_time[i]);
+        for (const auto& n : a.notes) t.details += n + "\n";
+        if (a.violation)
+          t.details = t.message + (all_time[i].trace_csv.empty() ? "" : "\ntrace: " + all_time[i].trace_csv);
+      }
+      suite->cases.push_back(std::move(t));
+    }
+  }
   text << verdict_table(problems, results);
   if (spec.initial) {
     text << "\nfor all time from " << to_string(spec.initial->kind) << " initial states:\n"
@@ -234,6 +271,68 @@ int certify_command(const CertifyOptions& o) {
     case Verdict::inconclusive: return code(ExitCode::inconclusive);
   }
   return code(ExitCode::usage);
+}
+
+// Severity of exit codes, for the worst over several specs.
+int severity(int rc) {
+  switch (static_cast<ExitCode>(rc)) {
+    case ExitCode::ok: return 0;
+    case ExitCode::inconclusive: return 1;
+    case ExitCode::violated: return 2;
+    case ExitCode::io_error: return 3;
+    default: return 4;  // bad input
+  }
+}
+
+int certify_command(const CertifyOptions& options) {
+  std::vector<JunitSuite> suites;
+  auto finish = [&](int rc) {
+    if (!options.junit.empty()) write_file_atomically(options.junit, junit_xml(suites));
+    return rc;
+  };
+  if (options.spec_paths.size() <= 1) {
+    CertifyOptions o = options;
+    o.spec_path = options.spec_paths.empty() ? std::string() : options.spec_paths.front();
+    suites.emplace_back();
+    return finish(certify_one(o, options.junit.empty() ? nullptr : &suites.back()));
+  }
+  // Several specs: each in turn, one summary, the worst exit code. --json
+  // and --certificate then name existing directories.
+  if (!options.model.empty()) throw InputError("command line", "--model", "either spec files or --model NAME", "both");
+  for (const auto* dir : {&options.json, &options.certificate})
+    if (!dir->empty() && (*dir == "-" || !std::filesystem::is_directory(*dir)))
+      throw InputError("command line", dir == &options.json ? "--json" : "--certificate",
+                       "an existing directory when several specs are given", *dir);
+  int worst = code(ExitCode::ok);
+  std::vector<std::pair<std::string, int>> summary;
+  for (const auto& path : options.spec_paths) {
+    CertifyOptions o = options;
+    o.spec_path = path;
+    const std::string stem = std::filesystem::path(path).stem().string();
+    if (!options.json.empty()) o.json = (std::filesystem::path(options.json) / (stem + ".report.json")).string();
+    if (!options.certificate.empty())
+      o.certificate = (std::filesystem::path(options.certificate) / (stem + ".certificate.json")).string();
+    suites.emplace_back();
+    int rc;
+    try {
+      rc = certify_one(o, &suites.back());
+    } catch (const InputError& e) {
+      std::cerr << "cfcert: error: " << e.what() << "\n";
+      suites.back().name = path;
+      suites.back().cases.push_back({"spec", path, 0, JunitCase::error, "bad input", e.what(), e.what()});
+      rc = code(ExitCode::usage);
+    }
+    std::cout << "\n";
+    summary.push_back({path, rc});
+    if (severity(rc) > severity(worst)) worst = rc;
+  }
+  std::cout << "summary of " << summary.size() << " specs:\n";
+  for (const auto& [path, rc] : summary) {
+    const char* what = rc == 0 ? "certified" : rc == 1 ? "violated" : rc == 3 ? "inconclusive" : rc == 4 ? "io error" : "bad input";
+    std::cout << "  " << std::left << std::setw(16) << what << path << "\n";
+  }
+  std::cout << "exit " << worst << "\n";
+  return finish(worst);
 }
 
 int replay_command(const std::string& path) {
@@ -483,7 +582,7 @@ int run(int argc, char** argv) {
 
   CertifyOptions cert;
   CLI::App* certify = app.add_subcommand("certify", "Certify one-step principles over a domain by branch and bound");
-  certify->add_option("spec", cert.spec_path, "Spec file (JSON; docs/spec.md)");
+  certify->add_option("spec", cert.spec_paths, "Spec files (JSON; docs/spec.md); several give one summary and the worst exit code");
   certify->add_option("--model", cert.model, "Model name, instead of a spec file");
   certify->add_option("--set", cert.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
   certify->add_option("--principle", cert.principles, "Certify only this principle, with default premises (repeatable)");
@@ -492,6 +591,7 @@ int run(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   certify->add_option("--certificate", cert.certificate,
                       "Write the proof of every certified verdict to FILE, for cfcert check (docs/certificate.md)");
+  certify->add_option("--junit", cert.junit, "Write JUnit XML to FILE: a test case per principle and question (docs/ci.md)");
   certify->add_option("--max-boxes", cert.max_boxes, "Boxes per obligation before giving up (default 200000)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
   certify->add_option("--max-depth", cert.max_depth, "Splits per box before giving up (default 64)")

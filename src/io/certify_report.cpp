@@ -182,6 +182,28 @@ json all_time_to_json(const AllTimeReport& a) {
 }
 }  // namespace
 
+std::string all_time_detail(const AllTimeReport& report) {
+  const AllTimeResult& r = report.result;
+  std::string detail;
+  if (r.violation) {
+    const TraceViolation& v = *r.violation;
+    detail = "from v = " + short_text(v.v0) + " m/s, z = " + short_text(v.z0) + " m: at t = " + short_text(v.time) +
+             " s (step " + std::to_string(v.step) + ") " + v.formula + " fails";
+    if (v.obligation != "defined") {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, ": lhs %.6g, rhs %.6g", v.lhs.mid(), v.rhs.mid());
+      detail += buf;
+    }
+  } else if (r.verdict == Verdict::certified) {
+    detail = "invariant: domain";
+    for (PrincipleId id : r.invariant_premises) detail += std::string(" & ") + principle_info(id).premise_form;
+    for (const auto& t : r.templates) detail += " & " + to_string(t);
+  } else if (!r.notes.empty()) {
+    detail = r.notes.back();
+  }
+  return detail;
+}
+
 std::string all_time_table(const std::vector<CertifyProblem>& problems, const std::vector<AllTimeReport>& all_time) {
   std::ostringstream out;
   out << std::left << std::setw(24) << "principle" << std::setw(14) << "for all time" << std::setw(21) << "method"
@@ -190,23 +212,7 @@ std::string all_time_table(const std::vector<CertifyProblem>& problems, const st
     const AllTimeResult& r = all_time[i].result;
     std::ostringstream time;
     time << std::fixed << std::setprecision(3) << r.seconds << " s";
-    std::string detail;
-    if (r.violation) {
-      const TraceViolation& v = *r.violation;
-      detail = "from v = " + short_text(v.v0) + " m/s, z = " + short_text(v.z0) + " m: at t = " + short_text(v.time) +
-               " s (step " + std::to_string(v.step) + ") " + v.formula + " fails";
-      if (v.obligation != "defined") {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, ": lhs %.6g, rhs %.6g", v.lhs.mid(), v.rhs.mid());
-        detail += buf;
-      }
-    } else if (r.verdict == Verdict::certified) {
-      detail = "invariant: domain";
-      for (PrincipleId id : r.invariant_premises) detail += std::string(" & ") + principle_info(id).premise_form;
-      for (const auto& t : r.templates) detail += " & " + to_string(t);
-    } else if (!r.notes.empty()) {
-      detail = r.notes.back();
-    }
+    const std::string detail = all_time_detail(all_time[i]);
     out << std::left << std::setw(24) << principle_info(problems[i].principle).name << std::setw(14)
         << to_string(r.verdict) << std::setw(21) << (r.method.empty() ? "-" : r.method) << std::right << std::setw(9)
         << time.str() << "  " << detail << "\n";
@@ -277,6 +283,33 @@ std::string counterexample_line(const CertifyProblem& p, const Counterexample& c
   return out.str();
 }
 
+std::string one_step_detail(const CertifyProblem& problem, const CertifyResult& r) {
+  std::string detail;
+  if (r.counterexample) {
+    detail = counterexample_line(problem, *r.counterexample);
+  } else if (r.verdict == Verdict::inconclusive) {
+    detail = std::to_string(r.unresolved_total) + " boxes unresolved";
+    if (!r.unresolved.empty()) {
+      const auto& u = r.unresolved.front();
+      detail += "; smallest: ";
+      const auto free = free_variables(problem);
+      bool first = true;
+      for (int k = 0; k < var_count; ++k) {
+        if (!free[static_cast<std::size_t>(k)]) continue;
+        detail += std::string(first ? "" : ", ") + var_name(static_cast<Var>(k)) + " " + range_text(u.box[k]);
+        first = false;
+      }
+      detail += " (" + u.reason + ")";
+    }
+  } else if (r.vacuous) {
+    detail = "vacuous: the premises leave no state in the domain";
+  } else if (r.stats.partly_undefined || r.stats.undefined) {
+    detail = "where the model is defined (" + std::to_string(r.stats.undefined + r.stats.partly_undefined) +
+             " boxes wholly or partly undefined)";
+  }
+  return detail;
+}
+
 std::string verdict_table(const std::vector<CertifyProblem>& problems, const std::vector<CertifyResult>& results) {
   std::ostringstream out;
   out << std::left << std::setw(24) << "principle" << std::setw(14) << "verdict" << std::right << std::setw(9)
@@ -285,29 +318,7 @@ std::string verdict_table(const std::vector<CertifyProblem>& problems, const std
     const CertifyResult& r = results[i];
     std::ostringstream time;
     time << std::fixed << std::setprecision(3) << r.stats.seconds << " s";
-    std::string detail;
-    if (r.counterexample) {
-      detail = counterexample_line(problems[i], *r.counterexample);
-    } else if (r.verdict == Verdict::inconclusive) {
-      detail = std::to_string(r.unresolved_total) + " boxes unresolved";
-      if (!r.unresolved.empty()) {
-        const auto& u = r.unresolved.front();
-        detail += "; smallest: ";
-        const auto free = free_variables(problems[i]);
-        bool first = true;
-        for (int k = 0; k < var_count; ++k) {
-          if (!free[static_cast<std::size_t>(k)]) continue;
-          detail += std::string(first ? "" : ", ") + var_name(static_cast<Var>(k)) + " " + range_text(u.box[k]);
-          first = false;
-        }
-        detail += " (" + u.reason + ")";
-      }
-    } else if (r.vacuous) {
-      detail = "vacuous: the premises leave no state in the domain";
-    } else if (r.stats.partly_undefined || r.stats.undefined) {
-      detail = "where the model is defined (" + std::to_string(r.stats.undefined + r.stats.partly_undefined) +
-               " boxes wholly or partly undefined)";
-    }
+    const std::string detail = one_step_detail(problems[i], r);
     out << std::left << std::setw(24) << principle_info(problems[i].principle).name << std::setw(14)
         << to_string(r.verdict) << std::right << std::setw(9) << r.stats.boxes << std::setw(10) << time.str()
         << "  " << detail << "\n";

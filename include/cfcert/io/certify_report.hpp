@@ -47,6 +47,12 @@ Verdict overall_verdict(const std::vector<CertifyResult>& results, const std::ve
 // the invariant in one line.
 std::string all_time_table(const std::vector<CertifyProblem>& problems, const std::vector<AllTimeReport>& all_time);
 
+// The detail column of the tables: the counterexample, the smallest
+// unresolved box, or what the verdict covers; for all time, the violation,
+// the invariant, or the last thing tried.
+std::string one_step_detail(const CertifyProblem& problem, const CertifyResult& result);
+std::string all_time_detail(const AllTimeReport& report);
+
 // The verdict table (one line per principle, counterexample in one line).
 std::string verdict_table(const std::vector<CertifyProblem>& problems, const std::vector<CertifyResult>& results);
 
