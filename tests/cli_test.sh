@@ -224,6 +224,17 @@ expect 0 "--json DIR with several specs" -- "$CFCERT" certify "$SPECS/newell.jso
 has "$work/reports/newell.report.json" '"verdict"'
 has "$work/reports/krauss.certificate.json" '"cfcert-certificate"'
 
+# The verdict matrix: docs/verdicts.md is what the tool computes now.
+(cd "$SPECS/.." && "$CFCERT" matrix specs/*.json --out "$work/verdicts.md" 2>"$work/matrix.err")
+case $? in 1) ok ;; *) bad "matrix of the bundled specs: exit $?, expected 1 (some violated)" ;; esac
+has "$work/matrix.err" "skipping specs/spec.schema.json (a JSON Schema, not a spec)"
+if diff -u "$SPECS/../docs/verdicts.md" "$work/verdicts.md" >"$work/verdicts.diff"; then ok; else
+  bad "docs/verdicts.md is not current; regenerate it with: cfcert matrix specs/*.json --out docs/verdicts.md"
+  cat "$work/verdicts.diff"
+fi
+has "$work/verdicts.md" "^| bda-newell-all-time | bda-newell | ✗ / ✗ | ✗ / ✗ | ✓ / ✗ |"
+has "$work/verdicts.md" "^| newell-lemma-3-1 | newell | ✓ | · | ✓ |"
+
 # The fundamental diagram and the stop.
 expect 0 "diagram" -- "$CFCERT" diagram "$SPECS/gipps-simplified.json" --json "$work/fd.json"
 has "$work/out" "certified"

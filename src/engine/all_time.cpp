@@ -264,7 +264,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   // keeps an undecidable one from delaying the trace search.
   CertifyBudget capped = budget;
   capped.max_boxes = std::min<std::uint64_t>(budget.max_boxes, 20000);
-  if (capped.time_limit <= 0 || capped.time_limit > 5) capped.time_limit = 5;
+  if (options.invariant_seconds > 0 && (capped.time_limit <= 0 || capped.time_limit > options.invariant_seconds))
+    capped.time_limit = options.invariant_seconds;
   for (const auto& candidate : candidates) {
     const auto& templates = candidate.templates;
     std::string failure;

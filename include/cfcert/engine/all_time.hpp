@@ -42,6 +42,9 @@ struct AllTimeOptions {
   unsigned grid = 5;                // initial states per side of the initial set
   std::uint64_t exact_steps = 150'000;  // exact re-runs of traces, per question, at most
   double exact_seconds = 10;             // and at most this long
+  // Per invariant question, at most this long (0: no limit, so that
+  // verdicts depend on box and step budgets only, not on the machine).
+  double invariant_seconds = 5;
 };
 
 // The first certain violation on a trace.
