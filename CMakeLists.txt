@@ -47,6 +47,8 @@ add_library(cfcert_lib
   src/check/checker.cpp
   src/io/certificate.cpp
   src/io/junit.cpp
+  src/io/svg_plot.cpp
+  src/io/html_report.cpp
   src/engine/all_time.cpp
   src/engine/equilibria.cpp
   src/engine/diagram.cpp
@@ -61,7 +63,8 @@ add_library(cfcert_lib
 target_include_directories(cfcert_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(cfcert_lib PUBLIC ${CFCERT_FP_FLAGS} PRIVATE ${CFCERT_WARNINGS})
 target_compile_definitions(cfcert_lib PUBLIC CFCERT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cfcert_lib PUBLIC CGAL::CGAL Eigen3::Eigen nlohmann_json::nlohmann_json)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(cfcert_lib PUBLIC CGAL::CGAL Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 
 add_executable(cfcert src/cli/main.cpp src/cli/commands.cpp)
 target_compile_options(cfcert PRIVATE ${CFCERT_WARNINGS})

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs cfcert's build and test dependencies (Debian packages) when any is absent.
 # python3-jsonschema: the command-line test validates reports and specs against specs/*.schema.json.
+# libssl-dev: SHA-256 of specs in reports. chromium: the report test renders index.html headless.
 set -euo pipefail
 packages=(cmake g++ make libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
-          nlohmann-json3-dev doctest-dev libcli11-dev python3 python3-jsonschema)
+          nlohmann-json3-dev doctest-dev libcli11-dev libssl-dev python3 python3-jsonschema chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

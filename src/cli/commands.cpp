@@ -24,6 +24,7 @@
 #include "cfcert/io/certify_report.hpp"
 #include "cfcert/io/atomic_file.hpp"
 #include "cfcert/io/errors.hpp"
+#include "cfcert/io/html_report.hpp"
 #include "cfcert/io/junit.hpp"
 #include "cfcert/io/simulation_report.hpp"
 #include "cfcert/io/spec.hpp"
@@ -140,6 +141,7 @@ struct CertifyOptions {
   std::string traces;  // directory for the CSV of violating traces
   std::string certificate;
   std::string junit;
+  std::string report;  // directory for the HTML report
   std::optional<std::uint64_t> max_boxes;
   std::optional<int> max_depth;
   std::optional<double> time_limit;
@@ -228,6 +230,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
     write_file_atomically(o.certificate,
                           certificate_to_json(name, problems, results, spec.initial, all_time).dump(1) + "\n");
   }
+  if (!o.report.empty()) write_html_report(o.report, spec, problems, results, all_time);
   if (suite) {
     const std::string spec_name = o.spec_path.empty() ? "--model " + o.model : o.spec_path;
     suite->name = spec_name;
@@ -314,9 +317,9 @@ int certify_command(const CertifyOptions& options) {
   // Several specs: each in turn, one summary, the worst exit code. --json
   // and --certificate then name existing directories.
   if (!options.model.empty()) throw InputError("command line", "--model", "either spec files or --model NAME", "both");
-  for (const auto* dir : {&options.json, &options.certificate})
+  for (const auto* dir : {&options.json, &options.certificate, &options.report})
     if (!dir->empty() && (*dir == "-" || !std::filesystem::is_directory(*dir)))
-      throw InputError("command line", dir == &options.json ? "--json" : "--certificate",
+      throw InputError("command line", dir == &options.json ? "--json" : dir == &options.certificate ? "--certificate" : "--report",
                        "an existing directory when several specs are given", *dir);
   int worst = code(ExitCode::ok);
   std::vector<std::pair<std::string, int>> summary;
@@ -327,6 +330,7 @@ int certify_command(const CertifyOptions& options) {
     if (!options.json.empty()) o.json = (std::filesystem::path(options.json) / (stem + ".report.json")).string();
     if (!options.certificate.empty())
       o.certificate = (std::filesystem::path(options.certificate) / (stem + ".certificate.json")).string();
+    if (!options.report.empty()) o.report = (std::filesystem::path(options.report) / stem).string();
     suites.emplace_back();
     int rc;
     try {
@@ -532,6 +536,54 @@ std::string g6(double x) {
   return buf;
 }
 
+struct PhasesOptions {
+  ModelOptions model;
+  std::string out;
+  std::string v_max, z_max;
+  std::vector<std::string> traces;  // "V,Z"
+  unsigned cells = 90;
+};
+
+int phases_command(const PhasesOptions& o) {
+  const Spec spec = spec_of(o.model, "phases");
+  if (o.out.empty()) throw InputError("command line", "--out", "an SVG file to write");
+  const ParameterSet& ps = spec.parameters;
+  const double mu = to_nearest_double(ps[ParameterId::mu]);
+  const double zeta = to_nearest_double(ps[ParameterId::zeta]), tau = to_nearest_double(ps[ParameterId::tau]);
+  PhaseDiagramOptions opt;
+  opt.e = single_step(spec);
+  auto read = [](const std::string& text, const char* option, double fallback) {
+    if (text.empty()) return fallback;
+    const auto q = parse_rational(text);
+    if (!q || !(Rational(0) < *q) || Rational(100000) < *q)
+      throw InputError("command line", option, "a number in (0, 100000]", text);
+    return to_nearest_double(*q);
+  };
+  opt.v_max = read(o.v_max, "--v-max", mu);
+  opt.z_max = read(o.z_max, "--z-max", std::max(60.0, 1.5 * (zeta + mu * tau)));
+  opt.columns = o.cells;
+  opt.rows = std::max(8u, o.cells * 4 / 5);
+  for (const auto& t : o.traces) {
+    const auto comma = t.find(',');
+    const auto v0 = comma == std::string::npos ? std::nullopt : parse_rational(t.substr(0, comma));
+    const auto z0 = comma == std::string::npos ? std::nullopt : parse_rational(t.substr(comma + 1));
+    if (!v0 || !z0) throw InputError("command line", "--trace", "V,Z: an initial speed and spacing", t);
+    SimulationSetup setup;
+    setup.model = spec.model;
+    setup.parameters = ps;
+    setup.dt = opt.e;
+    const Rational cap = opt.e * Rational(200000);
+    setup.duration = cap < Rational(300) ? cap : Rational(300);
+    setup.v0 = *v0, setup.z0 = *z0;
+    opt.traces.push_back(trace_data(setup));
+  }
+  const std::string title = std::string(model_info(spec.model).name) + ": phases behind a stationary leader, e = " +
+                            to_exact_string(opt.e) + " s";
+  write_file_atomically(o.out, phase_diagram_svg(spec.model, ps, opt, title));
+  std::cout << "phases of " << model_info(spec.model).name << " written to " << o.out << "\n";
+  return code(ExitCode::ok);
+}
+
 int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsigned samples,
                     const std::string& certificate) {
   const Spec spec = spec_of(o, "diagram");
@@ -670,6 +722,7 @@ int run(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   certify->add_option("--certificate", cert.certificate,
                       "Write the proof of every certified verdict to FILE, for cfcert check (docs/certificate.md)");
+  certify->add_option("--report", cert.report, "Write the HTML report (index.html, report.md, trace CSVs) into DIR (docs/report.md)");
   certify->add_option("--junit", cert.junit, "Write JUnit XML to FILE: a test case per principle and question (docs/ci.md)");
   certify->add_option("--max-boxes", cert.max_boxes, "Boxes per obligation before giving up (default 200000)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
@@ -686,6 +739,18 @@ int run(int argc, char** argv) {
   CLI::App* replay = app.add_subcommand("replay", "Re-check counterexamples exactly (a certify report or one counterexample)");
   replay->add_option("file", replay_path, "JSON file")->required();
   replay->footer("Exit codes: 0 every counterexample confirmed, 1 one is not, 2 bad input.");
+
+  PhasesOptions ph;
+  CLI::App* phases = app.add_subcommand("phases", "The phase diagram in the (v, z) plane behind a stationary leader, as SVG");
+  phases->add_option("spec", ph.model.spec_path, "Spec file (JSON; docs/spec.md)");
+  phases->add_option("--model", ph.model.model, "Model name, instead of a spec file");
+  phases->add_option("--set", ph.model.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
+  phases->add_option("--out", ph.out, "The SVG file to write")->required();
+  phases->add_option("--v-max", ph.v_max, "Largest speed shown, m/s (default mu)");
+  phases->add_option("--z-max", ph.z_max, "Largest spacing shown, m (default max(60, 1.5 (zeta + mu tau)))");
+  phases->add_option("--trace", ph.traces, "V,Z: overlay the trace from this state (repeatable)");
+  phases->add_option("--cells", ph.cells, "Cells along v (default 90)")->check(CLI::Range(4u, 400u));
+  phases->footer("Exit codes: 0 written, 2 bad input, 4 the file could not be written.");
 
   MatrixOptions mat;
   CLI::App* matrix = app.add_subcommand("matrix", "The model x principle table of verdicts over specs, in Markdown");
@@ -745,6 +810,7 @@ int run(int argc, char** argv) {
     if (replay->parsed()) return replay_command(replay_path);
     if (check->parsed()) return check_command(check_path, check_spec, check_all);
     if (matrix->parsed()) return matrix_command(mat);
+    if (phases->parsed()) return phases_command(ph);
     if (app.got_subcommand("principles")) return principles_command();
     if (diagram->parsed()) return diagram_command(diag, z_max, samples, diagram_certificate);
     if (equilibria->parsed()) return equilibria_command(eq);
