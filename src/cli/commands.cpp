@@ -87,7 +87,7 @@ struct SimulateOptions {
   std::string spec_path;
   std::string model;
   std::vector<std::string> assignments;
-  std::string csv, json;
+  std::string csv, json, figure;
   std::string arithmetic = "double";
 };
 
@@ -107,8 +107,13 @@ int simulate_command(const SimulateOptions& o) {
   if (!o.csv.empty()) {
     csv_file = std::make_unique<AtomicFile>(o.csv);
     csv = std::make_unique<CsvTraceWriter>(csv_file->stream(), arithmetic != Arithmetic::double_precision);
-    callbacks.row = [&](const TraceRow& r) { csv->write(r); };
   }
+  TraceData figure;
+  if (csv || !o.figure.empty())
+    callbacks.row = [&](const TraceRow& r) {
+      if (csv) csv->write(r);
+      if (!o.figure.empty()) figure.points.push_back({r.t, r.v.mid(), r.z.mid(), r.final_row ? 0.0 : r.a.mid()});
+    };
   const bool show_progress = ::isatty(STDERR_FILENO);
   if (show_progress) {
     auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
@@ -127,6 +132,11 @@ int simulate_command(const SimulateOptions& o) {
   if (!o.json.empty())
     write_file_atomically(o.json, simulation_report(spec, setup, arithmetic, summary).dump(2) + "\n");
   if (csv_file) csv_file->commit();
+  if (!o.figure.empty()) {
+    const std::string title = spec.description.empty() ? std::string(model_info(setup.model).name) : spec.description;
+    write_file_atomically(o.figure, six_panel_figure_svg(figure, setup.parameters,
+                                                         title.size() > 110 ? title.substr(0, 107) + "..." : title));
+  }
   (o.json == "-" ? std::cerr : std::cout) << model_info(setup.model).name << ": " << summary_line(summary) << "\n";
   return code(summary.completed ? ExitCode::ok : ExitCode::undefined);
 }
@@ -707,6 +717,7 @@ int run(int argc, char** argv) {
   simulate->add_option("--set", sim.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
   simulate->add_option("--csv", sim.csv, "Write the trace as CSV to FILE");
   simulate->add_option("--json", sim.json, "Write the JSON report to FILE ('-' for standard output)");
+  simulate->add_option("--figure", sim.figure, "Write the trace's six-panel figure to FILE (SVG; docs/report.md)");
   simulate->add_option("--arithmetic", sim.arithmetic, "double (default), interval (outward-rounded) or exact")
       ->check(CLI::IsMember({"double", "interval", "exact"}));
   simulate->footer(simulate_footer());

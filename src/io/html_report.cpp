@@ -82,7 +82,38 @@ TraceData trace_data(const SimulationSetup& setup) {
   return out;
 }
 
+namespace {
+std::vector<std::string> panel_svgs(const TraceData& trace, const ParameterSet& p);
+}  // namespace
+
 std::string six_panels(const TraceData& trace, const ParameterSet& p, const std::string& title) {
+  std::string out = "<div class=\"panels\" title=\"" + xml_escape(title) + "\">\n";
+  for (const auto& svg : panel_svgs(trace, p)) out += svg;
+  return out + "</div>\n";
+}
+
+std::string six_panel_figure_svg(const TraceData& trace, const ParameterSet& p, const std::string& title) {
+  const auto panels = panel_svgs(trace, p);
+  std::ostringstream o;
+  const int w = 480, h = 320, top = 36;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"figure\" viewBox=\"0 0 " << 2 * w << " " << top + 3 * h
+    << "\" width=\"" << 2 * w << "\" height=\"" << top + 3 * h << "\" font-family=\"sans-serif\">\n<title>"
+    << xml_escape(title) << "</title>\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n<text x=\"" << w
+    << "\" y=\"24\" text-anchor=\"middle\" font-size=\"16\">" << xml_escape(title) << "</text>\n";
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    // Each panel is an <svg> of its own: placed by x and y on the grid.
+    std::string svg = panels[i];
+    const std::string at = "<svg x=\"" + std::to_string(static_cast<int>(i % 2) * w) + "\" y=\"" +
+                           std::to_string(top + static_cast<int>(i / 2) * h) + "\" ";
+    svg.replace(0, 5, at);
+    o << svg;
+  }
+  o << "</svg>\n";
+  return o.str();
+}
+
+namespace {
+std::vector<std::string> panel_svgs(const TraceData& trace, const ParameterSet& p) {
   const auto& pts = trace.points;
   const double zeta = d(p[ParameterId::zeta]), zeta_min = d(p[ParameterId::zeta_min]), mu = d(p[ParameterId::mu]);
   const double alpha = d(p[ParameterId::alpha]), beta = d(p[ParameterId::beta]);
@@ -92,13 +123,12 @@ std::string six_panels(const TraceData& trace, const ParameterSet& p, const std:
   const auto [a0, a1] = extent(pts, &TracePoint::a);
   const double vtop = std::max(v1, mu) * 1.02, vbottom = std::min(v0, 0.0);
   const double zlo = std::min(z0, zeta_min) - 1, zhi = z1;
-  std::ostringstream o;
-  o << "<div class=\"panels\">\n";
+  std::vector<std::string> o;
   {
     Plot pl{"(a) speed vs time", "t (s)", "v (m/s)", {series_of(pts, &TracePoint::t, &TracePoint::v, "v(t)")}, {}, {}};
     pl.series.push_back(reference_line("mu", mu, t0, t1, red));
     pl.series.push_back(reference_line("v = 0", 0, t0, t1, grey));
-    o << svg_plot(pl);
+    o.push_back(svg_plot(pl));
   }
   {
     Plot pl{"(b) speed vs spacing", "z (m)", "v (m/s)", {series_of(pts, &TracePoint::z, &TracePoint::v, "v(z)")}, {}, {}};
@@ -108,14 +138,14 @@ std::string six_panels(const TraceData& trace, const ParameterSet& p, const std:
     PlotSeries b = braking_curve(p, std::max(v1, 0.0), true);
     pl.series.push_back(b);
     pl.x_range = {{zlo, zhi}};
-    o << svg_plot(pl);
+    o.push_back(svg_plot(pl));
   }
   {
     Plot pl{"(c) acceleration vs time", "t (s)", "a (m/s^2)",
             {series_of(pts, &TracePoint::t, &TracePoint::a, "a(t)", true)}, {}, {}};
     pl.series.push_back(reference_line("-beta", -beta, t0, t1, red));
     pl.series.push_back(reference_line("alpha", alpha, t0, t1, green));
-    o << svg_plot(pl);
+    o.push_back(svg_plot(pl));
   }
   {
     Plot pl{"(d) acceleration vs spacing", "z (m)", "a (m/s^2)",
@@ -124,7 +154,7 @@ std::string six_panels(const TraceData& trace, const ParameterSet& p, const std:
     pl.series.push_back(reference_line("alpha", alpha, zlo, zhi, green));
     pl.series.push_back(vertical("zeta", zeta, std::min(a0, -beta), std::max(a1, alpha), grey));
     pl.x_range = {{zlo, zhi}};
-    o << svg_plot(pl);
+    o.push_back(svg_plot(pl));
   }
   {
     Plot pl{"(e) phase plane", "v (m/s)", "z (m)", {series_of(pts, &TracePoint::v, &TracePoint::z, "(v, z)")}, {}, {}};
@@ -133,7 +163,7 @@ std::string six_panels(const TraceData& trace, const ParameterSet& p, const std:
     pl.series.push_back(braking_curve(p, std::max(v1, 0.0), false));
     pl.x_range = {{vbottom, vtop}};
     pl.y_range = {{zlo, zhi}};
-    o << svg_plot(pl);
+    o.push_back(svg_plot(pl));
   }
   {
     // The end: the last tenth of the time, where violations happen.
@@ -146,12 +176,11 @@ std::string six_panels(const TraceData& trace, const ParameterSet& p, const std:
     if (zeta >= tz0 - 1 && zeta <= tz1 + 1) pl.series.push_back(vertical("zeta", zeta, tv0, tv1, grey));
     if (zeta_min >= tz0 - 1 && zeta_min <= tz1 + 1) pl.series.push_back(vertical("zeta'", zeta_min, tv0, tv1, black));
     pl.series.push_back(reference_line("v = 0", 0, tz0, tz1, grey));
-    o << svg_plot(pl);
+    o.push_back(svg_plot(pl));
   }
-  o << "</div>\n";
-  (void)title;
-  return o.str();
+  return o;
 }
+}  // namespace
 
 std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const PhaseDiagramOptions& opt,
                               const std::string& title) {
@@ -205,27 +234,36 @@ std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const Phase
       legend.push_back({name, colour});
   };
   const double cw = pw / opt.columns, chh = ph / opt.rows;
+  // One <rect> per run of equal cells along v: data-v0 and data-v1 are the
+  // centres of its first and last cell, data-z the row's centre.
   o << "<g class=\"cells\" shape-rendering=\"crispEdges\">\n";
-  for (unsigned j = 0; j < opt.rows; ++j)
+  for (unsigned j = 0; j < opt.rows; ++j) {
+    const double z = (j + 0.5) * opt.z_max / opt.rows;
+    std::vector<std::pair<std::string, std::string>> row(opt.columns);
     for (unsigned i = 0; i < opt.columns; ++i) {
-      const double v = (i + 0.5) * opt.v_max / opt.columns, z = (j + 0.5) * opt.z_max / opt.rows;
-      std::string name, colour;
+      const double v = (i + 0.5) * opt.v_max / opt.columns;
       if (opt.region) {
         const bool in = opt.region(v, z);
-        name = in ? opt.region_label : "outside";
-        colour = in ? "#9fd59f" : "#ffffff";
-        if (!in && z < zeta) name = z < zeta_min ? "below minimum jam spacing" : "below comfort jam spacing",
-                             colour = z < zeta_min ? "#000000" : "#9e9e9e";
+        row[i] = {in ? opt.region_label : "outside", in ? "#9fd59f" : "#ffffff"};
+        if (!in && z < zeta)
+          row[i] = z < zeta_min ? std::make_pair(std::string("below minimum jam spacing"), std::string("#000000"))
+                                : std::make_pair(std::string("below comfort jam spacing"), std::string("#9e9e9e"));
       } else {
-        const Update<double> u = evaluate(model, p, State<double>{v, z, 0}, e, 0.0);
-        const Style s = style_of(u, z);
-        name = s.name, colour = s.colour;
+        const Style st = style_of(evaluate(model, p, State<double>{v, z, 0}, e, 0.0), z);
+        row[i] = {st.name, st.colour};
       }
-      note(name, colour);
-      o << "<rect class=\"cell\" data-v=\"" << v << "\" data-z=\"" << z << "\" data-phase=\"" << name << "\" x=\""
-        << num(left + i * cw) << "\" y=\"" << num(top + ph - (j + 1) * chh) << "\" width=\"" << num(cw + 0.3)
-        << "\" height=\"" << num(chh + 0.3) << "\" fill=\"" << colour << "\"/>\n";
+      note(row[i].first, row[i].second);
     }
+    for (unsigned i = 0; i < opt.columns;) {
+      unsigned k = i;
+      while (k + 1 < opt.columns && row[k + 1] == row[i]) ++k;
+      o << "<rect class=\"cell\" data-v0=\"" << (i + 0.5) * opt.v_max / opt.columns << "\" data-v1=\""
+        << (k + 0.5) * opt.v_max / opt.columns << "\" data-z=\"" << z << "\" data-phase=\"" << row[i].first
+        << "\" x=\"" << num(left + i * cw) << "\" y=\"" << num(top + ph - (j + 1) * chh) << "\" width=\""
+        << num((k - i + 1) * cw + 0.3) << "\" height=\"" << num(chh + 0.3) << "\" fill=\"" << row[i].second << "\"/>\n";
+      i = k + 1;
+    }
+  }
   o << "</g>\n";
   // Vector field (dv/dt, dz/dt) = (a, -v(t+e)), drawn in the plot's own scale.
   if (!opt.region) {

@@ -29,6 +29,8 @@ TraceData trace_data(const SimulationSetup& setup);
 // last tenth of the trace; with zeta, zeta', mu, -beta and zeta + B(v)
 // drawn in. An HTML fragment: a <div class="panels"> of six <svg>.
 std::string six_panels(const TraceData& trace, const ParameterSet& p, const std::string& title);
+// The same as one SVG figure (two columns, three rows, a title).
+std::string six_panel_figure_svg(const TraceData& trace, const ParameterSet& p, const std::string& title);
 
 struct PhaseDiagramOptions {
   Rational e{1, 1000};
