@@ -35,3 +35,8 @@ add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfce
 # proofs/: the certificates of the paper's results check against their specs.
 add_test(NAME proofs_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
          ROOT=${PROJECT_SOURCE_DIR} bash ${CMAKE_CURRENT_SOURCE_DIR}/proofs_test.sh)
+# Reports and figures: XML content, phase regions against the paper, and a
+# headless Chromium render (its screenshot kept in build/artifacts/).
+add_test(NAME report_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
+         SPECS=${PROJECT_SOURCE_DIR}/specs ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts
+         /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py)

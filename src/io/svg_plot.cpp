@@ -51,13 +51,19 @@ std::string xml_escape(const std::string& text) {
 std::vector<double> nice_ticks(double lo, double hi, int target) {
   std::vector<double> out;
   if (!(hi > lo) || target < 2) return {lo};
+  // The step of 1, 2 or 5 times a power of ten whose tick count is nearest
+  // the target, with at least three ticks.
   const double raw = (hi - lo) / (target - 1);
   const double power = std::pow(10.0, std::floor(std::log10(raw)));
   double step = power;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * power >= raw) {
-      step = m * power;
-      break;
+  long best = -1;
+  for (double scale : {power / 10, power, power * 10})
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double s = m * scale;
+      const long count = static_cast<long>(std::floor(hi / s + 1e-9) - std::ceil(lo / s - 1e-9)) + 1;
+      if (count < 3) continue;
+      const long score = std::labs(count - target);
+      if (best < 0 || score < best) best = score, step = s;
     }
   for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9; t += step) out.push_back(t);
   return out;
