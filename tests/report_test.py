@@ -97,6 +97,18 @@ try:
     run("certify", spec, "--principle", "speed-limit", "--report", os.path.join(blocker, "sub"), expect=4)
     check(sorted(os.listdir(work)) == ["file", "invariant", "report"], f"nothing half-written: {os.listdir(work)}")
 
+    # An existing directory that is not a report is never replaced.
+    keep = os.path.join(work, "keep")
+    os.makedirs(keep)
+    open(os.path.join(keep, "notes.txt"), "w").close()
+    p = run("certify", spec, "--principle", "speed-limit", "--report", keep, expect=4)
+    check("is not a cfcert report" in p.stderr and os.listdir(keep) == ["notes.txt"], "a directory that is not a report is kept")
+    shutil.rmtree(keep)
+    # An earlier report is replaced.
+    run("certify", spec, "--principle", "speed-limit", "--report", report)
+    check("speed-limit" in open(index, encoding="utf-8").read() and not os.path.exists(os.path.join(report, "comfort-jam-spacing-one-step.csv")),
+          "an earlier report is replaced whole")
+
     # Six-panel figures.
     figure = os.path.join(work, "idm.svg")
     run("simulate", os.path.join(SPECS, "idm.json"), "--figure", figure)

@@ -581,8 +581,22 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   h << "</body>\n</html>\n";
   files.push_back({"report.md", md.str()});
   files.push_back({"index.html", h.str()});
-  // A fresh directory beside DIR, renamed into place.
+  // A fresh directory beside DIR, renamed into place. An existing DIR is
+  // replaced only when it is an earlier report (it has index.html), never
+  // when it is a file, another directory, or the working directory or one
+  // of its parents.
   const fs::path target(dir);
+  std::error_code probe;
+  if (fs::exists(target, probe)) {
+    if (!fs::is_directory(target)) throw IoError(dir + ": exists and is not a directory");
+    const fs::path here = fs::weakly_canonical(fs::current_path()), there = fs::weakly_canonical(target);
+    for (fs::path p = here; !p.empty(); p = p.parent_path()) {
+      if (p == there) throw IoError(dir + ": is the working directory or one of its parents");
+      if (p == p.parent_path()) break;
+    }
+    if (!fs::is_empty(target) && !fs::exists(target / "index.html"))
+      throw IoError(dir + ": exists and is not a cfcert report (no index.html); not replacing it");
+  }
   const fs::path tmp = fs::path(dir + ".partial-" + std::to_string(::getpid()));
   std::error_code ec;
   fs::remove_all(tmp, ec);
