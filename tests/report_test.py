@@ -104,10 +104,16 @@ try:
     p = run("certify", spec, "--principle", "speed-limit", "--report", keep, expect=4)
     check("is not a cfcert report" in p.stderr and os.listdir(keep) == ["notes.txt"], "a directory that is not a report is kept")
     shutil.rmtree(keep)
-    # An earlier report is replaced.
-    run("certify", spec, "--principle", "speed-limit", "--report", report)
-    check("speed-limit" in open(index, encoding="utf-8").read() and not os.path.exists(os.path.join(report, "comfort-jam-spacing-one-step.csv")),
+    # An earlier report is replaced whole.
+    again = os.path.join(work, "again")
+    one_step = os.path.join(SPECS, "bda-newell.json")
+    run("certify", one_step, "--principle", "comfort-jam-spacing", "--report", again, expect=1)
+    check(os.path.exists(os.path.join(again, "comfort-jam-spacing-one-step.csv")), "the first report's trace")
+    run("certify", one_step, "--principle", "speed-limit", "--report", again)
+    check(not os.path.exists(os.path.join(again, "comfort-jam-spacing-one-step.csv")) and
+          "speed-limit" in open(os.path.join(again, "index.html"), encoding="utf-8").read(),
           "an earlier report is replaced whole")
+    shutil.rmtree(again)
 
     # Six-panel figures.
     figure = os.path.join(work, "idm.svg")
