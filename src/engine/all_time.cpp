@@ -19,6 +19,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int vi(Var x) { return static_cast<int>(x); }
+constexpr std::uint64_t quick_steps = 20000;  // per trace, before any invariant is tried
 
 bool within(const Range& inner, const Range& outer) { return !(inner.lo < outer.lo) && !(outer.hi < inner.hi); }
 
@@ -238,6 +239,35 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       throw std::invalid_argument("the initial equilibrium states do not lie in the domain");
   }
 
+  // 0. Short traces first: most violations show within seconds of simulated
+  // time, and finding one there spares the invariant questions' budgets.
+  const Range e = problem.domain[vi(Var::e)];
+  std::vector<Rational> steps;
+  if (Rational(0) < e.hi) steps.push_back(e.hi);
+  if (Rational(0) < e.lo && e.lo != e.hi) steps.push_back(e.lo);
+  LeaderScript leader = script;
+  if (problem.leader.kind == LeaderClass::bounded) {
+    leader.kind = LeaderKind::braking;
+    leader.decel = problem.leader.max_decel ? *problem.leader.max_decel : Rational(1000);
+  }
+  {
+    AllTimeOptions brief = options;
+    brief.max_steps = std::min<std::uint64_t>(options.max_steps, quick_steps);
+    for (const Rational& step : steps)
+      for (const Start& st : starts(problem, initial, options.grid)) {
+        TraceOutcome t = run_trace<Interval>(problem, st, step, leader, brief, Rational(0));
+        ++out.traces;
+        out.steps += t.steps;
+        if (t.violation) {
+          out.verdict = Verdict::violated;
+          out.method = "trace";
+          out.violation = t.violation;
+          out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+          return out;
+        }
+      }
+  }
+
   // 1. An inductive invariant: the premises; then, for box and equilibrium
   // initial sets, the premises with comfort jam spacing and forward travel
   // (a stronger set is fine if the initial set lies in it), alone and with
@@ -316,15 +346,6 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   }
 
   // 2. A trace that violates it.
-  const Range e = problem.domain[vi(Var::e)];
-  std::vector<Rational> steps;
-  if (Rational(0) < e.hi) steps.push_back(e.hi);
-  if (Rational(0) < e.lo && e.lo != e.hi) steps.push_back(e.lo);
-  LeaderScript leader = script;
-  if (problem.leader.kind == LeaderClass::bounded) {
-    leader.kind = LeaderKind::braking;
-    leader.decel = problem.leader.max_decel ? *problem.leader.max_decel : Rational(1000);
-  }
   const Rational dawdle(0);
   std::uint64_t exact_left = options.exact_steps;
   const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
