@@ -548,6 +548,26 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         << ": " << results[i].stats.boxes << " boxes (" << results[i].stats.proved << " proved, "
         << results[i].stats.discarded << " outside the premises, " << results[i].stats.undefined
         << " where the model is undefined).</li>\n";
+    // The set drawn over the (v, z) plane: the invariant for all time, else
+    // the premises' states the one-step proof covers.
+    const bool stationary = p.leader.kind == LeaderClass::stationary;
+    auto draw = [&](const std::vector<PrincipleId>& conds, const std::vector<Template>& templates, const std::string& label) {
+      PhaseDiagramOptions o;
+      o.e = box[static_cast<int>(Var::e)].hi;
+      o.v_max = d(box[0].hi) > 0 ? d(box[0].hi) : 1;
+      o.z_max = std::min(d(box[1].hi), 150.0);
+      o.region_label = label;
+      const Params<double> pd = lift_params<double>(p.parameters);
+      o.region = [conds, templates, pd](double v, double z) {
+        const State<double> s{v, z, 0};
+        for (PrincipleId id : conds)
+          if (!certainly(state_satisfies(id, pd, s))) return false;
+        for (const auto& t : templates)
+          if (!certainly(problem::template_condition(t, pd, s).holds())) return false;
+        return true;
+      };
+      return phase_diagram_svg(p.model, p.parameters, o, name + ": " + label + " in the (v, z) plane");
+    };
     if (all) {
       const AllTimeResult& a = all_time[i].result;
       std::string inv = "the domain";
@@ -555,27 +575,10 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       for (const auto& t : a.templates) inv += " and " + to_string(t);
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: by the inductive invariant "
         << html_escape(inv) << " (" << a.boxes << " boxes).</li>\n</ul>\n";
-      if (p.leader.kind == LeaderClass::stationary) {
-        PhaseDiagramOptions o;
-        o.e = box[static_cast<int>(Var::e)].hi;
-        o.v_max = d(box[0].hi) > 0 ? d(box[0].hi) : 1;
-        o.z_max = std::min(d(box[1].hi), 150.0);
-        o.region_label = "the invariant set";
-        const Params<double> pd = lift_params<double>(p.parameters);
-        o.region = [&, pd](double v, double z) {
-          const State<double> s{v, z, 0};
-          for (PrincipleId id : a.invariant_premises)
-            if (!certainly(state_satisfies(id, pd, s))) return false;
-          for (const auto& t : a.templates) {
-            const auto c = problem::template_condition(t, pd, s);
-            if (!certainly(c.holds())) return false;
-          }
-          return true;
-        };
-        h << phase_diagram_svg(p.model, p.parameters, o, name + ": the invariant set in the (v, z) plane");
-      }
+      if (stationary) h << draw(a.invariant_premises, a.templates, "the invariant set");
     } else {
       h << "</ul>\n";
+      if (stationary) h << draw(p.premises, {}, "the premises' states");
     }
   }
   h << "</body>\n</html>\n";
