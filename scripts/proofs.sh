@@ -19,6 +19,7 @@ proofs=(
   "gipps-simplified-diagram|diagram --z-max 200"
   "gipps-simplified-stationary|certify"
   "gipps-simplified-deceleration|certify"
+  "bda-newell-beta-threshold|certify"
 )
 status=0
 for entry in "${proofs[@]}"; do
@@ -26,8 +27,11 @@ for entry in "${proofs[@]}"; do
   read -r -a command <<<"${entry#*|}"
   case $mode in
     make)
-      "$CFCERT" "${command[0]}" "$dir/spec.json" "${command[@]:1}" --certificate "$dir/certificate.json" >/dev/null
-      echo "made $dir/certificate.json"
+      # A spec may also hold verdicts that are not certified (exit 1 or 3):
+      # the certificate proves the certified ones.
+      rc=0
+      "$CFCERT" "${command[0]}" "$dir/spec.json" "${command[@]:1}" --certificate "$dir/certificate.json" >/dev/null || rc=$?
+      case $rc in 0|1|3) echo "made $dir/certificate.json" ;; *) echo "FAILED $dir (exit $rc)"; exit "$rc" ;; esac
       ;;
     --check)
       all=()

@@ -96,6 +96,41 @@ TEST_CASE("BDA-Newell's deceleration bound: beta below the paper's 9.375 m/s^2 c
   }
 }
 
+TEST_CASE("BDA-Newell's deceleration bound from above: beta >= 9.385 keeps z >= zeta from every equilibrium state") {
+  // At dt = 0.001 the braking envelope clearance >= v^2/(2 beta) is inductive
+  // once 2 beta (tau - e) >= mu (9.3809 m/s^2), and holds the equilibrium
+  // line once 2 beta tau >= mu (9.375): the threshold lies in (9.375, 9.385].
+  Case c = load("bda-newell-all-time.json");
+  apply_assignment(c.spec, "dt=0.001");
+  for (const char* beta : {"9.385", "10", "12"}) {
+    apply_assignment(c.spec, std::string("beta=") + beta);
+    c.problems = certify_problems(c.spec);
+    const AllTimeResult r = run(c, PrincipleId::comfort_jam_spacing);
+    INFO("beta " << beta);
+    REQUIRE(r.verdict == Verdict::certified);
+    REQUIRE(r.templates.size() == 1);
+    CHECK(r.templates[0].kind == Template::braking_envelope);
+    // Independently: enclosed simulations from the line never come closer than zeta.
+    for (int v0 : {0, 10, 20, 30}) {
+      SimulationSetup s;
+      s.model = ModelId::bda_newell;
+      s.parameters = c.spec.parameters;
+      s.dt = Rational(1, 1000);
+      s.duration = Rational(40);
+      s.v0 = Rational(v0);
+      s.z0 = Rational(7) + *parse_rational("1.6") * Rational(v0);
+      const SimulationSummary sum = simulate(s, Arithmetic::interval);
+      CAPTURE(v0);
+      CHECK(sum.min_spacing >= 7 - 1e-9);
+    }
+  }
+  apply_assignment(c.spec, "beta=9.375");  // the continuous-time threshold: in discrete time, a collision
+  c.problems = certify_problems(c.spec);
+  const AllTimeResult r = run(c, PrincipleId::comfort_jam_spacing);
+  REQUIRE(r.verdict == Verdict::violated);
+  CHECK(r.violation->v0 == Rational(30));
+}
+
 TEST_CASE("The IDM travels backward near the end of Treiber's Figure 2 approach") {
   const Case c = load("idm-all-time.json");
   const AllTimeResult r = run(c, PrincipleId::forward_travel);

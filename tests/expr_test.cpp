@@ -84,3 +84,28 @@ TEST_CASE("a margin minus a premise's margin on the same quantity cancels it") {
   // (x - (v - e beta)) - (x - v) = v - (v - e beta) = e beta
   CHECK(((x - (v - eb)) - (x - v)).id == eb.id);
 }
+
+TEST_CASE("expanded differences: polynomial terms cancel, others are left alone") {
+  sym::Program p;
+  sym::ScopedProgram scope(p);
+  const Expr v = Expr::variable(0), c = Expr::variable(1), e = Expr::variable(2);
+  const Expr b = Expr::constant(Rational(19, 2));
+  const Expr braked = v - e * b;
+  // The braking envelope one step on: (c - e v') - v'^2/(2b) minus c - v^2/(2b) is e^2 b/2.
+  const Expr next = (c - e * braked) - num::square(braked) / (Expr(2) * b);
+  const Expr now = c - num::square(v) / (Expr(2) * b);
+  const int d = p.expanded_sub(next.id, now.id);
+  sym::Evaluator<RationalInterval> ev(p);
+  std::vector<RationalInterval> values;
+  for (int k = 0; k < 5; ++k) {
+    const Rational vv(k * 7), cc(k * 3 + 1), ee(1, 1000 + k);
+    REQUIRE(ev.run({vv, cc, ee}, values) == sym::EvalStatus::ok);
+    CHECK(values[static_cast<std::size_t>(d)].lower() == ee * ee * Rational(19, 2) / Rational(2));
+    CHECK(values[static_cast<std::size_t>(d)].is_point());
+  }
+  CHECK(p.node(d).op != sym::Op::sub);  // rebuilt as a sum of monomials
+  // Not polynomial (a square root), or nothing cancels: plain sub.
+  const Expr r = num::sqrt_checked(v).root;
+  CHECK(p.expanded_sub(r.id, c.id) == (r - c).id);
+  CHECK(p.expanded_sub(v.id, c.id) == (v - c).id);
+}

@@ -72,7 +72,7 @@ void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
   if (g.node(st.margin).op == sym::Op::min) parts = g.node(st.margin).args;
   for (int part : parts) {
     std::vector<int> ways = {part};
-    for (const auto& prem : st.premises) ways.push_back(st.program.sub(part, prem.first));
+    for (const auto& prem : st.premises) ways.push_back(st.program.expanded_sub(part, prem.first));
     st.branches.push_back(std::move(ways));
   }
 }

@@ -213,7 +213,7 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
     if (c.program.node(c.margin).op == sym::Op::min) parts = c.program.node(c.margin).args;
     for (int b : parts) {
       std::vector<int> ways = {b};
-      for (const auto& cond : c.premises) ways.push_back(c.program.sub(b, cond.margin));
+      for (const auto& cond : c.premises) ways.push_back(c.program.expanded_sub(b, cond.margin));
       c.branches.push_back(std::move(ways));
     }
   }

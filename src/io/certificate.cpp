@@ -363,8 +363,8 @@ std::string certificate_missing(const CertificateFile& certificate, const Spec& 
     const check::PrincipleClaim* c = nullptr;
     for (const auto& claim : certificate.claims)
       if (claim.problem.principle == p.principle) c = &claim;
-    if (!c || !c->one_step) return std::string(name) + " is not proved one step ahead";
-    if (spec.initial && !c->all_time) return std::string(name) + " is not proved for all time";
+    if (spec.initial ? !c || !c->all_time : !c || !c->one_step)
+      return std::string(name) + (spec.initial ? " is not proved for all time" : " is not proved one step ahead");
   }
   return {};
 }

@@ -1,5 +1,8 @@
 #include "cfcert/number/expr.hpp"
 
+#include <map>
+#include <optional>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -112,6 +115,121 @@ int Program::sub(int a, int b) {
     return op_b == Op::min ? max(parts) : min(parts);
   }
   return intern(Node{Op::sub, {a, b}, 0, Rational(0)});
+}
+
+namespace {
+// A monomial: sorted (variable slot, power) pairs; the empty one is 1.
+using Monomial = std::vector<std::pair<int, unsigned>>;
+using Polynomial = std::map<Monomial, Rational>;
+
+Monomial times(const Monomial& a, const Monomial& b) {
+  Monomial out;
+  std::size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (j == b.size() || (i < a.size() && a[i].first < b[j].first)) out.push_back(a[i++]);
+    else if (i == a.size() || b[j].first < a[i].first) out.push_back(b[j++]);
+    else out.push_back({a[i].first, a[i].second + b[j].second}), ++i, ++j;
+  }
+  return out;
+}
+
+void add_to(Polynomial& p, const Monomial& m, const Rational& c) {
+  auto [it, fresh] = p.emplace(m, c);
+  if (!fresh) it->second = it->second + c;
+  if (it->second == Rational(0)) p.erase(it);
+}
+
+std::optional<Polynomial> product(const Polynomial& a, const Polynomial& b, std::size_t max_terms) {
+  Polynomial out;
+  for (const auto& [ma, ca] : a)
+    for (const auto& [mb, cb] : b) {
+      add_to(out, times(ma, mb), ca * cb);
+      if (out.size() > max_terms) return std::nullopt;
+    }
+  return out;
+}
+
+struct Expander {
+  const Program& g;
+  std::size_t max_terms;
+  std::map<int, std::optional<Polynomial>> memo;  // the DAG shares nodes: expand each once
+
+  std::optional<Polynomial> of(int id) {
+    if (auto it = memo.find(id); it != memo.end()) return it->second;
+    std::optional<Polynomial> r = compute(id);
+    if (r && r->size() > max_terms) r.reset();
+    return memo[id] = r;
+  }
+  std::optional<Polynomial> compute(int id) {
+    const Node& n = g.node(id);
+    switch (n.op) {
+      case Op::constant: {
+        Polynomial p;
+        if (n.value != Rational(0)) p[{}] = n.value;
+        return p;
+      }
+      case Op::variable: return Polynomial{{Monomial{{n.index, 1u}}, Rational(1)}};
+      case Op::add:
+      case Op::sub: {
+        const auto a = of(n.args[0]), b = of(n.args[1]);
+        if (!a || !b) return std::nullopt;
+        Polynomial p = *a;
+        for (const auto& [m, c] : *b) add_to(p, m, n.op == Op::add ? c : -c);
+        return p;
+      }
+      case Op::neg: {
+        auto a = of(n.args[0]);
+        if (!a) return std::nullopt;
+        for (auto& [m, c] : *a) c = -c;
+        return a;
+      }
+      case Op::mul: {
+        const auto a = of(n.args[0]), b = of(n.args[1]);
+        if (!a || !b) return std::nullopt;
+        return product(*a, *b, max_terms);
+      }
+      case Op::div: {
+        const Node& d = g.node(n.args[1]);
+        if (d.op != Op::constant || d.value == Rational(0)) return std::nullopt;
+        auto a = of(n.args[0]);
+        if (!a) return std::nullopt;
+        for (auto& [m, c] : *a) c = c / d.value;
+        return a;
+      }
+      case Op::square:
+      case Op::pow_int: {
+        const auto a = of(n.args[0]);
+        if (!a) return std::nullopt;
+        const unsigned k = n.op == Op::square ? 2u : static_cast<unsigned>(n.index);
+        Polynomial p{{Monomial{}, Rational(1)}};
+        for (unsigned i = 0; i < k; ++i) {
+          auto q = product(p, *a, max_terms);
+          if (!q) return std::nullopt;
+          p = std::move(*q);
+        }
+        return p;
+      }
+      default: return std::nullopt;  // min, max, sqrt
+    }
+  }
+};
+}  // namespace
+
+int Program::expanded_sub(int a, int b, std::size_t max_terms) {
+  Expander ex{*this, max_terms, {}};
+  const auto pa = ex.of(a), pb = ex.of(b);
+  if (!pa || !pb) return sub(a, b);
+  Polynomial d = *pa;
+  for (const auto& [m, c] : *pb) add_to(d, m, -c);
+  if (d.size() >= pa->size() + pb->size()) return sub(a, b);  // nothing cancelled
+  // Rebuild: the sum of c * x_1^k_1 * ... in a fixed order.
+  int sum = constant(Rational(0));
+  for (const auto& [m, c] : d) {
+    int term = constant(c);
+    for (const auto& [slot, power] : m) term = mul(term, power == 1 ? variable(slot) : pow_int(variable(slot), power));
+    sum = add(sum, term);
+  }
+  return sum;
 }
 
 int Program::mul(int a, int b) {

@@ -19,6 +19,7 @@ template <class N> struct Built {
   Tri defined{true};
   DomainIssue issue = DomainIssue::none;
   std::vector<Condition<N>> leader_conditions;
+  std::vector<UpdateCase<N>> cases;  // of the first step's update
 };
 
 template <class N>
@@ -50,6 +51,7 @@ Built<N> build(const CertifyProblem& pr, const Params<N>& p, const std::vector<N
   b.t = Transition<N>{now, e, u1.v_next, vl1};
   b.defined = u1.defined;
   b.issue = u1.issue;
+  b.cases = u1.cases;
   if (is_two_step(pr.principle) && !certainly_not(u1.defined)) {
     const State<N> next = b.t.next_state();
     const N vl2 = leader_next(pr.leader, vl1, e, x[vi(Var::v_leader_next2)], b.leader_conditions);
@@ -82,8 +84,30 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
     if (auto c = premise_condition(id, p, at)) out.push_back({principle_info(id).name, principle_info(id).premise_form, {}, false, *c});
   static const char* template_names[] = {"template-1", "template-2", "template-3", "template-4"};
   if (pr.templates.size() > 4) throw std::invalid_argument("at most 4 templates");
-  for (std::size_t i = 0; i < pr.templates.size(); ++i)
-    out.push_back({template_names[i], "the invariant's template", {}, false, template_condition(pr.templates[i], p, at)});
+  // For the inductive question a template is quadratic in v(t+e): where the
+  // model gives its branches, the template is proved branch by branch, each
+  // where its branch is the update.
+  static const char* case_names[4][6] = {
+      {"template-1 [case 1]", "template-1 [case 2]", "template-1 [case 3]", "template-1 [case 4]", "template-1 [case 5]", "template-1 [case 6]"},
+      {"template-2 [case 1]", "template-2 [case 2]", "template-2 [case 3]", "template-2 [case 4]", "template-2 [case 5]", "template-2 [case 6]"},
+      {"template-3 [case 1]", "template-3 [case 2]", "template-3 [case 3]", "template-3 [case 4]", "template-3 [case 5]", "template-3 [case 6]"},
+      {"template-4 [case 1]", "template-4 [case 2]", "template-4 [case 3]", "template-4 [case 4]", "template-4 [case 5]", "template-4 [case 6]"}};
+  const bool by_case = pr.question == Question::invariance && !b.cases.empty() && b.cases.size() <= 6 &&
+                       !is_two_step(pr.principle);
+  for (std::size_t i = 0; i < pr.templates.size(); ++i) {
+    if (!by_case) {
+      out.push_back({template_names[i], "the invariant's template", {}, false, template_condition(pr.templates[i], p, at)});
+      continue;
+    }
+    for (std::size_t k = 0; k < b.cases.size(); ++k) {
+      Transition<N> t = b.t;
+      t.v_next = b.cases[k].value;
+      std::vector<Condition<N>> when;
+      for (const auto& [lhs, rhs] : b.cases[k].when) when.push_back({lhs, rhs});
+      out.push_back({case_names[i][k], "the invariant's template, where v(t+e) is this branch of the update", when,
+                     false, template_condition(pr.templates[i], p, t.next_state())});
+    }
+  }
   if (pr.question == Question::invariance) {
     const Box& d = pr.domain;
     auto bound = [&](const char* name, const char* formula, const N& value, Var x, bool upper) {

@@ -41,8 +41,8 @@ CertificateFile read_certificate_file(const std::string& path);
 std::string certificate_drift(const CertificateFile& certificate, const Spec& spec);
 
 // The first principle the spec selects that the certificate does not
-// prove one step ahead (or, when the spec has an initial set, for all
-// time); empty if it proves them all.
+// prove: for all time when the spec has an initial set, else one step
+// ahead; empty if it proves them all.
 std::string certificate_missing(const CertificateFile& certificate, const Spec& spec);
 
 // The cover as text: splits "VAR:CUT", leaves one letter (i g b d u).

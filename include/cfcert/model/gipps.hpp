@@ -22,6 +22,7 @@ num::CheckedRoot<N> gipps_safe_speed(const Params<N>& p, const State<N>& s, cons
 template <class N>
 Update<N> gipps_combine(const N& accel, const num::CheckedRoot<N>& safe) {
   Update<N> u;
+  u.v_next = accel;  // meaningless where undefined, but set
   u.defined = safe.defined;
   if (!certainly(u.defined)) u.issue = DomainIssue::negative_root_argument;
   if (certainly_not(u.defined)) return u;
@@ -50,6 +51,7 @@ template <class N> Update<N> gipps(const Params<N>& p, const State<N>& s, const 
   const auto accel_root = num::sqrt_checked(offset + s.v / p.mu);
   if (certainly_not(accel_root.defined)) {
     Update<N> u;
+    u.v_next = s.v;  // meaningless where undefined, but set
     u.defined = Tri(false);
     u.issue = DomainIssue::negative_root_argument;
     return u;

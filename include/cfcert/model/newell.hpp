@@ -31,6 +31,28 @@ PhaseSet newell_phases(const State<N>& s, const N& v_star, const N* accel, const
   return c.result();
 }
 
+// The branches of max(decel, min(accel, mu, (z - zeta)/tau)) (a null accel
+// or decel is absent), each with the conditions under which it is the value.
+template <class N>
+std::vector<UpdateCase<N>> newell_cases(const Params<N>& p, const State<N>& s, const N* accel, const N* decel) {
+  const N gap = (s.z - p.zeta) / p.tau;
+  std::vector<N> low = {p.mu, gap};  // the min's arguments
+  if (accel) low.insert(low.begin(), *accel);
+  std::vector<UpdateCase<N>> out;
+  for (std::size_t i = 0; i < low.size(); ++i) {
+    UpdateCase<N> c{low[i], {}};
+    for (std::size_t j = 0; j < low.size(); ++j)
+      if (j != i) c.when.push_back({low[j], low[i]});
+    if (decel) c.when.push_back({low[i], *decel});
+    out.push_back(std::move(c));
+  }
+  if (decel) {
+    const N v_star = num::min(p.mu, gap);
+    out.push_back({*decel, {{*decel, accel ? num::min(*accel, v_star) : v_star}}});
+  }
+  return out;
+}
+
 // Newell: v(t+e) = v*(t). Eq. (Newell-model).
 template <class N> Update<N> newell(const Params<N>& p, const State<N>& s, const N&) {
   Update<N> u;
@@ -46,6 +68,7 @@ template <class N> Update<N> ba_newell(const Params<N>& p, const State<N>& s, co
   Update<N> u;
   u.v_next = num::min(accel, v_star);
   u.phases = newell_phases<N>(s, v_star, &accel, nullptr);
+  u.cases = newell_cases<N>(p, s, &accel, nullptr);
   return u;
 }
 
@@ -58,6 +81,7 @@ template <class N> Update<N> bda_newell(const Params<N>& p, const State<N>& s, c
   Update<N> u;
   u.v_next = num::max(decel, num::min(accel, v_star));
   u.phases = newell_phases<N>(s, v_star, &accel, &decel);
+  u.cases = newell_cases<N>(p, s, &accel, &decel);
   return u;
 }
 

@@ -1,4 +1,6 @@
 #pragma once
+#include <utility>
+#include <vector>
 // What a model returns for one transition, in any number type.
 #include <cstdint>
 
@@ -53,11 +55,20 @@ enum class DomainIssue : std::uint8_t {
 };
 const char* to_string(DomainIssue d);
 
+// One branch of a piecewise update: v(t+e) = value wherever every condition
+// first >= second holds. A model's cases cover every state, so an obligation
+// can be proved case by case where it is not linear in v(t+e).
+template <class N> struct UpdateCase {
+  N value;
+  std::vector<std::pair<N, N>> when;
+};
+
 template <class N> struct Update {
   N v_next{};             // planned speed v(t+e), m/s; meaningful where defined
   Tri defined{true};      // is the update defined at (every point of) the state?
   PhaseSet phases;        // which branch is active
   DomainIssue issue = DomainIssue::none;  // reason when defined is not certainly true
+  std::vector<UpdateCase<N>> cases;       // v_next by branch; empty when not given
 };
 
 // Phase classification in precedence order: a phase whose condition is

@@ -57,6 +57,15 @@ class Program {
   const Node& node(int id) const { return nodes_[static_cast<std::size_t>(id)]; }
   std::size_t size() const { return nodes_.size(); }
   bool is_constant(int id, const Rational& q) const;
+
+  // a - b with both sides expanded into a sum of monomials (rational
+  // coefficients, products of variable powers) when both are polynomial:
+  // built from constants, variables, +, -, *, negation, squares, integer
+  // powers and division by a constant. Then terms that cancel are gone
+  // ((c - e (v - e b)) - (v - e b)^2/(2 b) - (c - v^2/(2 b)) = e^2 b/2).
+  // Otherwise, or when nothing cancels or the expansion would pass
+  // max_terms, it is sub(a, b).
+  int expanded_sub(int a, int b, std::size_t max_terms = 64);
   // A readable infix form, for reports and tests.
   std::string to_string(int id, const std::vector<std::string>& variable_names) const;
 
