@@ -124,6 +124,29 @@ TEST_CASE("BDA-Newell's deceleration bound from above: beta >= 9.385 keeps z >= 
       CHECK(sum.min_spacing >= 7 - 1e-9);
     }
   }
+  {
+    // The invariant itself, checked directly (not through the branches):
+    // exact steps from random states of I stay in I.
+    apply_assignment(c.spec, "beta=9.385");
+    const Params<RationalInterval> p = lift_params<RationalInterval>(c.spec.parameters);
+    const Rational beta = c.spec.parameters[ParameterId::beta], zeta(7), e(1, 1000);
+    std::mt19937_64 rng(7);
+    int inside = 0;
+    for (int k = 0; k < 3000; ++k) {
+      const Rational v = Rational(static_cast<int>(rng() % 30001), 1000);
+      const Rational z = zeta + v * v / (Rational(2) * beta) + Rational(static_cast<int>(rng() % 2000), 100) *
+                                                                   Rational(static_cast<int>(rng() % 2), 1);
+      const State<RationalInterval> s{RationalInterval(v), RationalInterval(z), RationalInterval(0)};
+      const Update<RationalInterval> u = evaluate(ModelId::bda_newell, p, s, RationalInterval(e), RationalInterval(0));
+      const RationalInterval v1 = u.v_next, z1 = RationalInterval(z) - RationalInterval(e) * v1;
+      ++inside;
+      CAPTURE(to_exact_string(v));
+      CAPTURE(to_exact_string(z));
+      REQUIRE(certainly(v1 >= RationalInterval(0)));
+      REQUIRE(certainly(z1 - RationalInterval(zeta) >= v1 * v1 / RationalInterval(Rational(2) * beta)));
+    }
+    CHECK(inside == 3000);
+  }
   apply_assignment(c.spec, "beta=9.375");  // the continuous-time threshold: in discrete time, a collision
   c.problems = certify_problems(c.spec);
   const AllTimeResult r = run(c, PrincipleId::comfort_jam_spacing);
