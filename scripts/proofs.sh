@@ -17,6 +17,7 @@ proofs=(
   "lemma-3-3-ba-newell|certify"
   "lemma-3-4-ba-newell-diagram|diagram --z-max 200"
   "gipps-simplified-diagram|diagram --z-max 200"
+  "gipps-diagram|diagram --z-max 200"
   "gipps-simplified-stationary|certify"
   "gipps-simplified-deceleration|certify"
   "bda-newell-beta-threshold|certify"
