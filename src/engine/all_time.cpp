@@ -250,23 +250,41 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     leader.kind = LeaderKind::braking;
     leader.decel = problem.leader.max_decel ? *problem.leader.max_decel : Rational(1000);
   }
-  {
-    AllTimeOptions brief = options;
-    brief.max_steps = std::min<std::uint64_t>(options.max_steps, quick_steps);
+  // Every start at every step, enclosed in intervals; with exact_reruns,
+  // a trace whose enclosure grows too wide is run again exactly, within the
+  // exact budgets. True when a violation is found (then in out).
+  std::uint64_t exact_left = options.exact_steps;
+  auto search_traces = [&](const AllTimeOptions& o, bool exact_reruns) {
+    const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                   std::chrono::duration<double>(options.exact_seconds));
     for (const Rational& step : steps)
       for (const Start& st : starts(problem, initial, options.grid)) {
-        TraceOutcome t = run_trace<Interval>(problem, st, step, leader, brief, Rational(0));
+        TraceOutcome t = run_trace<Interval>(problem, st, step, leader, o, Rational(0));
         ++out.traces;
         out.steps += t.steps;
+        if (exact_reruns && t.end == TraceEnd::lost && exact_left > 0) {
+          AllTimeOptions exact = o;
+          exact.max_steps = std::min(o.max_steps, exact_left);
+          t = run_trace<RationalInterval>(problem, st, step, leader, exact, Rational(0), exact_deadline);
+          out.steps += t.steps;
+          exact_left -= std::min(exact_left, t.steps);
+        }
+        if (exact_reruns && t.end == TraceEnd::lost)
+          out.notes.push_back("the trace from v = " + to_exact_string(st.v) + ", z = " + to_exact_string(st.z) +
+                              " could not be enclosed to its end");
         if (t.violation) {
           out.verdict = Verdict::violated;
           out.method = "trace";
           out.violation = t.violation;
           out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-          return out;
+          return true;
         }
       }
-  }
+    return false;
+  };
+  AllTimeOptions brief = options;
+  brief.max_steps = std::min<std::uint64_t>(options.max_steps, quick_steps);
+  if (search_traces(brief, false)) return out;
 
   // 1. An inductive invariant: the premises; then, for box and equilibrium
   // initial sets, the premises with comfort jam spacing and forward travel
@@ -345,35 +363,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     out.notes.push_back("invariant (" + name + "): " + why + failure);
   }
 
-  // 2. A trace that violates it.
-  const Rational dawdle(0);
-  std::uint64_t exact_left = options.exact_steps;
-  const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                 std::chrono::duration<double>(options.exact_seconds));
-  for (const Rational& step : steps) {
-    for (const Start& s : starts(problem, initial, options.grid)) {
-      TraceOutcome t = run_trace<Interval>(problem, s, step, leader, options, dawdle);
-      ++out.traces;
-      out.steps += t.steps;
-      if (t.end == TraceEnd::lost && exact_left > 0) {  // the interval enclosure grew too wide: run it exactly
-        AllTimeOptions exact = options;
-        exact.max_steps = std::min(options.max_steps, exact_left);
-        t = run_trace<RationalInterval>(problem, s, step, leader, exact, dawdle, exact_deadline);
-        out.steps += t.steps;
-        exact_left -= std::min(exact_left, t.steps);
-      }
-      if (t.end == TraceEnd::lost)
-        out.notes.push_back("the trace from v = " + to_exact_string(s.v) + ", z = " + to_exact_string(s.z) +
-                            " could not be enclosed to its end");
-      if (t.violation) {
-        out.verdict = Verdict::violated;
-        out.method = "trace";
-        out.violation = t.violation;
-        out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-        return out;
-      }
-    }
-  }
+  // 2. A trace that violates it, to the horizon.
+  if (search_traces(options, true)) return out;
   out.notes.push_back("no violation on " + std::to_string(out.traces) + " traces from the initial set");
   out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
