@@ -47,6 +47,7 @@ add_library(cfcert_lib
   src/check/checker.cpp
   src/io/certificate.cpp
   src/io/junit.cpp
+  src/io/xml.cpp
   src/io/svg_plot.cpp
   src/io/html_report.cpp
   src/engine/all_time.cpp

@@ -64,8 +64,6 @@ PlotSeries series_of(const std::vector<TracePoint>& pts, double TracePoint::*x, 
   return s;
 }
 
-std::string html_escape(const std::string& s) { return xml_escape(s); }
-
 }  // namespace
 
 TraceData trace_data(const SimulationSetup& setup) {
@@ -258,7 +256,7 @@ std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const Phase
       unsigned k = i;
       while (k + 1 < opt.columns && row[k + 1] == row[i]) ++k;
       o << "<rect class=\"cell\" data-v0=\"" << (i + 0.5) * opt.v_max / opt.columns << "\" data-v1=\""
-        << (k + 0.5) * opt.v_max / opt.columns << "\" data-z=\"" << z << "\" data-phase=\"" << row[i].first
+        << (k + 0.5) * opt.v_max / opt.columns << "\" data-z=\"" << z << "\" data-phase=\"" << xml_escape(row[i].first)
         << "\" x=\"" << num(left + i * cw) << "\" y=\"" << num(top + ph - (j + 1) * chh) << "\" width=\""
         << num((k - i + 1) * cw + 0.3) << "\" height=\"" << num(chh + 0.3) << "\" fill=\"" << row[i].second << "\"/>\n";
       i = k + 1;
@@ -408,8 +406,8 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   std::ostringstream h, md;
   const std::string model = model_info(spec.model).name;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>cfcert report: "
-    << html_escape(model) << "</title>\n<style>" << style_sheet() << "</style>\n</head>\n<body>\n";
-  h << "<h1>cfcert report: " << html_escape(model) << "</h1>\n";
+    << xml_escape(model) << "</title>\n<style>" << style_sheet() << "</style>\n</head>\n<body>\n";
+  h << "<h1>cfcert report: " << xml_escape(model) << "</h1>\n";
   // Header.
   std::string params;
   for (const auto& info : parameter_table()) {
@@ -446,7 +444,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   h << "<table class=\"header\">\n";
   md << "# cfcert report: " << model << "\n\n";
   for (const auto& [k, v] : header) {
-    h << "<tr><th>" << k << "</th><td>" << html_escape(v) << "</td></tr>\n";
+    h << "<tr><th>" << k << "</th><td>" << xml_escape(v) << "</td></tr>\n";
     md << "- **" << k << "**: " << v << "\n";
   }
   h << "</table>\n";
@@ -471,7 +469,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       const std::string at = all_time_detail(all_time[i]);
       if (!at.empty()) detail += (detail.empty() ? "" : "; ") + std::string("for all time: ") + at;
     }
-    h << "<td>" << html_escape(detail) << "</td></tr>\n";
+    h << "<td>" << xml_escape(detail) << "</td></tr>\n";
     md << " " << detail << " |\n";
   }
   h << "</table>\n";
@@ -487,7 +485,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         if (free[static_cast<std::size_t>(k)])
           h << "<tr><th>" << var_name(static_cast<Var>(k)) << " (" << var_unit(static_cast<Var>(k)) << ")</th><td>"
             << to_exact_string(cx->point[k]) << "</td></tr>\n";
-      h << "<tr><th>violated</th><td>" << html_escape(cx->obligation + ": " + cx->formula) << "</td></tr>\n";
+      h << "<tr><th>violated</th><td>" << xml_escape(cx->obligation + ": " + cx->formula) << "</td></tr>\n";
       if (certainly(c.defined))
         h << "<tr><th>left side</th><td>" << value_text(c.lhs) << "</td></tr>\n<tr><th>right side</th><td>"
           << value_text(c.rhs) << "</td></tr>\n<tr><th>margin</th><td>" << value_text(c.margin) << "</td></tr>\n";
@@ -510,7 +508,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         << "<tr><th>initial state</th><td>v = " << to_exact_string(v.v0) << " m/s, z = " << to_exact_string(v.z0)
         << " m" << (first.leader.kind != LeaderClass::stationary ? ", v_L = " + to_exact_string(v.v_leader0) + " m/s" : "")
         << "</td></tr>\n<tr><th>first violation</th><td>step " << v.step << ", t = " << to_exact_string(v.time)
-        << " s</td></tr>\n<tr><th>violated</th><td>" << html_escape(v.obligation + ": " + v.formula) << "</td></tr>\n"
+        << " s</td></tr>\n<tr><th>violated</th><td>" << xml_escape(v.obligation + ": " + v.formula) << "</td></tr>\n"
         << "<tr><th>state</th><td>v in [" << format_double(v.v.lo) << ", " << format_double(v.v.hi) << "] m/s, z in ["
         << format_double(v.z.lo) << ", " << format_double(v.z.hi) << "] m</td></tr>\n";
       if (v.obligation != "defined")
@@ -543,8 +541,8 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
     std::string premises;
     for (PrincipleId id : p.premises) premises += std::string(premises.empty() ? "" : ", ") + principle_info(id).premise_form;
     if (one)
-      h << "<li>One step ahead, for every state of " << html_escape(domain) << " and every e in "
-        << range_text(box[static_cast<int>(Var::e)]) << " s where " << html_escape(premises.empty() ? "(no premise)" : premises)
+      h << "<li>One step ahead, for every state of " << xml_escape(domain) << " and every e in "
+        << range_text(box[static_cast<int>(Var::e)]) << " s where " << xml_escape(premises.empty() ? "(no premise)" : premises)
         << ": " << results[i].stats.boxes << " boxes (" << results[i].stats.proved << " proved, "
         << results[i].stats.discarded << " outside the premises, " << results[i].stats.undefined
         << " where the model is undefined).</li>\n";
@@ -574,7 +572,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       for (PrincipleId id : a.invariant_premises) inv += std::string(" and ") + principle_info(id).premise_form;
       for (const auto& t : a.templates) inv += " and " + to_string(t);
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: by the inductive invariant "
-        << html_escape(inv) << " (" << a.boxes << " boxes).</li>\n</ul>\n";
+        << xml_escape(inv) << " (" << a.boxes << " boxes).</li>\n</ul>\n";
       if (stationary) h << draw(a.invariant_premises, a.templates, "the invariant set");
     } else {
       h << "</ul>\n";

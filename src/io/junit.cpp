@@ -3,28 +3,11 @@
 #include <cstdio>
 #include <sstream>
 
+#include "cfcert/io/xml.hpp"
+
 namespace cfcert {
 
 namespace {
-
-// Escapes the five XML specials; drops control characters XML 1.0 forbids.
-std::string escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' && c != '\r') break;
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string seconds(double s) {
   char buf[32];
@@ -51,18 +34,18 @@ std::string junit_xml(const std::vector<JunitSuite>& suites) {
     std::size_t f = 0, e = 0;
     double t = 0;
     for (const auto& c : s.cases) f += c.outcome == JunitCase::failure, e += c.outcome == JunitCase::error, t += c.seconds;
-    out << "  <testsuite name=\"" << escape(s.name) << "\" tests=\"" << s.cases.size() << "\" failures=\"" << f
+    out << "  <testsuite name=\"" << xml_escape(s.name) << "\" tests=\"" << s.cases.size() << "\" failures=\"" << f
         << "\" errors=\"" << e << "\" time=\"" << seconds(t) << "\">\n";
     for (const auto& c : s.cases) {
-      out << "    <testcase name=\"" << escape(c.name) << "\" classname=\"" << escape(c.classname) << "\" time=\""
+      out << "    <testcase name=\"" << xml_escape(c.name) << "\" classname=\"" << xml_escape(c.classname) << "\" time=\""
           << seconds(c.seconds) << "\"";
       if (c.outcome == JunitCase::passed) {
         out << "/>\n";
         continue;
       }
       const char* tag = c.outcome == JunitCase::failure ? "failure" : "error";
-      out << ">\n      <" << tag << " type=\"" << escape(c.type) << "\" message=\"" << escape(c.message) << "\">"
-          << escape(c.details) << "</" << tag << ">\n    </testcase>\n";
+      out << ">\n      <" << tag << " type=\"" << xml_escape(c.type) << "\" message=\"" << xml_escape(c.message) << "\">"
+          << xml_escape(c.details) << "</" << tag << ">\n    </testcase>\n";
     }
     out << "  </testsuite>\n";
   }

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "cfcert/io/xml.hpp"
+
 namespace cfcert {
 
 struct PlotSeries {
@@ -35,8 +37,5 @@ PlotSeries reference_line(const std::string& label, double y, double x0, double 
 
 // The plot as an <svg> element (xmlns set, so it is also a file on its own).
 std::string svg_plot(const Plot& plot, int width = 480, int height = 320);
-
-// Text escaped for XML character data and attribute values.
-std::string xml_escape(const std::string& text);
 
 }  // namespace cfcert
