@@ -120,6 +120,70 @@ std::optional<std::pair<std::size_t, std::string>> first_failure(std::size_t cou
   return first;
 }
 
+// Walks a split tree from `root` in preorder: every split must cut a
+// splittable variable strictly inside its box, and the tree must close
+// exactly when the entries end. Then every leaf is decided by a checker
+// from make() (one per thread), a callable (kind, box) -> why not, empty
+// when it holds. The failure names the first bad entry.
+template <class BoxT, class Splittable, class Text, class Make>
+CheckOutcome walk_cover(const Cover& cover, const BoxT& root, const std::string& where, const char* noun,
+                        const Splittable& splittable, const Text& text, const Make& make) {
+  CheckOutcome out;
+  std::vector<std::pair<std::size_t, BoxT>> leaves;          // entry, box
+  std::optional<std::pair<std::size_t, std::string>> shape;  // the first error of the tree's shape
+  std::vector<BoxT> stack = {root};
+  for (std::size_t index = 0; index < cover.size() && !shape; ++index) {
+    if (stack.empty()) {
+      shape = {index, std::string("entries left after the ") + noun + " is covered (entry " + std::to_string(index) + ")"};
+      break;
+    }
+    const BoxT box = stack.back();
+    stack.pop_back();
+    const CoverNode& n = cover[index];
+    if (n.kind != CoverNode::split) {
+      leaves.push_back({index, box});
+      continue;
+    }
+    auto here = [&] { return "entry " + std::to_string(index) + " (" + text(box) + "): "; };  // only on failure
+    if (n.var < 0 || static_cast<std::size_t>(n.var) >= box.size() || !splittable(n.var)) {
+      shape = {index, here() + "a split of a variable the question does not have"};
+      break;
+    }
+    const Range& r = box[static_cast<std::size_t>(n.var)];
+    if (!(r.lo < n.cut && n.cut < r.hi)) {
+      shape = {index, here() + "split at " + var_name(static_cast<Var>(n.var)) + " = " + to_exact_string(n.cut) +
+                          ", not inside the box"};
+      break;
+    }
+    BoxT first = box, second = box;
+    first[static_cast<std::size_t>(n.var)].hi = n.cut;
+    second[static_cast<std::size_t>(n.var)].lo = n.cut;
+    stack.push_back(second);
+    stack.push_back(first);
+    ++out.splits;
+  }
+  if (!shape && !stack.empty())
+    shape = {cover.size(), std::string("the cover ends before the ") + noun + " is covered (" +
+                               std::to_string(stack.size()) + " boxes missing, the next " + text(stack.back()) + ")"};
+  // Every leaf; the first failure by entry wins.
+  auto failed = first_failure(leaves.size(), [&] {
+    return [&, check = make()](std::size_t i) { return check(cover[leaves[i].first].kind, leaves[i].second); };
+  });
+  if (failed) {
+    const auto& l = leaves[failed->first];
+    failed = std::pair<std::size_t, std::string>{
+        l.first, "entry " + std::to_string(l.first) + " (" + text(l.second) + "): " + failed->second};
+  }
+  if (shape && (!failed || shape->first < failed->first)) failed = shape;
+  if (failed) {
+    out.failure = where + failed->second;
+    return out;
+  }
+  out.leaves = leaves.size();
+  out.valid = true;
+  return out;
+}
+
 class LeafChecker {
  public:
   LeafChecker(const CertifyProblem& pr, const Statement& st)
@@ -274,66 +338,14 @@ CheckOutcome check_cover(const CertifyProblem& problem, const std::string& oblig
     if (!out.valid) out.failure = where + "the premises leave no state, yet the cover has boxes";
     return out;
   }
-  // The walk: the tree's shape, and each leaf's entry and box.
-  struct Leaf {
-    std::size_t entry;
-    Box box;
-  };
-  std::vector<Leaf> leaves;
-  std::optional<std::pair<std::size_t, std::string>> shape;  // the first error of the tree's shape
-  std::vector<Box> stack = {st.root};
-  for (std::size_t index = 0; index < cover.size() && !shape; ++index) {
-    if (stack.empty()) {
-      shape = {index, "entries left after the domain is covered (entry " + std::to_string(index) + ")"};
-      break;
-    }
-    const Box box = stack.back();
-    stack.pop_back();
-    const CoverNode& n = cover[index];
-    auto here = [&] { return "entry " + std::to_string(index) + " (" + box_text(problem, box) + "): "; };
-    if (n.kind != CoverNode::split) {
-      leaves.push_back({index, box});
-      continue;
-    }
-    if (n.var < 0 || n.var >= var_count || !free[static_cast<std::size_t>(n.var)]) {
-      shape = {index, here() + "a split of a variable the question does not have"};
-      break;
-    }
-    const Range& r = box[static_cast<std::size_t>(n.var)];
-    if (!(r.lo < n.cut && n.cut < r.hi)) {
-      shape = {index, here() + "split at " + var_name(static_cast<Var>(n.var)) + " = " + to_exact_string(n.cut) +
-                          ", not inside the box"};
-      break;
-    }
-    Box first = box, second = box;
-    first[static_cast<std::size_t>(n.var)].hi = n.cut;
-    second[static_cast<std::size_t>(n.var)].lo = n.cut;
-    stack.push_back(second);
-    stack.push_back(first);
-    ++out.splits;
-  }
-  if (!shape && !stack.empty())
-    shape = {cover.size(), "the cover ends before the domain is covered (" + std::to_string(stack.size()) +
-                               " boxes missing, the next " + box_text(problem, stack.back()) + ")"};
-  // Every leaf, in exact arithmetic; the first failure by entry wins.
-  auto failed = first_failure(leaves.size(), [&] {
-    return [&, checker = std::make_shared<LeafChecker>(problem, st)](std::size_t i) {
-      return checker->check(cover[leaves[i].entry].kind, leaves[i].box);
-    };
-  });
-  if (failed) {
-    const Leaf& l = leaves[failed->first];
-    failed = std::pair<std::size_t, std::string>{
-        l.entry, "entry " + std::to_string(l.entry) + " (" + box_text(problem, l.box) + "): " + failed->second};
-  }
-  if (shape && (!failed || shape->first < failed->first)) failed = shape;
-  if (failed) {
-    out.failure = where + failed->second;
-    return out;
-  }
-  out.leaves = leaves.size();
-  out.valid = true;
-  return out;
+  return walk_cover(
+      cover, st.root, where, "domain", [&](int var) { return free[static_cast<std::size_t>(var)]; },
+      [&](const Box& b) { return box_text(problem, b); },
+      [&] {
+        return [checker = std::make_shared<LeafChecker>(problem, st)](CoverNode::Kind kind, const Box& b) {
+          return checker->check(kind, b);
+        };
+      });
 }
 
 CheckOutcome check_question(const CertifyProblem& problem, const QuestionProof& proof) {
@@ -414,66 +426,10 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
 }
 
 namespace {
-
-// Walks a split tree over `root` (slots 0 = v, 1 = z), then decides each
-// leaf with leaf(kind, box) (on up to two threads); the failure names the
-// entry.
-template <class Leaf>
-CheckOutcome walk(const Cover& cover, const std::array<Range, 2>& root, const std::array<bool, 2>& splittable,
-                  const std::string& where, const Leaf& leaf) {
-  using Box2 = std::array<Range, 2>;
-  CheckOutcome out;
-  auto text = [](const Box2& b) {
-    return "v in [" + to_exact_string(b[0].lo) + ", " + to_exact_string(b[0].hi) + "], z in [" +
-           to_exact_string(b[1].lo) + ", " + to_exact_string(b[1].hi) + "]";
-  };
-  std::vector<std::pair<std::size_t, Box2>> leaves;
-  std::optional<std::pair<std::size_t, std::string>> shape;
-  std::vector<Box2> stack = {root};
-  for (std::size_t i = 0; i < cover.size() && !shape; ++i) {
-    if (stack.empty()) {
-      shape = {i, "entries left after the range is covered (entry " + std::to_string(i) + ")"};
-      break;
-    }
-    const Box2 box = stack.back();
-    stack.pop_back();
-    const CoverNode& n = cover[i];
-    if (n.kind != CoverNode::split) {
-      leaves.push_back({i, box});
-      continue;
-    }
-    const auto var = static_cast<std::size_t>(n.var);
-    if (n.var < 0 || n.var > 1 || !splittable[var] || !(box[var].lo < n.cut && n.cut < box[var].hi)) {
-      shape = {i, "entry " + std::to_string(i) + " (" + text(box) + "): a split that does not cut the box"};
-      break;
-    }
-    Box2 a = box, b = box;
-    a[var].hi = n.cut;
-    b[var].lo = n.cut;
-    stack.push_back(b);
-    stack.push_back(a);
-    ++out.splits;
-  }
-  if (!shape && !stack.empty())
-    shape = {cover.size(), "the cover ends before the range is covered (next " + text(stack.back()) + ")"};
-  auto failed = first_failure(leaves.size(), [&] {
-    return [&](std::size_t i) { return leaf(cover[leaves[i].first].kind, leaves[i].second); };
-  });
-  if (failed) {
-    const auto& l = leaves[failed->first];
-    failed = std::pair<std::size_t, std::string>{
-        l.first, "entry " + std::to_string(l.first) + " (" + text(l.second) + "): " + failed->second};
-  }
-  if (shape && (!failed || shape->first < failed->first)) failed = shape;
-  if (failed) {
-    out.failure = where + ": " + failed->second;
-    return out;
-  }
-  out.leaves = leaves.size();
-  out.valid = true;
-  return out;
+std::string box2_text(const std::array<Range, 2>& b) {
+  return "v in [" + to_exact_string(b[0].lo) + ", " + to_exact_string(b[0].hi) + "], z in [" +
+         to_exact_string(b[1].lo) + ", " + to_exact_string(b[1].hi) + "]";
 }
-
 }  // namespace
 
 CheckOutcome check_diagram(const DiagramClaim& claim) {
@@ -521,9 +477,7 @@ CheckOutcome check_diagram(const DiagramClaim& claim) {
     const Rational v = sign > 0 ? Rational(0) : mu;
     const Cover& cover = sign > 0 ? claim.cover.at_zero : claim.cover.at_mu;
     auto holds = [&](const RI& x) { return certainly(sign > 0 ? x >= zero : x <= zero); };
-    const CheckOutcome c = walk(cover, {Range{v, v}, claim.z}, {false, true},
-                                sign > 0 ? "fundamental diagram, g(0, z) >= 0" : "fundamental diagram, g(mu, z) <= 0",
-                                [&](CoverNode::Kind kind, const std::array<Range, 2>& b) -> std::string {
+    const auto leaf = [&](CoverNode::Kind kind, const std::array<Range, 2>& b) -> std::string {
                                   RI x;
                                   if (!value(b, x)) return "g is not shown defined on all of it";
                                   if (kind == CoverNode::interval) return holds(x) ? "" : "intervals do not show the sign";
@@ -539,16 +493,18 @@ CheckOutcome check_diagram(const DiagramClaim& claim) {
                                   if (!value({Range{v, v}, Range{worst, worst}}, at) || !holds(at))
                                     return "the worst end does not have the sign";
                                   return "";
-                                });
+    };
+    const CheckOutcome c = walk_cover(
+        cover, std::array<Range, 2>{Range{v, v}, claim.z},
+        sign > 0 ? "fundamental diagram, g(0, z) >= 0: " : "fundamental diagram, g(mu, z) <= 0: ", "range",
+        [](int var) { return var == 1; }, box2_text, [&] { return leaf; });
     out.leaves += c.leaves, out.splits += c.splits;
     if (!c.valid) {
       out.failure = c.failure;
       return out;
     }
   }
-  const CheckOutcome c = walk(
-      claim.cover.unique, {Range{Rational(0), mu}, claim.z}, {true, true}, "fundamental diagram, uniqueness",
-      [&](CoverNode::Kind kind, const std::array<Range, 2>& b) -> std::string {
+  const auto unique_leaf = [&](CoverNode::Kind kind, const std::array<Range, 2>& b) -> std::string {
         if (kind == CoverNode::interval) {
           RI x;
           if (!value(b, x)) return "g is not shown defined on all of it";
@@ -575,7 +531,10 @@ CheckOutcome check_diagram(const DiagramClaim& claim) {
         const Grad<RI>& h = d[static_cast<std::size_t>(node)];
         if (certainly(h.v > zero) || certainly(h.v < zero) || certainly(h.partial(0) < zero)) return "";
         return "neither g != 0 nor dg/dv < 0 is shown";
-      });
+  };
+  const CheckOutcome c = walk_cover(claim.cover.unique, std::array<Range, 2>{Range{Rational(0), mu}, claim.z},
+                                    "fundamental diagram, uniqueness: ", "range", [](int var) { return var <= 1; },
+                                    box2_text, [&] { return unique_leaf; });
   out.leaves += c.leaves, out.splits += c.splits;
   out.valid = c.valid;
   out.failure = c.failure;
