@@ -45,12 +45,14 @@ add_library(cfcert_lib
   src/engine/linearize.cpp
   src/engine/certify.cpp
   src/check/checker.cpp
+  src/check/grid_checker.cpp
   src/io/certificate.cpp
   src/io/junit.cpp
   src/io/xml.cpp
   src/io/svg_plot.cpp
   src/io/html_report.cpp
   src/engine/all_time.cpp
+  src/engine/grid.cpp
   src/engine/equilibria.cpp
   src/engine/diagram.cpp
   src/principle/principles.cpp

@@ -405,6 +405,11 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
       out.failure = std::string(name) + ", for all time: the initial set does not lie in the domain";
       return out;
     }
+    if (a.grid) {
+      if (!add(check_grid(claim.problem, a.initial, *a.grid), "for all time (grid invariant)")) return out;
+      out.valid = true;
+      return out;
+    }
     const auto questions = invariant_questions(claim.problem, a.initial, a.premises, a.templates);
     if (questions.size() != a.questions.size()) {
       out.failure = std::string(name) + ", for all time: " + std::to_string(questions.size()) +

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace cfcert {
 
@@ -105,6 +107,10 @@ struct TraceOutcome {
   TraceEnd end = TraceEnd::clean;
   std::optional<TraceViolation> violation;
   std::uint64_t steps = 0;
+  // Every transition taken certainly kept the principle (no step undecided).
+  bool proved = true;
+  bool exact = false;       // enclosed in RationalInterval
+  Bounds v_end{0, 0}, z_end{0, 0};  // the state after the last step
 };
 
 // One trajectory, enclosed in N (Interval, or RationalInterval when the
@@ -117,6 +123,7 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
                        const LeaderScript& script, const AllTimeOptions& options, const Rational& dawdle,
                        Clock::time_point deadline = Clock::time_point::max()) {
   TraceOutcome out;
+  out.exact = !std::is_same_v<N, Interval>;
   const Params<N> p = lift_params<N>(pr.parameters);
   const N e = num::lift<N>(e_exact), eta = num::lift<N>(dawdle);
   State<N> s{num::lift<N>(start.v), num::lift<N>(start.z),
@@ -178,6 +185,7 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
         violation(o.name, o.formula, bounds_of(o.conclusion.lhs), bounds_of(o.conclusion.rhs));
         return out;
       }
+      if (!certainly_not(premises) && !certainly(o.conclusion.holds())) out.proved = false;
     }
     State<N> next = t.next_state();
     next.v = keep_short(next.v);
@@ -191,6 +199,7 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
     }
     const bool fixed = same(next.v, s.v) && same(next.z, s.z) && same(next.v_leader, s.v_leader);
     s = next;
+    out.v_end = bounds_of(s.v), out.z_end = bounds_of(s.z);
     if (fixed) break;  // at rest for good: nothing changes any more
   }
   return out;
@@ -254,6 +263,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   // a trace whose enclosure grows too wide is run again exactly, within the
   // exact budgets. True when a violation is found (then in out).
   std::uint64_t exact_left = options.exact_steps;
+  std::optional<TraceOutcome> last;  // of the last trace run
   auto search_traces = [&](const AllTimeOptions& o, bool exact_reruns) {
     const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                    std::chrono::duration<double>(options.exact_seconds));
@@ -269,6 +279,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
           out.steps += t.steps;
           exact_left -= std::min(exact_left, t.steps);
         }
+        last = t;
         if (exact_reruns && t.end == TraceEnd::lost)
           out.notes.push_back("the trace from v = " + to_exact_string(st.v) + ", z = " + to_exact_string(st.z) +
                               " could not be enclosed to its end");
@@ -363,8 +374,71 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     out.notes.push_back("invariant (" + name + "): " + why + failure);
   }
 
+  auto finish = [&](Verdict v, const char* method) {
+    out.verdict = v;
+    out.method = method;
+    out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return out;
+  };
+  auto grid_note = [](const GridResult& g) {
+    std::string why = g.note;
+    if (why.empty() && !g.uncovered.empty()) why = "part of the initial set lies outside the largest invariant union";
+    return std::to_string(g.invariant.size()) + " of " + std::to_string(g.leaves) + " cells invariant; " + why;
+  };
+  // 1b. A grid invariant over the domain.
+  if (options.try_grids) {
+    GridTarget target;
+    target.kind = initial.kind == InitialKind::box           ? GridTarget::box
+                  : initial.kind == InitialKind::equilibrium ? GridTarget::equilibrium
+                                                             : GridTarget::premises;
+    target.v = initial.v, target.z = initial.z;
+    GridOptions g = options.domain_grid;
+    if (options.invariant_seconds > 0) g.seconds = options.invariant_seconds;
+    GridResult r = grid_invariant(problem, target, g);
+    if (r.verdict == Verdict::certified) {
+      out.grid = std::move(r);
+      return finish(Verdict::certified, "grid invariant");
+    }
+    out.notes.push_back("grid invariant over the domain: " + grid_note(r));
+  }
+
   // 2. A trace that violates it, to the horizon.
+  const std::vector<Start> all_starts = starts(problem, initial, options.grid);
   if (search_traces(options, true)) return out;
+
+  // 3. One initial state, one step and a deterministic leader: a trace
+  // whose every step is proved, into a grid invariant around its end.
+  const auto own_form = premise_condition(problem.principle, lift_params<RationalInterval>(problem.parameters),
+                                          State<RationalInterval>{RationalInterval(initial.v.lo), RationalInterval(initial.z.lo),
+                                                                  RationalInterval(all_starts.empty() ? Rational(0) : all_starts[0].v_leader)});
+  if (options.try_grids && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
+      problem.leader.kind != LeaderClass::bounded && last && last->end == TraceEnd::clean && last->proved &&
+      (!own_form || certainly(own_form->holds()))) {
+    LeadIn lead;
+    lead.v0 = all_starts[0].v, lead.z0 = all_starts[0].z, lead.v_leader0 = all_starts[0].v_leader;
+    lead.e = steps[0];
+    lead.steps = last->steps;
+    lead.exact = last->exact;
+    lead.v_end = last->v_end, lead.z_end = last->z_end;
+    GridTarget target;
+    target.kind = GridTarget::box;
+    target.v = {rational_from_double(lead.v_end.lo), rational_from_double(lead.v_end.hi)};
+    target.z = {rational_from_double(lead.z_end.lo), rational_from_double(lead.z_end.hi)};
+    // Regions centred on the end, on a 1/64 lattice, growing.
+    const Rational cv = Rational(static_cast<long>(std::floor(lead.v_end.mid() * 64)), 64L);
+    const Rational cz = Rational(static_cast<long>(std::floor(lead.z_end.mid() * 64)), 64L);
+    GridOptions g = options.tail_grid;
+    if (options.invariant_seconds > 0) g.seconds = options.invariant_seconds;
+    for (const Rational& r : {Rational(1, 4), Rational(1), Rational(4)}) {
+      GridResult res = grid_invariant(problem, {cv - r, cv + r}, {cz - r, cz + r}, target, g);
+      if (res.verdict == Verdict::certified) {
+        out.grid = std::move(res);
+        out.lead_in = lead;
+        return finish(Verdict::certified, "trace into a grid invariant");
+      }
+      out.notes.push_back("grid invariant within " + to_exact_string(r) + " of the trace's end: " + grid_note(res));
+    }
+  }
   out.notes.push_back("no violation on " + std::to_string(out.traces) + " traces from the initial set");
   out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;

@@ -181,6 +181,44 @@ struct Reader {
     return q;
   }
 
+  unsigned count(const json& node, const std::string& path, const char* expected) const {
+    if (!node.is_number_unsigned() || node.get<std::uint64_t>() > (1u << 20)) fail(path, expected, node);
+    return node.get<unsigned>();
+  }
+  check::GridProof grid(const json& node, const std::string& path) const {
+    check::GridProof g;
+    const std::string rp = path + "/region", op = path + "/origin", wp = path + "/width", cp = path + "/cells";
+    const json& region = member(node, path, "region", "the region {v, z}");
+    g.v = range(member(region, rp, "v", "a range"), rp + "/v");
+    g.z = range(member(region, rp, "z", "a range"), rp + "/z");
+    const json& origin = member(node, path, "origin", "the grid's origin {v, z}");
+    g.origin_v = number(member(origin, op, "v", "a number"), op + "/v");
+    g.origin_z = number(member(origin, op, "z", "a number"), op + "/z");
+    const json& width = member(node, path, "width", "the coarse cells' widths {v, z}");
+    g.width_v = number(member(width, wp, "v", "a number"), wp + "/v");
+    g.width_z = number(member(width, wp, "z", "a number"), wp + "/z");
+    const json& cells = member(node, path, "cells", "the coarse cells per side {v, z}");
+    g.cells_v = count(member(cells, cp, "v", "a count"), cp + "/v", "a count of at most 2^20");
+    g.cells_z = count(member(cells, cp, "z", "a count"), cp + "/z", "a count of at most 2^20");
+    g.tree = text(member(node, path, "tree", "the partition's tree"), path + "/tree");
+    if (node.contains("lead_in")) {
+      const std::string lp = path + "/lead_in";
+      const json& l = node["lead_in"];
+      LeadIn lead;
+      lead.v0 = number(member(l, lp, "v0", "a number"), lp + "/v0");
+      lead.z0 = number(member(l, lp, "z0", "a number"), lp + "/z0");
+      lead.v_leader0 = number(member(l, lp, "v_leader0", "a number"), lp + "/v_leader0");
+      lead.e = number(member(l, lp, "e", "a number"), lp + "/e");
+      const json& steps = member(l, lp, "steps", "a step count");
+      if (!steps.is_number_unsigned()) fail(lp + "/steps", "a step count", steps);
+      lead.steps = steps.get<std::uint64_t>();
+      const std::string a = text(member(l, lp, "arithmetic", "\"interval\" or \"exact\""), lp + "/arithmetic");
+      if (a != "interval" && a != "exact") throw InputError(doc.source, lp + "/arithmetic", "\"interval\" or \"exact\"", "\"" + a + "\"");
+      lead.exact = a == "exact";
+      g.lead_in = lead;
+    }
+    return g;
+  }
   InitialSet initial(const json& node, const std::string& path) const {
     InitialSet s;
     const std::string kind = text(member(node, path, "kind", "box, equilibrium or premises"), path + "/kind");
@@ -255,6 +293,35 @@ std::string cover_to_text(const Cover& cover) {
   return out;
 }
 
+namespace {
+json initial_json(const InitialSet& initial) {
+  json init = {{"kind", to_string(initial.kind)}};
+  if (initial.kind != InitialKind::premises) init["v"] = range_json(initial.v);
+  if (initial.kind == InitialKind::box) init["z"] = range_json(initial.z);
+  if (initial.kind != InitialKind::premises && initial.v_leader) init["v_leader"] = range_json(*initial.v_leader);
+  return init;
+}
+std::string exact_double_text(double d) { return to_exact_string(rational_from_double(d)); }
+json grid_json(const AllTimeResult& a) {
+  const GridResult& g = *a.grid;
+  json out = {{"region", {{"v", range_json(g.v)}, {"z", range_json(g.z)}}},
+              {"origin", {{"v", exact_double_text(g.origin_v)}, {"z", exact_double_text(g.origin_z)}}},
+              {"width", {{"v", exact_double_text(g.width_v)}, {"z", exact_double_text(g.width_z)}}},
+              {"cells", {{"v", g.cells_v}, {"z", g.cells_z}}},
+              {"tree", g.tree}};
+  if (a.lead_in) {
+    const LeadIn& l = *a.lead_in;
+    out["lead_in"] = {{"v0", to_exact_string(l.v0)},
+                      {"z0", to_exact_string(l.z0)},
+                      {"v_leader0", to_exact_string(l.v_leader0)},
+                      {"e", to_exact_string(l.e)},
+                      {"steps", l.steps},
+                      {"arithmetic", l.exact ? "exact" : "interval"}};
+  }
+  return out;
+}
+}  // namespace
+
 json certificate_to_json(const std::string& spec_name, const std::vector<CertifyProblem>& problems,
                          const std::vector<CertifyResult>& results, const std::optional<InitialSet>& initial,
                          const std::vector<AllTimeReport>& all_time) {
@@ -263,7 +330,9 @@ json certificate_to_json(const std::string& spec_name, const std::vector<Certify
     const CertifyProblem& p = problems[i];
     json entry = {{"principle", principle_info(p.principle).name}, {"problem", problem_json(p)}};
     if (has_covers(results[i])) entry["one_step"] = question_json(results[i]);
-    if (initial && i < all_time.size() && all_time[i].result.verdict == Verdict::certified) {
+    if (initial && i < all_time.size() && all_time[i].result.verdict == Verdict::certified && all_time[i].result.grid) {
+      entry["all_time"] = {{"initial", initial_json(*initial)}, {"grid", grid_json(all_time[i].result)}};
+    } else if (initial && i < all_time.size() && all_time[i].result.verdict == Verdict::certified) {
       const AllTimeResult& a = all_time[i].result;
       bool complete = !a.proofs.empty();
       for (const auto& r : a.proofs) complete = complete && has_covers(r);
@@ -281,11 +350,7 @@ json certificate_to_json(const std::string& spec_name, const std::vector<Certify
           qj["role"] = roles[q].role;
           questions.push_back(std::move(qj));
         }
-        json init = {{"kind", to_string(initial->kind)}};
-        if (initial->kind != InitialKind::premises) init["v"] = range_json(initial->v);
-        if (initial->kind == InitialKind::box) init["z"] = range_json(initial->z);
-        if (initial->kind != InitialKind::premises && initial->v_leader) init["v_leader"] = range_json(*initial->v_leader);
-        entry["all_time"] = {{"initial", init},
+        entry["all_time"] = {{"initial", initial_json(*initial)},
                              {"invariant", {{"premises", names_json(a.invariant_premises)}, {"templates", templates}}},
                              {"questions", questions}};
       }
@@ -326,6 +391,12 @@ CertificateFile read_certificate_file(const std::string& path) {
       const json& a = e["all_time"];
       check::PrincipleClaim::AllTime at;
       at.initial = r.initial(r.member(a, ap, "initial", "an initial set"), ap + "/initial");
+      if (a.contains("grid")) {
+        at.grid = r.grid(a["grid"], ap + "/grid");
+        c.all_time = std::move(at);
+        out.claims.push_back(std::move(c));
+        continue;
+      }
       const std::string inv = ap + "/invariant";
       const json& invariant = r.member(a, ap, "invariant", "the invariant {premises, templates}");
       at.premises = r.principles(r.member(invariant, inv, "premises", "an array of principle names"), inv + "/premises");

@@ -145,7 +145,27 @@ json all_time_to_json(const AllTimeReport& a) {
               {"method", r.method},
               {"notes", r.notes},
               {"stats", {{"traces", r.traces}, {"steps", r.steps}, {"boxes", r.boxes}, {"seconds", r.seconds}}}};
-  if (r.verdict == Verdict::certified) {
+  if (r.verdict == Verdict::certified && r.grid) {
+    const GridResult& g = *r.grid;
+    std::uint32_t k_min = 0, k_max = 0;
+    for (std::uint32_t k : g.invariant_steps) {
+      k_min = k_min == 0 ? k : std::min(k_min, k);
+      k_max = std::max(k_max, k);
+    }
+    out["grid"] = {{"region", {{"v", {{"min", to_exact_string(g.v.lo)}, {"max", to_exact_string(g.v.hi)}}},
+                               {"z", {{"min", to_exact_string(g.z.lo)}, {"max", to_exact_string(g.z.hi)}}}}},
+                   {"cells", g.leaves},
+                   {"invariant_cells", g.invariant.size()},
+                   {"uniform_cells", g.uniform_leaves},
+                   {"depth", g.depth},
+                   {"steps_per_cell", {{"min", k_min}, {"max", k_max}}},
+                   {"model_steps", g.model_steps},
+                   {"seconds", g.seconds}};
+    if (r.lead_in)
+      out["grid"]["lead_in"] = {{"steps", r.lead_in->steps},
+                                {"time", to_exact_string(r.lead_in->e * Rational(static_cast<long>(r.lead_in->steps)))},
+                                {"end", {{"v", bounds_json(r.lead_in->v_end)}, {"z", bounds_json(r.lead_in->z_end)}}}};
+  } else if (r.verdict == Verdict::certified) {
     json templates = json::array();
     for (const auto& t : r.templates) templates.push_back(to_string(t));
     out["invariant"] = {{"premises", names(r.invariant_premises)}, {"templates", templates}};
@@ -194,6 +214,14 @@ std::string all_time_detail(const AllTimeReport& report) {
       std::snprintf(buf, sizeof buf, ": lhs %.6g, rhs %.6g", v.lhs.mid(), v.rhs.mid());
       detail += buf;
     }
+  } else if (r.verdict == Verdict::certified && r.grid) {
+    const GridResult& g = *r.grid;
+    if (r.lead_in)
+      detail = "proved trace of " + std::to_string(r.lead_in->steps) + " steps (" +
+               short_text(r.lead_in->e * Rational(static_cast<long>(r.lead_in->steps))) + " s), then ";
+    detail += std::to_string(g.invariant.size()) + " of " + std::to_string(g.leaves) + " cells of v in [" +
+              short_text(g.v.lo) + ", " + short_text(g.v.hi) + "] m/s, z in [" + short_text(g.z.lo) + ", " +
+              short_text(g.z.hi) + "] m invariant";
   } else if (r.verdict == Verdict::certified) {
     detail = "invariant: domain";
     for (PrincipleId id : r.invariant_premises) detail += std::string(" & ") + principle_info(id).premise_form;
@@ -206,7 +234,7 @@ std::string all_time_detail(const AllTimeReport& report) {
 
 std::string all_time_table(const std::vector<CertifyProblem>& problems, const std::vector<AllTimeReport>& all_time) {
   std::ostringstream out;
-  out << std::left << std::setw(24) << "principle" << std::setw(14) << "for all time" << std::setw(21) << "method"
+  out << std::left << std::setw(24) << "principle" << std::setw(14) << "for all time" << std::setw(28) << "method"
       << std::right << std::setw(9) << "time" << "  detail\n";
   for (std::size_t i = 0; i < problems.size() && i < all_time.size(); ++i) {
     const AllTimeResult& r = all_time[i].result;
@@ -214,7 +242,7 @@ std::string all_time_table(const std::vector<CertifyProblem>& problems, const st
     time << std::fixed << std::setprecision(3) << r.seconds << " s";
     const std::string detail = all_time_detail(all_time[i]);
     out << std::left << std::setw(24) << principle_info(problems[i].principle).name << std::setw(14)
-        << to_string(r.verdict) << std::setw(21) << (r.method.empty() ? "-" : r.method) << std::right << std::setw(9)
+        << to_string(r.verdict) << std::setw(28) << (r.method.empty() ? "-" : r.method) << std::right << std::setw(9)
         << time.str() << "  " << detail << "\n";
   }
   return out.str();

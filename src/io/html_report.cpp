@@ -327,6 +327,61 @@ std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const Phase
   return o.str();
 }
 
+std::string grid_invariant_svg(const GridResult& g, const std::string& title) {
+  const int width = 560, height = 440;
+  const double left = 64, right = 20, top = 34, bottom = 46;
+  const double pw = width - left - right, ph = height - top - bottom;
+  const double v0 = d(g.v.lo), v1 = d(g.v.hi), z0 = d(g.z.lo), z1 = d(g.z.hi);
+  auto sx = [&](double v) { return left + (v - v0) / (v1 - v0) * pw; };
+  auto sy = [&](double z) { return top + (z1 - z) / (z1 - z0) * ph; };
+  auto num = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", x);
+    return std::string(b);
+  };
+  // W rasterised (a pixel is drawn when its centre lies in a cell of W),
+  // as runs per row, so the picture's size does not grow with the cells.
+  constexpr int columns = 160, rows = 120;
+  std::vector<char> in(columns * rows, 0);
+  for (const GridCell& c : g.invariant) {
+    const int i0 = std::max(0, static_cast<int>(std::ceil((c.v_lo - v0) / (v1 - v0) * columns - 0.5)));
+    const int i1 = std::min(columns - 1, static_cast<int>(std::floor((c.v_hi - v0) / (v1 - v0) * columns - 0.5)));
+    const int j0 = std::max(0, static_cast<int>(std::ceil((c.z_lo - z0) / (z1 - z0) * rows - 0.5)));
+    const int j1 = std::min(rows - 1, static_cast<int>(std::floor((c.z_hi - z0) / (z1 - z0) * rows - 0.5)));
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j) in[j * columns + i] = 1;
+  }
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"grid-invariant\" width=\"" << width << "\" height=\"" << height
+    << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
+    << "<title>" << xml_escape(title) << "</title>\n<g class=\"cells\" fill=\"#7cb342\">\n";
+  const double cw = pw / columns, chh = ph / rows;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i) {
+      if (!in[j * columns + i]) continue;
+      int k = i;
+      while (k + 1 < columns && in[j * columns + k + 1]) ++k;
+      o << "<rect x=\"" << num(left + i * cw) << "\" y=\"" << num(top + ph - (j + 1) * chh) << "\" width=\""
+        << num((k - i + 1) * cw) << "\" height=\"" << num(chh) << "\"/>\n";
+      i = k;
+    }
+  o << "</g>\n<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw) << "\" height=\"" << num(ph)
+    << "\" fill=\"none\" stroke=\"#333333\"/>\n<g class=\"ticks\">\n";
+  for (double t : nice_ticks(v0, v1))
+    o << "<line x1=\"" << num(sx(t)) << "\" y1=\"" << num(top + ph) << "\" x2=\"" << num(sx(t)) << "\" y2=\""
+      << num(top + ph + 4) << "\" stroke=\"#333333\"/><text class=\"tick x\" x=\"" << num(sx(t)) << "\" y=\""
+      << num(top + ph + 16) << "\" text-anchor=\"middle\">" << (t == 0 ? 0.0 : t) << "</text>\n";
+  for (double t : nice_ticks(z0, z1))
+    o << "<line x1=\"" << num(left - 4) << "\" y1=\"" << num(sy(t)) << "\" x2=\"" << num(left) << "\" y2=\""
+      << num(sy(t)) << "\" stroke=\"#333333\"/><text class=\"tick y\" x=\"" << num(left - 6) << "\" y=\""
+      << num(sy(t) + 4) << "\" text-anchor=\"end\">" << (t == 0 ? 0.0 : t) << "</text>\n";
+  o << "</g>\n<text class=\"title\" x=\"" << num(left + pw / 2) << "\" y=\"20\" text-anchor=\"middle\" font-size=\"13\">"
+    << xml_escape(title) << "</text>\n<text class=\"label x\" x=\"" << num(left + pw / 2) << "\" y=\""
+    << num(height - 10.0) << "\" text-anchor=\"middle\">v (m/s)</text>\n<text class=\"label y\" transform=\"translate(16,"
+    << num(top + ph / 2) << ") rotate(-90)\" text-anchor=\"middle\">z (m)</text>\n</svg>\n";
+  return o.str();
+}
+
 std::string file_sha256(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path + ": cannot be read");
@@ -566,7 +621,18 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       };
       return phase_diagram_svg(p.model, p.parameters, o, name + ": " + label + " in the (v, z) plane");
     };
-    if (all) {
+    if (all && all_time[i].result.grid) {
+      const AllTimeResult& a = all_time[i].result;
+      const GridResult& g = *a.grid;
+      h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: ";
+      if (a.lead_in)
+        h << "every one of the " << a.lead_in->steps << " steps of the trace from v = " << xml_escape(to_exact_string(a.lead_in->v0))
+          << " m/s, z = " << xml_escape(to_exact_string(a.lead_in->z0)) << " m is proved, and its last state lies in ";
+      h << "a grid invariant of " << g.invariant.size() << " of " << g.leaves << " cells over v in ["
+        << xml_escape(to_exact_string(g.v.lo)) << ", " << xml_escape(to_exact_string(g.v.hi)) << "] m/s, z in ["
+        << xml_escape(to_exact_string(g.z.lo)) << ", " << xml_escape(to_exact_string(g.z.hi)) << "] m (docs/grid.md).</li>\n</ul>\n";
+      h << grid_invariant_svg(g, name + ": the grid invariant W in the (v, z) plane");
+    } else if (all) {
       const AllTimeResult& a = all_time[i].result;
       std::string inv = "the domain";
       for (PrincipleId id : a.invariant_premises) inv += std::string(" and ") + principle_info(id).premise_form;

@@ -30,9 +30,21 @@ struct QuestionProof {
   std::vector<std::pair<std::string, Cover>> obligations;
 };
 
+// A grid invariant's proof (engine/grid.hpp): the region, the coarsest
+// grid and the partition's tree (GridResult::tree), and for "trace into a
+// grid invariant" the trace before it.
+struct GridProof {
+  Range v, z;
+  Rational origin_v, origin_z, width_v, width_z;
+  unsigned cells_v = 0, cells_z = 0;
+  std::string tree;
+  std::optional<LeadIn> lead_in;
+};
+
 // What a certificate claims of one principle: it holds one step ahead on
 // the problem's domain (one_step), and/or for all time from an initial set,
-// by an invariant (all_time).
+// by an invariant (all_time): a one-step inductive one (premises,
+// templates, questions) or a grid one (grid).
 struct PrincipleClaim {
   CertifyProblem problem;
   std::optional<QuestionProof> one_step;
@@ -41,6 +53,7 @@ struct PrincipleClaim {
     std::vector<PrincipleId> premises;  // the invariant's
     std::vector<Template> templates;
     std::vector<QuestionProof> questions;  // in invariant_questions() order
+    std::optional<GridProof> grid;         // instead of the three above
   };
   std::optional<AllTime> all_time;
 };
@@ -62,6 +75,16 @@ CheckOutcome check_question(const CertifyProblem& problem, const QuestionProof& 
 // rebuilt from the claim (invariant_questions), not read from the
 // certificate, and the initial set must lie in the domain.
 CheckOutcome check_claim(const PrincipleClaim& claim);
+
+// Re-validates a grid invariant W for all time from the initial set, in
+// outward-rounded intervals of doubles (thousands of steps per cell are
+// out of reach of exact arithmetic): the tree is well formed and covers
+// the region with cells that are exact doubles; from each cell of W, each
+// of its K steps keeps the principle's state form, the model defined and
+// every obligation, and the K-th step's enclosure lies in the region and
+// meets only cells of W; the initial set (or the lead-in trace's last
+// state, after every one of its steps is proved again) lies in W.
+CheckOutcome check_grid(const CertifyProblem& problem, const InitialSet& initial, const GridProof& proof);
 
 // What a diagram certificate claims: for every spacing z in the range
 // there is exactly one steady speed V(z) in [0, mu] at step e.

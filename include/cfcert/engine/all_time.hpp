@@ -9,6 +9,11 @@
 //    step ahead; each of these is a one-step question for the
 //    branch-and-bound engine (engine/certify.hpp), so I is proved over all
 //    of it, soundly;
+//  - certified by a grid invariant (engine/grid.hpp): a union of cells of
+//    the (v, z) plane, proved closed under the dynamics cell by cell, that
+//    covers the initial set; or, for one initial state, a trace whose
+//    every step is proved and whose last state lies in such a union
+//    gridded around it;
 //  - violated by a trace: a concrete initial state of the set whose
 //    trajectory, enclosed step by step in outward-rounded intervals (a
 //    rigorous enclosure of the exact trajectory), certainly violates the
@@ -19,6 +24,7 @@
 #include <vector>
 
 #include "cfcert/engine/certify.hpp"
+#include "cfcert/engine/grid.hpp"
 #include "cfcert/engine/simulate.hpp"
 
 namespace cfcert {
@@ -45,6 +51,21 @@ struct AllTimeOptions {
   // Per invariant question, at most this long (0: no limit, so that
   // verdicts depend on box and step budgets only, not on the machine).
   double invariant_seconds = 5;
+  bool try_grids = true;          // try grid invariants
+  GridOptions domain_grid{16, 5, 16384, 4096, 0, 0};  // over the domain
+  GridOptions tail_grid{16, 6, 100000, 4096, 0, 0};   // around a trace's end
+};
+
+// The proved trace before a grid invariant (method "trace into a grid
+// invariant"): from the exact initial state, `steps` steps of e, every one
+// certainly keeping the principle, enclosed in intervals of doubles or in
+// exact rational intervals.
+struct LeadIn {
+  Rational v0, z0, v_leader0;
+  Rational e;
+  std::uint64_t steps = 0;
+  bool exact = false;
+  Bounds v_end{0, 0}, z_end{0, 0};  // the enclosure of the state reached
 };
 
 // The first certain violation on a trace.
@@ -60,7 +81,9 @@ struct TraceViolation {
 
 struct AllTimeResult {
   Verdict verdict = Verdict::inconclusive;
-  std::string method;                 // "inductive invariant" or "trace"; empty when inconclusive
+  // "inductive invariant", "grid invariant", "trace into a grid invariant"
+  // or "trace"; empty when inconclusive
+  std::string method;
   std::vector<Template> templates;    // of the invariant
   std::vector<PrincipleId> invariant_premises;
   std::optional<TraceViolation> violation;
@@ -71,6 +94,8 @@ struct AllTimeResult {
   // Certified: the one-step results of invariant_questions(), in order,
   // with their covers when CertifyBudget::record_cover.
   std::vector<CertifyResult> proofs;
+  std::optional<GridResult> grid;     // the grid invariant (grid methods)
+  std::optional<LeadIn> lead_in;      // the trace into it ("trace into a grid invariant")
 };
 
 // The one-step questions that together prove a principle for all time on

@@ -49,6 +49,10 @@ struct PhaseDiagramOptions {
 std::string phase_diagram_svg(ModelId model, const ParameterSet& p, const PhaseDiagramOptions& options,
                               const std::string& title);
 
+// The cells of a grid invariant W over its region (<svg
+// class="grid-invariant">), rasterised so its size is bounded.
+std::string grid_invariant_svg(const GridResult& grid, const std::string& title);
+
 // Writes DIR/index.html (self-contained), DIR/report.md and DIR/*.csv for a
 // certify run. Everything is written into a fresh directory beside DIR and
 // renamed into place, so a failure never leaves half a report. Throws
