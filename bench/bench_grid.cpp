@@ -54,6 +54,21 @@ int main() {
     }
   }
   std::printf("\n");
+  {
+    // Larger regions around the stop: W is found at the coarse level, and
+    // refinement follows its boundary.
+    GridTarget t;
+    t.kind = GridTarget::box;
+    for (const char* dt : {"1/10", "1/100"})
+      for (int r : {1, 2, 4}) {
+        t.v = {Rational(-r, 2), Rational(r, 2)};
+        t.z = {Rational(7) - Rational(r, 2), Rational(7) + Rational(r)};
+        const CertifyProblem p = problem_of("idm", PrincipleId::minimum_jam_spacing, *parse_rational(dt), mu_idm);
+        run((std::string("idm min-jam from a box, v +-") + std::to_string(r) + ", z 7 +-" + std::to_string(2 * r) + ", dt " + dt).c_str(), p,
+            {Rational(-r), Rational(r)}, {Rational(7 - 2 * r) < Rational(5) ? Rational(5) : Rational(7 - 2 * r), Rational(7 + 2 * r)}, t, o);
+      }
+  }
+  std::printf("\n");
   struct rusage usage;
   getrusage(RUSAGE_SELF, &usage);
   std::printf("peak memory %.1f MiB\n", usage.ru_maxrss / 1024.0);

@@ -17,6 +17,7 @@ set(CFCERT_TEST_UNITS
   all_time_test
   diagram_test
   checker_test
+  grid_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

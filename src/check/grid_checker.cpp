@@ -298,7 +298,7 @@ class GridCheck {
   }
 
   template <class N> N shorten(const N& x) const {
-    if constexpr (std::is_same_v<N, RationalInterval>) return x.bounded(512, 128);
+    if constexpr (std::is_same_v<N, RationalInterval>) return x.bounded(trace_max_bits, trace_keep_bits);
     else return x;
   }
   template <class N> std::string trace(const LeadIn& l, Box2& end) const {

@@ -194,8 +194,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   for (const auto& p : problems) results.push_back(certify(p, budget));
   std::vector<AllTimeReport> all_time;
   if (spec.initial) {
-    AllTimeOptions options;
-    if (spec.horizon) options.horizon = *spec.horizon;
+    AllTimeOptions options = all_time_options(spec);
     for (const auto& p : problems) {
       AllTimeReport a;
       try {
@@ -397,8 +396,7 @@ int matrix_command(const MatrixOptions& o) {
       const CertifyResult r = certify(p, budget);
       std::string cell = mark(r.verdict);
       if (spec.initial) {
-        AllTimeOptions options;
-        if (spec.horizon) options.horizon = *spec.horizon;
+        AllTimeOptions options = all_time_options(spec);
         if (o.time_limit <= 0) options.invariant_seconds = 0, options.exact_seconds = 1e9;  // budgets of steps only
         cell += std::string(" / ") + mark(certify_all_time(p, *spec.initial, spec.leader, options, budget).verdict);
       }

@@ -91,10 +91,8 @@ template <class N> N leader_speed(const LeaderScript& script, const Rational& v0
 
 Bounds bounds_of(const RationalInterval& x) { return {num::lower(x), num::upper(x)}; }
 
-// Exact runs keep their numbers short: beyond 512 bits each end is rounded
-// outward to 128 significant bits, so the enclosure stays rigorous.
 Interval keep_short(const Interval& x) { return x; }
-RationalInterval keep_short(const RationalInterval& x) { return x.bounded(512, 128); }
+RationalInterval keep_short(const RationalInterval& x) { return x.bounded(trace_max_bits, trace_keep_bits); }
 
 bool same(const Interval& a, const Interval& b) { return a.inf() == b.inf() && a.sup() == b.sup(); }
 bool same(const RationalInterval& a, const RationalInterval& b) {
@@ -380,26 +378,27 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return out;
   };
+  auto range_note = [](const Range& r) { return "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]"; };
   auto grid_note = [](const GridResult& g) {
     std::string why = g.note;
     if (why.empty() && !g.uncovered.empty()) why = "part of the initial set lies outside the largest invariant union";
     return std::to_string(g.invariant.size()) + " of " + std::to_string(g.leaves) + " cells invariant; " + why;
   };
-  // 1b. A grid invariant over the domain.
-  if (options.try_grids) {
+  // 1b. A grid invariant over the region the spec gives.
+  if (options.region_grid) {
     GridTarget target;
     target.kind = initial.kind == InitialKind::box           ? GridTarget::box
                   : initial.kind == InitialKind::equilibrium ? GridTarget::equilibrium
                                                              : GridTarget::premises;
     target.v = initial.v, target.z = initial.z;
-    GridOptions g = options.domain_grid;
-    if (options.invariant_seconds > 0) g.seconds = options.invariant_seconds;
-    GridResult r = grid_invariant(problem, target, g);
+    GridOptions g = *options.region_grid;
+    GridResult r = grid_invariant(problem, options.grid_v ? *options.grid_v : problem.domain[vi(Var::v)],
+                                  options.grid_z ? *options.grid_z : problem.domain[vi(Var::z)], target, g);
     if (r.verdict == Verdict::certified) {
       out.grid = std::move(r);
       return finish(Verdict::certified, "grid invariant");
     }
-    out.notes.push_back("grid invariant over the domain: " + grid_note(r));
+    out.notes.push_back("grid invariant over v in " + range_note(r.v) + ", z in " + range_note(r.z) + ": " + grid_note(r));
   }
 
   // 2. A trace that violates it, to the horizon.
@@ -411,7 +410,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   const auto own_form = premise_condition(problem.principle, lift_params<RationalInterval>(problem.parameters),
                                           State<RationalInterval>{RationalInterval(initial.v.lo), RationalInterval(initial.z.lo),
                                                                   RationalInterval(all_starts.empty() ? Rational(0) : all_starts[0].v_leader)});
-  if (options.try_grids && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
+  if (options.tail_grid && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
       problem.leader.kind != LeaderClass::bounded && last && last->end == TraceEnd::clean && last->proved &&
       (!own_form || certainly(own_form->holds()))) {
     LeadIn lead;
@@ -427,7 +426,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     // Regions centred on the end, on a 1/64 lattice, growing.
     const Rational cv = Rational(static_cast<long>(std::floor(lead.v_end.mid() * 64)), 64L);
     const Rational cz = Rational(static_cast<long>(std::floor(lead.z_end.mid() * 64)), 64L);
-    GridOptions g = options.tail_grid;
+    GridOptions g = options.tail_grid_options;
     if (options.invariant_seconds > 0) g.seconds = options.invariant_seconds;
     for (const Rational& r : {Rational(1, 4), Rational(1), Rational(4)}) {
       GridResult res = grid_invariant(problem, {cv - r, cv + r}, {cz - r, cz + r}, target, g);

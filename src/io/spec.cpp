@@ -300,6 +300,20 @@ void parse_initial(const ExactJson& doc, const json& node, Spec& spec) {
 
 }  // namespace
 
+AllTimeOptions all_time_options(const Spec& spec) {
+  AllTimeOptions o;
+  if (spec.horizon) o.horizon = *spec.horizon;
+  if (spec.grid) {
+    GridOptions g;
+    g.cells = spec.grid->cells;
+    g.max_depth = spec.grid->depth;
+    g.max_leaves = spec.grid->max_cells;
+    o.region_grid = g;
+    o.grid_v = spec.grid->v, o.grid_z = spec.grid->z;
+  }
+  return o;
+}
+
 std::vector<PrincipleId> default_premises(PrincipleId id) {
   std::vector<PrincipleId> out;
   if (principle_info(id).premise_form) out.push_back(id);
@@ -390,7 +404,7 @@ Spec parse_spec(const ExactJson& doc) {
   spec.source = doc.source;
   const json& root = require_object(doc, doc.value, "");
   reject_unknown_keys(doc, root, "", {"description", "model", "parameters", "dt", "leader", "simulation",
-                                      "domain", "principles", "budget", "initial", "horizon"});
+                                      "domain", "principles", "budget", "initial", "horizon", "grid"});
   if (!root.contains("model")) throw InputError(doc.source, "/model", "a model name", "nothing (the key is missing)");
   spec.model = parse_model_name(doc.source, "/model", require_string(doc, root["model"], "/model")).id;
   if (root.contains("description"))
@@ -460,6 +474,31 @@ Spec parse_spec(const ExactJson& doc) {
     if (!(Rational(0) < h) || Rational(100000) < h)
       throw InputError(doc.source, "/horizon", "a number of seconds in (0, 100000]", to_exact_string(h));
     spec.horizon = h;
+  }
+  if (root.contains("grid")) {
+    const json& g = require_object(doc, root["grid"], "/grid");
+    reject_unknown_keys(doc, g, "/grid", {"v", "z", "cells", "depth", "max_cells"});
+    Spec::GridSetting grid;
+    for (const char* key : {"v", "z"}) {
+      if (!g.contains(key)) continue;
+      const std::string path = std::string("/grid/") + key;
+      const RationalRange r = parse_range(doc, g[key], path);
+      if (!(r.lo < r.hi)) throw InputError(doc.source, path, "{\"min\", \"max\"} with min < max", to_exact_string(r.lo));
+      (std::string(key) == "v" ? grid.v : grid.z) = Range{r.lo, r.hi};
+    }
+    auto count = [&](const char* key, long lo, long hi, auto& target) {
+      if (!g.contains(key)) return;
+      const std::string path = std::string("/grid/") + key;
+      const json& n = g[key];
+      if (!n.is_number_integer() || n.get<long>() < lo || n.get<long>() > hi)
+        throw InputError(doc.source, path, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+                         describe_json(n));
+      target = static_cast<std::remove_reference_t<decltype(target)>>(n.get<long>());
+    };
+    count("cells", 1, 1024, grid.cells);
+    count("depth", 0, 12, grid.depth);
+    count("max_cells", 1, 10000000, grid.max_cells);
+    spec.grid = grid;
   }
 
   if (root.contains("simulation")) {
@@ -587,6 +626,12 @@ json spec_to_json(const Spec& spec) {
     out["initial"] = init;
   }
   if (spec.horizon) out["horizon"] = to_exact_string(*spec.horizon);
+  if (spec.grid) {
+    json g = {{"cells", spec.grid->cells}, {"depth", spec.grid->depth}, {"max_cells", spec.grid->max_cells}};
+    for (const auto& [key, r] : {std::pair{"v", spec.grid->v}, std::pair{"z", spec.grid->z}})
+      if (r) g[key] = {{"min", to_exact_string(r->lo)}, {"max", to_exact_string(r->hi)}};
+    out["grid"] = g;
+  }
   if (!spec.principles.empty()) {
     json principles = json::object();
     for (const auto& sel : spec.principles) {

@@ -51,10 +51,20 @@ struct AllTimeOptions {
   // Per invariant question, at most this long (0: no limit, so that
   // verdicts depend on box and step budgets only, not on the machine).
   double invariant_seconds = 5;
-  bool try_grids = true;          // try grid invariants
-  GridOptions domain_grid{16, 5, 16384, 4096, 0, 0};  // over the domain
-  GridOptions tail_grid{16, 6, 100000, 4096, 0, 0};   // around a trace's end
+  // A grid invariant over a region (default: the domain's v and z), tried
+  // after the one-step invariants when set.
+  std::optional<GridOptions> region_grid;
+  std::optional<Range> grid_v, grid_z;
+  // For one initial state: a grid around the end of its proved trace.
+  bool tail_grid = true;
+  GridOptions tail_grid_options{16, 6, 100000, 4096, 0, 0};
 };
+
+// Exact traces keep their numbers short: past trace_max_bits each end of
+// an enclosure is rounded outward to trace_keep_bits significant bits, so
+// the enclosure stays rigorous (the lead-in checker uses the same).
+inline constexpr std::size_t trace_max_bits = 512;
+inline constexpr unsigned trace_keep_bits = 128;
 
 // The proved trace before a grid invariant (method "trace into a grid
 // invariant"): from the exact initial state, `steps` steps of e, every one

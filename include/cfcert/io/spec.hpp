@@ -46,7 +46,19 @@ struct Spec {
   // also answers for all time.
   std::optional<InitialSet> initial;
   std::optional<Rational> horizon;  // s of simulated time per trace
+  // A grid invariant over a region (docs/grid.md): tried after the one-step
+  // invariants when given.
+  struct GridSetting {
+    std::optional<Range> v, z;  // default: the domain's
+    unsigned cells = 16;        // per side of the coarsest grid
+    unsigned depth = 6;         // halvings
+    std::uint64_t max_cells = 100000;
+  };
+  std::optional<GridSetting> grid;
 };
+
+// The for-all-time options a spec sets (horizon, grid).
+AllTimeOptions all_time_options(const Spec& spec);
 
 // Settings that --set accepts besides parameters, one table (name, unit,
 // range, meaning) that also feeds --help.

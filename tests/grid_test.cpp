@@ -1,0 +1,237 @@
+// Grid invariants (engine/grid, check/grid_checker): what W claims is
+// tested against brute-force simulation from its cells, the checker
+// against tampered partitions, and the engine against a model that is
+// known to violate the principle.
+#include <doctest/doctest.h>
+
+#include <random>
+#include <sstream>
+
+#include "cfcert/check/checker.hpp"
+#include "cfcert/engine/all_time.hpp"
+#include "cfcert/engine/grid.hpp"
+#include "cfcert/engine/simulate.hpp"
+#include "cfcert/io/spec.hpp"
+
+using namespace cfcert;
+
+namespace {
+
+constexpr int vi(Var x) { return static_cast<int>(x); }
+
+CertifyProblem problem_of(const char* model, PrincipleId principle, const Rational& dt) {
+  Spec spec = default_spec(model);
+  if (std::string(model) == "idm") spec.parameters.set(ParameterId::mu, Rational(100, 3));
+  for (auto p : certify_problems(spec))
+    if (p.principle == principle) {
+      p.domain[vi(Var::e)] = {dt, dt};
+      return p;
+    }
+  throw std::logic_error("no such principle");
+}
+
+GridTarget box_target(const Rational& v0, const Rational& v1, const Rational& z0, const Rational& z1) {
+  GridTarget t;
+  t.kind = GridTarget::box;
+  t.v = {v0, v1};
+  t.z = {z0, z1};
+  return t;
+}
+
+check::GridProof proof_of(const GridResult& g) {
+  check::GridProof p;
+  p.v = g.v, p.z = g.z;
+  p.origin_v = rational_from_double(g.origin_v), p.origin_z = rational_from_double(g.origin_z);
+  p.width_v = rational_from_double(g.width_v), p.width_z = rational_from_double(g.width_z);
+  p.cells_v = g.cells_v, p.cells_z = g.cells_z;
+  p.tree = g.tree;
+  return p;
+}
+
+InitialSet initial_box(const GridTarget& t) {
+  InitialSet i;
+  i.kind = InitialKind::box;
+  i.v = t.v, i.z = t.z;
+  return i;
+}
+
+// The IDM near its stop (0, 7 m): z >= zeta' = 5 m has a 2 m margin there.
+struct IdmStop {
+  CertifyProblem problem = problem_of("idm", PrincipleId::minimum_jam_spacing, Rational(1, 100));
+  Range v{Rational(-2), Rational(2)}, z{Rational(5), Rational(11)};  // the coarsest grid starts at v = -2
+  GridTarget target = box_target(Rational(-1), Rational(1), Rational(6), Rational(9));
+};
+
+}  // namespace
+
+TEST_CASE("the IDM keeps minimum jam spacing from a box around its stop: W, and simulation from inside W") {
+  const IdmStop c;
+  const GridResult g = grid_invariant(c.problem, c.v, c.z, c.target);
+  REQUIRE(g.verdict == Verdict::certified);
+  REQUIRE(g.invariant.size() == g.invariant_steps.size());
+  CHECK(g.invariant.size() > 100);
+  CHECK(g.leaves < g.uniform_leaves);  // refined where needed, not everywhere
+  // Independently: double runs from random points of W keep z >= zeta',
+  // and after each cell's K steps the state lies in W again (up to a
+  // rounding margin: the runs are in doubles, W's claim is about reals).
+  const Params<double> p = lift_params<double>(c.problem.parameters);
+  auto in_w = [&](double v, double z) {
+    for (const GridCell& w : g.invariant)
+      if (w.v_lo - 1e-9 <= v && v <= w.v_hi + 1e-9 && w.z_lo - 1e-9 <= z && z <= w.z_hi + 1e-9) return true;
+    return false;
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int k = 0; k < 200; ++k) {
+    const std::size_t i = rng() % g.invariant.size();
+    const GridCell& cell = g.invariant[i];
+    State<double> s{cell.v_lo + unit(rng) * (cell.v_hi - cell.v_lo), cell.z_lo + unit(rng) * (cell.z_hi - cell.z_lo), 0};
+    for (std::uint32_t step = 0; step < g.invariant_steps[i]; ++step) {
+      const Update<double> u = evaluate(ModelId::idm, p, s, 0.01, 0.0);
+      REQUIRE(certainly(u.defined));
+      s = Transition<double>{s, 0.01, u.v_next, 0.0}.next_state();
+      REQUIRE(s.z >= 5);
+    }
+    CHECK_MESSAGE(in_w(s.v, s.z), "left W: v = " << s.v << ", z = " << s.z);
+    for (int step = 0; step < 3000; ++step) {
+      const Update<double> u = evaluate(ModelId::idm, p, s, 0.01, 0.0);
+      s = Transition<double>{s, 0.01, u.v_next, 0.0}.next_state();
+      REQUIRE(s.z >= 5);
+    }
+  }
+}
+
+TEST_CASE("the grid checker accepts W and rejects tampered partitions") {
+  const IdmStop c;
+  const GridResult g = grid_invariant(c.problem, c.v, c.z, c.target);
+  REQUIRE(g.verdict == Verdict::certified);
+  const InitialSet initial = initial_box(c.target);
+  const check::GridProof good = proof_of(g);
+  const check::CheckOutcome ok = check::check_grid(c.problem, initial, good);
+  REQUIRE_MESSAGE(ok.valid, ok.failure);
+  CHECK(ok.leaves == g.invariant.size());
+
+  std::vector<std::string> tokens;
+  {
+    std::istringstream in(good.tree);
+    std::string t;
+    while (in >> t) tokens.push_back(t);
+  }
+  auto with_tree = [&](const std::vector<std::string>& t) {
+    check::GridProof p = good;
+    p.tree.clear();
+    for (const auto& x : t) p.tree += (p.tree.empty() ? "" : " ") + x;
+    return check::check_grid(c.problem, initial, p);
+  };
+  SUBCASE("a cell outside W claimed to be in it") {
+    // Each "o" leaf in turn until one is rejected: some may truly be
+    // invariant yet left out, but not all of those next to the crash.
+    int rejected = 0, tried = 0;
+    for (std::size_t i = 0; i < tokens.size() && tried < 40; ++i)
+      if (tokens[i] == "o") {
+        auto t = tokens;
+        t[i] = "50";
+        ++tried;
+        rejected += !with_tree(t).valid;
+      }
+    CHECK(rejected > 0);
+  }
+  SUBCASE("every step count cut to 1") {
+    auto t = tokens;
+    for (auto& x : t)
+      if (x != "s" && x != "o") x = "1";
+    const auto r = with_tree(t);
+    CHECK_FALSE(r.valid);
+    CHECK(r.failure.find("not in W") != std::string::npos);
+  }
+  SUBCASE("a cut tree, an extra entry, a bad token") {
+    auto t = tokens;
+    t.pop_back();
+    CHECK(with_tree(t).failure == "the tree ends early");
+    t = tokens;
+    t.push_back("o");
+    CHECK(with_tree(t).failure.find("past its end") != std::string::npos);
+    t = tokens;
+    t[0] = "x";
+    CHECK(with_tree(t).failure.find("not s, o or a step count") != std::string::npos);
+  }
+  SUBCASE("the region, the grid and the initial set") {
+    check::GridProof p = good;
+    p.v.lo = Rational(-3);
+    CHECK(check::check_grid(c.problem, initial, p).failure == "the coarsest grid does not cover the region");
+    p = good;
+    p.origin_v = Rational(1, 3);
+    CHECK(check::check_grid(c.problem, initial, p).failure == "the grid's origin and widths must be doubles");
+    InitialSet wider = initial;
+    wider.z.lo = Rational(5);  // states at z = zeta' moving toward the leader
+    CHECK_FALSE(check::check_grid(c.problem, wider, good).valid);
+    CHECK(check::check_grid(c.problem, wider, good).failure.find("not in W") != std::string::npos);
+  }
+  SUBCASE("another principle, parameter or step") {
+    CertifyProblem q = c.problem;
+    q.parameters.set(ParameterId::zeta_min, Rational(69, 10));  // z >= 6.9 m: W reaches below it
+    CHECK_FALSE(check::check_grid(q, initial, good).valid);
+    q = c.problem;
+    q.domain[vi(Var::e)] = {Rational(0), Rational(1, 100)};
+    CHECK(check::check_grid(q, initial, good).failure == "the step e is not bounded away from 0");
+  }
+}
+
+TEST_CASE("a grid never certifies BDA-Newell's comfort jam spacing from the equilibrium line") {
+  // BDA-Newell collides from (30, 55) (the paper's Section 3.3); at dt = 0.1
+  // s the grid runs quickly and must stay inconclusive.
+  const CertifyProblem p = problem_of("bda-newell", PrincipleId::comfort_jam_spacing, Rational(1, 10));
+  GridTarget t;
+  t.kind = GridTarget::equilibrium;
+  t.v = {Rational(0), Rational(30)};
+  GridOptions o;
+  o.max_leaves = 20000;
+  const GridResult g = grid_invariant(p, t, o);
+  CHECK(g.verdict == Verdict::inconclusive);
+  CHECK_FALSE(g.uncovered.empty());
+  for (const GridCell& w : g.invariant) CHECK_FALSE((w.v_lo <= 30 && 30 <= w.v_hi && w.z_lo <= 55 && 55 <= w.z_hi));
+}
+
+TEST_CASE("grid edge cases: e reaching 0, a target outside the region, questions it does not answer") {
+  const IdmStop c;
+  CertifyProblem p = c.problem;
+  p.domain[vi(Var::e)] = {Rational(0), Rational(1, 100)};
+  GridResult g = grid_invariant(p, c.v, c.z, c.target);
+  CHECK(g.verdict == Verdict::inconclusive);
+  CHECK(g.note == "the step e must be bounded away from 0 to grid");
+  g = grid_invariant(c.problem, c.v, c.z, box_target(Rational(0), Rational(3), Rational(7), Rational(8)));
+  CHECK(g.verdict == Verdict::inconclusive);
+  CHECK(g.note == "the target does not lie in the grid's region");
+  p = c.problem;
+  p.question = Question::invariance;
+  CHECK_THROWS_AS(grid_invariant(p, c.v, c.z, c.target), std::invalid_argument);
+  CHECK_THROWS_AS(grid_invariant(c.problem, {Rational(1), Rational(1)}, c.z, c.target), std::invalid_argument);
+}
+
+TEST_CASE("the IDM from rest 2500 m behind a stopped car (Treiber's Figure 2): a proved trace into a grid invariant, checked") {
+  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/idm-all-time.json");
+  CertifyProblem p;
+  for (const auto& x : certify_problems(spec))
+    if (x.principle == PrincipleId::minimum_jam_spacing) p = x;
+  AllTimeOptions o = all_time_options(spec);
+  o.invariant_seconds = 0;
+  const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, o);
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "trace into a grid invariant");
+  REQUIRE(r.lead_in);
+  REQUIRE(r.grid);
+  CHECK(r.lead_in->steps == 125000);  // the horizon, 125 s
+  // The trace's end is near the stop (0, 7 m), inside the gridded region.
+  CHECK(std::abs(r.lead_in->v_end.mid()) < 0.01);
+  CHECK(std::abs(r.lead_in->z_end.mid() - 7) < 0.01);
+  check::GridProof proof = proof_of(*r.grid);
+  proof.lead_in = r.lead_in;
+  const check::CheckOutcome ok = check::check_grid(p, *spec.initial, proof);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // A trace cut short ends outside W; one from elsewhere is not the claim's.
+  proof.lead_in->steps = 100000;
+  CHECK(check::check_grid(p, *spec.initial, proof).failure.find("not inside W") != std::string::npos);
+  proof.lead_in = r.lead_in;
+  proof.lead_in->z0 = Rational(2501);
+  CHECK(check::check_grid(p, *spec.initial, proof).failure == "the lead-in trace must start at the initial set's one state");
+}
