@@ -148,6 +148,15 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
     v = keep_bounded(u.v_next);
     v_leader = v_leader_next;
     if (cb.progress && (k & 0xFFFF) == 0) cb.progress(k, total);
+    if (num::upper(v) > 1e4 || num::lower(v) < -1e4 || num::upper(z) > 1e7 || num::lower(z) < -1e7) {
+      auto& out = summary.summary();
+      out.completed = false;
+      out.diverged = true;
+      out.undefined_step = k + 1;
+      out.undefined_time = static_cast<double>(k + 1) * dt;
+      ++k;
+      break;
+    }
   }
   auto& out = summary.summary();
   if (out.completed) {

@@ -89,8 +89,8 @@ json simulation_report(const Spec& spec, const SimulationSetup& setup, Arithmeti
   if (!summary.completed) {
     status["undefined_step"] = *summary.undefined_step;
     status["undefined_time"] = summary.undefined_time;
-    status["reason"] = to_string(summary.undefined_issue);
-    status["certain"] = summary.undefined_certain;
+    status["reason"] = summary.diverged ? "diverged" : to_string(summary.undefined_issue);
+    status["certain"] = summary.diverged || summary.undefined_certain;
   }
   json used = spec_to_json(spec);
   used["dt"] = to_exact_string(setup.dt);
@@ -121,7 +121,10 @@ std::string summary_line(const SimulationSummary& s) {
                      " max_decel=" + fixed(s.max_decel) + " m/s^2" +
                      " braking_onset_spacing=" + opt(s.braking_onset_spacing, "m") +
                      " stopping_distance=" + opt(s.stopping_distance, "m");
-  if (!s.completed)
+  if (s.diverged)
+    line += " | stopped at step " + std::to_string(*s.undefined_step) + " (t=" + fixed(s.undefined_time) +
+            " s): the state left |v| <= 1e4 m/s, |z| <= 1e7 m (a discrete-time blow-up)";
+  else if (!s.completed)
     line += " | stopped at step " + std::to_string(*s.undefined_step) + " (t=" + fixed(s.undefined_time) +
             " s): model " + (s.undefined_certain ? "undefined" : "possibly undefined") + ": " +
             to_string(s.undefined_issue);

@@ -156,6 +156,10 @@ std::pair<double, double> enclosing_doubles(const Rational& q) {
 double to_nearest_double(const Rational& q) {
   const auto [lo, hi] = enclosing_doubles(q);
   if (lo == hi) return lo;
+  // Beyond the largest double: the nearest is the largest finite one or
+  // infinity (rounding to nearest overflows only past it, so infinity).
+  if (!std::isfinite(lo)) return lo;
+  if (!std::isfinite(hi)) return hi;
   // q lies strictly between two adjacent doubles: pick the nearer, ties to even.
   const Rational rlo = rational_from_double(lo), rhi = rational_from_double(hi);
   const Rational dlo = q - rlo, dhi = rhi - q;

@@ -67,6 +67,10 @@ struct SimulationSummary {
   double undefined_time = 0;
   DomainIssue undefined_issue = DomainIssue::none;
   bool undefined_certain = false;  // certainly undefined, not just possibly
+  // Stopped at undefined_step because the state left |v| <= 1e4 m/s,
+  // |z| <= 1e7 m (a discrete-time blow-up, whose exact numbers would grow
+  // without bound); the model itself was defined.
+  bool diverged = false;
 
   double peak_speed = 0, peak_speed_time = 0;
   double min_speed = 0, min_speed_time = 0;

@@ -24,7 +24,8 @@ std::optional<Rational> parse_rational(const std::string& text);
 std::string to_exact_string(const Rational& q);
 
 // The double nearest to q, ties to even (GMP's mpq_get_d truncates, so this
-// is done by rounding the enclosing interval's ends).
+// is done by rounding the enclosing interval's ends); +-infinity beyond the
+// largest finite double.
 double to_nearest_double(const Rational& q);
 
 // The tightest pair of doubles [lo, hi] with lo <= q <= hi.
