@@ -21,6 +21,7 @@ proofs=(
   "gipps-simplified-stationary|certify"
   "gipps-simplified-deceleration|certify"
   "bda-newell-beta-threshold|certify"
+  "idm-minimum-jam-spacing|certify"
 )
 status=0
 for entry in "${proofs[@]}"; do
