@@ -167,6 +167,27 @@ printf '{"model": "newell", "initial": {"type": "line"}}' >"$work/badinit.json"
 expect 2 "unknown initial type" -- "$CFCERT" certify "$work/badinit.json"
 has "$work/err" '/initial/type: expected one of "box", "equilibrium", "premises"'
 
+# For all time by a grid invariant: the verdict, the report, the certificate and its tampering.
+expect 1 "all time: a grid near the IDM's stop" -- "$CFCERT" certify "$SPECS/idm-stop-grid.json" --json "$work/grid.json" --certificate "$work/grid.cert.json"
+has "$work/out" "^minimum-jam-spacing  *certified  *grid invariant .*cells of v in \[-2, 2\] m/s, z in \[5, 11\] m invariant"
+has "$work/grid.json" '"invariant_cells"'
+expect 0 "grid certificate checks" -- "$CFCERT" check "$work/grid.cert.json" --spec "$SPECS/idm-stop-grid.json"
+/usr/bin/python3 - "$work/grid.cert.json" "$work/grid-k1.cert.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))
+g = c["principles"][0]["all_time"]["grid"]
+g["tree"] = " ".join(t if t in ("s", "o") else "1" for t in g["tree"].split())
+json.dump(c, open(sys.argv[2], "w"))
+PY
+expect 6 "a grid certificate with every step count cut to 1" -- "$CFCERT" check "$work/grid-k1.cert.json"
+has "$work/out" "rejected: minimum-jam-spacing, for all time (grid invariant), the cell .* which is not in W"
+printf '{"model": "idm", "grid": {"cells": 0}}' >"$work/badgrid.json"
+expect 2 "a grid of no cells" -- "$CFCERT" certify "$work/badgrid.json"
+has "$work/err" "badgrid.json: /grid/cells: expected an integer in \[1, 1024\], got number 0"
+printf '{"model": "idm", "grid": {"v": {"min": 1, "max": 1}}}' >"$work/badgrid.json"
+expect 2 "a grid region of no width" -- "$CFCERT" certify "$work/badgrid.json"
+has "$work/err" "badgrid.json: /grid/v: expected {\"min\", \"max\"} with min < max"
+
 # Certificates: tampering, drift from the spec, bad files.
 expect 0 "certificate of Lemma 3.1" -- "$CFCERT" certify "$SPECS/newell-lemma-3-1.json" --certificate "$work/l31.cert.json"
 expect 0 "check Lemma 3.1" -- "$CFCERT" check "$work/l31.cert.json" --spec "$SPECS/newell-lemma-3-1.json" --require-all

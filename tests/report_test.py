@@ -91,11 +91,30 @@ try:
     check("the invariant set" in phases and "below comfort jam spacing" in phases,
           "invariant report: the invariant set drawn in the (v, z) plane")
 
+    # A grid invariant is drawn over its region: cells where W is, axes with
+    # units and ticks; its size does not grow with the cells.
+    grid_dir = os.path.join(work, "grid")
+    run("certify", os.path.join(SPECS, "idm-stop-grid.json"), "--principle", "minimum-jam-spacing", "--report", grid_dir)
+    grid_root = ET.parse(os.path.join(grid_dir, "index.html")).getroot()
+    grids = [g for g in grid_root.iter(SVG + "svg") if g.get("class") == "grid-invariant"]
+    check(len(grids) == 1, f"grid report: one grid picture, got {len(grids)}")
+    if grids:
+        g = grids[0]
+        cells = [r for c in g.iter(SVG + "g") if c.get("class") == "cells" for r in c.iter(SVG + "rect")]
+        check(20 <= len(cells) <= 160 * 120, f"grid report: W drawn as {len(cells)} runs")
+        xt = [float(t.text) for t in g.iter(SVG + "text") if t.get("class") == "tick x"]
+        yt = [float(t.text) for t in g.iter(SVG + "text") if t.get("class") == "tick y"]
+        check(len(xt) >= 3 and min(xt) >= -2 and max(xt) <= 2, f"grid report: v ticks within the region: {xt}")
+        check(len(yt) >= 3 and min(yt) >= 5 and max(yt) <= 11, f"grid report: z ticks within the region: {yt}")
+        labels = [t.text for t in g.iter(SVG + "text") if (t.get("class") or "").startswith("label")]
+        check(labels == ["v (m/s)", "z (m)"], f"grid report: axis labels with units: {labels}")
+    check(os.path.getsize(os.path.join(grid_dir, "index.html")) < 400_000, "grid report: a bounded page")
+
     # A report that cannot be written leaves nothing behind.
     blocker = os.path.join(work, "file")
     open(blocker, "w").close()
     run("certify", spec, "--principle", "speed-limit", "--report", os.path.join(blocker, "sub"), expect=4)
-    check(sorted(os.listdir(work)) == ["file", "invariant", "report"], f"nothing half-written: {os.listdir(work)}")
+    check(sorted(os.listdir(work)) == ["file", "grid", "invariant", "report"], f"nothing half-written: {os.listdir(work)}")
 
     # An existing directory that is not a report is never replaced.
     keep = os.path.join(work, "keep")
