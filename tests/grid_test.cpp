@@ -160,6 +160,10 @@ TEST_CASE("the grid checker accepts W and rejects tampered partitions") {
     p.v.lo = Rational(-3);
     CHECK(check::check_grid(c.problem, initial, p).failure == "the coarsest grid does not cover the region");
     p = good;
+    p.width_v = rational_from_double(0.1);  // a double, but its multiples are not
+    p.cells_v = 64;
+    CHECK(check::check_grid(c.problem, initial, p).failure.find("not exact doubles") != std::string::npos);
+    p = good;
     p.origin_v = Rational(1, 3);
     CHECK(check::check_grid(c.problem, initial, p).failure == "the grid's origin and widths must be doubles");
     InitialSet wider = initial;

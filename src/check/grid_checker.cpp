@@ -79,8 +79,14 @@ class GridCheck {
     std::size_t at = 0;
     for (unsigned i = 0; i < g_.cells_v; ++i)
       for (unsigned j = 0; j < g_.cells_z; ++j) {
-        // Exact: the products are small multiples of powers of two.
+        // The cells are what the exact numbers say, or the cover of the
+        // region could have gaps between rounded edges.
         const Cell root{*ov + i * *wv, *ov + (i + 1) * *wv, *oz + j * *wz, *oz + (j + 1) * *wz};
+        if (rational_from_double(root.v_lo) != g_.origin_v + g_.width_v * Rational(static_cast<long>(i)) ||
+            rational_from_double(root.v_hi) != g_.origin_v + g_.width_v * Rational(static_cast<long>(i + 1)) ||
+            rational_from_double(root.z_lo) != g_.origin_z + g_.width_z * Rational(static_cast<long>(j)) ||
+            rational_from_double(root.z_hi) != g_.origin_z + g_.width_z * Rational(static_cast<long>(j + 1)))
+          return "the coarse cell " + std::to_string(i) + ", " + std::to_string(j) + " has edges that are not exact doubles";
         if (std::string why = parse(tokens, at, root, 0); !why.empty()) return why;
       }
     if (at != tokens.size()) return "the tree has " + std::to_string(tokens.size() - at) + " entries past its end";
@@ -111,7 +117,10 @@ class GridCheck {
     const std::string& t = tokens[at++];
     if (t == "s") {
       const double mv = (c.v_lo + c.v_hi) / 2, mz = (c.z_lo + c.z_hi) / 2;
-      if (depth >= 40 || !(c.v_lo < mv && mv < c.v_hi && c.z_lo < mz && mz < c.z_hi)) return "the tree splits too deep";
+      if (depth >= 40 || !(c.v_lo < mv && mv < c.v_hi && c.z_lo < mz && mz < c.z_hi) ||
+          rational_from_double(mv) * Rational(2) != rational_from_double(c.v_lo) + rational_from_double(c.v_hi) ||
+          rational_from_double(mz) * Rational(2) != rational_from_double(c.z_lo) + rational_from_double(c.z_hi))
+        return "the tree splits too deep";
       for (const Cell& k : {Cell{c.v_lo, mv, c.z_lo, mz}, Cell{c.v_lo, mv, mz, c.z_hi}, Cell{mv, c.v_hi, c.z_lo, mz},
                             Cell{mv, c.v_hi, mz, c.z_hi}})
         if (std::string why = parse(tokens, at, k, depth + 1); !why.empty()) return why;
