@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
     InitialSet initial;
     initial.kind = InitialKind::equilibrium;
     initial.v = {Rational(0), spec.parameters[ParameterId::mu]};
+    TraceCache cache;  // shared by the principles of a model, as in cfcert certify
+    options.cache = &cache;
     for (const auto& p : certify_problems(spec)) {
       const auto t0 = std::chrono::steady_clock::now();
       const AllTimeResult r = certify_all_time(p, initial, spec.leader, options);

@@ -196,3 +196,39 @@ TEST_CASE("An invariant must keep a moving leader's speed inside the domain") {
   pt[static_cast<int>(Var::v_leader)] = Rational(20);
   CHECK_FALSE(check_point(p, "stays-v_leader-min", pt).violated());
 }
+
+TEST_CASE("a shared trace cache gives the same verdicts and the same violation as fresh traces") {
+  // The IDM from rest 300 m behind a stopped car: backward travel at step
+  // 38 384, past the short traces, so it is found on the cached full trace.
+  Spec spec = default_spec("idm");
+  spec.parameters.set(ParameterId::mu, Rational(100, 3));
+  spec.domain[Var::z] = {Rational(0), Rational(400)};
+  spec.dt = RationalRange{Rational(1, 1000), Rational(1, 1000)};
+  InitialSet initial;
+  initial.kind = InitialKind::box;
+  initial.v = {Rational(0), Rational(0)};
+  initial.z = {Rational(300), Rational(300)};
+  AllTimeOptions fresh;
+  fresh.horizon = Rational(60);
+  fresh.tail_grid = false;
+  AllTimeOptions shared = fresh;
+  TraceCache cache;
+  shared.cache = &cache;
+  for (PrincipleId id : {PrincipleId::minimum_jam_spacing, PrincipleId::forward_travel}) {
+    CertifyProblem p;
+    for (const auto& x : certify_problems(spec))
+      if (x.principle == id) p = x;
+    INFO(principle_info(id).name);
+    const AllTimeResult a = certify_all_time(p, initial, spec.leader, fresh);
+    const AllTimeResult b = certify_all_time(p, initial, spec.leader, shared);
+    CHECK(a.verdict == b.verdict);
+    REQUIRE(a.violation.has_value() == b.violation.has_value());
+    if (a.violation) {
+      CHECK(a.violation->step == b.violation->step);
+      CHECK(a.violation->step == 38384);
+      CHECK(a.violation->obligation == b.violation->obligation);
+    }
+  }
+  CHECK(cache.misses == 1);  // the one start, computed once
+  CHECK(cache.hits == 1);    // and reused by the second principle
+}

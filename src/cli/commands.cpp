@@ -195,6 +195,8 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   std::vector<AllTimeReport> all_time;
   if (spec.initial) {
     AllTimeOptions options = all_time_options(spec);
+    TraceCache cache;  // the principles of a spec share their traces
+    options.cache = &cache;
     for (const auto& p : problems) {
       AllTimeReport a;
       try {
@@ -392,12 +394,14 @@ int matrix_command(const MatrixOptions& o) {
     validate_spec(spec);
     const auto problems = certify_problems(spec);
     std::vector<std::string> cells(principles.size(), "·");
+    TraceCache cache;  // the principles of a spec share their traces
     for (const auto& p : problems) {
       const CertifyResult r = certify(p, budget);
       std::string cell = mark(r.verdict);
       if (spec.initial) {
         AllTimeOptions options = all_time_options(spec);
         if (o.time_limit <= 0) options.invariant_seconds = 0, options.exact_seconds = 1e9;  // budgets of steps only
+        options.cache = &cache;
         cell += std::string(" / ") + mark(certify_all_time(p, *spec.initial, spec.leader, options, budget).verdict);
       }
       any_violated = any_violated || cell.find("✗") != std::string::npos;

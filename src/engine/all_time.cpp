@@ -111,17 +111,50 @@ struct TraceOutcome {
   Bounds v_end{0, 0}, z_end{0, 0};  // the state after the last step
 };
 
+using Box3 = std::array<Interval, 3>;  // v, z, v_leader
+
+Interval to_interval(const Interval& x) { return x; }
+Interval to_interval(const RationalInterval& x) { return Interval(num::lower(x), num::upper(x)); }
+
+}  // namespace
+
+// A trace's states, from its start to where it ended (how: `end`, and for
+// a trace stopped by a certainly undefined update, `undefined`).
+struct TraceCache::Entry {
+  std::vector<Box3> states;
+  TraceEnd end = TraceEnd::clean;
+  bool exact = false;
+};
+
+std::shared_ptr<const TraceCache::Entry> TraceCache::find(const std::string& key) const {
+  auto it = entries_.find(key);
+  return it == entries_.end() ? nullptr : it->second;
+}
+
+void TraceCache::insert(const std::string& key, std::shared_ptr<const Entry> entry) {
+  const std::size_t size = entry->states.size() * sizeof(Box3) + key.size() + 64;
+  if (bytes_ + size > max_bytes_) entries_.clear(), bytes_ = 0;
+  if (size > max_bytes_) return;
+  entries_[key] = std::move(entry);
+  bytes_ += size;
+}
+
+namespace {
+
 // One trajectory, enclosed in N (Interval, or RationalInterval when the
 // interval enclosure grows too wide to decide): the first step whose
 // transition certainly violates an obligation. Ends "lost" when the
 // enclosure can no longer be continued soundly (the model possibly
-// undefined on it).
+// undefined on it). With `record`, the state boxes are appended to it;
+// with `from` (N = Interval), the states are taken from a recorded trace
+// instead of being computed.
 template <class N>
 TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Rational& e_exact,
                        const LeaderScript& script, const AllTimeOptions& options, const Rational& dawdle,
-                       Clock::time_point deadline = Clock::time_point::max()) {
+                       Clock::time_point deadline = Clock::time_point::max(), std::vector<Box3>* record = nullptr,
+                       const TraceCache::Entry* from = nullptr) {
   TraceOutcome out;
-  out.exact = !std::is_same_v<N, Interval>;
+  out.exact = from ? from->exact : !std::is_same_v<N, Interval>;
   const Params<N> p = lift_params<N>(pr.parameters);
   const N e = num::lift<N>(e_exact), eta = num::lift<N>(dawdle);
   State<N> s{num::lift<N>(start.v), num::lift<N>(start.z),
@@ -130,6 +163,9 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       options.max_steps, static_cast<std::uint64_t>(floor_to_long(options.horizon / e_exact)));
   const bool two = is_two_step(pr.principle);
   for (std::uint64_t k = 0; k < limit; ++k) {
+    if constexpr (std::is_same_v<N, Interval>)
+      if (from) s = State<N>{from->states[k][0], from->states[k][1], from->states[k][2]};
+    if (record) record->push_back({to_interval(s.v), to_interval(s.z), to_interval(s.v_leader)});
     if (k % 256 == 0 && Clock::now() > deadline) {
       out.end = TraceEnd::lost;
       return out;
@@ -185,6 +221,17 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       }
       if (!certainly_not(premises) && !certainly(o.conclusion.holds())) out.proved = false;
     }
+    if (from) {
+      // The recorded trace goes no further: as it ended, so does this one.
+      if (k + 1 >= from->states.size()) {
+        out.end = from->end == TraceEnd::clean ? TraceEnd::clean : TraceEnd::lost;
+        const Box3& last = from->states.back();
+        out.v_end = bounds_of(last[0]), out.z_end = bounds_of(last[1]);
+        return out;
+      }
+      out.v_end = bounds_of(from->states[k + 1][0]), out.z_end = bounds_of(from->states[k + 1][1]);
+      continue;
+    }
     State<N> next = t.next_state();
     next.v = keep_short(next.v);
     next.z = keep_short(next.z);
@@ -200,7 +247,18 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
     out.v_end = bounds_of(s.v), out.z_end = bounds_of(s.z);
     if (fixed) break;  // at rest for good: nothing changes any more
   }
+  if (record) record->push_back({to_interval(s.v), to_interval(s.z), to_interval(s.v_leader)});
   return out;
+}
+
+std::string trace_key(const CertifyProblem& pr, const Start& st, const Rational& e, const LeaderScript& l,
+                      std::uint64_t limit) {
+  std::string key = std::string(model_info(pr.model).name);
+  for (const auto& info : parameter_table()) key += " " + to_exact_string(pr.parameters[info.id]);
+  key += " | " + to_exact_string(st.v) + " " + to_exact_string(st.z) + " " + to_exact_string(st.v_leader) + " " +
+         to_exact_string(e) + " " + to_string(l.kind) + " " + to_exact_string(l.speed) + " " + to_exact_string(l.decel) +
+         " " + std::to_string(limit);
+  return key;
 }
 
 }  // namespace
@@ -262,11 +320,68 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   // exact budgets. True when a violation is found (then in out).
   std::uint64_t exact_left = options.exact_steps;
   std::optional<TraceOutcome> last;  // of the last trace run
+  // A trace to the horizon through the cache: its states computed once
+  // (in intervals, else exactly within the exact budgets), then checked.
+  auto cached_trace = [&](const Start& st, const Rational& step, const AllTimeOptions& o,
+                          Clock::time_point exact_deadline) {
+    const std::uint64_t limit =
+        std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
+    const std::string key = trace_key(problem, st, step, leader, limit);
+    std::shared_ptr<const TraceCache::Entry> entry = o.cache->find(key);
+    if (entry) {
+      ++o.cache->hits;
+    } else {
+      ++o.cache->misses;
+      auto made = std::make_shared<TraceCache::Entry>();
+      CertifyProblem dynamics = problem;  // no obligation but definedness: the states only
+      dynamics.principle = PrincipleId::well_defined;
+      TraceOutcome r = run_trace<Interval>(dynamics, st, step, leader, o, Rational(0), Clock::time_point::max(),
+                                           &made->states);
+      out.steps += r.steps;
+      if (r.end == TraceEnd::lost && exact_left > 0) {
+        made->states.clear();
+        AllTimeOptions exact = o;
+        exact.max_steps = std::min(limit, exact_left);
+        r = run_trace<RationalInterval>(dynamics, st, step, leader, exact, Rational(0), exact_deadline, &made->states);
+        out.steps += r.steps;
+        exact_left -= std::min(exact_left, r.steps);
+        made->exact = true;
+        // Cut short by the budget, not at rest: it did not reach the horizon.
+        const std::size_t n = made->states.size();
+        const bool at_rest = n >= 2 && same(made->states[n - 1][0], made->states[n - 2][0]) &&
+                             same(made->states[n - 1][1], made->states[n - 2][1]);
+        if (r.end == TraceEnd::clean && r.steps < limit && !at_rest) r.end = TraceEnd::lost;
+      }
+      made->end = r.end;
+      entry = made;
+      o.cache->insert(key, made);
+    }
+    ++out.traces;
+    TraceOutcome t = run_trace<Interval>(problem, st, step, leader, o, Rational(0), Clock::time_point::max(), nullptr,
+                                         entry.get());
+    out.steps += t.steps;
+    return t;
+  };
   auto search_traces = [&](const AllTimeOptions& o, bool exact_reruns) {
     const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                    std::chrono::duration<double>(options.exact_seconds));
     for (const Rational& step : steps)
       for (const Start& st : starts(problem, initial, options.grid)) {
+        if (exact_reruns && o.cache) {
+          TraceOutcome t = cached_trace(st, step, o, exact_deadline);
+          last = t;
+          if (t.end == TraceEnd::lost)
+            out.notes.push_back("the trace from v = " + to_exact_string(st.v) + ", z = " + to_exact_string(st.z) +
+                                " could not be enclosed to its end");
+          if (t.violation) {
+            out.verdict = Verdict::violated;
+            out.method = "trace";
+            out.violation = t.violation;
+            out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+            return true;
+          }
+          continue;
+        }
         TraceOutcome t = run_trace<Interval>(problem, st, step, leader, o, Rational(0));
         ++out.traces;
         out.steps += t.steps;

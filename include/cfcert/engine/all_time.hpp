@@ -19,6 +19,8 @@
 //    rigorous enclosure of the exact trajectory), certainly violates the
 //    principle at some step;
 //  - inconclusive otherwise, with what was tried.
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +44,28 @@ struct InitialSet {
   std::optional<Range> v_leader;  // moving leaders; default: the domain's v_L range
 };
 
+// The enclosures of traces run to the horizon, kept for the next principle:
+// every principle of a spec follows the same trajectories, so the costly
+// ones (exact reruns) are computed once. Each state is kept as an
+// outward-rounded box of doubles around the enclosure it came from; a
+// principle is then checked on transitions evaluated afresh from those
+// boxes, which is as sound and nearly as tight. Pass one cache to the
+// certify_all_time calls of a spec, in a fixed order (the verdicts then do
+// not depend on it being shared). Not thread-safe. When it would hold more
+// than max_bytes it is emptied first.
+class TraceCache {
+ public:
+  explicit TraceCache(std::size_t max_bytes = std::size_t(256) << 20) : max_bytes_(max_bytes) {}
+  struct Entry;
+  std::shared_ptr<const Entry> find(const std::string& key) const;
+  void insert(const std::string& key, std::shared_ptr<const Entry> entry);
+  std::uint64_t hits = 0, misses = 0;
+
+ private:
+  std::map<std::string, std::shared_ptr<const Entry>> entries_;
+  std::size_t bytes_ = 0, max_bytes_;
+};
+
 struct AllTimeOptions {
   Rational horizon{300};            // s of simulated time per trace
   std::uint64_t max_steps = 2'000'000;  // per trace
@@ -51,6 +75,7 @@ struct AllTimeOptions {
   // Per invariant question, at most this long (0: no limit, so that
   // verdicts depend on box and step budgets only, not on the machine).
   double invariant_seconds = 5;
+  TraceCache* cache = nullptr;  // shared traces to the horizon (none: each run anew)
   // A grid invariant over a region (default: the domain's v and z), tried
   // after the one-step invariants when set.
   std::optional<GridOptions> region_grid;
