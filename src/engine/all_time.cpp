@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <stdexcept>
+#include <thread>
 #include <type_traits>
 
 namespace cfcert {
@@ -322,39 +324,81 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   std::optional<TraceOutcome> last;  // of the last trace run
   // A trace to the horizon through the cache: its states computed once
   // (in intervals, else exactly within the exact budgets), then checked.
-  auto cached_trace = [&](const Start& st, const Rational& step, const AllTimeOptions& o,
-                          Clock::time_point exact_deadline) {
+  // The states of a trace to the horizon: in intervals, else exactly
+  // within `exact_budget` steps (pure: run in parallel for several starts).
+  struct Made {
+    std::shared_ptr<TraceCache::Entry> entry = std::make_shared<TraceCache::Entry>();
+    std::uint64_t steps = 0, exact_steps = 0;
+  };
+  auto make_trace = [&](const Start& st, const Rational& step, const AllTimeOptions& o, std::uint64_t exact_budget,
+                        Clock::time_point exact_deadline) {
+    Made m;
     const std::uint64_t limit =
         std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
-    const std::string key = trace_key(problem, st, step, leader, limit);
+    CertifyProblem dynamics = problem;  // no obligation but definedness: the states only
+    dynamics.principle = PrincipleId::well_defined;
+    TraceOutcome r = run_trace<Interval>(dynamics, st, step, leader, o, Rational(0), Clock::time_point::max(),
+                                         &m.entry->states);
+    m.steps += r.steps;
+    if (r.end == TraceEnd::lost && exact_budget > 0) {
+      m.entry->states.clear();
+      AllTimeOptions exact = o;
+      exact.max_steps = std::min(limit, exact_budget);
+      r = run_trace<RationalInterval>(dynamics, st, step, leader, exact, Rational(0), exact_deadline, &m.entry->states);
+      m.steps += r.steps;
+      m.exact_steps = r.steps;
+      m.entry->exact = true;
+      // Cut short by the budget, not at rest: it did not reach the horizon.
+      const auto& states = m.entry->states;
+      const std::size_t n = states.size();
+      const bool at_rest = n >= 2 && same(states[n - 1][0], states[n - 2][0]) && same(states[n - 1][1], states[n - 2][1]);
+      if (r.end == TraceEnd::clean && r.steps < limit && !at_rest) r.end = TraceEnd::lost;
+    }
+    m.entry->end = r.end;
+    return m;
+  };
+  auto key_of = [&](const Start& st, const Rational& step, const AllTimeOptions& o) {
+    const std::uint64_t limit =
+        std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
+    return trace_key(problem, st, step, leader, limit);
+  };
+  // The traces of these starts not yet in the cache, two at a time, each
+  // with an equal share of the exact budget (so the result does not depend
+  // on timing).
+  std::set<std::string> made_here;  // traces this call put in the cache
+  auto fill_cache = [&](const std::vector<Start>& batch, const Rational& step, const AllTimeOptions& o,
+                        Clock::time_point exact_deadline) {
+    std::vector<std::size_t> missing;
+    for (std::size_t i = 0; i < batch.size(); ++i)
+      if (!o.cache->find(key_of(batch[i], step, o))) missing.push_back(i);
+    if (missing.empty()) return;
+    const std::uint64_t share = exact_left / missing.size();
+    std::vector<Made> made(missing.size());
+    std::vector<std::thread> pool;
+    for (std::size_t k = 1; k < missing.size(); ++k)
+      pool.emplace_back([&, k] { made[k] = make_trace(batch[missing[k]], step, o, share, exact_deadline); });
+    made[0] = make_trace(batch[missing[0]], step, o, share, exact_deadline);
+    for (auto& th : pool) th.join();
+    for (std::size_t k = 0; k < missing.size(); ++k) {
+      ++o.cache->misses;
+      out.steps += made[k].steps;
+      exact_left -= std::min(exact_left, made[k].exact_steps);
+      o.cache->insert(key_of(batch[missing[k]], step, o), made[k].entry);
+      made_here.insert(key_of(batch[missing[k]], step, o));
+    }
+  };
+  auto cached_trace = [&](const Start& st, const Rational& step, const AllTimeOptions& o,
+                          Clock::time_point exact_deadline) {
+    const std::string key = key_of(st, step, o);
     std::shared_ptr<const TraceCache::Entry> entry = o.cache->find(key);
     if (entry) {
-      ++o.cache->hits;
-    } else {
+      if (!made_here.count(key)) ++o.cache->hits;
+    } else {  // emptied for room: computed alone
+      Made m = make_trace(st, step, o, exact_left, exact_deadline);
       ++o.cache->misses;
-      auto made = std::make_shared<TraceCache::Entry>();
-      CertifyProblem dynamics = problem;  // no obligation but definedness: the states only
-      dynamics.principle = PrincipleId::well_defined;
-      TraceOutcome r = run_trace<Interval>(dynamics, st, step, leader, o, Rational(0), Clock::time_point::max(),
-                                           &made->states);
-      out.steps += r.steps;
-      if (r.end == TraceEnd::lost && exact_left > 0) {
-        made->states.clear();
-        AllTimeOptions exact = o;
-        exact.max_steps = std::min(limit, exact_left);
-        r = run_trace<RationalInterval>(dynamics, st, step, leader, exact, Rational(0), exact_deadline, &made->states);
-        out.steps += r.steps;
-        exact_left -= std::min(exact_left, r.steps);
-        made->exact = true;
-        // Cut short by the budget, not at rest: it did not reach the horizon.
-        const std::size_t n = made->states.size();
-        const bool at_rest = n >= 2 && same(made->states[n - 1][0], made->states[n - 2][0]) &&
-                             same(made->states[n - 1][1], made->states[n - 2][1]);
-        if (r.end == TraceEnd::clean && r.steps < limit && !at_rest) r.end = TraceEnd::lost;
-      }
-      made->end = r.end;
-      entry = made;
-      o.cache->insert(key, made);
+      out.steps += m.steps;
+      exact_left -= std::min(exact_left, m.exact_steps);
+      entry = m.entry;
     }
     ++out.traces;
     TraceOutcome t = run_trace<Interval>(problem, st, step, leader, o, Rational(0), Clock::time_point::max(), nullptr,
@@ -365,9 +409,14 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   auto search_traces = [&](const AllTimeOptions& o, bool exact_reruns) {
     const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                    std::chrono::duration<double>(options.exact_seconds));
+    const std::vector<Start> all = starts(problem, initial, options.grid);
     for (const Rational& step : steps)
-      for (const Start& st : starts(problem, initial, options.grid)) {
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        const Start& st = all[i];
         if (exact_reruns && o.cache) {
+          if (i % 2 == 0)
+            fill_cache(std::vector<Start>(all.begin() + i, all.begin() + std::min(all.size(), i + 2)), step, o,
+                       exact_deadline);
           TraceOutcome t = cached_trace(st, step, o, exact_deadline);
           last = t;
           if (t.end == TraceEnd::lost)

@@ -59,7 +59,8 @@ class TraceCache {
   struct Entry;
   std::shared_ptr<const Entry> find(const std::string& key) const;
   void insert(const std::string& key, std::shared_ptr<const Entry> entry);
-  std::uint64_t hits = 0, misses = 0;
+  std::uint64_t hits = 0;    // traces reused by a later call
+  std::uint64_t misses = 0;  // traces computed
 
  private:
   std::map<std::string, std::shared_ptr<const Entry>> entries_;
