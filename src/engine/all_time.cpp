@@ -413,33 +413,23 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     for (const Rational& step : steps)
       for (std::size_t i = 0; i < all.size(); ++i) {
         const Start& st = all[i];
+        TraceOutcome t;
         if (exact_reruns && o.cache) {
           if (i % 2 == 0)
             fill_cache(std::vector<Start>(all.begin() + i, all.begin() + std::min(all.size(), i + 2)), step, o,
                        exact_deadline);
-          TraceOutcome t = cached_trace(st, step, o, exact_deadline);
-          last = t;
-          if (t.end == TraceEnd::lost)
-            out.notes.push_back("the trace from v = " + to_exact_string(st.v) + ", z = " + to_exact_string(st.z) +
-                                " could not be enclosed to its end");
-          if (t.violation) {
-            out.verdict = Verdict::violated;
-            out.method = "trace";
-            out.violation = t.violation;
-            out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-            return true;
-          }
-          continue;
-        }
-        TraceOutcome t = run_trace<Interval>(problem, st, step, leader, o, Rational(0));
-        ++out.traces;
-        out.steps += t.steps;
-        if (exact_reruns && t.end == TraceEnd::lost && exact_left > 0) {
-          AllTimeOptions exact = o;
-          exact.max_steps = std::min(o.max_steps, exact_left);
-          t = run_trace<RationalInterval>(problem, st, step, leader, exact, Rational(0), exact_deadline);
+          t = cached_trace(st, step, o, exact_deadline);
+        } else {
+          t = run_trace<Interval>(problem, st, step, leader, o, Rational(0));
+          ++out.traces;
           out.steps += t.steps;
-          exact_left -= std::min(exact_left, t.steps);
+          if (exact_reruns && t.end == TraceEnd::lost && exact_left > 0) {
+            AllTimeOptions exact = o;
+            exact.max_steps = std::min(o.max_steps, exact_left);
+            t = run_trace<RationalInterval>(problem, st, step, leader, exact, Rational(0), exact_deadline);
+            out.steps += t.steps;
+            exact_left -= std::min(exact_left, t.steps);
+          }
         }
         last = t;
         if (exact_reruns && t.end == TraceEnd::lost)

@@ -180,6 +180,36 @@ std::vector<std::string> panel_svgs(const TraceData& trace, const ParameterSet& 
 }
 }  // namespace
 
+namespace {
+// The ticks, title and axis labels of a (v, z) picture, closing the <g
+// class="ticks"> the caller opened: range {v0, v1, z0, z1} drawn in the
+// plot area {left, top, width, height}.
+void plane_axes(std::ostream& o, std::array<double, 4> range, std::array<double, 4> area, double height,
+                const std::string& title) {
+  const auto [v0, v1, z0, z1] = range;
+  const auto [left, top, pw, ph] = area;
+  auto sx = [&](double v) { return left + (v - v0) / (v1 - v0) * pw; };
+  auto sy = [&](double z) { return top + (z1 - z) / (z1 - z0) * ph; };
+  auto num = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", x);
+    return std::string(b);
+  };
+  for (double t : nice_ticks(v0, v1))
+    o << "<line x1=\"" << num(sx(t)) << "\" y1=\"" << num(top + ph) << "\" x2=\"" << num(sx(t)) << "\" y2=\""
+      << num(top + ph + 4) << "\" stroke=\"#333333\"/><text class=\"tick x\" x=\"" << num(sx(t)) << "\" y=\""
+      << num(top + ph + 16) << "\" text-anchor=\"middle\">" << (t == 0 ? 0.0 : t) << "</text>\n";
+  for (double t : nice_ticks(z0, z1))
+    o << "<line x1=\"" << num(left - 4) << "\" y1=\"" << num(sy(t)) << "\" x2=\"" << num(left) << "\" y2=\""
+      << num(sy(t)) << "\" stroke=\"#333333\"/><text class=\"tick y\" x=\"" << num(left - 6) << "\" y=\""
+      << num(sy(t) + 4) << "\" text-anchor=\"end\">" << (t == 0 ? 0.0 : t) << "</text>\n";
+  o << "</g>\n<text class=\"title\" x=\"" << num(left + pw / 2) << "\" y=\"20\" text-anchor=\"middle\" font-size=\"13\">"
+    << xml_escape(title) << "</text>\n<text class=\"label x\" x=\"" << num(left + pw / 2) << "\" y=\""
+    << num(height - 10.0) << "\" text-anchor=\"middle\">v (m/s)</text>\n<text class=\"label y\" transform=\"translate(16,"
+    << num(top + ph / 2) << ") rotate(-90)\" text-anchor=\"middle\">z (m)</text>\n";
+}
+}  // namespace
+
 std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const PhaseDiagramOptions& opt,
                               const std::string& title) {
   const Params<double> p = lift_params<double>(ps);
@@ -300,18 +330,8 @@ std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const Phase
   // Axes.
   o << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw) << "\" height=\"" << num(ph)
     << "\" fill=\"none\" stroke=\"#333333\"/>\n<g class=\"ticks\">\n";
-  for (double t : nice_ticks(0, opt.v_max))
-    o << "<line x1=\"" << num(sx(t)) << "\" y1=\"" << num(top + ph) << "\" x2=\"" << num(sx(t)) << "\" y2=\""
-      << num(top + ph + 4) << "\" stroke=\"#333333\"/><text class=\"tick x\" x=\"" << num(sx(t)) << "\" y=\""
-      << num(top + ph + 16) << "\" text-anchor=\"middle\">" << (t == 0 ? 0.0 : t) << "</text>\n";
-  for (double t : nice_ticks(0, opt.z_max))
-    o << "<line x1=\"" << num(left - 4) << "\" y1=\"" << num(sy(t)) << "\" x2=\"" << num(left) << "\" y2=\""
-      << num(sy(t)) << "\" stroke=\"#333333\"/><text class=\"tick y\" x=\"" << num(left - 6) << "\" y=\""
-      << num(sy(t) + 4) << "\" text-anchor=\"end\">" << (t == 0 ? 0.0 : t) << "</text>\n";
-  o << "</g>\n<text class=\"title\" x=\"" << num(left + pw / 2) << "\" y=\"20\" text-anchor=\"middle\" font-size=\"13\">"
-    << xml_escape(title) << "</text>\n<text class=\"label x\" x=\"" << num(left + pw / 2) << "\" y=\""
-    << num(height - 10.0) << "\" text-anchor=\"middle\">v (m/s)</text>\n<text class=\"label y\" transform=\"translate(16,"
-    << num(top + ph / 2) << ") rotate(-90)\" text-anchor=\"middle\">z (m)</text>\n<g class=\"legend\">\n";
+  plane_axes(o, {0, opt.v_max, 0, opt.z_max}, {left, top, pw, ph}, height, title);
+  o << "<g class=\"legend\">\n";
   for (std::size_t k = 0; k < legend.size(); ++k) {
     const double y = top + 8 + 18 * static_cast<double>(k);
     o << "<rect x=\"" << num(left + pw + 14) << "\" y=\"" << num(y) << "\" width=\"14\" height=\"12\" fill=\""
@@ -332,8 +352,6 @@ std::string grid_invariant_svg(const GridResult& g, const std::string& title) {
   const double left = 64, right = 20, top = 34, bottom = 46;
   const double pw = width - left - right, ph = height - top - bottom;
   const double v0 = d(g.v.lo), v1 = d(g.v.hi), z0 = d(g.z.lo), z1 = d(g.z.hi);
-  auto sx = [&](double v) { return left + (v - v0) / (v1 - v0) * pw; };
-  auto sy = [&](double z) { return top + (z1 - z) / (z1 - z0) * ph; };
   auto num = [](double x) {
     char b[32];
     std::snprintf(b, sizeof b, "%.2f", x);
@@ -367,18 +385,8 @@ std::string grid_invariant_svg(const GridResult& g, const std::string& title) {
     }
   o << "</g>\n<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw) << "\" height=\"" << num(ph)
     << "\" fill=\"none\" stroke=\"#333333\"/>\n<g class=\"ticks\">\n";
-  for (double t : nice_ticks(v0, v1))
-    o << "<line x1=\"" << num(sx(t)) << "\" y1=\"" << num(top + ph) << "\" x2=\"" << num(sx(t)) << "\" y2=\""
-      << num(top + ph + 4) << "\" stroke=\"#333333\"/><text class=\"tick x\" x=\"" << num(sx(t)) << "\" y=\""
-      << num(top + ph + 16) << "\" text-anchor=\"middle\">" << (t == 0 ? 0.0 : t) << "</text>\n";
-  for (double t : nice_ticks(z0, z1))
-    o << "<line x1=\"" << num(left - 4) << "\" y1=\"" << num(sy(t)) << "\" x2=\"" << num(left) << "\" y2=\""
-      << num(sy(t)) << "\" stroke=\"#333333\"/><text class=\"tick y\" x=\"" << num(left - 6) << "\" y=\""
-      << num(sy(t) + 4) << "\" text-anchor=\"end\">" << (t == 0 ? 0.0 : t) << "</text>\n";
-  o << "</g>\n<text class=\"title\" x=\"" << num(left + pw / 2) << "\" y=\"20\" text-anchor=\"middle\" font-size=\"13\">"
-    << xml_escape(title) << "</text>\n<text class=\"label x\" x=\"" << num(left + pw / 2) << "\" y=\""
-    << num(height - 10.0) << "\" text-anchor=\"middle\">v (m/s)</text>\n<text class=\"label y\" transform=\"translate(16,"
-    << num(top + ph / 2) << ") rotate(-90)\" text-anchor=\"middle\">z (m)</text>\n</svg>\n";
+  plane_axes(o, {v0, v1, z0, z1}, {left, top, pw, ph}, height, title);
+  o << "</svg>\n";
   return o.str();
 }
 
