@@ -362,85 +362,88 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
         std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
     return trace_key(problem, st, step, leader, limit);
   };
-  // The traces of these starts not yet in the cache, two at a time, each
-  // with an equal share of the exact budget (so the result does not depend
-  // on timing).
+  // One trace, with nothing shared written (so two can run at once): from
+  // the cache when it has it, else computed; a fresh trace is rerun exactly
+  // when its intervals grow too wide, within exact_budget steps.
+  struct Traced {
+    TraceOutcome t;
+    std::uint64_t steps = 0, exact_steps = 0;
+    std::shared_ptr<TraceCache::Entry> made;  // to put in the cache
+    bool hit = false;
+  };
   std::set<std::string> made_here;  // traces this call put in the cache
-  auto fill_cache = [&](const std::vector<Start>& batch, const Rational& step, const AllTimeOptions& o,
-                        Clock::time_point exact_deadline) {
-    std::vector<std::size_t> missing;
-    for (std::size_t i = 0; i < batch.size(); ++i)
-      if (!o.cache->find(key_of(batch[i], step, o))) missing.push_back(i);
-    if (missing.empty()) return;
-    const std::uint64_t share = exact_left / missing.size();
-    std::vector<Made> made(missing.size());
-    std::vector<std::thread> pool;
-    for (std::size_t k = 1; k < missing.size(); ++k)
-      pool.emplace_back([&, k] { made[k] = make_trace(batch[missing[k]], step, o, share, exact_deadline); });
-    made[0] = make_trace(batch[missing[0]], step, o, share, exact_deadline);
-    for (auto& th : pool) th.join();
-    for (std::size_t k = 0; k < missing.size(); ++k) {
-      ++o.cache->misses;
-      out.steps += made[k].steps;
-      exact_left -= std::min(exact_left, made[k].exact_steps);
-      o.cache->insert(key_of(batch[missing[k]], step, o), made[k].entry);
-      made_here.insert(key_of(batch[missing[k]], step, o));
+  auto one_trace = [&](const Start& st, const Rational& step, const AllTimeOptions& o, bool exact_reruns,
+                       std::uint64_t exact_budget, Clock::time_point exact_deadline) {
+    Traced r;
+    if (exact_reruns && o.cache) {
+      const std::string key = key_of(st, step, o);
+      std::shared_ptr<const TraceCache::Entry> entry = o.cache->find(key);
+      if (entry) {
+        r.hit = !made_here.count(key);
+      } else {
+        Made m = make_trace(st, step, o, exact_budget, exact_deadline);
+        r.steps += m.steps, r.exact_steps = m.exact_steps;
+        r.made = m.entry;
+        entry = m.entry;
+      }
+      r.t = run_trace<Interval>(problem, st, step, leader, o, Rational(0), Clock::time_point::max(), nullptr,
+                                entry.get());
+      r.steps += r.t.steps;
+      return r;
     }
-  };
-  auto cached_trace = [&](const Start& st, const Rational& step, const AllTimeOptions& o,
-                          Clock::time_point exact_deadline) {
-    const std::string key = key_of(st, step, o);
-    std::shared_ptr<const TraceCache::Entry> entry = o.cache->find(key);
-    if (entry) {
-      if (!made_here.count(key)) ++o.cache->hits;
-    } else {  // emptied for room: computed alone
-      Made m = make_trace(st, step, o, exact_left, exact_deadline);
-      ++o.cache->misses;
-      out.steps += m.steps;
-      exact_left -= std::min(exact_left, m.exact_steps);
-      entry = m.entry;
+    r.t = run_trace<Interval>(problem, st, step, leader, o, Rational(0));
+    r.steps += r.t.steps;
+    if (exact_reruns && r.t.end == TraceEnd::lost && exact_budget > 0) {
+      AllTimeOptions exact = o;
+      exact.max_steps = std::min(o.max_steps, exact_budget);
+      r.t = run_trace<RationalInterval>(problem, st, step, leader, exact, Rational(0), exact_deadline);
+      r.steps += r.t.steps, r.exact_steps = r.t.steps;
     }
-    ++out.traces;
-    TraceOutcome t = run_trace<Interval>(problem, st, step, leader, o, Rational(0), Clock::time_point::max(), nullptr,
-                                         entry.get());
-    out.steps += t.steps;
-    return t;
+    return r;
   };
+  // Every start at every step, two at a time on the two cores, each of a
+  // pair with half the exact budget left (so nothing depends on timing);
+  // outcomes are taken in the starts' order. True when a violation is found
+  // (then in out).
   auto search_traces = [&](const AllTimeOptions& o, bool exact_reruns) {
     const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                    std::chrono::duration<double>(options.exact_seconds));
     const std::vector<Start> all = starts(problem, initial, options.grid);
     for (const Rational& step : steps)
-      for (std::size_t i = 0; i < all.size(); ++i) {
-        const Start& st = all[i];
-        TraceOutcome t;
-        if (exact_reruns && o.cache) {
-          if (i % 2 == 0)
-            fill_cache(std::vector<Start>(all.begin() + i, all.begin() + std::min(all.size(), i + 2)), step, o,
-                       exact_deadline);
-          t = cached_trace(st, step, o, exact_deadline);
-        } else {
-          t = run_trace<Interval>(problem, st, step, leader, o, Rational(0));
+      for (std::size_t i = 0; i < all.size(); i += 2) {
+        const std::size_t n = std::min<std::size_t>(2, all.size() - i);
+        const std::uint64_t share = exact_left / n;
+        std::vector<Traced> pair(n);
+        std::thread second;
+        if (n == 2)
+          second = std::thread([&] { pair[1] = one_trace(all[i + 1], step, o, exact_reruns, share, exact_deadline); });
+        pair[0] = one_trace(all[i], step, o, exact_reruns, share, exact_deadline);
+        if (second.joinable()) second.join();
+        for (std::size_t k = 0; k < n; ++k) {
+          const Start& st = all[i + k];
+          Traced& r = pair[k];
           ++out.traces;
-          out.steps += t.steps;
-          if (exact_reruns && t.end == TraceEnd::lost && exact_left > 0) {
-            AllTimeOptions exact = o;
-            exact.max_steps = std::min(o.max_steps, exact_left);
-            t = run_trace<RationalInterval>(problem, st, step, leader, exact, Rational(0), exact_deadline);
-            out.steps += t.steps;
-            exact_left -= std::min(exact_left, t.steps);
+          out.steps += r.steps;
+          exact_left -= std::min(exact_left, r.exact_steps);
+          if (r.made) {
+            ++o.cache->misses;
+            o.cache->insert(key_of(st, step, o), r.made);
+            made_here.insert(key_of(st, step, o));
+          } else if (r.hit) {
+            ++o.cache->hits;
           }
-        }
-        last = t;
-        if (exact_reruns && t.end == TraceEnd::lost)
-          out.notes.push_back("the trace from v = " + to_exact_string(st.v) + ", z = " + to_exact_string(st.z) +
-                              " could not be enclosed to its end");
-        if (t.violation) {
-          out.verdict = Verdict::violated;
-          out.method = "trace";
-          out.violation = t.violation;
-          out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-          return true;
+          const TraceOutcome& t = r.t;
+          last = t;
+          if (exact_reruns && t.end == TraceEnd::lost)
+            out.notes.push_back("the trace from v = " + to_exact_string(st.v) + ", z = " + to_exact_string(st.z) +
+                                " could not be enclosed to its end");
+          if (t.violation) {
+            out.verdict = Verdict::violated;
+            out.method = "trace";
+            out.violation = t.violation;
+            out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+            return true;
+          }
         }
       }
     return false;
