@@ -193,6 +193,7 @@ TEST_CASE("a grid never certifies BDA-Newell's comfort jam spacing from the equi
   const GridResult g = grid_invariant(p, t, o);
   CHECK(g.verdict == Verdict::inconclusive);
   CHECK_FALSE(g.uncovered.empty());
+  CHECK(g.bad > 0);  // cells wholly below zeta break the principle at once
   for (const GridCell& w : g.invariant) CHECK_FALSE((w.v_lo <= 30 && 30 <= w.v_hi && w.z_lo <= 55 && 55 <= w.z_hi));
 }
 

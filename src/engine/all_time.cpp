@@ -120,8 +120,8 @@ Interval to_interval(const RationalInterval& x) { return Interval(num::lower(x),
 
 }  // namespace
 
-// A trace's states, from its start to where it ended (how: `end`, and for
-// a trace stopped by a certainly undefined update, `undefined`).
+// A trace's states, from its start to where it ended, and how it ended
+// (`violated`: the update certainly undefined at the last state).
 struct TraceCache::Entry {
   std::vector<Box3> states;
   TraceEnd end = TraceEnd::clean;

@@ -156,6 +156,7 @@ json all_time_to_json(const AllTimeReport& a) {
                                {"z", {{"min", to_exact_string(g.z.lo)}, {"max", to_exact_string(g.z.hi)}}}}},
                    {"cells", g.leaves},
                    {"invariant_cells", g.invariant.size()},
+                   {"violating_cells", g.bad},
                    {"uniform_cells", g.uniform_leaves},
                    {"depth", g.depth},
                    {"steps_per_cell", {{"min", k_min}, {"max", k_max}}},
