@@ -32,17 +32,23 @@ template <class C> struct ConstantLifter<Grad<C>> {
 // denominators in (0, w] or [-w, 0): x / (0, w] with x >= 0 is
 // [x_lo / w, +inf), not the whole line. Other types divide as they do.
 template <class N> N divide_where_defined(const N& a, const N& b) { return a / b; }
-template <> inline Interval divide_where_defined<Interval>(const Interval& a, const Interval& b) {
+template <class I> I divide_interval_where_defined(const I& a, const I& b) {
   const bool zero_lower = b.inf() == 0 && b.sup() > 0, zero_upper = b.sup() == 0 && b.inf() < 0;
   if (!zero_lower && !zero_upper) return a / b;
   const double inf = std::numeric_limits<double>::infinity();
   // a / (0, w]: the end nearest 0 is a / w (rounded outward), the other unbounded.
-  const Interval edge = a / Interval(zero_lower ? b.sup() : b.inf());
+  const I edge = a / I(zero_lower ? b.sup() : b.inf());
   const bool same_sign = zero_lower ? a.inf() >= 0 : a.sup() <= 0;  // quotient >= 0
   const bool opposite = zero_lower ? a.sup() <= 0 : a.inf() >= 0;   // quotient <= 0
-  if (same_sign) return Interval(std::max(0.0, edge.inf()), inf);
-  if (opposite) return Interval(-inf, std::min(0.0, edge.sup()));
-  return Interval(-inf, inf);
+  if (same_sign) return I(std::max(0.0, edge.inf()), inf);
+  if (opposite) return I(-inf, std::min(0.0, edge.sup()));
+  return I(-inf, inf);
+}
+template <> inline Interval divide_where_defined<Interval>(const Interval& a, const Interval& b) {
+  return divide_interval_where_defined(a, b);
+}
+template <> inline FastInterval divide_where_defined<FastInterval>(const FastInterval& a, const FastInterval& b) {
+  return divide_interval_where_defined(a, b);
 }
 
 template <class N> class Evaluator {

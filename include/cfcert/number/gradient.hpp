@@ -26,6 +26,9 @@ template <class C> C enclosure_hull(const C& a, const C& b);
 template <> inline Interval enclosure_hull<Interval>(const Interval& a, const Interval& b) {
   return Interval(std::min(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
 }
+template <> inline FastInterval enclosure_hull<FastInterval>(const FastInterval& a, const FastInterval& b) {
+  return FastInterval(std::min(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
+}
 template <> inline RationalInterval enclosure_hull<RationalInterval>(const RationalInterval& a,
                                                            const RationalInterval& b) {
   return RationalInterval(a.lower() < b.lower() ? a.lower() : b.lower(),

@@ -22,6 +22,10 @@ template <> inline Interval lift<Interval>(const Rational& q) {
   const auto [lo, hi] = enclosing_doubles(q);
   return Interval(lo, hi);
 }
+template <> inline FastInterval lift<FastInterval>(const Rational& q) {
+  const auto [lo, hi] = enclosing_doubles(q);
+  return FastInterval(lo, hi);
+}
 template <> inline RationalInterval lift<RationalInterval>(const Rational& q) {
   return RationalInterval(q);
 }
@@ -30,6 +34,7 @@ template <> inline RationalInterval lift<RationalInterval>(const Rational& q) {
 template <class N> N from_count(long k);
 template <> inline double from_count<double>(long k) { return static_cast<double>(k); }
 template <> inline Interval from_count<Interval>(long k) { return Interval(static_cast<double>(k)); }
+template <> inline FastInterval from_count<FastInterval>(long k) { return FastInterval(static_cast<double>(k)); }
 template <> inline RationalInterval from_count<RationalInterval>(long k) { return RationalInterval(Rational(k)); }
 
 // ---- min / max ------------------------------------------------------------
@@ -42,6 +47,12 @@ inline Interval min(const Interval& a, const Interval& b) {
 inline Interval max(const Interval& a, const Interval& b) {
   return Interval(std::max(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
 }
+inline FastInterval min(const FastInterval& a, const FastInterval& b) {
+  return FastInterval(std::min(a.inf(), b.inf()), std::min(a.sup(), b.sup()));
+}
+inline FastInterval max(const FastInterval& a, const FastInterval& b) {
+  return FastInterval(std::max(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
+}
 inline RationalInterval min(const RationalInterval& a, const RationalInterval& b) {
   return cfcert::min(a, b);
 }
@@ -52,6 +63,7 @@ inline RationalInterval max(const RationalInterval& a, const RationalInterval& b
 // ---- squares and integer powers -------------------------------------------
 inline double square(double x) { return x * x; }
 inline Interval square(const Interval& x) { return CGAL::square(x); }
+inline FastInterval square(const FastInterval& x) { return CGAL::square(x); }
 inline RationalInterval square(const RationalInterval& x) { return cfcert::square(x); }
 
 // x^n for n >= 0, tight for even n on enclosures that contain 0 (defined
@@ -72,9 +84,10 @@ inline CheckedRoot<double> sqrt_checked(double x) {
   if (std::isnan(x) || x < 0) return {0.0, Tri(false)};
   return {std::sqrt(x), Tri(true)};
 }
-inline CheckedRoot<Interval> sqrt_checked(const Interval& x) {
-  if (x.sup() < 0) return {Interval(0), Tri(false)};
-  if (x.inf() < 0) return {CGAL::sqrt(Interval(0, x.sup())), tri_unknown()};
+template <bool P> CheckedRoot<CGAL::Interval_nt<P>> sqrt_checked(const CGAL::Interval_nt<P>& x) {
+  using I = CGAL::Interval_nt<P>;
+  if (x.sup() < 0) return {I(0), Tri(false)};
+  if (x.inf() < 0) return {CGAL::sqrt(I(0, x.sup())), tri_unknown()};
   return {CGAL::sqrt(x), Tri(true)};
 }
 inline CheckedRoot<RationalInterval> sqrt_checked(const RationalInterval& x) {
@@ -90,11 +103,14 @@ inline double lower(double x) { return x; }
 inline double upper(double x) { return x; }
 inline double lower(const Interval& x) { return x.inf(); }
 inline double upper(const Interval& x) { return x.sup(); }
+inline double lower(const FastInterval& x) { return x.inf(); }
+inline double upper(const FastInterval& x) { return x.sup(); }
 inline double lower(const RationalInterval& x) { return enclosing_doubles(x.lower()).first; }
 inline double upper(const RationalInterval& x) { return enclosing_doubles(x.upper()).second; }
 // A representative double (the nearest double for exact points).
 inline double approx(double x) { return x; }
 inline double approx(const Interval& x) { return 0.5 * x.inf() + 0.5 * x.sup(); }
+inline double approx(const FastInterval& x) { return 0.5 * x.inf() + 0.5 * x.sup(); }
 inline double approx(const RationalInterval& x) {
   return to_nearest_double((x.lower() + x.upper()) / Rational(2));
 }
