@@ -18,6 +18,7 @@ set(CFCERT_TEST_UNITS
   diagram_test
   checker_test
   grid_test
+  enclosure_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

@@ -43,6 +43,19 @@ has "$work/i.csv" "^t,v_lo,v_hi,z_lo,z_hi"
 expect 0 "exact arithmetic" -- "$CFCERT" simulate --model newell --set z0=23 --set dt=0.5 --set T=1 --arithmetic exact --csv "$work/x_exact.csv"
 has "$work/x_exact.csv" "^0.5,10,10,18,18,"
 
+# The IDM settling 50 m behind a stopped car: interval boxes grow past any
+# use round its spiral (an uncertain stop), QR boxes reach the end.
+expect 5 "interval arithmetic, wrapped" -- "$CFCERT" simulate --model idm --set z0=50 --set T=60 --arithmetic interval --json "$work/wrap.json"
+has "$work/wrap.json" '"completed": false'
+has "$work/wrap.json" '"certain": false'
+has "$work/out" "try --arithmetic qr"
+expect 0 "qr arithmetic" -- "$CFCERT" simulate --model idm --set z0=50 --set T=60 --arithmetic qr --json "$work/qr.json" --csv "$work/qr.csv"
+has "$work/qr.json" '"arithmetic": "qr"'
+has "$work/qr.json" '"completed": true'
+has "$work/qr.csv" "^t,v_lo,v_hi,z_lo,z_hi"
+[ "$(wc -l <"$work/qr.csv")" -eq 60002 ] && ok || bad "qr csv rows: $(wc -l <"$work/qr.csv")"
+python3 -c "import json,sys; s=json.load(open(sys.argv[1]))['summary']; sys.exit(0 if s['max_width_speed'] < 1e-9 and 6.8 < s['min_spacing'] < 7 else 1)" "$work/qr.json" && ok || bad "qr run not narrow or not near the paper's stop"
+
 expect 0 "version" -- "$CFCERT" --version
 has "$work/out" "^cfcert [0-9]"
 

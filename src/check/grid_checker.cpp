@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "cfcert/check/checker.hpp"
+#include "cfcert/engine/enclosure.hpp"
 #include "cfcert/engine/problem.hpp"
 
 namespace cfcert::check {
@@ -329,6 +330,34 @@ class GridCheck {
     end = {num::lower(x[vi(Var::v)]), num::upper(x[vi(Var::v)]), num::lower(x[vi(Var::z)]), num::upper(x[vi(Var::z)])};
     return {};
   }
+  // A lead-in enclosed by Lohner's QR method: the boxes come from
+  // engine/enclosure (the one routine here shared with the engine), and
+  // every step from them is proved by this checker's own transitions.
+  std::string qr_trace(const LeadIn& l, Box2& end) const {
+    LeaderScript script;
+    script.kind = pr_.leader.kind == LeaderClass::stationary ? LeaderKind::stationary
+                  : pr_.leader.kind == LeaderClass::constant ? LeaderKind::constant
+                                                             : LeaderKind::braking;
+    script.speed = l.v_leader0;
+    script.decel = pr_.leader.decel;
+    const EnclosedTrace q = enclose_trajectory(pr_.model, pr_.parameters, l.v0, l.z0, l.v_leader0, l.e, script, l.steps);
+    if (q.steps < l.steps && q.end != EnclosureEnd::at_rest)
+      return "the lead-in trace could not be enclosed past step " + std::to_string(q.steps) + " of " +
+             std::to_string(l.steps);
+    // At rest before the end: the last box holds every later state.
+    const std::size_t steps = std::min<std::size_t>(l.steps, q.states.size() - 1);
+    std::vector<Interval> x(var_count, Interval(0));
+    x[vi(Var::e)] = e_;
+    for (std::size_t k = 0; k < steps; ++k) {
+      const auto& box = q.states[k];
+      x[vi(Var::v)] = box[0], x[vi(Var::z)] = box[1], x[vi(Var::v_leader)] = box[2];
+      if (std::string why = step_kept(problem::build(pr_, p_, x), p_); !why.empty())
+        return "the lead-in trace, step " + std::to_string(k + 1) + " of " + std::to_string(l.steps) + ": " + why;
+    }
+    const auto& last = q.states[steps];
+    end = {last[0].inf(), last[0].sup(), last[1].inf(), last[1].sup()};
+    return {};
+  }
   std::string lead_in(const InitialSet& initial) const {
     const LeadIn& l = *g_.lead_in;
     const Range& e = pr_.domain[vi(Var::e)];
@@ -341,7 +370,9 @@ class GridCheck {
     if (pr_.leader.kind == LeaderClass::bounded) return "a lead-in trace cannot stand for a bounded leader class";
     if (e.lo != e.hi || e.lo != l.e) return "the lead-in trace's step must be the domain's one step";
     Box2 end{};
-    const std::string why = l.exact ? trace<RationalInterval>(l, end) : trace<Interval>(l, end);
+    const std::string why = l.arithmetic == TraceArithmetic::exact ? trace<RationalInterval>(l, end)
+                            : l.arithmetic == TraceArithmetic::qr  ? qr_trace(l, end)
+                                                                   : trace<Interval>(l, end);
     if (!why.empty()) return why;
     if (!(outer_.v_lo <= end.v_lo && end.v_hi <= outer_.v_hi && outer_.z_lo <= end.z_lo && end.z_hi <= outer_.z_hi) ||
         !covered(end))

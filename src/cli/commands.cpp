@@ -99,6 +99,7 @@ int simulate_command(const SimulateOptions& o) {
   const SimulationSetup setup = simulation_setup(spec);
   Arithmetic arithmetic = Arithmetic::double_precision;
   if (o.arithmetic == "interval") arithmetic = Arithmetic::interval;
+  else if (o.arithmetic == "qr") arithmetic = Arithmetic::qr;
   else if (o.arithmetic == "exact") arithmetic = Arithmetic::exact;
 
   std::unique_ptr<AtomicFile> csv_file;
@@ -214,8 +215,9 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
           const std::string stem = o.spec_path.empty() ? o.model : std::filesystem::path(o.spec_path).stem().string();
           a.trace_csv = (std::filesystem::path(o.traces) / (stem + "-" + principle_info(p.principle).name + ".csv")).string();
         }
-        // Interval enclosures first; exact rationals when they grow too wide.
-        for (Arithmetic arithmetic : {Arithmetic::interval, Arithmetic::exact}) {
+        // Interval boxes first; then the QR method, then exact rationals,
+        // when the enclosure grows too wide.
+        for (Arithmetic arithmetic : {Arithmetic::interval, Arithmetic::qr, Arithmetic::exact}) {
           std::unique_ptr<AtomicFile> csv_file;
           std::unique_ptr<CsvTraceWriter> csv;
           SimulationCallbacks callbacks;
@@ -720,8 +722,9 @@ int run(int argc, char** argv) {
   simulate->add_option("--csv", sim.csv, "Write the trace as CSV to FILE");
   simulate->add_option("--json", sim.json, "Write the JSON report to FILE ('-' for standard output)");
   simulate->add_option("--figure", sim.figure, "Write the trace's six-panel figure to FILE (SVG; docs/report.md)");
-  simulate->add_option("--arithmetic", sim.arithmetic, "double (default), interval (outward-rounded) or exact")
-      ->check(CLI::IsMember({"double", "interval", "exact"}));
+  simulate->add_option("--arithmetic", sim.arithmetic,
+                       "double (default), interval (outward-rounded), qr (intervals by Lohner's QR method) or exact")
+      ->check(CLI::IsMember({"double", "interval", "qr", "exact"}));
   simulate->footer(simulate_footer());
 
   CertifyOptions cert;

@@ -19,6 +19,15 @@ const char* to_string(InitialKind k) {
   return "?";
 }
 
+const char* to_string(TraceArithmetic a) {
+  switch (a) {
+    case TraceArithmetic::interval: return "interval";
+    case TraceArithmetic::qr: return "qr";
+    case TraceArithmetic::exact: return "exact";
+  }
+  return "?";
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -28,6 +37,7 @@ constexpr std::uint64_t quick_steps = 20000;  // per trace, before any invariant
 bool within(const Range& inner, const Range& outer) { return !(inner.lo < outer.lo) && !(outer.hi < inner.hi); }
 
 Bounds bounds_of(const Interval& x) { return {x.inf(), x.sup()}; }
+Bounds bounds_of(const FastInterval& x) { return {x.inf(), x.sup()}; }
 Bounds bounds_of(const RationalInterval& x);
 
 // n evenly spaced values of a range, ends included, without repeats.
@@ -77,26 +87,13 @@ std::vector<Start> starts(const CertifyProblem& pr, const InitialSet& init, unsi
   return out;
 }
 
-// The leader's speed after step k (k >= 0) of a script starting at v0.
-template <class N> N leader_speed(const LeaderScript& script, const Rational& v0, std::uint64_t k, const Rational& e) {
-  switch (script.kind) {
-    case LeaderKind::stationary: return N(0);
-    case LeaderKind::constant: return num::lift<N>(v0);
-    case LeaderKind::braking:
-    case LeaderKind::bounded: {
-      const Rational v = v0 - Rational(static_cast<long>(k + 1)) * e * script.decel;
-      return num::lift<N>(v < Rational(0) ? Rational(0) : v);
-    }
-  }
-  return N(0);
-}
-
 Bounds bounds_of(const RationalInterval& x) { return {num::lower(x), num::upper(x)}; }
 
-Interval keep_short(const Interval& x) { return x; }
+FastInterval keep_short(const FastInterval& x) { return x; }
 RationalInterval keep_short(const RationalInterval& x) { return x.bounded(trace_max_bits, trace_keep_bits); }
 
 bool same(const Interval& a, const Interval& b) { return a.inf() == b.inf() && a.sup() == b.sup(); }
+bool same(const FastInterval& a, const FastInterval& b) { return a.inf() == b.inf() && a.sup() == b.sup(); }
 bool same(const RationalInterval& a, const RationalInterval& b) {
   return a.lower() == b.lower() && a.upper() == b.upper();
 }
@@ -109,13 +106,13 @@ struct TraceOutcome {
   std::uint64_t steps = 0;
   // Every transition taken certainly kept the principle (no step undecided).
   bool proved = true;
-  bool exact = false;       // enclosed in RationalInterval
+  TraceArithmetic arithmetic = TraceArithmetic::interval;  // how the states were enclosed
   Bounds v_end{0, 0}, z_end{0, 0};  // the state after the last step
 };
 
 using Box3 = std::array<Interval, 3>;  // v, z, v_leader
 
-Interval to_interval(const Interval& x) { return x; }
+Interval to_interval(const FastInterval& x) { return to_protected(x); }
 Interval to_interval(const RationalInterval& x) { return Interval(num::lower(x), num::upper(x)); }
 
 }  // namespace
@@ -125,7 +122,7 @@ Interval to_interval(const RationalInterval& x) { return Interval(num::lower(x),
 struct TraceCache::Entry {
   std::vector<Box3> states;
   TraceEnd end = TraceEnd::clean;
-  bool exact = false;
+  TraceArithmetic arithmetic = TraceArithmetic::interval;
 };
 
 std::shared_ptr<const TraceCache::Entry> TraceCache::find(const std::string& key) const {
@@ -143,20 +140,24 @@ void TraceCache::insert(const std::string& key, std::shared_ptr<const Entry> ent
 
 namespace {
 
-// One trajectory, enclosed in N (Interval, or RationalInterval when the
-// interval enclosure grows too wide to decide): the first step whose
-// transition certainly violates an obligation. Ends "lost" when the
-// enclosure can no longer be continued soundly (the model possibly
-// undefined on it). With `record`, the state boxes are appended to it;
-// with `from` (N = Interval), the states are taken from a recorded trace
-// instead of being computed.
+// One trajectory, enclosed in N (FastInterval, under its own rounding
+// guard, or RationalInterval): the first step whose transition certainly
+// violates an obligation. Ends "lost" when the enclosure can no longer be
+// continued soundly (the model possibly undefined on it). With `record`,
+// the state boxes are appended to it; with `from` (N = FastInterval), the
+// states are taken from a recorded trace instead of being computed.
 template <class N>
 TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Rational& e_exact,
                        const LeaderScript& script, const AllTimeOptions& options, const Rational& dawdle,
                        Clock::time_point deadline = Clock::time_point::max(), std::vector<Box3>* record = nullptr,
                        const TraceCache::Entry* from = nullptr) {
+  constexpr bool fast = std::is_same_v<N, FastInterval>;
+  std::optional<UpwardRounding> upward;
+  if constexpr (fast) upward.emplace();
   TraceOutcome out;
-  out.exact = from ? from->exact : !std::is_same_v<N, Interval>;
+  out.arithmetic = from   ? from->arithmetic
+                   : fast ? TraceArithmetic::interval
+                          : TraceArithmetic::exact;
   const Params<N> p = lift_params<N>(pr.parameters);
   const N e = num::lift<N>(e_exact), eta = num::lift<N>(dawdle);
   State<N> s{num::lift<N>(start.v), num::lift<N>(start.z),
@@ -165,8 +166,8 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       options.max_steps, static_cast<std::uint64_t>(floor_to_long(options.horizon / e_exact)));
   const bool two = is_two_step(pr.principle);
   for (std::uint64_t k = 0; k < limit; ++k) {
-    if constexpr (std::is_same_v<N, Interval>)
-      if (from) s = State<N>{from->states[k][0], from->states[k][1], from->states[k][2]};
+    if constexpr (fast)
+      if (from) s = State<N>{to_fast(from->states[k][0]), to_fast(from->states[k][1]), to_fast(from->states[k][2])};
     if (record) record->push_back({to_interval(s.v), to_interval(s.z), to_interval(s.v_leader)});
     if (k % 256 == 0 && Clock::now() > deadline) {
       out.end = TraceEnd::lost;
@@ -202,7 +203,7 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       out.end = TraceEnd::lost;
       return out;
     }
-    const N vl_next = leader_speed<N>(script, start.v_leader, k, e_exact);
+    const N vl_next = scripted_leader_speed<N>(script, start.v_leader, k, e_exact);
     Transition<N> t{s, e, u.v_next, vl_next};
     if (two) {
       const Update<N> u2 = evaluate(pr.model, p, t.next_state(), e, eta);
@@ -211,7 +212,7 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
         return out;
       }
       t.v_next2 = u2.v_next;
-      t.v_leader_next2 = leader_speed<N>(script, start.v_leader, k + 1, e_exact);
+      t.v_leader_next2 = scripted_leader_speed<N>(script, start.v_leader, k + 1, e_exact);
     }
     for (const auto& o : obligations(pr.principle, p, t, pr.options)) {
       if (o.definedness) continue;
@@ -290,8 +291,11 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
 }
 
 AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& initial, const LeaderScript& script,
-                               const AllTimeOptions& options, const CertifyBudget& budget) {
+                               const AllTimeOptions& given, const CertifyBudget& budget) {
   const auto t0 = Clock::now();
+  TraceCache own;  // when the caller shares none: traces to the horizon go through it all the same
+  AllTimeOptions options = given;
+  if (!options.cache) options.cache = &own;
   AllTimeResult out;
   if (initial.kind == InitialKind::box &&
       (!within(initial.v, problem.domain[vi(Var::v)]) || !within(initial.z, problem.domain[vi(Var::z)])))
@@ -337,9 +341,19 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
         std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
     CertifyProblem dynamics = problem;  // no obligation but definedness: the states only
     dynamics.principle = PrincipleId::well_defined;
-    TraceOutcome r = run_trace<Interval>(dynamics, st, step, leader, o, Rational(0), Clock::time_point::max(),
+    TraceOutcome r = run_trace<FastInterval>(dynamics, st, step, leader, o, Rational(0), Clock::time_point::max(),
                                          &m.entry->states);
     m.steps += r.steps;
+    if (r.end == TraceEnd::lost) {  // the boxes grew too wide: in a rotating frame
+      EnclosedTrace q = enclose_trajectory(problem.model, problem.parameters, st.v, st.z, st.v_leader, step, leader,
+                                           limit, exact_deadline);
+      m.steps += q.steps;
+      m.entry->states = std::move(q.states);
+      m.entry->arithmetic = TraceArithmetic::qr;
+      r.end = q.end == EnclosureEnd::undefined ? TraceEnd::violated
+              : q.end == EnclosureEnd::lost || q.end == EnclosureEnd::diverged ? TraceEnd::lost
+                                                                                : TraceEnd::clean;
+    }
     if (r.end == TraceEnd::lost && exact_budget > 0) {
       m.entry->states.clear();
       AllTimeOptions exact = o;
@@ -347,7 +361,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       r = run_trace<RationalInterval>(dynamics, st, step, leader, exact, Rational(0), exact_deadline, &m.entry->states);
       m.steps += r.steps;
       m.exact_steps = r.steps;
-      m.entry->exact = true;
+      m.entry->arithmetic = TraceArithmetic::exact;
       // Cut short by the budget, not at rest: it did not reach the horizon.
       const auto& states = m.entry->states;
       const std::size_t n = states.size();
@@ -362,9 +376,9 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
         std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
     return trace_key(problem, st, step, leader, limit);
   };
-  // One trace, with nothing shared written (so two can run at once): from
-  // the cache when it has it, else computed; a fresh trace is rerun exactly
-  // when its intervals grow too wide, within exact_budget steps.
+  // One trace, with nothing shared written (so two can run at once). With
+  // exact_reruns: its states from the cache when it has them, else made
+  // (make_trace), then checked; without: in plain intervals only.
   struct Traced {
     TraceOutcome t;
     std::uint64_t steps = 0, exact_steps = 0;
@@ -375,7 +389,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   auto one_trace = [&](const Start& st, const Rational& step, const AllTimeOptions& o, bool exact_reruns,
                        std::uint64_t exact_budget, Clock::time_point exact_deadline) {
     Traced r;
-    if (exact_reruns && o.cache) {
+    if (exact_reruns) {
       const std::string key = key_of(st, step, o);
       std::shared_ptr<const TraceCache::Entry> entry = o.cache->find(key);
       if (entry) {
@@ -386,19 +400,13 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
         r.made = m.entry;
         entry = m.entry;
       }
-      r.t = run_trace<Interval>(problem, st, step, leader, o, Rational(0), Clock::time_point::max(), nullptr,
+      r.t = run_trace<FastInterval>(problem, st, step, leader, o, Rational(0), Clock::time_point::max(), nullptr,
                                 entry.get());
       r.steps += r.t.steps;
       return r;
     }
-    r.t = run_trace<Interval>(problem, st, step, leader, o, Rational(0));
+    r.t = run_trace<FastInterval>(problem, st, step, leader, o, Rational(0));
     r.steps += r.t.steps;
-    if (exact_reruns && r.t.end == TraceEnd::lost && exact_budget > 0) {
-      AllTimeOptions exact = o;
-      exact.max_steps = std::min(o.max_steps, exact_budget);
-      r.t = run_trace<RationalInterval>(problem, st, step, leader, exact, Rational(0), exact_deadline);
-      r.steps += r.t.steps, r.exact_steps = r.t.steps;
-    }
     return r;
   };
   // Every start at every step, two at a time on the two cores, each of a
@@ -574,7 +582,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     lead.v0 = all_starts[0].v, lead.z0 = all_starts[0].z, lead.v_leader0 = all_starts[0].v_leader;
     lead.e = steps[0];
     lead.steps = last->steps;
-    lead.exact = last->exact;
+    lead.arithmetic = last->arithmetic;
     lead.v_end = last->v_end, lead.z_end = last->z_end;
     GridTarget target;
     target.kind = GridTarget::box;

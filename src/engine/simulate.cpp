@@ -1,5 +1,10 @@
 #include "cfcert/engine/simulate.hpp"
 
+#include <algorithm>
+#include <chrono>
+
+#include "cfcert/engine/enclosure.hpp"
+
 #include <stdexcept>
 #include <type_traits>
 
@@ -19,6 +24,7 @@ const char* to_string(Arithmetic a) {
   switch (a) {
     case Arithmetic::double_precision: return "double";
     case Arithmetic::interval: return "interval";
+    case Arithmetic::qr: return "qr";
     case Arithmetic::exact: return "exact";
   }
   return "?";
@@ -99,8 +105,10 @@ template <class N> N keep_bounded(const N& x) {
   else return x;
 }
 
+// With `from` (N = Interval), the states are that enclosure's instead of
+// being stepped here; past its end at rest, they stay in its last box.
 template <class N>
-SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& cb) {
+SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& cb, const EnclosedTrace* from = nullptr) {
   const Params<N> p = lift_params<N>(setup.parameters);
   const N e = num::lift<N>(setup.dt);
   const N dawdle = num::lift<N>(setup.dawdle);
@@ -117,11 +125,19 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
   SummaryBuilder summary(setup.parameters, setup.stop_speed);
   std::uint64_t k = 0;
   for (; k < total; ++k) {
+    if constexpr (std::is_same_v<N, Interval>)
+      if (from) {
+        const auto& box = from->states[std::min<std::size_t>(k, from->states.size() - 1)];
+        v = box[0], z = box[1], v_leader = box[2];
+      }
     const double t = static_cast<double>(k) * dt;
     summary.state(t, bounds_of(v), bounds_of(z), num::approx(position));
     const State<N> s{v, z, v_leader};
     const Update<N> u = evaluate(setup.model, p, s, e, dawdle);
-    if (!certainly(u.defined)) {
+    // The enclosure stopped here (the model possibly undefined on its box).
+    const bool enclosure_ends = from && k + 1 >= from->states.size() &&
+                                (from->end == EnclosureEnd::lost || from->end == EnclosureEnd::undefined);
+    if (!certainly(u.defined) || enclosure_ends) {
       auto& out = summary.summary();
       out.completed = false;
       out.undefined_step = k;
@@ -148,16 +164,30 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
     v = keep_bounded(u.v_next);
     v_leader = v_leader_next;
     if (cb.progress && (k & 0xFFFF) == 0) cb.progress(k, total);
+    if constexpr (std::is_same_v<N, Interval>)
+      if (from && k + 1 < from->states.size()) {
+        const auto& box = from->states[k + 1];
+        v = box[0], z = box[1], v_leader = box[2];
+      }
     if (num::upper(v) > 1e4 || num::lower(v) < -1e4 || num::upper(z) > 1e7 || num::lower(z) < -1e7) {
       auto& out = summary.summary();
       out.completed = false;
       out.diverged = true;
+      // Certain only when the whole enclosure left the bounds, not when it
+      // merely grew past them.
+      out.undefined_certain =
+          num::lower(v) > 1e4 || num::upper(v) < -1e4 || num::lower(z) > 1e7 || num::upper(z) < -1e7;
       out.undefined_step = k + 1;
       out.undefined_time = static_cast<double>(k + 1) * dt;
       ++k;
       break;
     }
   }
+  if constexpr (std::is_same_v<N, Interval>)
+    if (from && summary.summary().completed) {
+      const auto& box = from->states[std::min<std::size_t>(k, from->states.size() - 1)];
+      v = box[0], z = box[1], v_leader = box[2];
+    }
   auto& out = summary.summary();
   if (out.completed) {
     const double t = static_cast<double>(k) * dt;
@@ -181,6 +211,13 @@ SimulationSummary simulate(const SimulationSetup& setup, Arithmetic arithmetic,
   switch (arithmetic) {
     case Arithmetic::double_precision: return run<double>(setup, callbacks);
     case Arithmetic::interval: return run<Interval>(setup, callbacks);
+    case Arithmetic::qr: {
+      const auto total = static_cast<std::uint64_t>(floor_to_long(setup.duration / setup.dt));
+      const EnclosedTrace q =
+          enclose_trajectory(setup.model, setup.parameters, setup.v0, setup.z0, setup.leader.speed, setup.dt,
+                             setup.leader, total, std::chrono::steady_clock::time_point::max(), setup.dawdle);
+      return run<Interval>(setup, callbacks, &q);
+    }
     case Arithmetic::exact: return run<RationalInterval>(setup, callbacks);
   }
   throw std::logic_error("simulate: unknown arithmetic");

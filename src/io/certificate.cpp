@@ -212,9 +212,12 @@ struct Reader {
       const json& steps = member(l, lp, "steps", "a step count");
       if (!steps.is_number_unsigned()) fail(lp + "/steps", "a step count", steps);
       lead.steps = steps.get<std::uint64_t>();
-      const std::string a = text(member(l, lp, "arithmetic", "\"interval\" or \"exact\""), lp + "/arithmetic");
-      if (a != "interval" && a != "exact") throw InputError(doc.source, lp + "/arithmetic", "\"interval\" or \"exact\"", "\"" + a + "\"");
-      lead.exact = a == "exact";
+      const char* kinds = "\"interval\", \"qr\" or \"exact\"";
+      const std::string a = text(member(l, lp, "arithmetic", kinds), lp + "/arithmetic");
+      bool known = false;
+      for (TraceArithmetic k : {TraceArithmetic::interval, TraceArithmetic::qr, TraceArithmetic::exact})
+        if (a == to_string(k)) lead.arithmetic = k, known = true;
+      if (!known) throw InputError(doc.source, lp + "/arithmetic", kinds, "\"" + a + "\"");
       g.lead_in = lead;
     }
     return g;
@@ -316,7 +319,7 @@ json grid_json(const AllTimeResult& a) {
                       {"v_leader0", to_exact_string(l.v_leader0)},
                       {"e", to_exact_string(l.e)},
                       {"steps", l.steps},
-                      {"arithmetic", l.exact ? "exact" : "interval"}};
+                      {"arithmetic", to_string(l.arithmetic)}};
   }
   return out;
 }

@@ -67,17 +67,22 @@ PlotSeries series_of(const std::vector<TracePoint>& pts, double TracePoint::*x, 
 }  // namespace
 
 TraceData trace_data(const SimulationSetup& setup) {
-  TraceData out;
-  std::ostringstream csv;
-  CsvTraceWriter writer(csv, true);
-  SimulationCallbacks callbacks;
-  callbacks.row = [&](const TraceRow& r) {
-    writer.write(r);
-    out.points.push_back({r.t, r.v.mid(), r.z.mid(), r.final_row ? 0.0 : r.a.mid()});
-  };
-  out.summary = simulate(setup, Arithmetic::interval, callbacks);
-  out.csv = csv.str();
-  return out;
+  // Boxes first; the QR method when they grow until the model is only
+  // possibly defined (a spiral into the stop).
+  for (Arithmetic arithmetic : {Arithmetic::interval, Arithmetic::qr}) {
+    TraceData out;
+    std::ostringstream csv;
+    CsvTraceWriter writer(csv, true);
+    SimulationCallbacks callbacks;
+    callbacks.row = [&](const TraceRow& r) {
+      writer.write(r);
+      out.points.push_back({r.t, r.v.mid(), r.z.mid(), r.final_row ? 0.0 : r.a.mid()});
+    };
+    out.summary = simulate(setup, arithmetic, callbacks);
+    out.csv = csv.str();
+    if (out.summary.completed || out.summary.undefined_certain || arithmetic == Arithmetic::qr) return out;
+  }
+  return {};
 }
 
 namespace {

@@ -90,7 +90,7 @@ json simulation_report(const Spec& spec, const SimulationSetup& setup, Arithmeti
     status["undefined_step"] = *summary.undefined_step;
     status["undefined_time"] = summary.undefined_time;
     status["reason"] = summary.diverged ? "diverged" : to_string(summary.undefined_issue);
-    status["certain"] = summary.diverged || summary.undefined_certain;
+    status["certain"] = summary.undefined_certain;
   }
   json used = spec_to_json(spec);
   used["dt"] = to_exact_string(setup.dt);
@@ -122,8 +122,9 @@ std::string summary_line(const SimulationSummary& s) {
                      " braking_onset_spacing=" + opt(s.braking_onset_spacing, "m") +
                      " stopping_distance=" + opt(s.stopping_distance, "m");
   if (s.diverged)
-    line += " | stopped at step " + std::to_string(*s.undefined_step) + " (t=" + fixed(s.undefined_time) +
-            " s): the state left |v| <= 1e4 m/s, |z| <= 1e7 m (a discrete-time blow-up)";
+    line += " | stopped at step " + std::to_string(*s.undefined_step) + " (t=" + fixed(s.undefined_time) + " s): " +
+            (s.undefined_certain ? "the state left |v| <= 1e4 m/s, |z| <= 1e7 m (a discrete-time blow-up)"
+                                 : "the enclosure grew past |v| <= 1e4 m/s, |z| <= 1e7 m (try --arithmetic qr)");
   else if (!s.completed)
     line += " | stopped at step " + std::to_string(*s.undefined_step) + " (t=" + fixed(s.undefined_time) +
             " s): model " + (s.undefined_certain ? "undefined" : "possibly undefined") + ": " +

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "cfcert/engine/certify.hpp"
+#include "cfcert/engine/enclosure.hpp"
 #include "cfcert/engine/grid.hpp"
 #include "cfcert/engine/simulate.hpp"
 
@@ -92,15 +93,21 @@ struct AllTimeOptions {
 inline constexpr std::size_t trace_max_bits = 512;
 inline constexpr unsigned trace_keep_bits = 128;
 
+// How a trace's states were enclosed, tried in this order: boxes of
+// outward-rounded doubles; Lohner's QR method in doubles
+// (engine/enclosure.hpp) when the boxes grow too wide; exact rational
+// intervals, within the exact budgets, when that fails too.
+enum class TraceArithmetic { interval, qr, exact };
+const char* to_string(TraceArithmetic a);  // "interval", "qr", "exact"
+
 // The proved trace before a grid invariant (method "trace into a grid
 // invariant"): from the exact initial state, `steps` steps of e, every one
-// certainly keeping the principle, enclosed in intervals of doubles or in
-// exact rational intervals.
+// certainly keeping the principle, its states enclosed as `arithmetic` says.
 struct LeadIn {
   Rational v0, z0, v_leader0;
   Rational e;
   std::uint64_t steps = 0;
-  bool exact = false;
+  TraceArithmetic arithmetic = TraceArithmetic::interval;
   Bounds v_end{0, 0}, z_end{0, 0};  // the enclosure of the state reached
 };
 

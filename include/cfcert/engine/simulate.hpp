@@ -28,7 +28,10 @@ struct LeaderScript {
   std::optional<Rational> max_speed, max_accel, max_decel;
 };
 
-enum class Arithmetic { double_precision, interval, exact };
+// interval: boxes of outward-rounded doubles; qr: the same, kept by
+// Lohner's QR method (engine/enclosure.hpp), for long runs round a stable
+// spiral where boxes grow; exact: rational intervals.
+enum class Arithmetic { double_precision, interval, qr, exact };
 const char* to_string(Arithmetic a);
 
 struct SimulationSetup {
@@ -67,9 +70,10 @@ struct SimulationSummary {
   double undefined_time = 0;
   DomainIssue undefined_issue = DomainIssue::none;
   bool undefined_certain = false;  // certainly undefined, not just possibly
-  // Stopped at undefined_step because the state left |v| <= 1e4 m/s,
-  // |z| <= 1e7 m (a discrete-time blow-up, whose exact numbers would grow
-  // without bound); the model itself was defined.
+  // Stopped at undefined_step because the state's enclosure reached past
+  // |v| <= 1e4 m/s, |z| <= 1e7 m (a discrete-time blow-up, whose exact
+  // numbers would grow without bound); the model itself was defined.
+  // undefined_certain then says whether the whole enclosure left them.
   bool diverged = false;
 
   double peak_speed = 0, peak_speed_time = 0;

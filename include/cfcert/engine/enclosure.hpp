@@ -1,0 +1,84 @@
+#pragma once
+// A rigorous enclosure of one trajectory: a model behind a scripted
+// leader, from one exact initial state, enclosed step by step in
+// outward-rounded intervals by Lohner's QR method (docs/all-time.md).
+//
+// The state (v, z) after k steps is kept as m_k + A_k r_k: m_k a point of
+// doubles, A_k a 2x2 matrix of doubles with nearly orthogonal columns, r_k
+// an interval vector. One step is the mean-value form
+//   F(m + A r) in F(m) + J(H) A r,
+// J(H) the interval Jacobian of the update F over a box H holding m and
+// m + A r, then m' is the midpoint of F(m), A' the orthogonal factor of
+// mid(J A) (QR, the larger column first) and r' = A'^-1 (J A r + F(m) - m').
+// Why: a plain box of intervals stepped 10^5 times round the IDM's or
+// Gipps's stable spiral at the stop grows by the wrapping effect (each
+// rotation of a box is covered by a larger box) until the model is
+// possibly undefined on it, even with exact rationals; in the rotating
+// frame the width grows only as the dynamics spreads nearby states.
+//
+// min and max in the update are covered by Clarke's generalized Jacobian
+// (gradient.hpp), so the mean-value form holds for these piecewise-smooth
+// updates too (Lebourg's theorem, one component at a time).
+//
+// Edge cases: where the Jacobian cannot be enclosed over H (a square root
+// whose argument may reach 0, a division by an enclosure that may hold 0)
+// the step is the plain interval image of the box (A' = I). Every state
+// box is also intersected with the plain image of the previous box, which
+// holds the state as well.
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "cfcert/engine/simulate.hpp"
+#include "cfcert/model/models.hpp"
+#include "cfcert/number/interval.hpp"
+#include "cfcert/number/ops.hpp"
+
+namespace cfcert {
+
+// The leader's speed after step k (k >= 0) of a script starting at v0
+// (m/s); a bounded leader is taken as one braking at its script's decel.
+template <class N> N scripted_leader_speed(const LeaderScript& script, const Rational& v0, std::uint64_t k,
+                                           const Rational& e) {
+  switch (script.kind) {
+    case LeaderKind::stationary: return N(0);
+    case LeaderKind::constant: return num::lift<N>(v0);
+    case LeaderKind::braking:
+    case LeaderKind::bounded: {
+      const Rational v = v0 - Rational(static_cast<long>(k + 1)) * e * script.decel;
+      return num::lift<N>(v < Rational(0) ? Rational(0) : v);
+    }
+  }
+  return N(0);
+}
+
+// How an enclosed trajectory ended.
+enum class EnclosureEnd {
+  horizon,     // max_steps steps taken
+  at_rest,     // the last box maps into itself under a leader that no longer changes
+  undefined,   // the model is certainly undefined on the last box
+  lost,        // possibly undefined on the last box, or the deadline passed
+  diverged,    // the last box reaches past 1e4 m/s or 1e7 m
+};
+
+struct EnclosedTrace {
+  // states[k]: the box of (v, z, v_L) after k steps; the last is the state
+  // the trace ended at (at rest: repeated once).
+  std::vector<std::array<Interval, 3>> states;
+  EnclosureEnd end = EnclosureEnd::horizon;
+  std::uint64_t steps = 0;           // transitions enclosed
+  std::uint64_t plain_steps = 0;     // of them, by the plain interval image (no Jacobian)
+};
+
+// At most max_steps steps of e (s) from (v0, z0, v_leader0) (m/s, m, m/s;
+// v_leader0 unused for a stationary leader), with Krauss's dawdling fixed
+// at `dawdle`. Stops at the deadline (end lost).
+EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& parameters, const Rational& v0, const Rational& z0,
+                                 const Rational& v_leader0, const Rational& e, const LeaderScript& leader,
+                                 std::uint64_t max_steps,
+                                 std::chrono::steady_clock::time_point deadline =
+                                     std::chrono::steady_clock::time_point::max(),
+                                 const Rational& dawdle = Rational(0));
+
+}  // namespace cfcert

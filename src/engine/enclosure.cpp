@@ -1,0 +1,180 @@
+#include "cfcert/engine/enclosure.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cfcert/number/expr.hpp"
+#include "cfcert/number/expr_eval.hpp"
+
+namespace cfcert {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int slot_v = 0, slot_z = 1, slot_leader = 2, slot_leader_next = 3;
+
+// v(t+e) and z(t+e) of the model as one DAG over v, z, v_L(t), v_L(t+e).
+struct StepProgram {
+  sym::Program program;
+  int v_next = -1, z_next = -1;
+};
+
+StepProgram build(ModelId model, const ParameterSet& ps, const Rational& e, const Rational& dawdle) {
+  StepProgram s;
+  sym::ScopedProgram scope(s.program);
+  using sym::Expr;
+  const Params<Expr> p = lift_params<Expr>(ps);
+  const Expr v = Expr::variable(slot_v), z = Expr::variable(slot_z);
+  const Expr vl = Expr::variable(slot_leader), vl_next = Expr::variable(slot_leader_next);
+  const Expr step = Expr::constant(e);
+  const Update<Expr> u = evaluate(model, p, State<Expr>{v, z, vl}, step, Expr::constant(dawdle));
+  s.v_next = u.v_next.id;
+  s.z_next = (z + step * (vl_next - u.v_next)).id;
+  return s;
+}
+
+// 2-vectors and 2x2 matrices of intervals, row major (all of this runs
+// under one UpwardRounding guard).
+
+using Vec = std::array<FastInterval, 2>;
+using Mat = std::array<FastInterval, 4>;
+
+Vec mul(const Mat& a, const Vec& x) { return {a[0] * x[0] + a[1] * x[1], a[2] * x[0] + a[3] * x[1]}; }
+Mat mul(const Mat& a, const Mat& b) {
+  return {a[0] * b[0] + a[1] * b[2], a[0] * b[1] + a[1] * b[3], a[2] * b[0] + a[3] * b[2], a[2] * b[1] + a[3] * b[3]};
+}
+Vec add(const Vec& a, const Vec& b) { return {a[0] + b[0], a[1] + b[1]}; }
+double mid(const FastInterval& x) { return num::approx(x); }
+double radius(const FastInterval& x) { return 0.5 * (x.sup() - x.inf()); }
+FastInterval hull(const FastInterval& a, const FastInterval& b) {
+  return FastInterval(std::min(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
+}
+// a ∩ b, both holding the same value (so never empty in exact arithmetic).
+FastInterval meet(const FastInterval& a, const FastInterval& b) {
+  const double lo = std::max(a.inf(), b.inf()), hi = std::min(a.sup(), b.sup());
+  return lo <= hi ? FastInterval(lo, hi) : a;
+}
+bool inside(const FastInterval& a, const FastInterval& b) { return b.inf() <= a.inf() && a.sup() <= b.sup(); }
+bool finite(const FastInterval& x) { return std::isfinite(x.inf()) && std::isfinite(x.sup()); }
+
+// The orthogonal factor of a QR factorisation of mid(b), the column that
+// matters more for the enclosure (norm times the radius of its r) first:
+// in 2D, the rotation taking e1 to that column's direction.
+Mat rotation_of(const Mat& b, const Vec& r) {
+  const double c0 = std::hypot(mid(b[0]), mid(b[2])), c1 = std::hypot(mid(b[1]), mid(b[3]));
+  double s0 = c0 * radius(r[0]), s1 = c1 * radius(r[1]);
+  if (s0 == 0 && s1 == 0) s0 = c0, s1 = c1;
+  const bool first = s0 >= s1;
+  const double x = first ? mid(b[0]) : mid(b[1]), y = first ? mid(b[2]) : mid(b[3]), n = first ? c0 : c1;
+  if (!(n > 0) || !std::isfinite(n)) return {FastInterval(1), FastInterval(0), FastInterval(0), FastInterval(1)};
+  const double c = x / n, s = y / n;
+  return {FastInterval(c), FastInterval(-s), FastInterval(s), FastInterval(c)};
+}
+
+// An enclosure of the inverse of q = [[c, -s], [s, c]]: [[c, s], [-s, c]] / (c^2 + s^2).
+Mat inverse_of_rotation(const Mat& q) {
+  const FastInterval det = q[0] * q[0] + q[2] * q[2];
+  return {q[0] / det, q[2] / det, -q[2] / det, q[0] / det};
+}
+
+}  // namespace
+
+EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& ps, const Rational& v0, const Rational& z0,
+                                 const Rational& v_leader0, const Rational& e_exact, const LeaderScript& leader,
+                                 std::uint64_t max_steps, Clock::time_point deadline, const Rational& dawdle) {
+  EnclosedTrace out;
+  const UpwardRounding upward;
+  const StepProgram prog = build(model, ps, e_exact, dawdle);
+  const sym::Evaluator<FastInterval> point_eval(prog.program);
+  const sym::Evaluator<Grad<FastInterval>> jacobian_eval(prog.program);
+  std::vector<FastInterval> point_values;
+  std::vector<Grad<FastInterval>> grad_values;
+  const Params<FastInterval> p = lift_params<FastInterval>(ps);
+  const FastInterval e = num::lift<FastInterval>(e_exact), eta = num::lift<FastInterval>(dawdle);
+
+  // The state as m + A r, and its box (which may be tighter).
+  const Vec start{num::lift<FastInterval>(v0), num::lift<FastInterval>(z0)};
+  std::array<double, 2> m{mid(start[0]), mid(start[1])};
+  Mat a{FastInterval(1), FastInterval(0), FastInterval(0), FastInterval(1)};
+  Vec r{start[0] - FastInterval(m[0]), start[1] - FastInterval(m[1])};
+  std::array<FastInterval, 3> box{start[0], start[1],
+                              leader.kind == LeaderKind::stationary ? FastInterval(0) : num::lift<FastInterval>(v_leader0)};
+  const bool leader_settles = leader.kind == LeaderKind::stationary || leader.kind == LeaderKind::constant;
+
+  for (std::uint64_t k = 0; k < max_steps; ++k) {
+    out.states.push_back({to_protected(box[0]), to_protected(box[1]), to_protected(box[2])});
+    if (k % 256 == 0 && Clock::now() > deadline) {
+      out.end = EnclosureEnd::lost;
+      return out;
+    }
+    const FastInterval vl = box[2];
+    const FastInterval vl_next = scripted_leader_speed<FastInterval>(leader, v_leader0, k, e_exact);
+    // The plain image of the box: definedness, and a second enclosure.
+    const Update<FastInterval> u = evaluate(model, p, State<FastInterval>{box[0], box[1], vl}, e, eta);
+    if (certainly_not(u.defined)) {
+      out.end = EnclosureEnd::undefined;
+      return out;
+    }
+    if (!certainly(u.defined)) {
+      out.end = EnclosureEnd::lost;
+      return out;
+    }
+    const Vec plain{u.v_next, box[1] + e * (vl_next - u.v_next)};
+    out.steps = k + 1;
+
+    // The mean-value step, over H = hull(m + A r, m).
+    const Vec mr = add({FastInterval(m[0]), FastInterval(m[1])}, mul(a, r));
+    const Vec h{hull(mr[0], FastInterval(m[0])), hull(mr[1], FastInterval(m[1]))};
+    std::vector<Grad<FastInterval>> gx = {Grad<FastInterval>::variable(h[0], slot_v, 2),
+                                      Grad<FastInterval>::variable(h[1], slot_z, 2), Grad<FastInterval>::constant(vl),
+                                      Grad<FastInterval>::constant(vl_next)};
+    std::vector<FastInterval> px = {FastInterval(m[0]), FastInterval(m[1]), vl, vl_next};
+    bool lohner = jacobian_eval.run(gx, grad_values) == sym::EvalStatus::ok &&
+                  point_eval.run(px, point_values) == sym::EvalStatus::ok;
+    Vec next = plain;
+    if (lohner) {
+      const Grad<FastInterval>& gv = grad_values[static_cast<std::size_t>(prog.v_next)];
+      const Grad<FastInterval>& gz = grad_values[static_cast<std::size_t>(prog.z_next)];
+      const Mat j{gv.partial(0), gv.partial(1), gz.partial(0), gz.partial(1)};
+      const Vec fm{point_values[static_cast<std::size_t>(prog.v_next)], point_values[static_cast<std::size_t>(prog.z_next)]};
+      const Mat b = mul(j, a);
+      const std::array<double, 2> m_next{mid(fm[0]), mid(fm[1])};
+      const Vec delta{fm[0] - FastInterval(m_next[0]), fm[1] - FastInterval(m_next[1])};
+      const Mat q = rotation_of(b, r);
+      const Mat q_inv = inverse_of_rotation(q);
+      const Vec r_next = add(mul(mul(q_inv, b), r), mul(q_inv, delta));
+      const Vec enclosure = add({FastInterval(m_next[0]), FastInterval(m_next[1])}, mul(q, r_next));
+      lohner = finite(r_next[0]) && finite(r_next[1]) && finite(enclosure[0]) && finite(enclosure[1]);
+      if (lohner) {
+        m = m_next, a = q, r = r_next;
+        next = {meet(enclosure[0], plain[0]), meet(enclosure[1], plain[1])};
+      }
+    }
+    if (!lohner) {  // restart the frame from the plain image
+      ++out.plain_steps;
+      m = {mid(plain[0]), mid(plain[1])};
+      a = {FastInterval(1), FastInterval(0), FastInterval(0), FastInterval(1)};
+      r = {plain[0] - FastInterval(m[0]), plain[1] - FastInterval(m[1])};
+    }
+    if (next[0].sup() > 1e4 || next[0].inf() < -1e4 || next[1].sup() > 1e7 || next[1].inf() < -1e7 ||
+        !finite(next[0]) || !finite(next[1])) {
+      out.states.push_back({to_protected(next[0]), to_protected(next[1]), to_protected(vl_next)});
+      out.end = EnclosureEnd::diverged;
+      return out;
+    }
+    // At rest for good: the box maps into itself and the leader no longer changes.
+    const bool leader_fixed = vl_next.inf() == vl.inf() && vl_next.sup() == vl.sup() &&
+                              (leader_settles || (vl.inf() == 0 && vl.sup() == 0));
+    if (leader_fixed && inside(plain[0], box[0]) && inside(plain[1], box[1])) {
+      out.states.push_back({to_protected(box[0]), to_protected(box[1]), to_protected(box[2])});
+      out.end = EnclosureEnd::at_rest;
+      return out;
+    }
+    box = {next[0], next[1], vl_next};
+  }
+  out.states.push_back({to_protected(box[0]), to_protected(box[1]), to_protected(box[2])});
+  out.end = EnclosureEnd::horizon;
+  return out;
+}
+
+}  // namespace cfcert

@@ -1,0 +1,136 @@
+// Trace enclosures by Lohner's QR method (engine/enclosure): every box must
+// hold the exact trajectory, which exact rational runs pin down to far
+// below a box's width; and they must stay narrow where plain boxes grow.
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <vector>
+
+#include "cfcert/engine/enclosure.hpp"
+#include "cfcert/engine/simulate.hpp"
+#include "cfcert/io/spec.hpp"
+
+using namespace cfcert;
+
+namespace {
+Rational q(const char* s) { return *parse_rational(s); }
+
+// The exact run's states (rational intervals narrower than 1e-30 here).
+std::vector<TraceRow> exact_rows(const SimulationSetup& s) {
+  std::vector<TraceRow> rows;
+  SimulationCallbacks cb;
+  cb.row = [&](const TraceRow& r) { rows.push_back(r); };
+  simulate(s, Arithmetic::exact, cb);
+  return rows;
+}
+
+bool overlap(const Interval& box, const Bounds& b) { return !(b.hi < box.inf()) && !(box.sup() < b.lo); }
+
+// Every QR box meets the exact run's enclosure of the same state, and is
+// narrower than `width`.
+void check_against_exact(const SimulationSetup& s, double width) {
+  const auto steps = static_cast<std::uint64_t>(floor_to_long(s.duration / s.dt));
+  const EnclosedTrace t = enclose_trajectory(s.model, s.parameters, s.v0, s.z0, s.leader.speed, s.dt, s.leader, steps,
+                                             std::chrono::steady_clock::time_point::max(), s.dawdle);
+  const std::vector<TraceRow> exact = exact_rows(s);
+  REQUIRE(t.end == EnclosureEnd::horizon);
+  REQUIRE(t.states.size() == steps + 1);
+  REQUIRE(exact.size() == steps + 1);
+  std::size_t misses = 0, wide = 0;
+  for (std::size_t k = 0; k <= steps; ++k) {
+    const auto& box = t.states[k];
+    if (!overlap(box[0], exact[k].v) || !overlap(box[1], exact[k].z) || !overlap(box[2], exact[k].v_leader)) ++misses;
+    if (box[0].sup() - box[0].inf() > width || box[1].sup() - box[1].inf() > width) ++wide;
+  }
+  CHECK(misses == 0);
+  CHECK(wide == 0);
+}
+
+SimulationSetup setup(ModelId model, const char* v0, const char* z0, const char* T) {
+  SimulationSetup s;
+  s.model = model;
+  s.parameters = default_spec(model_info(model).name).parameters;
+  s.v0 = q(v0), s.z0 = q(z0), s.dt = q("0.001"), s.duration = q(T);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("QR boxes hold the exact IDM trajectory braking from 100/3 m/s at equilibrium") {
+  SimulationSetup s = setup(ModelId::idm, "100/3", "181/3", "4");
+  s.parameters.set(ParameterId::mu, q("100/3"));
+  check_against_exact(s, 1e-10);
+}
+
+TEST_CASE("QR boxes hold the exact trajectory through square roots, minima and a braking leader") {
+  SUBCASE("Gipps (a square root and a min)") {
+    SimulationSetup s = setup(ModelId::gipps, "100/3", "181/3", "3");
+    s.parameters.set(ParameterId::mu, q("100/3"));
+    check_against_exact(s, 1e-10);
+  }
+  SUBCASE("Krauss with dawdling 1/2") {
+    SimulationSetup s = setup(ModelId::krauss, "20", "40", "3");
+    s.dawdle = q("1/2");
+    check_against_exact(s, 1e-10);
+  }
+  SUBCASE("BA-Newell behind a leader braking from 20 m/s at 2 m/s^2") {
+    SimulationSetup s = setup(ModelId::ba_newell, "25", "60", "3");
+    s.leader.kind = LeaderKind::braking;
+    s.leader.speed = q("20");
+    s.leader.decel = q("2");
+    check_against_exact(s, 1e-10);
+  }
+}
+
+TEST_CASE("Where plain boxes are lost round the IDM's spiral, QR boxes reach the horizon narrow") {
+  // The IDM settling behind a stopped car: boxes grow by wrapping until
+  // the model is possibly undefined; the QR frame turns with the spiral.
+  SimulationSetup s = setup(ModelId::idm, "100/3", "181/3", "60");
+  s.parameters.set(ParameterId::mu, q("100/3"));
+  const SimulationSummary plain = simulate(s, Arithmetic::interval);
+  CHECK_FALSE(plain.completed);
+  REQUIRE(plain.undefined_step);
+  CHECK(*plain.undefined_step < 30000);
+  const EnclosedTrace t =
+      enclose_trajectory(s.model, s.parameters, s.v0, s.z0, Rational(0), s.dt, s.leader, 60000);
+  REQUIRE(t.end == EnclosureEnd::horizon);
+  CHECK(t.steps == 60000);
+  double widest = 0;
+  for (const auto& box : t.states) widest = std::max({widest, box[0].sup() - box[0].inf(), box[1].sup() - box[1].inf()});
+  CHECK(widest < 1e-9);
+  // It ends at the stop (0, zeta) = (0, 7 m).
+  CHECK(std::abs(t.states.back()[0].inf()) < 1e-6);
+  CHECK(std::abs(t.states.back()[1].inf() - 7) < 1e-6);
+  // simulate --arithmetic qr gives the same run, completed.
+  const SimulationSummary qr = simulate(s, Arithmetic::qr);
+  CHECK(qr.completed);
+  CHECK(qr.steps == 60000);
+  CHECK(qr.min_spacing < 7);
+  CHECK(qr.min_spacing > 6.8);
+  CHECK(qr.min_speed < 0);  // the spiral's backward travel
+}
+
+TEST_CASE("QR enclosure edge cases: undefined at the start, at rest, the deadline") {
+  const ParameterSet ps = default_spec("idm").parameters;
+  LeaderScript stationary;
+  SUBCASE("the IDM at z = zeta' is certainly undefined: no step") {
+    const EnclosedTrace t = enclose_trajectory(ModelId::idm, ps, Rational(0), q("5"), Rational(0), q("0.001"), stationary, 100);
+    CHECK(t.end == EnclosureEnd::undefined);
+    CHECK(t.steps == 0);
+    CHECK(t.states.size() == 1);
+  }
+  SUBCASE("Newell at rest at z = zeta maps its box into itself") {
+    const EnclosedTrace t = enclose_trajectory(ModelId::newell, default_spec("newell").parameters, Rational(0), q("7"),
+                                               Rational(0), q("0.001"), stationary, 100);
+    CHECK(t.end == EnclosureEnd::at_rest);
+    CHECK(t.steps == 1);
+    REQUIRE(t.states.size() == 2);
+    CHECK(t.states[1][0].inf() == 0);
+    CHECK(t.states[1][0].sup() == 0);
+  }
+  SUBCASE("a deadline already past ends the trace as lost") {
+    const EnclosedTrace t = enclose_trajectory(ModelId::idm, ps, q("10"), q("50"), Rational(0), q("0.001"), stationary,
+                                               100, std::chrono::steady_clock::now() - std::chrono::seconds(1));
+    CHECK(t.end == EnclosureEnd::lost);
+    CHECK(t.states.size() == 1);
+  }
+}
