@@ -334,3 +334,34 @@ TEST_CASE("Fundamental diagram certificates: Newell's and Gipps's check; tampere
     }
   }
 }
+
+TEST_CASE("A state form that is an identity on the equilibrium line is proved, and its proof checks") {
+  // v <= (z - zeta) / tau on z = zeta + tau v: the margin is exactly 0,
+  // which interval evaluation of (zeta + tau v - zeta) / tau - v cannot see.
+  Spec spec = default_spec("newell");
+  InitialSet line;
+  line.kind = InitialKind::equilibrium;
+  line.v = {Rational(0), Rational(30)};
+  CertifyProblem p;
+  for (const auto& x : certify_problems(spec))
+    if (x.principle == PrincipleId::minimum_time_gap) p = x;
+  const std::vector<PrincipleId> premises = {PrincipleId::minimum_time_gap, PrincipleId::forward_travel};
+  const auto questions = invariant_questions(p, line, premises, {});
+  REQUIRE(std::string(questions.front().role) == "initial");
+  const CertifyProblem& initial = questions.front().problem;
+  CertifyBudget budget;
+  budget.record_cover = true;
+  budget.threads = 1;
+  const CertifyResult r = certify(initial, budget);
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.stats.boxes <= 4);
+  check::QuestionProof proof{"initial", {}};
+  for (const auto& o : r.obligations) proof.obligations.push_back({o.name, *o.cover});
+  CHECK(check::check_question(initial, proof).valid);
+  // Off the line the same form is false: the box below it is refuted.
+  CertifyProblem below = initial;
+  below.equilibrium_line = false;
+  below.domain[static_cast<int>(Var::v)] = {Rational(10), Rational(10)};
+  below.domain[static_cast<int>(Var::z)] = {Rational(20), Rational(20)};  // zeta + tau 10 = 23
+  CHECK(certify(below).verdict == Verdict::violated);
+}

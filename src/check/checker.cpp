@@ -68,6 +68,11 @@ void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
   }
   if (st.definedness) return;
   st.margin = o.conclusion.margin().id;
+  // lhs - rhs expanded exactly into monomials: when nothing is left but a
+  // constant (a state form on the equilibrium line), the margin is it.
+  if (const int d = st.program.expanded_sub(o.conclusion.lhs.id, o.conclusion.rhs.id);
+      st.program.node(d).op == sym::Op::constant)
+    st.margin = d;
   std::vector<int> parts = {st.margin};
   if (g.node(st.margin).op == sym::Op::min) parts = g.node(st.margin).args;
   for (int part : parts) {

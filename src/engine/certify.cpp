@@ -177,7 +177,14 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
   c.name = o.name;
   c.formula = o.formula;
   c.definedness = o.definedness;
-  if (!o.definedness) c.margin = o.conclusion.margin().id;
+  if (!o.definedness) {
+    c.margin = o.conclusion.margin().id;
+    // A margin that is constant once expanded (a state form on the
+    // equilibrium line, (zeta + tau v - zeta) / tau - v = 0) is that
+    // constant: intervals cannot see the cancellation.
+    const int expanded = c.program.expanded_sub(o.conclusion.lhs.id, o.conclusion.rhs.id);
+    if (c.program.node(expanded).op == sym::Op::constant) c.margin = expanded;
+  }
   // Premises that bound one variable by a constant shrink the box instead
   // of being tested box by box.
   const auto free = free_variables(pr);
