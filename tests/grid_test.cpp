@@ -226,6 +226,8 @@ TEST_CASE("the IDM from rest 2500 m behind a stopped car (Treiber's Figure 2): a
   REQUIRE(r.lead_in);
   REQUIRE(r.grid);
   CHECK(r.lead_in->steps == 125000);  // the horizon, 125 s
+  // Boxes wrap round the spiral into the stop: the trace is kept by QR.
+  CHECK(r.lead_in->arithmetic == TraceArithmetic::qr);
   // The trace's end is near the stop (0, 7 m), inside the gridded region.
   CHECK(std::abs(r.lead_in->v_end.mid()) < 0.01);
   CHECK(std::abs(r.lead_in->z_end.mid() - 7) < 0.01);
@@ -239,4 +241,39 @@ TEST_CASE("the IDM from rest 2500 m behind a stopped car (Treiber's Figure 2): a
   proof.lead_in = r.lead_in;
   proof.lead_in->z0 = Rational(2501);
   CHECK(check::check_grid(p, *spec.initial, proof).failure == "the lead-in trace must start at the initial set's one state");
+  // The same trace claimed in plain boxes: they cannot prove it.
+  proof.lead_in = r.lead_in;
+  proof.lead_in->arithmetic = TraceArithmetic::interval;
+  const check::CheckOutcome boxes = check::check_grid(p, *spec.initial, proof);
+  CHECK_FALSE(boxes.valid);
+  CHECK(boxes.failure.find("the lead-in trace, step ") != std::string::npos);
+}
+
+TEST_CASE("the IDM from rest 50 m behind a stopped car: boxes are lost round its spiral, QR proves it into a grid") {
+  Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/idm-all-time.json");
+  InitialSet near;
+  near.kind = InitialKind::box;
+  near.v = {Rational(0), Rational(0)};
+  near.z = {Rational(50), Rational(50)};
+  spec.initial = near;
+  spec.horizon = Rational(60);
+  CertifyProblem p;
+  for (const auto& x : certify_problems(spec))
+    if (x.principle == PrincipleId::minimum_jam_spacing) p = x;
+  AllTimeOptions o = all_time_options(spec);
+  o.invariant_seconds = 0;
+  const AllTimeResult r = certify_all_time(p, near, spec.leader, o);
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "trace into a grid invariant");
+  REQUIRE(r.lead_in);
+  CHECK(r.lead_in->arithmetic == TraceArithmetic::qr);
+  CHECK(r.lead_in->steps == 60000);
+  check::GridProof proof = proof_of(*r.grid);
+  proof.lead_in = r.lead_in;
+  const check::CheckOutcome ok = check::check_grid(p, near, proof);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // A changed model parameter: the lead-in no longer proves what is claimed.
+  CertifyProblem other = p;
+  other.parameters.set(ParameterId::zeta_min, Rational(69, 10));
+  CHECK_FALSE(check::check_grid(other, near, proof).valid);
 }
