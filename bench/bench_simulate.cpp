@@ -29,6 +29,7 @@ int main() {
     struct Row { Arithmetic a; Rational duration; int repeats; };
     for (const Row& r : {Row{Arithmetic::double_precision, Rational(100), 10},
                          Row{Arithmetic::interval, Rational(100), 3},
+                         Row{Arithmetic::qr, Rational(100), 3},
                          Row{Arithmetic::exact, Rational(2), 1}}) {
       s.duration = r.duration;
       const double steps = to_nearest_double(r.duration / s.dt);
