@@ -197,7 +197,7 @@ TEST_CASE("An invariant must keep a moving leader's speed inside the domain") {
   CHECK_FALSE(check_point(p, "stays-v_leader-min", pt).violated());
 }
 
-TEST_CASE("a shared trace cache gives the same verdicts and the same violation as fresh traces") {
+TEST_CASE("a shared trace cache gives the same verdicts and the same violation as traces made per call") {
   // The IDM from rest 300 m behind a stopped car: backward travel at step
   // 38 384, past the short traces, so it is found on the cached full trace.
   Spec spec = default_spec("idm");

@@ -321,15 +321,12 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     leader.kind = LeaderKind::braking;
     leader.decel = problem.leader.max_decel ? *problem.leader.max_decel : Rational(1000);
   }
-  // Every start at every step, enclosed in intervals; with exact_reruns,
-  // a trace whose enclosure grows too wide is run again exactly, within the
-  // exact budgets. True when a violation is found (then in out).
-  std::uint64_t exact_left = options.exact_steps;
+  std::uint64_t exact_left = options.exact_steps;  // exact steps left for this question
   std::optional<TraceOutcome> last;  // of the last trace run
-  // A trace to the horizon through the cache: its states computed once
-  // (in intervals, else exactly within the exact budgets), then checked.
-  // The states of a trace to the horizon: in intervals, else exactly
-  // within `exact_budget` steps (pure: run in parallel for several starts).
+  // The states of a trace to the horizon, computed once for the cache: in
+  // boxes; where they grow too wide, by the QR method; where that fails
+  // too, exactly within `exact_budget` steps (pure: run in parallel for
+  // several starts).
   struct Made {
     std::shared_ptr<TraceCache::Entry> entry = std::make_shared<TraceCache::Entry>();
     std::uint64_t steps = 0, exact_steps = 0;

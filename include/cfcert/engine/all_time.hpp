@@ -77,7 +77,7 @@ struct AllTimeOptions {
   // Per invariant question, at most this long (0: no limit, so that
   // verdicts depend on box and step budgets only, not on the machine).
   double invariant_seconds = 5;
-  TraceCache* cache = nullptr;  // shared traces to the horizon (none: each run anew)
+  TraceCache* cache = nullptr;  // shared traces to the horizon (none: one of the call's own)
   // A grid invariant over a region (default: the domain's v and z), tried
   // after the one-step invariants when set.
   std::optional<GridOptions> region_grid;
