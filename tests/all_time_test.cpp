@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cfcert/engine/all_time.hpp"
+#include "cfcert/engine/problem.hpp"
 #include "cfcert/io/spec.hpp"
 
 using namespace cfcert;
@@ -24,7 +25,7 @@ Case load(const char* name) {
   c.problems = certify_problems(c.spec);
   return c;
 }
-const CertifyProblem& problem(const Case& c, PrincipleId id) {
+const CertifyProblem& principle_problem(const Case& c, PrincipleId id) {
   for (const auto& p : c.problems)
     if (p.principle == id) return p;
   throw std::logic_error("principle not in spec");
@@ -32,7 +33,7 @@ const CertifyProblem& problem(const Case& c, PrincipleId id) {
 AllTimeResult run(const Case& c, PrincipleId id) {
   AllTimeOptions o;
   if (c.spec.horizon) o.horizon = *c.spec.horizon;
-  return certify_all_time(problem(c, id), *c.spec.initial, c.spec.leader, o);
+  return certify_all_time(principle_problem(c, id), *c.spec.initial, c.spec.leader, o);
 }
 }  // namespace
 
@@ -48,7 +49,7 @@ TEST_CASE("BA-Newell and simplified Gipps keep comfort jam spacing and forward t
     }
     // Independently: double-precision runs from random states with z >= zeta stay there.
     std::mt19937_64 rng(7);
-    const Box& d = problem(c, PrincipleId::comfort_jam_spacing).domain;
+    const Box& d = principle_problem(c, PrincipleId::comfort_jam_spacing).domain;
     for (int k = 0; k < 20; ++k) {
       SimulationSetup s;
       s.model = c.spec.model;
@@ -231,4 +232,35 @@ TEST_CASE("a shared trace cache gives the same verdicts and the same violation a
   }
   CHECK(cache.misses == 1);  // the one start, computed once
   CHECK(cache.hits == 1);    // and reused by the second principle
+}
+
+TEST_CASE("The Newell family is defined at every state: well-definedness for all time, through BDA-Newell's collision") {
+  Case c = load("bda-newell-all-time.json");
+  CertifyProblem p = principle_problem(c, PrincipleId::comfort_jam_spacing);
+  p.principle = PrincipleId::well_defined;
+  const AllTimeResult r = certify_all_time(p, *c.spec.initial, c.spec.leader);
+  CHECK(r.verdict == Verdict::certified);
+  CHECK(r.method == "defined everywhere");
+  // Independently: the exact update is defined along the collision trace
+  // from (30, 55), deep into z < 0, and at states far outside any domain.
+  SimulationSetup s;
+  s.model = ModelId::bda_newell;
+  s.parameters = c.spec.parameters;
+  s.dt = q("0.01"), s.v0 = q("30"), s.z0 = q("55"), s.duration = q("60");
+  const SimulationSummary run = simulate(s, Arithmetic::exact);
+  CHECK(run.completed);
+  CHECK(run.min_spacing < -200);
+  const Params<RationalInterval> ps = lift_params<RationalInterval>(c.spec.parameters);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> pick(-100000, 100000);
+  for (int i = 0; i < 200; ++i) {
+    const State<RationalInterval> st{RationalInterval(Rational(pick(rng), 100)), RationalInterval(Rational(pick(rng), 10)),
+                                     RationalInterval(Rational(pick(rng), 100))};
+    CHECK(certainly(evaluate(ModelId::bda_newell, ps, st, RationalInterval(q("0.5")), RationalInterval(0)).defined));
+  }
+  for (ModelId m : {ModelId::newell, ModelId::ba_newell, ModelId::bda_newell})
+    CHECK(problem::defined_everywhere(m, c.spec.parameters));
+  // Square roots, divisions by the state, domain conditions: not everywhere.
+  for (ModelId m : {ModelId::idm, ModelId::idm_2013, ModelId::gipps_simplified, ModelId::gipps, ModelId::krauss})
+    CHECK_FALSE(problem::defined_everywhere(m, default_spec(model_info(m).name).parameters));
 }

@@ -365,3 +365,24 @@ TEST_CASE("A state form that is an identity on the equilibrium line is proved, a
   below.domain[static_cast<int>(Var::z)] = {Rational(20), Rational(20)};  // zeta + tau 10 = 23
   CHECK(certify(below).verdict == Verdict::violated);
 }
+
+TEST_CASE("Well-definedness for all time by an update defined everywhere: checked, and refused for other claims") {
+  Spec spec = read_spec_file(spec_path("bda-newell-all-time.json"));
+  PrincipleSelection defined;
+  defined.id = PrincipleId::well_defined;
+  spec.principles = {defined};
+  const Made m = make(spec, "bda-newell-defined");
+  const PrincipleClaim base = claim(m, PrincipleId::well_defined);
+  REQUIRE(base.all_time);
+  CHECK(base.all_time->defined_everywhere);
+  CHECK(check::check_claim(base).valid);
+  PrincipleClaim other = base;
+  other.one_step.reset();  // the all-time claim alone
+  other.problem.principle = PrincipleId::comfort_jam_spacing;
+  CHECK(rejected_naming(check::check_claim(other), "only well-definedness follows"));
+  PrincipleClaim idm = base;
+  idm.one_step.reset();
+  idm.problem.model = ModelId::idm;
+  idm.problem.parameters = default_spec("idm").parameters;
+  CHECK(rejected_naming(check::check_claim(idm), "not defined at every state"));
+}

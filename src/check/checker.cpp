@@ -410,6 +410,16 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
       out.failure = std::string(name) + ", for all time: the initial set does not lie in the domain";
       return out;
     }
+    if (a.defined_everywhere) {
+      if (claim.problem.principle != PrincipleId::well_defined)
+        out.failure = std::string(name) + ", for all time: only well-definedness follows from an update defined everywhere";
+      else if (!problem::defined_everywhere(claim.problem.model, claim.problem.parameters))
+        out.failure = std::string(name) +
+                      ", for all time: the update is not defined at every state (it has a domain condition, a square "
+                      "root or a division by a variable)";
+      out.valid = out.failure.empty();
+      return out;
+    }
     if (a.grid) {
       if (!add(check_grid(claim.problem, a.initial, *a.grid), "for all time (grid invariant)")) return out;
       out.valid = true;

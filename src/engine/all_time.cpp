@@ -8,6 +8,8 @@
 #include <thread>
 #include <type_traits>
 
+#include "cfcert/engine/problem.hpp"
+
 namespace cfcert {
 
 const char* to_string(InitialKind k) {
@@ -308,6 +310,14 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     const Range z{zeta + tau * initial.v.lo, zeta + tau * initial.v.hi};
     if (!within(initial.v, problem.domain[vi(Var::v)]) || !within(z, problem.domain[vi(Var::z)]))
       throw std::invalid_argument("the initial equilibrium states do not lie in the domain");
+  }
+
+  // Defined at every state: nothing a trajectory does can break it.
+  if (problem.principle == PrincipleId::well_defined && problem::defined_everywhere(problem.model, problem.parameters)) {
+    out.verdict = Verdict::certified;
+    out.method = "defined everywhere";
+    out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return out;
   }
 
   // 0. Short traces first: most violations show within seconds of simulated

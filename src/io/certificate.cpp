@@ -333,7 +333,10 @@ json certificate_to_json(const std::string& spec_name, const std::vector<Certify
     const CertifyProblem& p = problems[i];
     json entry = {{"principle", principle_info(p.principle).name}, {"problem", problem_json(p)}};
     if (has_covers(results[i])) entry["one_step"] = question_json(results[i]);
-    if (initial && i < all_time.size() && all_time[i].result.verdict == Verdict::certified && all_time[i].result.grid) {
+    if (initial && i < all_time.size() && all_time[i].result.verdict == Verdict::certified &&
+        all_time[i].result.method == "defined everywhere") {
+      entry["all_time"] = {{"initial", initial_json(*initial)}, {"defined_everywhere", true}};
+    } else if (initial && i < all_time.size() && all_time[i].result.verdict == Verdict::certified && all_time[i].result.grid) {
       entry["all_time"] = {{"initial", initial_json(*initial)}, {"grid", grid_json(all_time[i].result)}};
     } else if (initial && i < all_time.size() && all_time[i].result.verdict == Verdict::certified) {
       const AllTimeResult& a = all_time[i].result;
@@ -394,6 +397,14 @@ CertificateFile read_certificate_file(const std::string& path) {
       const json& a = e["all_time"];
       check::PrincipleClaim::AllTime at;
       at.initial = r.initial(r.member(a, ap, "initial", "an initial set"), ap + "/initial");
+      if (a.contains("defined_everywhere")) {
+        const json& d = a["defined_everywhere"];
+        if (!d.is_boolean() || !d.get<bool>()) r.fail(ap + "/defined_everywhere", "true", d);
+        at.defined_everywhere = true;
+        c.all_time = std::move(at);
+        out.claims.push_back(std::move(c));
+        continue;
+      }
       if (a.contains("grid")) {
         at.grid = r.grid(a["grid"], ap + "/grid");
         c.all_time = std::move(at);

@@ -164,8 +164,11 @@ json all_time_to_json(const AllTimeReport& a) {
                    {"seconds", g.seconds}};
     if (r.lead_in)
       out["grid"]["lead_in"] = {{"steps", r.lead_in->steps},
+                                {"arithmetic", to_string(r.lead_in->arithmetic)},
                                 {"time", to_exact_string(r.lead_in->e * Rational(static_cast<long>(r.lead_in->steps)))},
                                 {"end", {{"v", bounds_json(r.lead_in->v_end)}, {"z", bounds_json(r.lead_in->z_end)}}}};
+  } else if (r.verdict == Verdict::certified && r.method == "defined everywhere") {
+    // nothing more to say: the method is the proof
   } else if (r.verdict == Verdict::certified) {
     json templates = json::array();
     for (const auto& t : r.templates) templates.push_back(to_string(t));
@@ -223,6 +226,8 @@ std::string all_time_detail(const AllTimeReport& report) {
     detail += std::to_string(g.invariant.size()) + " of " + std::to_string(g.leaves) + " cells of v in [" +
               short_text(g.v.lo) + ", " + short_text(g.v.hi) + "] m/s, z in [" + short_text(g.z.lo) + ", " +
               short_text(g.z.hi) + "] m invariant";
+  } else if (r.verdict == Verdict::certified && r.method == "defined everywhere") {
+    detail = "the update is defined at every state, wherever the trajectories go";
   } else if (r.verdict == Verdict::certified) {
     detail = "invariant: domain";
     for (PrincipleId id : r.invariant_premises) detail += std::string(" & ") + principle_info(id).premise_form;

@@ -645,6 +645,10 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         << xml_escape(to_exact_string(g.v.lo)) << ", " << xml_escape(to_exact_string(g.v.hi)) << "] m/s, z in ["
         << xml_escape(to_exact_string(g.z.lo)) << ", " << xml_escape(to_exact_string(g.z.hi)) << "] m (docs/grid.md).</li>\n</ul>\n";
       h << grid_invariant_svg(g, name + ": the grid invariant W in the (v, z) plane");
+    } else if (all && all_time[i].result.method == "defined everywhere") {
+      h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: the update is defined at "
+        << "every state (no domain condition, no square root, no division but by constants), wherever the "
+        << "trajectories go.</li>\n</ul>\n";
     } else if (all) {
       const AllTimeResult& a = all_time[i].result;
       std::string inv = "the domain";

@@ -54,6 +54,9 @@ struct PrincipleClaim {
     std::vector<Template> templates;
     std::vector<QuestionProof> questions;  // in invariant_questions() order
     std::optional<GridProof> grid;         // instead of the three above
+    // Instead of a proof: well-definedness, the update defined at every
+    // state (problem::defined_everywhere, decided again by the checker).
+    bool defined_everywhere = false;
   };
   std::optional<AllTime> all_time;
 };

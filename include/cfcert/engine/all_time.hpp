@@ -14,6 +14,8 @@
 //    covers the initial set; or, for one initial state, a trace whose
 //    every step is proved and whose last state lies in such a union
 //    gridded around it;
+//  - certified, for well-definedness, when the update is defined at every
+//    state (problem::defined_everywhere);
 //  - violated by a trace: a concrete initial state of the set whose
 //    trajectory, enclosed step by step in outward-rounded intervals (a
 //    rigorous enclosure of the exact trajectory), certainly violates the
@@ -124,8 +126,8 @@ struct TraceViolation {
 
 struct AllTimeResult {
   Verdict verdict = Verdict::inconclusive;
-  // "inductive invariant", "grid invariant", "trace into a grid invariant"
-  // or "trace"; empty when inconclusive
+  // "inductive invariant", "grid invariant", "trace into a grid invariant",
+  // "defined everywhere" or "trace"; empty when inconclusive
   std::string method;
   std::vector<Template> templates;    // of the invariant
   std::vector<PrincipleId> invariant_premises;

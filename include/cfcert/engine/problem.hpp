@@ -9,6 +9,7 @@
 
 #include "cfcert/engine/certify.hpp"
 #include "cfcert/model/gipps.hpp"
+#include "cfcert/number/expr.hpp"
 
 namespace cfcert::problem {
 
@@ -155,6 +156,32 @@ template <class N> std::vector<Condition<N>> premise_conditions(const CertifyPro
       if (solved_form && t.kind == Template::stopping_distance) out.push_back(stopping_distance_speed_form(p, b.t.now));
     }
   return out;
+}
+
+// Is the update defined at every state, every step e and every dawdling,
+// whatever the leader does? True when running the model on symbols shows
+// no domain condition and its expression takes square roots of positive
+// constants only and divides by nonzero constants only (the Newell
+// family: (z - zeta) / tau). Then well-definedness holds for all time from
+// any initial set, however far the trajectories go (BDA-Newell's collision
+// included). False is no claim: the model may still be defined where its
+// trajectories go.
+inline bool defined_everywhere(ModelId model, const ParameterSet& parameters) {
+  sym::Program program;
+  sym::ScopedProgram scope(program);
+  using sym::Expr;
+  const Params<Expr> p = lift_params<Expr>(parameters);
+  const Update<Expr> u = evaluate(model, p, State<Expr>{Expr::variable(0), Expr::variable(1), Expr::variable(2)},
+                                  Expr::variable(3), Expr::variable(4));
+  if (!certainly(u.defined)) return false;
+  for (std::size_t i = 0; i < program.size(); ++i) {
+    const sym::Node& n = program.node(static_cast<int>(i));
+    if (n.op != sym::Op::div && n.op != sym::Op::sqrt) continue;
+    const sym::Node& arg = program.node(n.op == sym::Op::div ? n.args[1] : n.args[0]);
+    if (arg.op != sym::Op::constant) return false;
+    if (n.op == sym::Op::div ? arg.value == Rational(0) : !(Rational(0) < arg.value)) return false;
+  }
+  return true;
 }
 
 }  // namespace cfcert::problem
