@@ -492,7 +492,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   // Failing questions fail fast (a counterexample), so a capped budget
   // keeps an undecidable one from delaying the trace search.
   CertifyBudget capped = budget;
-  capped.max_boxes = std::min<std::uint64_t>(budget.max_boxes, 5000);
+  capped.max_boxes = std::min<std::uint64_t>(budget.max_boxes, options.invariant_boxes);
   if (options.invariant_seconds > 0 && (capped.time_limit <= 0 || capped.time_limit > options.invariant_seconds))
     capped.time_limit = options.invariant_seconds;
   for (const auto& candidate : candidates) {

@@ -76,6 +76,11 @@ struct AllTimeOptions {
   unsigned grid = 5;                // initial states per side of the initial set
   std::uint64_t exact_steps = 150'000;  // exact re-runs of traces, per question, at most
   double exact_seconds = 10;             // and at most this long
+  // Per invariant question, at most this many boxes (or the budget's
+  // max_boxes if fewer): the largest invariant proof of the bundled specs
+  // and the stationary-leader matrix needs 484, and a failing question
+  // mostly fails fast, so this bounds what an undecidable one costs.
+  std::uint64_t invariant_boxes = 2000;
   // Per invariant question, at most this long (0: no limit, so that
   // verdicts depend on box and step budgets only, not on the machine).
   double invariant_seconds = 5;
