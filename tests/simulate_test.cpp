@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "cfcert/engine/simulate.hpp"
@@ -135,4 +136,27 @@ TEST_CASE("summary figures: braking onset, stop, stopping distance") {
   CHECK(sum.max_decel <= 5 + 1e-9);
   CHECK_THROWS_AS(simulate([&] { auto b = s; b.dt = Rational(0); return b; }(), Arithmetic::double_precision),
                   std::invalid_argument);
+}
+
+TEST_CASE("max_jerk is the largest |a(t) - a(t-e)| / e of the trace's rows") {
+  for (ModelId m : {ModelId::ba_newell, ModelId::idm, ModelId::gipps}) {
+    SimulationSetup s = scenario(m, "20", "80", "1/100", "30");
+    SimulationSummary sum;
+    const auto rows = trace(s, Arithmetic::double_precision, &sum);
+    double worst = 0, when = 0;
+    for (std::size_t k = 1; k + 1 < rows.size(); ++k) {
+      const double j = std::abs(rows[k].a.lo - rows[k - 1].a.lo) / 0.01;
+      if (j > worst) worst = j, when = rows[k].t;
+    }
+    INFO(model_info(m).name);
+    CHECK(worst > 0);
+    CHECK(sum.max_jerk == doctest::Approx(worst).epsilon(1e-9));
+    CHECK(sum.max_jerk_time == doctest::Approx(when));
+  }
+  // BA-Newell behind a stopped car brakes at once without bound: from
+  // a = 0 to the jump of its first braking step, in one step.
+  SimulationSetup s = scenario(ModelId::ba_newell, "30", "55", "1/1000", "5");
+  SimulationSummary sum;
+  trace(s, Arithmetic::double_precision, &sum);
+  CHECK(sum.max_jerk == doctest::Approx(sum.max_decel / 0.001).epsilon(1e-6));
 }

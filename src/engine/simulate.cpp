@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "cfcert/engine/enclosure.hpp"
 
@@ -74,6 +75,11 @@ class SummaryBuilder {
   // The acceleration chosen at the state just recorded.
   void acceleration(double t, const Bounds& v, const Bounds& z, const Bounds& a, double position) {
     const double am = a.mid();
+    if (have_previous_) {
+      const double jerk = std::abs(am - previous_a_) / (t - previous_t_);
+      if (jerk > s_.max_jerk) { s_.max_jerk = jerk; s_.max_jerk_time = t; }
+    }
+    have_previous_ = true, previous_a_ = am, previous_t_ = t;
     if (am > s_.max_accel) s_.max_accel = am;
     if (-am > s_.max_decel) { s_.max_decel = -am; s_.max_decel_time = t; }
     if (am < 0 && !s_.braking_onset_time) {
@@ -92,6 +98,8 @@ class SummaryBuilder {
   double zeta_, zeta_min_, tau_reaction_, beta_, stop_speed_;
   double onset_position_ = 0;
   bool first_ = true;
+  bool have_previous_ = false;  // an acceleration before this one
+  double previous_a_ = 0, previous_t_ = 0;
   SimulationSummary s_;
 };
 

@@ -64,6 +64,8 @@ json summary_to_json(const SimulationSummary& s) {
       {"max_accel", s.max_accel},
       {"max_decel", s.max_decel},
       {"max_decel_time", s.max_decel_time},
+      {"max_jerk", s.max_jerk},
+      {"max_jerk_time", s.max_jerk_time},
       {"braking_onset_time", optional_number(s.braking_onset_time)},
       {"braking_onset_spacing", optional_number(s.braking_onset_spacing)},
       {"braking_onset_speed", optional_number(s.braking_onset_speed)},

@@ -82,6 +82,9 @@ struct SimulationSummary {
   double max_accel = 0;  // largest acceleration, m/s^2 (0 if none positive)
   double max_decel = 0;  // largest deceleration as a positive number, m/s^2
   double max_decel_time = 0;
+  // The largest |jerk| = |a(t) - a(t-e)| / e, m/s^3, and the t of the
+  // later acceleration (0 with fewer than two accelerations).
+  double max_jerk = 0, max_jerk_time = 0;
 
   // First step with a < 0.
   std::optional<double> braking_onset_time, braking_onset_spacing, braking_onset_speed;
