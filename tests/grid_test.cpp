@@ -45,6 +45,7 @@ check::GridProof proof_of(const GridResult& g) {
   p.width_v = rational_from_double(g.width_v), p.width_z = rational_from_double(g.width_z);
   p.cells_v = g.cells_v, p.cells_z = g.cells_z;
   p.tree = g.tree;
+  p.leader = g.leader;
   return p;
 }
 
@@ -276,4 +277,62 @@ TEST_CASE("the IDM from rest 50 m behind a stopped car: boxes are lost round its
   CertifyProblem other = p;
   other.parameters.set(ParameterId::zeta_min, Rational(69, 10));
   CHECK_FALSE(check::check_grid(other, near, proof).valid);
+}
+
+TEST_CASE("a constant leader keeps its speed: the grid holds it there, and certifies what its whole range cannot") {
+  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/idm-follow-grid.json");
+  CertifyProblem p;
+  for (const auto& x : certify_problems(spec))
+    if (x.principle == PrincipleId::minimum_jam_spacing) p = x;
+  const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, all_time_options(spec));
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "grid invariant");
+  REQUIRE(r.grid);
+  REQUIRE(r.grid->leader);
+  CHECK(r.grid->leader->lo == Rational(20));
+  CHECK(r.grid->leader->hi == Rational(20));
+  // Brute force, by a hand-written IDM loop in doubles: from the initial
+  // box's corners and middle, z > zeta' for 60 s, settling at 20 m/s.
+  int below = 0;
+  for (double v0 : {19.0, 20.0, 21.0})
+    for (double z0 : {40.0, 41.5, 43.0}) {
+      double v = v0, z = z0;
+      const double e = 0.01, a = 0.73, mu = 100.0 / 3, s0 = 2, T = 1.6, b = 1.67, l = 5;
+      for (int k = 0; k < 6000; ++k) {
+        const double s_star = s0 + v * T + v * (v - 20) / (2 * std::sqrt(a * b));
+        const double acc = a * (1 - std::pow(v / mu, 4) - std::pow(s_star / (z - l), 2));
+        const double vn = v + e * acc;
+        z += e * (20 - vn), v = vn;
+        if (!(z > l)) ++below;
+      }
+      CHECK(std::abs(v - 20) < 0.5);
+    }
+  CHECK(below == 0);
+  check::GridProof proof = proof_of(*r.grid);
+  const check::CheckOutcome ok = check::check_grid(p, *spec.initial, proof);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  SUBCASE("initial leader speeds outside the grid's range") {
+    InitialSet wider = *spec.initial;
+    wider.v_leader = Range{Rational(19), Rational(21)};
+    CHECK(check::check_grid(p, wider, proof).failure.find("does not hold the speeds") != std::string::npos);
+  }
+  SUBCASE("the class's whole range instead: the cells are not proved") {
+    check::GridProof whole = proof;
+    whole.leader.reset();
+    CHECK_FALSE(check::check_grid(p, *spec.initial, whole).valid);
+  }
+  SUBCASE("a bounded leader cannot be held to one speed") {
+    CertifyProblem bounded = p;
+    bounded.leader.kind = LeaderClass::bounded;
+    bounded.leader.max_speed = Rational(100, 3);
+    CHECK(check::check_grid(bounded, *spec.initial, proof).failure.find("only for constant and braking") != std::string::npos);
+  }
+  SUBCASE("the engine itself, over the class's whole range: not certified") {
+    GridTarget t;
+    t.kind = GridTarget::box;
+    t.v = spec.initial->v, t.z = spec.initial->z;
+    GridOptions o;
+    o.cells = 16, o.max_depth = 6, o.max_leaves = 40000;
+    CHECK(grid_invariant(p, t, o).verdict == Verdict::inconclusive);
+  }
 }

@@ -49,7 +49,7 @@ class GridCheck {
 
   std::string run(const InitialSet& initial) {
     if (std::string why = build(); !why.empty()) return why;
-    if (std::string why = leader(); !why.empty()) return why;
+    if (std::string why = leader(initial); !why.empty()) return why;
     for (const Cell& c : cells_)
       if (c.in_w)
         if (std::string why = prove_cell(c); !why.empty()) return why;
@@ -162,13 +162,31 @@ class GridCheck {
   }
 
   // Any speed of the leader class's range, at every step.
-  std::string leader() {
+  // The leader's speeds at every step: its class's range, or the grid's
+  // narrower range when that holds every speed the initial states' leader
+  // can see (a constant leader keeps its speed; a braking one stays in
+  // [0, its initial speed]).
+  std::string leader(const InitialSet& initial) {
     const Range& l = pr_.domain[vi(Var::v_leader)];
     switch (pr_.leader.kind) {
       case LeaderClass::stationary: leader_ = Interval(0); break;
       case LeaderClass::constant: leader_ = enclosing_interval(l); break;
       case LeaderClass::braking: leader_ = enclosing_interval({Rational(0), l.hi}); break;
       case LeaderClass::bounded: leader_ = enclosing_interval({Rational(0), pr_.leader.max_speed}); break;
+    }
+    if (g_.leader) {
+      const Range& g = *g_.leader;
+      const bool moving = pr_.leader.kind == LeaderClass::constant || pr_.leader.kind == LeaderClass::braking;
+      if (!moving) return "a leader range narrower than the class's is only for constant and braking leaders";
+      if (initial.kind == InitialKind::premises || !initial.v_leader)
+        return "a narrower leader range needs the initial set's leader speeds";
+      const Range& from = *initial.v_leader;
+      const Range seen = pr_.leader.kind == LeaderClass::constant ? from : Range{Rational(0), from.hi};
+      if (seen.lo < g.lo || g.hi < seen.hi)
+        return "the leader range [" + to_exact_string(g.lo) + ", " + to_exact_string(g.hi) +
+               "] does not hold the speeds [" + to_exact_string(seen.lo) + ", " + to_exact_string(seen.hi) +
+               "] the initial states' leader can see";
+      leader_ = enclosing_interval(g);
     }
     e_ = enclosing_interval(pr_.domain[vi(Var::e)]);
     if (!(e_.inf() > 0)) return "the step e is not bounded away from 0";

@@ -256,6 +256,18 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
   return out;
 }
 
+// Every leader speed a trajectory from the initial set can see, when the
+// class keeps it narrower than the class's range: a constant leader its
+// initial speed, a braking one [0, its initial speed].
+std::optional<Range> leader_reach(const CertifyProblem& pr, const InitialSet& initial) {
+  if (initial.kind == InitialKind::premises || !initial.v_leader) return std::nullopt;
+  switch (pr.leader.kind) {
+    case LeaderClass::constant: return *initial.v_leader;
+    case LeaderClass::braking: return Range{Rational(0), initial.v_leader->hi};
+    default: return std::nullopt;
+  }
+}
+
 std::string trace_key(const CertifyProblem& pr, const Start& st, const Rational& e, const LeaderScript& l,
                       std::uint64_t limit) {
   std::string key = std::string(model_info(pr.model).name);
@@ -563,6 +575,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
                   : initial.kind == InitialKind::equilibrium ? GridTarget::equilibrium
                                                              : GridTarget::premises;
     target.v = initial.v, target.z = initial.z;
+    target.leader = leader_reach(problem, initial);
     GridOptions g = *options.region_grid;
     GridResult r = grid_invariant(problem, options.grid_v ? *options.grid_v : problem.domain[vi(Var::v)],
                                   options.grid_z ? *options.grid_z : problem.domain[vi(Var::z)], target, g);
@@ -595,6 +608,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     target.kind = GridTarget::box;
     target.v = {rational_from_double(lead.v_end.lo), rational_from_double(lead.v_end.hi)};
     target.z = {rational_from_double(lead.z_end.lo), rational_from_double(lead.z_end.hi)};
+    target.leader = leader_reach(problem, initial);
     // Regions centred on the end, on a 1/64 lattice, growing.
     const Rational cv = Rational(static_cast<long>(std::floor(lead.v_end.mid() * 64)), 64L);
     const Rational cz = Rational(static_cast<long>(std::floor(lead.z_end.mid() * 64)), 64L);

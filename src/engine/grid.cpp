@@ -73,6 +73,7 @@ class Grid {
       case LeaderClass::braking: leader_ = enclosing_interval({Rational(0), l.hi}); break;
       case LeaderClass::bounded: leader_ = enclosing_interval({Rational(0), pr.leader.max_speed}); break;
     }
+    if (target.leader && pr.leader.kind != LeaderClass::stationary) leader_ = enclosing_interval(*target.leader);
     e_ = enclosing_interval(pr.domain[vi(Var::e)]);
     dawdle_ = enclosing_interval(pr.domain[vi(Var::dawdle)]);
     dawdle2_ = enclosing_interval(pr.domain[vi(Var::dawdle2)]);
@@ -467,6 +468,7 @@ GridResult grid_invariant(const CertifyProblem& problem, const Range& region_v, 
   }
   GridResult out = grid.run();
   out.v = region_v, out.z = region_z;
+  if (problem.leader.kind != LeaderClass::stationary) out.leader = target.leader;
   if (grid.target_outside_) out.note = "the target does not lie in the grid's region";
   return out;
 }

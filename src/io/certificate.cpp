@@ -201,6 +201,7 @@ struct Reader {
     g.cells_v = count(member(cells, cp, "v", "a count"), cp + "/v", "a count of at most 2^20");
     g.cells_z = count(member(cells, cp, "z", "a count"), cp + "/z", "a count of at most 2^20");
     g.tree = text(member(node, path, "tree", "the partition's tree"), path + "/tree");
+    if (node.contains("leader")) g.leader = range(node["leader"], path + "/leader");
     if (node.contains("lead_in")) {
       const std::string lp = path + "/lead_in";
       const json& l = node["lead_in"];
@@ -312,6 +313,7 @@ json grid_json(const AllTimeResult& a) {
               {"width", {{"v", exact_double_text(g.width_v)}, {"z", exact_double_text(g.width_z)}}},
               {"cells", {{"v", g.cells_v}, {"z", g.cells_z}}},
               {"tree", g.tree}};
+  if (g.leader) out["leader"] = range_json(*g.leader);
   if (a.lead_in) {
     const LeadIn& l = *a.lead_in;
     out["lead_in"] = {{"v0", to_exact_string(l.v0)},

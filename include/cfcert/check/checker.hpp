@@ -38,6 +38,7 @@ struct GridProof {
   Rational origin_v, origin_z, width_v, width_z;
   unsigned cells_v = 0, cells_z = 0;
   std::string tree;
+  std::optional<Range> leader;  // the leader's speeds, when narrower than its class's range
   std::optional<LeadIn> lead_in;
 };
 

@@ -23,10 +23,13 @@
 // The leader is abstracted as any speed of its class's range at every step
 // (stationary 0; constant: the domain's v_L range; braking: [0, its top];
 // bounded: [0, max speed]), which over-approximates every leader of the
-// class. Edge cases: a step range with e.lo <= 0 cannot be gridded (no step
+// class; or, given GridTarget::leader, any speed of that range, which the
+// caller must show holds every leader speed its initial states can see (a
+// constant leader keeps its initial speed, a braking one stays in [0, it]). Edge cases: a step range with e.lo <= 0 cannot be gridded (no step
 // count makes the enclosure move), so the result is inconclusive with a
 // note; an empty target is covered.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +54,9 @@ struct GridTarget {
     premises,     // every state of the region where the principle's premises hold
   } kind = box;
   Range v{Rational(0), Rational(0)}, z{Rational(0), Rational(0)};
+  // The leader's speeds at every step from the target, when narrower than
+  // its class's range (m/s).
+  std::optional<Range> leader;
 };
 
 // A closed cell, in doubles that are exact (dyadic) numbers.
@@ -62,6 +68,7 @@ struct GridResult {
   Verdict verdict = Verdict::inconclusive;  // certified or inconclusive, never violated
   Range v, z;                               // the gridded region (the problem's domain unless given)
   double origin_v = 0, origin_z = 0, width_v = 0, width_z = 0;  // the coarsest grid
+  std::optional<Range> leader;              // GridTarget::leader, when given
   unsigned cells_v = 0, cells_z = 0;
   std::vector<GridCell> invariant;   // the leaves of W
   std::vector<std::uint32_t> invariant_steps;  // K of each, in model steps
