@@ -374,18 +374,22 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
                                                                                 : TraceEnd::clean;
     }
     if (r.end == TraceEnd::lost && exact_budget > 0) {
-      m.entry->states.clear();
+      std::vector<Box3> states;
       AllTimeOptions exact = o;
       exact.max_steps = std::min(limit, exact_budget);
-      r = run_trace<RationalInterval>(dynamics, st, step, leader, exact, Rational(0), exact_deadline, &m.entry->states);
-      m.steps += r.steps;
-      m.exact_steps = r.steps;
-      m.entry->arithmetic = TraceArithmetic::exact;
+      TraceOutcome x = run_trace<RationalInterval>(dynamics, st, step, leader, exact, Rational(0), exact_deadline, &states);
+      m.steps += x.steps;
+      m.exact_steps = x.steps;
       // Cut short by the budget, not at rest: it did not reach the horizon.
-      const auto& states = m.entry->states;
       const std::size_t n = states.size();
       const bool at_rest = n >= 2 && same(states[n - 1][0], states[n - 2][0]) && same(states[n - 1][1], states[n - 2][1]);
-      if (r.end == TraceEnd::clean && r.steps < limit && !at_rest) r.end = TraceEnd::lost;
+      if (x.end == TraceEnd::clean && x.steps < limit && !at_rest) x.end = TraceEnd::lost;
+      // Kept if it ends the trace, or goes further than the QR enclosure did.
+      if (x.end != TraceEnd::lost || states.size() > m.entry->states.size()) {
+        m.entry->states = std::move(states);
+        m.entry->arithmetic = TraceArithmetic::exact;
+        r = x;
+      }
     }
     m.entry->end = r.end;
     return m;
