@@ -162,6 +162,8 @@ json all_time_to_json(const AllTimeReport& a) {
                    {"steps_per_cell", {{"min", k_min}, {"max", k_max}}},
                    {"model_steps", g.model_steps},
                    {"seconds", g.seconds}};
+    if (g.leader)
+      out["grid"]["leader"] = {{"min", to_exact_string(g.leader->lo)}, {"max", to_exact_string(g.leader->hi)}};
     if (r.lead_in)
       out["grid"]["lead_in"] = {{"steps", r.lead_in->steps},
                                 {"arithmetic", to_string(r.lead_in->arithmetic)},
