@@ -640,7 +640,11 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: ";
       if (a.lead_in)
         h << "every one of the " << a.lead_in->steps << " steps of the trace from v = " << xml_escape(to_exact_string(a.lead_in->v0))
-          << " m/s, z = " << xml_escape(to_exact_string(a.lead_in->z0)) << " m is proved, and its last state lies in ";
+          << " m/s, z = " << xml_escape(to_exact_string(a.lead_in->z0)) << " m is proved (its states enclosed in "
+          << (a.lead_in->arithmetic == TraceArithmetic::qr      ? "intervals kept by Lohner's QR method"
+              : a.lead_in->arithmetic == TraceArithmetic::exact ? "exact rational intervals"
+                                                                : "boxes of intervals")
+          << "), and its last state lies in ";
       h << "a grid invariant of " << g.invariant.size() << " of " << g.leaves << " cells over v in ["
         << xml_escape(to_exact_string(g.v.lo)) << ", " << xml_escape(to_exact_string(g.v.hi)) << "] m/s, z in ["
         << xml_escape(to_exact_string(g.z.lo)) << ", " << xml_escape(to_exact_string(g.z.hi)) << "] m";
