@@ -49,12 +49,14 @@ expect 5 "interval arithmetic, wrapped" -- "$CFCERT" simulate --model idm --set 
 has "$work/wrap.json" '"completed": false'
 has "$work/wrap.json" '"certain": false'
 has "$work/out" "try --arithmetic qr"
+has "$work/out" "enclosures wider than 1e-6 from t="
 expect 0 "qr arithmetic" -- "$CFCERT" simulate --model idm --set z0=50 --set T=60 --arithmetic qr --json "$work/qr.json" --csv "$work/qr.csv"
 has "$work/qr.json" '"arithmetic": "qr"'
 has "$work/qr.json" '"completed": true'
 has "$work/qr.csv" "^t,v_lo,v_hi,z_lo,z_hi"
 [ "$(wc -l <"$work/qr.csv")" -eq 60002 ] && ok || bad "qr csv rows: $(wc -l <"$work/qr.csv")"
-python3 -c "import json,sys; s=json.load(open(sys.argv[1]))['summary']; sys.exit(0 if s['max_width_speed'] < 1e-9 and 6.8 < s['min_spacing'] < 7 else 1)" "$work/qr.json" && ok || bad "qr run not narrow or not near the paper's stop"
+python3 -c "import json,sys; s=json.load(open(sys.argv[1]))['summary']; sys.exit(0 if s['max_width_speed'] < 1e-9 and s['wide_time'] is None and 6.8 < s['min_spacing'] < 7 else 1)" "$work/qr.json" && ok || bad "qr run not narrow or not near the paper's stop"
+python3 -c "import json,sys; s=json.load(open(sys.argv[1]))['summary']; sys.exit(0 if 10 < s['wide_time'] < 24 else 1)" "$work/wrap.json" && ok || bad "the wrapped interval run does not say when it grew wide"
 
 expect 0 "version" -- "$CFCERT" --version
 has "$work/out" "^cfcert [0-9]"

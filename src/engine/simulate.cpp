@@ -65,6 +65,7 @@ class SummaryBuilder {
       s_.stopping_distance = position - onset_position_;
       s_.time_to_stop = t - *s_.braking_onset_time;
     }
+    if (!s_.wide_time && (v.hi - v.lo > 1e-6 || z.hi - z.lo > 1e-6)) s_.wide_time = t;
     s_.max_width_speed = std::max(s_.max_width_speed, v.hi - v.lo);
     s_.max_width_spacing = std::max(s_.max_width_spacing, z.hi - z.lo);
     s_.final_time = t;

@@ -82,6 +82,7 @@ json summary_to_json(const SimulationSummary& s) {
       {"final_spacing", s.final_spacing},
       {"max_width_speed", s.max_width_speed},
       {"max_width_spacing", s.max_width_spacing},
+      {"wide_time", optional_number(s.wide_time)},
   };
 }
 
@@ -123,6 +124,7 @@ std::string summary_line(const SimulationSummary& s) {
                      " max_decel=" + fixed(s.max_decel) + " m/s^2" +
                      " braking_onset_spacing=" + opt(s.braking_onset_spacing, "m") +
                      " stopping_distance=" + opt(s.stopping_distance, "m");
+  if (s.wide_time) line += " | enclosures wider than 1e-6 from t=" + fixed(*s.wide_time) + " s";
   if (s.diverged)
     line += " | stopped at step " + std::to_string(*s.undefined_step) + " (t=" + fixed(s.undefined_time) + " s): " +
             (s.undefined_certain ? "the state left |v| <= 1e4 m/s, |z| <= 1e7 m (a discrete-time blow-up)"

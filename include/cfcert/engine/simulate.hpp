@@ -98,6 +98,9 @@ struct SimulationSummary {
 
   double final_time = 0, final_speed = 0, final_spacing = 0;
   double max_width_speed = 0, max_width_spacing = 0;  // enclosure widths (0 for double)
+  // The first time an enclosure of v or z was wider than 1e-6 (m/s, m):
+  // figures from then on are midpoints of wide enclosures.
+  std::optional<double> wide_time;
 };
 
 struct SimulationCallbacks {
