@@ -363,15 +363,23 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     TraceOutcome r = run_trace<FastInterval>(dynamics, st, step, leader, o, Rational(0), Clock::time_point::max(),
                                          &m.entry->states);
     m.steps += r.steps;
-    if (r.end == TraceEnd::lost) {  // the boxes grew too wide: in a rotating frame
+    // Boxes that grew too wide to go on, or that reached the end wide (a
+    // spiral settling more slowly than it wraps): again in a rotating frame.
+    const Box3& end = m.entry->states.back();
+    const bool wide = end[0].sup() - end[0].inf() > 1e-6 || end[1].sup() - end[1].inf() > 1e-6;
+    if (r.end == TraceEnd::lost || (r.end == TraceEnd::clean && wide)) {
       EnclosedTrace q = enclose_trajectory(problem.model, problem.parameters, st.v, st.z, st.v_leader, step, leader,
                                            limit, exact_deadline);
       m.steps += q.steps;
-      m.entry->states = std::move(q.states);
-      m.entry->arithmetic = TraceArithmetic::qr;
-      r.end = q.end == EnclosureEnd::undefined ? TraceEnd::violated
-              : q.end == EnclosureEnd::lost || q.end == EnclosureEnd::diverged ? TraceEnd::lost
-                                                                                : TraceEnd::clean;
+      const TraceEnd q_end = q.end == EnclosureEnd::undefined ? TraceEnd::violated
+                             : q.end == EnclosureEnd::lost || q.end == EnclosureEnd::diverged ? TraceEnd::lost
+                                                                                               : TraceEnd::clean;
+      // Kept unless the boxes reached the end and it did not.
+      if (r.end == TraceEnd::lost || q_end != TraceEnd::lost) {
+        m.entry->states = std::move(q.states);
+        m.entry->arithmetic = TraceArithmetic::qr;
+        r.end = q_end;
+      }
     }
     if (r.end == TraceEnd::lost && exact_budget > 0) {
       std::vector<Box3> states;
