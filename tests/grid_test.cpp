@@ -336,3 +336,37 @@ TEST_CASE("a constant leader keeps its speed: the grid holds it there, and certi
     CHECK(grid_invariant(p, t, o).verdict == Verdict::inconclusive);
   }
 }
+
+TEST_CASE("a lead-in behind a constant leader, checked: QR boxes stepped with the leader's speed, ending in W") {
+  // W from specs/idm-follow-grid.json (the leader held at 20 m/s); a trace
+  // from (15 m/s, 35 m) behind the same leader settles into it.
+  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/idm-follow-grid.json");
+  CertifyProblem p;
+  for (const auto& x : certify_problems(spec))
+    if (x.principle == PrincipleId::minimum_jam_spacing) p = x;
+  const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, all_time_options(spec));
+  REQUIRE(r.grid);
+  InitialSet start;
+  start.kind = InitialKind::box;
+  start.v = {Rational(15), Rational(15)};
+  start.z = {Rational(35), Rational(35)};
+  start.v_leader = Range{Rational(20), Rational(20)};
+  LeadIn lead;
+  lead.v0 = Rational(15), lead.z0 = Rational(35), lead.v_leader0 = Rational(20);
+  lead.e = Rational(1, 100);
+  lead.steps = 6000;  // 60 s
+  lead.arithmetic = TraceArithmetic::qr;
+  check::GridProof proof = proof_of(*r.grid);
+  proof.lead_in = lead;
+  const check::CheckOutcome ok = check::check_grid(p, start, proof);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // Too short to settle: it ends outside W.
+  proof.lead_in->steps = 300;
+  CHECK(check::check_grid(p, start, proof).failure.find("not inside W") != std::string::npos);
+  // Behind a leader at 25 m/s the grid's 20 m/s does not hold the leader.
+  InitialSet faster = start;
+  faster.v_leader = Range{Rational(25), Rational(25)};
+  proof.lead_in = lead;
+  proof.lead_in->v_leader0 = Rational(25);
+  CHECK(check::check_grid(p, faster, proof).failure.find("does not hold the speeds") != std::string::npos);
+}
