@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-
-#include "cfcert/engine/enclosure.hpp"
-
 #include <stdexcept>
 #include <type_traits>
+
+#include "cfcert/engine/enclosure.hpp"
 
 namespace cfcert {
 
@@ -115,7 +114,8 @@ template <class N> N keep_bounded(const N& x) {
 }
 
 // With `from` (N = Interval), the states are that enclosure's instead of
-// being stepped here; past its end at rest, they stay in its last box.
+// being stepped here (its first box is the lifted start, as here); past
+// its end at rest, they stay in its last box.
 template <class N>
 SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& cb, const EnclosedTrace* from = nullptr) {
   const Params<N> p = lift_params<N>(setup.parameters);
@@ -134,11 +134,6 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
   SummaryBuilder summary(setup.parameters, setup.stop_speed);
   std::uint64_t k = 0;
   for (; k < total; ++k) {
-    if constexpr (std::is_same_v<N, Interval>)
-      if (from) {
-        const auto& box = from->states[std::min<std::size_t>(k, from->states.size() - 1)];
-        v = box[0], z = box[1], v_leader = box[2];
-      }
     const double t = static_cast<double>(k) * dt;
     summary.state(t, bounds_of(v), bounds_of(z), num::approx(position));
     const State<N> s{v, z, v_leader};
@@ -174,8 +169,8 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
     v_leader = v_leader_next;
     if (cb.progress && (k & 0xFFFF) == 0) cb.progress(k, total);
     if constexpr (std::is_same_v<N, Interval>)
-      if (from && k + 1 < from->states.size()) {
-        const auto& box = from->states[k + 1];
+      if (from) {  // the enclosure's next box instead (at rest: its last, which holds every later state)
+        const auto& box = from->states[std::min<std::size_t>(k + 1, from->states.size() - 1)];
         v = box[0], z = box[1], v_leader = box[2];
       }
     if (num::upper(v) > 1e4 || num::lower(v) < -1e4 || num::upper(z) > 1e7 || num::lower(z) < -1e7) {
@@ -192,11 +187,6 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
       break;
     }
   }
-  if constexpr (std::is_same_v<N, Interval>)
-    if (from && summary.summary().completed) {
-      const auto& box = from->states[std::min<std::size_t>(k, from->states.size() - 1)];
-      v = box[0], z = box[1], v_leader = box[2];
-    }
   auto& out = summary.summary();
   if (out.completed) {
     const double t = static_cast<double>(k) * dt;
