@@ -38,6 +38,15 @@ GridTarget box_target(const Rational& v0, const Rational& v1, const Rational& z0
   return t;
 }
 
+// A bundled spec's problem for one principle.
+CertifyProblem problem_in(const Spec& spec, PrincipleId id) {
+  for (const auto& x : certify_problems(spec))
+    if (x.principle == id) return x;
+  FAIL("no problem for " << principle_info(id).name);
+  return {};
+}
+Spec bundled(const char* name) { return read_spec_file(std::string(CFCERT_SPECS_DIR) + "/" + name); }
+
 check::GridProof proof_of(const GridResult& g) {
   check::GridProof p;
   p.v = g.v, p.z = g.z;
@@ -215,10 +224,8 @@ TEST_CASE("grid edge cases: e reaching 0, a target outside the region, questions
 }
 
 TEST_CASE("the IDM from rest 2500 m behind a stopped car (Treiber's Figure 2): a proved trace into a grid invariant, checked") {
-  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/idm-all-time.json");
-  CertifyProblem p;
-  for (const auto& x : certify_problems(spec))
-    if (x.principle == PrincipleId::minimum_jam_spacing) p = x;
+  const Spec spec = bundled("idm-all-time.json");
+  const CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
   AllTimeOptions o = all_time_options(spec);
   o.invariant_seconds = 0;
   const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, o);
@@ -251,16 +258,14 @@ TEST_CASE("the IDM from rest 2500 m behind a stopped car (Treiber's Figure 2): a
 }
 
 TEST_CASE("the IDM from rest 50 m behind a stopped car: boxes are lost round its spiral, QR proves it into a grid") {
-  Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/idm-all-time.json");
+  Spec spec = bundled("idm-all-time.json");
   InitialSet near;
   near.kind = InitialKind::box;
   near.v = {Rational(0), Rational(0)};
   near.z = {Rational(50), Rational(50)};
   spec.initial = near;
   spec.horizon = Rational(60);
-  CertifyProblem p;
-  for (const auto& x : certify_problems(spec))
-    if (x.principle == PrincipleId::minimum_jam_spacing) p = x;
+  const CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
   AllTimeOptions o = all_time_options(spec);
   o.invariant_seconds = 0;
   const AllTimeResult r = certify_all_time(p, near, spec.leader, o);
@@ -280,10 +285,8 @@ TEST_CASE("the IDM from rest 50 m behind a stopped car: boxes are lost round its
 }
 
 TEST_CASE("a constant leader keeps its speed: the grid holds it there, and certifies what its whole range cannot") {
-  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/idm-follow-grid.json");
-  CertifyProblem p;
-  for (const auto& x : certify_problems(spec))
-    if (x.principle == PrincipleId::minimum_jam_spacing) p = x;
+  const Spec spec = bundled("idm-follow-grid.json");
+  const CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
   const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, all_time_options(spec));
   REQUIRE(r.verdict == Verdict::certified);
   CHECK(r.method == "grid invariant");
@@ -340,10 +343,8 @@ TEST_CASE("a constant leader keeps its speed: the grid holds it there, and certi
 TEST_CASE("a lead-in behind a constant leader, checked: QR boxes stepped with the leader's speed, ending in W") {
   // W from specs/idm-follow-grid.json (the leader held at 20 m/s); a trace
   // from (15 m/s, 35 m) behind the same leader settles into it.
-  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/idm-follow-grid.json");
-  CertifyProblem p;
-  for (const auto& x : certify_problems(spec))
-    if (x.principle == PrincipleId::minimum_jam_spacing) p = x;
+  const Spec spec = bundled("idm-follow-grid.json");
+  const CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
   const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, all_time_options(spec));
   REQUIRE(r.grid);
   InitialSet start;
