@@ -54,7 +54,11 @@ check::GridProof proof_of(const GridResult& g) {
   p.width_v = rational_from_double(g.width_v), p.width_z = rational_from_double(g.width_z);
   p.cells_v = g.cells_v, p.cells_z = g.cells_z;
   p.tree = g.tree;
-  p.leader = g.leader;
+  if (g.leader_axis)
+    p.leader_axis = check::GridProof::LeaderAxis{*g.leader, rational_from_double(g.origin_l), rational_from_double(g.width_l),
+                                                 g.cells_l};
+  else
+    p.leader = g.leader;
   return p;
 }
 
@@ -168,14 +172,14 @@ TEST_CASE("the grid checker accepts W and rejects tampered partitions") {
   SUBCASE("the region, the grid and the initial set") {
     check::GridProof p = good;
     p.v.lo = Rational(-3);
-    CHECK(check::check_grid(c.problem, initial, p).failure == "the coarsest grid does not cover the region");
+    CHECK(check::check_grid(c.problem, initial, p).failure == "the coarsest grid does not cover the region in v");
     p = good;
     p.width_v = rational_from_double(0.1);  // a double, but its multiples are not
     p.cells_v = 64;
     CHECK(check::check_grid(c.problem, initial, p).failure.find("not exact doubles") != std::string::npos);
     p = good;
     p.origin_v = Rational(1, 3);
-    CHECK(check::check_grid(c.problem, initial, p).failure == "the grid's origin and widths must be doubles");
+    CHECK(check::check_grid(c.problem, initial, p).failure == "the grid's origin and width in v must be doubles");
     InitialSet wider = initial;
     wider.z.lo = Rational(5);  // states at z = zeta' moving toward the leader
     CHECK_FALSE(check::check_grid(c.problem, wider, good).valid);
@@ -370,4 +374,152 @@ TEST_CASE("a lead-in behind a constant leader, checked: QR boxes stepped with th
   proof.lead_in = lead;
   proof.lead_in->v_leader0 = Rational(25);
   CHECK(check::check_grid(p, faster, proof).failure.find("does not hold the speeds") != std::string::npos);
+}
+
+namespace {
+
+// BA-Newell (e = 0.1 s) behind a moving leader: the leader's speed is the
+// grid's third dimension.
+CertifyProblem ba_newell_behind(LeaderClass kind, PrincipleId principle) {
+  CertifyProblem p = problem_of("ba-newell", principle, Rational(1, 10));
+  p.leader.kind = kind;
+  p.domain[vi(Var::v_leader)] = {Rational(14), Rational(16)};
+  if (kind == LeaderClass::bounded) {
+    p.leader.max_speed = Rational(4);
+    p.leader.max_accel = Rational(1, 2);
+    p.leader.max_decel = Rational(1, 2);
+    p.domain[vi(Var::v_leader)] = {Rational(0), Rational(4)};
+    p.domain[vi(Var::v_leader_next)] = {Rational(0), Rational(4)};
+  }
+  return p;
+}
+
+// Double runs from random points of W's cells under random leaders of the
+// class keep z >= least_z and, after each cell's K steps, lie in W again
+// (up to a rounding margin).
+void simulate_from_w(const CertifyProblem& pr, const GridResult& g, double least_z, unsigned seed) {
+  const Params<double> p = lift_params<double>(pr.parameters);
+  const double e = 0.1;
+  auto in_w = [&](double v, double z, double l) {
+    for (const GridCell& w : g.invariant)
+      if (w.v_lo - 1e-9 <= v && v <= w.v_hi + 1e-9 && w.z_lo - 1e-9 <= z && z <= w.z_hi + 1e-9 && w.l_lo - 1e-9 <= l &&
+          l <= w.l_hi + 1e-9)
+        return true;
+    return false;
+  };
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int k = 0; k < 300; ++k) {
+    const std::size_t i = rng() % g.invariant.size();
+    const GridCell& cell = g.invariant[i];
+    State<double> s{cell.v_lo + unit(rng) * (cell.v_hi - cell.v_lo), cell.z_lo + unit(rng) * (cell.z_hi - cell.z_lo),
+                    cell.l_lo + unit(rng) * (cell.l_hi - cell.l_lo)};
+    for (std::uint32_t step = 0; step < g.invariant_steps[i]; ++step) {
+      const Update<double> u = evaluate(pr.model, p, s, e, 0.0);
+      double l = s.v_leader;
+      if (pr.leader.kind == LeaderClass::bounded)  // the extremes too
+        l = std::clamp(l + e * (unit(rng) < 0.5 ? -0.5 : 0.5) * (rng() % 3 == 0 ? unit(rng) : 1.0), 0.0, 4.0);
+      s = Transition<double>{s, e, u.v_next, l}.next_state();
+      REQUIRE(s.z >= least_z - 1e-9);
+    }
+    CHECK_MESSAGE(in_w(s.v, s.z, s.v_leader), "left W: v = " << s.v << ", z = " << s.z << ", v_L = " << s.v_leader);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the leader's speed as a grid dimension: a constant leader of any speed in a range") {
+  const CertifyProblem p = ba_newell_behind(LeaderClass::constant, PrincipleId::comfort_jam_spacing);
+  GridTarget t = box_target(Rational(14), Rational(16), Rational(35), Rational(40));
+  t.leader = Range{Rational(14), Rational(16)};
+  GridOptions o;
+  o.max_depth = 5;
+  const GridResult g = grid_invariant(p, {Rational(0), Rational(30)}, {Rational(7), Rational(100)}, t, o);
+  REQUIRE_MESSAGE(g.verdict == Verdict::certified, g.note);
+  CHECK(g.leader_axis);
+  REQUIRE(g.leader);
+  CHECK(g.leader->lo == Rational(14));
+  CHECK(g.leader->hi == Rational(16));
+  simulate_from_w(p, g, 7, 5);
+
+  InitialSet initial = initial_box(t);
+  initial.v_leader = t.leader;
+  const check::GridProof proof = proof_of(g);
+  REQUIRE(proof.leader_axis);
+  const check::CheckOutcome ok = check::check_grid(p, initial, proof);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  SUBCASE("initial leader speeds outside the region") {
+    InitialSet wider = initial;
+    wider.v_leader = Range{Rational(13), Rational(16)};
+    CHECK(check::check_grid(p, wider, proof).failure.find("do not lie in the grid's leader region") != std::string::npos);
+  }
+  SUBCASE("a leader region that does not reach its coarse cells") {
+    check::GridProof bad = proof;
+    bad.leader_axis->origin = Rational(15);
+    CHECK(check::check_grid(p, initial, bad).failure == "the coarsest grid does not cover the region in v_L");
+  }
+  SUBCASE("a braking leader leaves the speeds the cells were proved for") {
+    CertifyProblem braking = p;
+    braking.leader.kind = LeaderClass::braking;
+    braking.leader.decel = Rational(1);
+    CHECK(check::check_grid(braking, initial, proof).failure.find("may leave the region") != std::string::npos);
+  }
+  SUBCASE("a stationary leader has no speed dimension") {
+    CertifyProblem stationary = p;
+    stationary.leader.kind = LeaderClass::stationary;
+    CHECK(check::check_grid(stationary, initial, proof).failure == "a stationary leader has no speed dimension");
+  }
+  SUBCASE("the tree tampered with") {
+    std::istringstream in(proof.tree);
+    std::vector<std::string> tokens;
+    for (std::string tok; in >> tok;) tokens.push_back(tok);
+    auto with = [&](const std::vector<std::string>& t) {
+      check::GridProof bad = proof;
+      bad.tree.clear();
+      for (const std::string& tok : t) bad.tree += (bad.tree.empty() ? "" : " ") + tok;
+      return check::check_grid(p, initial, bad);
+    };
+    // Every cell outside W claimed in it.
+    std::vector<std::string> t = tokens;
+    for (std::string& tok : t)
+      if (tok == "o") tok = "1";
+    CHECK_FALSE(with(t).valid);
+    // A plane split read as a split in all three dimensions.
+    t = tokens;
+    const auto split = std::find(t.begin(), t.end(), "p");
+    REQUIRE(split != t.end());
+    *split = "s";
+    CHECK_FALSE(with(t).valid);
+    // Every cell of W claimed outside it: the initial set is not covered.
+    t = tokens;
+    for (std::string& tok : t)
+      if (tok != "s" && tok != "p" && tok != "l") tok = "o";
+    CHECK(with(t).failure.find("not in W") != std::string::npos);
+  }
+}
+
+TEST_CASE("the leader's speed as a grid dimension: a bounded leader, stepped within its bounds") {
+  // The minimum jam spacing: behind a stopped leader BA-Newell stops at
+  // z = zeta, 2 m inside it.
+  const CertifyProblem p = ba_newell_behind(LeaderClass::bounded, PrincipleId::minimum_jam_spacing);
+  GridTarget t = box_target(Rational(0), Rational(2), Rational(10), Rational(12));
+  t.leader = Range{Rational(0), Rational(2)};
+  GridOptions o;
+  o.max_depth = 5;
+  const GridResult g = grid_invariant(p, {Rational(-2), Rational(8)}, {Rational(5), Rational(40)}, t, o);
+  REQUIRE_MESSAGE(g.verdict == Verdict::certified, g.note);
+  CHECK(g.leader_axis);
+  REQUIRE(g.leader);
+  CHECK(g.leader->lo == Rational(0));
+  CHECK(g.leader->hi == Rational(4));  // all a bounded leader can reach
+  simulate_from_w(p, g, 5, 9);
+  InitialSet initial = initial_box(t);
+  initial.v_leader = t.leader;
+  const check::GridProof proof = proof_of(g);
+  const check::CheckOutcome ok = check::check_grid(p, initial, proof);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // A leader that may accelerate harder than the cells were proved for.
+  CertifyProblem harder = p;
+  harder.leader.max_accel = Rational(3);
+  CHECK_FALSE(check::check_grid(harder, initial, proof).valid);
 }

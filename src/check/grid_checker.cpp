@@ -16,23 +16,35 @@ namespace {
 
 using problem::vi;
 
-struct Cell {
-  double v_lo, v_hi, z_lo, z_hi;
+// Without a leader dimension, l is the one leader range of every cell
+// and box, so the tests below reduce to the (v, z) plane.
+struct Box {
+  double v_lo, v_hi, z_lo, z_hi, l_lo, l_hi;
+};
+struct Cell : Box {
   bool in_w = false;
   std::uint32_t steps = 0;
 };
-struct Box2 {
-  double v_lo, v_hi, z_lo, z_hi;
-};
 
-bool meet(const Box2& a, const Cell& b) {
-  return a.v_lo <= b.v_hi && b.v_lo <= a.v_hi && a.z_lo <= b.z_hi && b.z_lo <= a.z_hi;
+bool meet(const Box& a, const Box& b) {
+  return a.v_lo <= b.v_hi && b.v_lo <= a.v_hi && a.z_lo <= b.z_hi && b.z_lo <= a.z_hi && a.l_lo <= b.l_hi &&
+         b.l_lo <= a.l_hi;
 }
+bool inside(const Box& inner, const Box& outer) {
+  return outer.v_lo <= inner.v_lo && inner.v_hi <= outer.v_hi && outer.z_lo <= inner.z_lo && inner.z_hi <= outer.z_hi &&
+         outer.l_lo <= inner.l_lo && inner.l_hi <= outer.l_hi;
+}
+Box clip(const Box& a, const Box& b) {
+  return {std::max(a.v_lo, b.v_lo), std::min(a.v_hi, b.v_hi), std::max(a.z_lo, b.z_lo),
+          std::min(a.z_hi, b.z_hi), std::max(a.l_lo, b.l_lo), std::min(a.l_hi, b.l_hi)};
+}
+bool empty(const Box& b) { return b.v_lo > b.v_hi || b.z_lo > b.z_hi || b.l_lo > b.l_hi; }
 
-std::string box_text(const Box2& b) {
+std::string box_text(const Box& b, bool with_leader) {
   std::ostringstream s;
   s.precision(17);
   s << "v in [" << b.v_lo << ", " << b.v_hi << "], z in [" << b.z_lo << ", " << b.z_hi << "]";
+  if (with_leader) s << ", v_L in [" << b.l_lo << ", " << b.l_hi << "]";
   return s.str();
 }
 
@@ -48,149 +60,241 @@ class GridCheck {
   GridCheck(const CertifyProblem& pr, const GridProof& g) : pr_(pr), g_(g), p_(lift_params<Interval>(pr.parameters)) {}
 
   std::string run(const InitialSet& initial) {
+    if (std::string why = setup(); !why.empty()) return why;
     if (std::string why = build(); !why.empty()) return why;
-    if (std::string why = leader(initial); !why.empty()) return why;
+    // What the leader's speeds start from: the lead-in's end, or the
+    // initial set's.
+    Box end{};
+    std::optional<Range> from;
+    if (g_.lead_in) {
+      if (std::string why = lead_in(initial, end); !why.empty()) return why;
+      from = Range{rational_from_double(end.l_lo), rational_from_double(end.l_hi)};
+      // Without a leader dimension the end is judged in the (v, z) plane.
+      if (!axis_) end.l_lo = outer_.l_lo, end.l_hi = outer_.l_hi;
+    } else if (initial.kind != InitialKind::premises && initial.v_leader) {
+      from = *initial.v_leader;
+    }
+    if (std::string why = leader(from); !why.empty()) return why;
     for (const Cell& c : cells_)
       if (c.in_w)
         if (std::string why = prove_cell(c); !why.empty()) return why;
-    if (g_.lead_in) return lead_in(initial);
+    if (g_.lead_in) {
+      if (!inside(end, outer_) || !covered(end)) return "the lead-in trace ends at " + text(end) + ", not inside W";
+      return {};
+    }
     return target(initial);
   }
   std::uint64_t cells() const { return cells_.size(); }
   std::uint64_t in_w() const { return std::count_if(cells_.begin(), cells_.end(), [](const Cell& c) { return c.in_w; }); }
 
  private:
+  std::string text(const Box& b) const { return box_text(b, axis_); }
+
+  // The step, and the leader's speeds at every step without a leader
+  // dimension (its class's range, or the certificate's narrower one,
+  // checked in leader()), or its region with one.
+  std::string setup() {
+    e_ = enclosing_interval(pr_.domain[vi(Var::e)]);
+    if (!(e_.inf() > 0)) return "the step e is not bounded away from 0";
+    axis_ = g_.leader_axis.has_value();
+    if (axis_) {
+      if (pr_.leader.kind == LeaderClass::stationary) return "a stationary leader has no speed dimension";
+      if (g_.leader) return "a grid with a leader dimension has no other leader range";
+      leader_ = enclosing_interval(g_.leader_axis->region);
+    } else {
+      const Range& l = pr_.domain[vi(Var::v_leader)];
+      switch (pr_.leader.kind) {
+        case LeaderClass::stationary: leader_ = Interval(0); break;
+        case LeaderClass::constant: leader_ = enclosing_interval(l); break;
+        case LeaderClass::braking: leader_ = enclosing_interval({Rational(0), l.hi}); break;
+        case LeaderClass::bounded: leader_ = enclosing_interval({Rational(0), pr_.leader.max_speed}); break;
+      }
+      if (g_.leader) leader_ = enclosing_interval(*g_.leader);
+    }
+    if (pr_.leader.kind == LeaderClass::bounded) {
+      max_speed_ = enclosing_interval({pr_.leader.max_speed, pr_.leader.max_speed});
+      if (pr_.leader.max_accel) max_accel_ = enclosing_interval({*pr_.leader.max_accel, *pr_.leader.max_accel});
+      if (pr_.leader.max_decel) max_decel_ = enclosing_interval({*pr_.leader.max_decel, *pr_.leader.max_decel});
+    }
+    return {};
+  }
+
+  // One axis of the coarsest grid: exact doubles, positive width, covering
+  // the region's range.
+  struct Axis {
+    double origin = 0, width = 0;
+    unsigned cells = 1;
+  };
+  static std::string axis(const char* name, const Range& region, const Rational& origin, const Rational& width,
+                          unsigned cells, Axis& out) {
+    const auto o = exact_double(origin), w = exact_double(width);
+    if (!o || !w) return std::string("the grid's origin and width in ") + name + " must be doubles";
+    if (!(Rational(0) < width) || cells == 0) return std::string("the grid must have cells of positive width in ") + name;
+    if (!(region.lo < region.hi)) return std::string("the region must have width in ") + name;
+    if (region.lo < origin || origin + width * Rational(static_cast<long>(cells)) < region.hi)
+      return std::string("the coarsest grid does not cover the region in ") + name;
+    out = {*o, *w, cells};
+    return {};
+  }
+  // The edges of coarse cell i along an axis, which must be what the exact
+  // numbers say, or the cover of the region could have gaps between
+  // rounded edges.
+  static bool exact_edges(const Axis& a, const Rational& origin, const Rational& width, unsigned i) {
+    return rational_from_double(a.origin + i * a.width) == origin + width * Rational(static_cast<long>(i)) &&
+           rational_from_double(a.origin + (i + 1) * a.width) == origin + width * Rational(static_cast<long>(i + 1));
+  }
+
   // The cells, from the coarsest grid and the tree; the bucket index.
   std::string build() {
-    const auto ov = exact_double(g_.origin_v), oz = exact_double(g_.origin_z);
-    const auto wv = exact_double(g_.width_v), wz = exact_double(g_.width_z);
-    if (!ov || !oz || !wv || !wz) return "the grid's origin and widths must be doubles";
-    if (!(Rational(0) < g_.width_v) || !(Rational(0) < g_.width_z) || g_.cells_v == 0 || g_.cells_z == 0)
-      return "the grid must have cells of positive width";
-    if (!(g_.v.lo < g_.v.hi) || !(g_.z.lo < g_.z.hi)) return "the region must have width in v and z";
-    if (g_.v.lo < g_.origin_v || g_.z.lo < g_.origin_z ||
-        g_.origin_v + g_.width_v * Rational(static_cast<long>(g_.cells_v)) < g_.v.hi ||
-        g_.origin_z + g_.width_z * Rational(static_cast<long>(g_.cells_z)) < g_.z.hi)
-      return "the coarsest grid does not cover the region";
-    if (static_cast<std::uint64_t>(g_.cells_v) * g_.cells_z > 1u << 20) return "too many coarse cells";
+    if (std::string why = axis("v", g_.v, g_.origin_v, g_.width_v, g_.cells_v, av_); !why.empty()) return why;
+    if (std::string why = axis("z", g_.z, g_.origin_z, g_.width_z, g_.cells_z, az_); !why.empty()) return why;
+    if (axis_) {
+      const auto& l = *g_.leader_axis;
+      if (std::string why = axis("v_L", l.region, l.origin, l.width, l.cells, al_); !why.empty()) return why;
+    }
+    if (static_cast<std::uint64_t>(av_.cells) * az_.cells * al_.cells > 1u << 20) return "too many coarse cells";
+    const Interval rv = enclosing_interval(g_.v), rz = enclosing_interval(g_.z);
+    outer_ = {rv.inf(), rv.sup(), rz.inf(), rz.sup(), leader_.inf(), leader_.sup()};
+    // The leader's speeds stay in the region by its class; v and z must
+    // provably stay inside the rational region.
+    inner_ = {enclosing_interval({g_.v.lo, g_.v.lo}).sup(), enclosing_interval({g_.v.hi, g_.v.hi}).inf(),
+              enclosing_interval({g_.z.lo, g_.z.lo}).sup(), enclosing_interval({g_.z.hi, g_.z.hi}).inf(),
+              outer_.l_lo, outer_.l_hi};
     std::istringstream in(g_.tree);
     std::string token;
     std::vector<std::string> tokens;
     while (in >> token) tokens.push_back(token);
     std::size_t at = 0;
-    for (unsigned i = 0; i < g_.cells_v; ++i)
-      for (unsigned j = 0; j < g_.cells_z; ++j) {
-        // The cells are what the exact numbers say, or the cover of the
-        // region could have gaps between rounded edges.
-        const Cell root{*ov + i * *wv, *ov + (i + 1) * *wv, *oz + j * *wz, *oz + (j + 1) * *wz};
-        if (rational_from_double(root.v_lo) != g_.origin_v + g_.width_v * Rational(static_cast<long>(i)) ||
-            rational_from_double(root.v_hi) != g_.origin_v + g_.width_v * Rational(static_cast<long>(i + 1)) ||
-            rational_from_double(root.z_lo) != g_.origin_z + g_.width_z * Rational(static_cast<long>(j)) ||
-            rational_from_double(root.z_hi) != g_.origin_z + g_.width_z * Rational(static_cast<long>(j + 1)))
-          return "the coarse cell " + std::to_string(i) + ", " + std::to_string(j) + " has edges that are not exact doubles";
-        if (std::string why = parse(tokens, at, root, 0); !why.empty()) return why;
-      }
+    for (unsigned i = 0; i < av_.cells; ++i)
+      for (unsigned j = 0; j < az_.cells; ++j)
+        for (unsigned m = 0; m < al_.cells; ++m) {
+          Cell root;
+          static_cast<Box&>(root) = {av_.origin + i * av_.width, av_.origin + (i + 1) * av_.width,
+                                     az_.origin + j * az_.width, az_.origin + (j + 1) * az_.width, outer_.l_lo, outer_.l_hi};
+          if (axis_) root.l_lo = al_.origin + m * al_.width, root.l_hi = al_.origin + (m + 1) * al_.width;
+          if (!exact_edges(av_, g_.origin_v, g_.width_v, i) || !exact_edges(az_, g_.origin_z, g_.width_z, j) ||
+              (axis_ && !exact_edges(al_, g_.leader_axis->origin, g_.leader_axis->width, m)))
+            return "the coarse cell " + std::to_string(i) + ", " + std::to_string(j) +
+                   (axis_ ? ", " + std::to_string(m) : std::string()) + " has edges that are not exact doubles";
+          if (std::string why = parse(tokens, at, root, 0); !why.empty()) return why;
+        }
     if (at != tokens.size()) return "the tree has " + std::to_string(tokens.size() - at) + " entries past its end";
     // Buckets as fine as the finest cell, at most 2^20 of them.
-    double fine_v = *wv, fine_z = *wz;
-    for (const Cell& c : cells_) fine_v = std::min(fine_v, c.v_hi - c.v_lo), fine_z = std::min(fine_z, c.z_hi - c.z_lo);
-    bucket_v_ = fine_v, bucket_z_ = fine_z;
-    nv_ = static_cast<long>(std::ceil(g_.cells_v * *wv / bucket_v_)), nz_ = static_cast<long>(std::ceil(g_.cells_z * *wz / bucket_z_));
-    while (static_cast<double>(nv_) * nz_ > (1 << 20)) {
-      bucket_v_ *= 2, bucket_z_ *= 2;
-      nv_ = (nv_ + 1) / 2, nz_ = (nz_ + 1) / 2;
+    double fine_v = av_.width, fine_z = az_.width, fine_l = al_.width;
+    for (const Cell& c : cells_)
+      fine_v = std::min(fine_v, c.v_hi - c.v_lo), fine_z = std::min(fine_z, c.z_hi - c.z_lo),
+      fine_l = std::min(fine_l, c.l_hi - c.l_lo);
+    bucket_v_ = fine_v, bucket_z_ = fine_z, bucket_l_ = axis_ ? fine_l : 1;
+    nv_ = static_cast<long>(std::ceil(av_.cells * av_.width / bucket_v_));
+    nz_ = static_cast<long>(std::ceil(az_.cells * az_.width / bucket_z_));
+    nl_ = axis_ ? static_cast<long>(std::ceil(al_.cells * al_.width / bucket_l_)) : 1;
+    while (static_cast<double>(nv_) * nz_ * nl_ > (1 << 20)) {
+      bucket_v_ *= 2, bucket_z_ *= 2, nv_ = (nv_ + 1) / 2, nz_ = (nz_ + 1) / 2;
+      if (axis_) bucket_l_ *= 2, nl_ = (nl_ + 1) / 2;
     }
-    ov_ = *ov, oz_ = *oz;
-    buckets_.assign(static_cast<std::size_t>(nv_ * nz_), {});
+    buckets_.assign(static_cast<std::size_t>(nv_ * nz_ * nl_), {});
     for (std::size_t k = 0; k < cells_.size(); ++k) {
       const Cell& c = cells_[k];
       for (long a = index_v(c.v_lo); a <= index_v(c.v_hi); ++a)
-        for (long b = index_z(c.z_lo); b <= index_z(c.z_hi); ++b) buckets_[a * nz_ + b].push_back(k);
+        for (long b = index_z(c.z_lo); b <= index_z(c.z_hi); ++b)
+          for (long d = index_l(c.l_lo); d <= index_l(c.l_hi); ++d) buckets_[(a * nz_ + b) * nl_ + d].push_back(k);
     }
-    const Interval rv = enclosing_interval(g_.v), rz = enclosing_interval(g_.z);
-    outer_ = {rv.inf(), rv.sup(), rz.inf(), rz.sup()};
-    inner_ = {enclosing_interval({g_.v.lo, g_.v.lo}).sup(), enclosing_interval({g_.v.hi, g_.v.hi}).inf(),
-              enclosing_interval({g_.z.lo, g_.z.lo}).sup(), enclosing_interval({g_.z.hi, g_.z.hi}).inf()};
     return {};
   }
   std::string parse(const std::vector<std::string>& tokens, std::size_t& at, const Cell& c, int depth) {
     if (at >= tokens.size()) return "the tree ends early";
     const std::string& t = tokens[at++];
-    if (t == "s") {
-      const double mv = (c.v_lo + c.v_hi) / 2, mz = (c.z_lo + c.z_hi) / 2;
-      if (depth >= 40 || !(c.v_lo < mv && mv < c.v_hi && c.z_lo < mz && mz < c.z_hi) ||
-          rational_from_double(mv) * Rational(2) != rational_from_double(c.v_lo) + rational_from_double(c.v_hi) ||
-          rational_from_double(mz) * Rational(2) != rational_from_double(c.z_lo) + rational_from_double(c.z_hi))
+    // "s" halves every dimension; with a leader dimension, "p" the (v, z)
+    // plane only and "l" v_L only.
+    if (t == "s" || (axis_ && (t == "p" || t == "l"))) {
+      const bool plane = t != "l", halve_l = axis_ && t != "p";
+      const double mv = (c.v_lo + c.v_hi) / 2, mz = (c.z_lo + c.z_hi) / 2, ml = (c.l_lo + c.l_hi) / 2;
+      auto halves = [](double lo, double mid, double hi) {
+        return lo < mid && mid < hi && rational_from_double(mid) * Rational(2) == rational_from_double(lo) + rational_from_double(hi);
+      };
+      if (depth >= 80 || (plane && (!halves(c.v_lo, mv, c.v_hi) || !halves(c.z_lo, mz, c.z_hi))) ||
+          (halve_l && !halves(c.l_lo, ml, c.l_hi)))
         return "the tree splits too deep";
-      for (const Cell& k : {Cell{c.v_lo, mv, c.z_lo, mz}, Cell{c.v_lo, mv, mz, c.z_hi}, Cell{mv, c.v_hi, c.z_lo, mz},
-                            Cell{mv, c.v_hi, mz, c.z_hi}})
-        if (std::string why = parse(tokens, at, k, depth + 1); !why.empty()) return why;
+      // Children in the engine's order: the bits of k, high to low, halve
+      // v, z (plane), then v_L; a set bit takes the upper half.
+      const int bits_l = halve_l ? 1 : 0, count = (plane ? 4 : 1) << bits_l;
+      for (int k = 0; k < count; ++k) {
+        Cell child;
+        static_cast<Box&>(child) = c;
+        if (plane) {
+          ((k >> (bits_l + 1)) & 1 ? child.v_lo : child.v_hi) = mv;
+          ((k >> bits_l) & 1 ? child.z_lo : child.z_hi) = mz;
+        }
+        if (halve_l) ((k & 1) ? child.l_lo : child.l_hi) = ml;
+        if (std::string why = parse(tokens, at, child, depth + 1); !why.empty()) return why;
+      }
       return {};
     }
     Cell leaf = c;
     if (t != "o") {
       char* end = nullptr;
       const unsigned long k = std::strtoul(t.c_str(), &end, 10);
-      if (*end != '\0' || k == 0 || k > 1000000) return "tree entry " + std::to_string(at - 1) + " is \"" + t + "\", not s, o or a step count";
+      if (*end != '\0' || k == 0 || k > 1000000) return "tree entry " + std::to_string(at - 1) + " is \"" + t + "\", not " + (axis_ ? "s, p, l" : "s") +
+                                                                   ", o or a step count";
       leaf.in_w = true;
       leaf.steps = static_cast<std::uint32_t>(k);
     }
-    // A cell wholly outside the region (touching it at most) is left out.
-    if (leaf.v_lo > outer_hi_v() || leaf.v_hi < outer_lo_v() || leaf.z_lo > outer_hi_z() || leaf.z_hi < outer_lo_z()) {
-      if (leaf.in_w) return "a cell of W lies outside the region";
-    }
+    // A cell wholly outside the region (touching it at most) may only be outside W.
+    if (leaf.in_w && empty(clip(leaf, outer_))) return "a cell of W lies outside the region";
     cells_.push_back(leaf);
     return {};
   }
-  double outer_lo_v() const { return enclosing_interval({g_.v.lo, g_.v.lo}).inf(); }
-  double outer_hi_v() const { return enclosing_interval({g_.v.hi, g_.v.hi}).sup(); }
-  double outer_lo_z() const { return enclosing_interval({g_.z.lo, g_.z.lo}).inf(); }
-  double outer_hi_z() const { return enclosing_interval({g_.z.hi, g_.z.hi}).sup(); }
 
-  long index_v(double x) const { return std::clamp(static_cast<long>(std::floor((x - ov_) / bucket_v_)), 0L, nv_ - 1); }
-  long index_z(double x) const { return std::clamp(static_cast<long>(std::floor((x - oz_) / bucket_z_)), 0L, nz_ - 1); }
+  long index(double x, double origin, double bucket, long n) const {
+    return std::clamp(static_cast<long>(std::floor((x - origin) / bucket)), 0L, n - 1);
+  }
+  long index_v(double x) const { return index(x, av_.origin, bucket_v_, nv_); }
+  long index_z(double x) const { return index(x, az_.origin, bucket_z_, nz_); }
+  long index_l(double x) const { return axis_ ? index(x, al_.origin, bucket_l_, nl_) : 0; }
   // The cells meeting a box (closed), each once.
-  std::vector<std::size_t> meeting(const Box2& b) const {
+  std::vector<std::size_t> meeting(const Box& b) const {
     std::vector<std::size_t> out;
     for (long a = std::max(0L, index_v(b.v_lo) - 1); a <= std::min(nv_ - 1, index_v(b.v_hi) + 1); ++a)
       for (long c = std::max(0L, index_z(b.z_lo) - 1); c <= std::min(nz_ - 1, index_z(b.z_hi) + 1); ++c)
-        for (std::size_t k : buckets_[a * nz_ + c])
-          if (meet(b, cells_[k])) out.push_back(k);
+        for (long d = std::max(0L, index_l(b.l_lo) - 1); d <= std::min(nl_ - 1, index_l(b.l_hi) + 1); ++d)
+          for (std::size_t k : buckets_[(a * nz_ + c) * nl_ + d])
+            if (meet(b, cells_[k])) out.push_back(k);
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
   }
 
-  // Any speed of the leader class's range, at every step.
-  // The leader's speeds at every step: its class's range, or the grid's
-  // narrower range when that holds every speed the initial states' leader
-  // can see (a constant leader keeps its speed; a braking one stays in
-  // [0, its initial speed]).
-  std::string leader(const InitialSet& initial) {
-    const Range& l = pr_.domain[vi(Var::v_leader)];
-    switch (pr_.leader.kind) {
-      case LeaderClass::stationary: leader_ = Interval(0); break;
-      case LeaderClass::constant: leader_ = enclosing_interval(l); break;
-      case LeaderClass::braking: leader_ = enclosing_interval({Rational(0), l.hi}); break;
-      case LeaderClass::bounded: leader_ = enclosing_interval({Rational(0), pr_.leader.max_speed}); break;
+  // The leader's speeds from `from` (the initial set's, or the lead-in's
+  // end): with a leader dimension they must lie in its region (the cells
+  // prove that the class keeps them there); without one, a range narrower
+  // than the class's must hold every speed the leader can see from them
+  // (a constant leader keeps its speed; a braking one stays in [0, it]).
+  std::string leader(const std::optional<Range>& from) const {
+    auto text = [](const Range& r) { return "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]"; };
+    if (axis_) {
+      Range start = from ? *from : pr_.domain[vi(Var::v_leader)];
+      if (pr_.leader.kind == LeaderClass::bounded && pr_.leader.max_speed < start.hi) start.hi = pr_.leader.max_speed;
+      const Range& region = g_.leader_axis->region;
+      if (start.lo < region.lo || region.hi < start.hi)
+        return "the leader's initial speeds " + text(start) + " do not lie in the grid's leader region " + text(region);
+      return {};
     }
-    if (g_.leader) {
-      const Range& g = *g_.leader;
-      const bool moving = pr_.leader.kind == LeaderClass::constant || pr_.leader.kind == LeaderClass::braking;
-      if (!moving) return "a leader range narrower than the class's is only for constant and braking leaders";
-      if (initial.kind == InitialKind::premises || !initial.v_leader)
-        return "a narrower leader range needs the initial set's leader speeds";
-      const Range& from = *initial.v_leader;
-      const Range seen = pr_.leader.kind == LeaderClass::constant ? from : Range{Rational(0), from.hi};
-      if (seen.lo < g.lo || g.hi < seen.hi)
-        return "the leader range [" + to_exact_string(g.lo) + ", " + to_exact_string(g.hi) +
-               "] does not hold the speeds [" + to_exact_string(seen.lo) + ", " + to_exact_string(seen.hi) +
-               "] the initial states' leader can see";
-      leader_ = enclosing_interval(g);
-    }
-    e_ = enclosing_interval(pr_.domain[vi(Var::e)]);
-    if (!(e_.inf() > 0)) return "the step e is not bounded away from 0";
+    if (!g_.leader) return {};
+    const Range& g = *g_.leader;
+    const bool moving = pr_.leader.kind == LeaderClass::constant || pr_.leader.kind == LeaderClass::braking;
+    if (!moving) return "a leader range narrower than the class's is only for constant and braking leaders";
+    if (!from) return "a narrower leader range needs the initial set's leader speeds";
+    const Range seen = pr_.leader.kind == LeaderClass::constant ? *from : Range{Rational(0), from->hi};
+    if (seen.lo < g.lo || g.hi < seen.hi)
+      return "the leader range " + text(g) + " does not hold the speeds " + text(seen) + " the initial states' leader can see";
     return {};
+  }
+
+  // Every speed a bounded leader can have one step after any speed of l.
+  Interval bounded_step(const Interval& l) const {
+    const double lo = max_decel_ ? std::max(0.0, (l - e_ * *max_decel_).inf()) : 0.0;
+    const double hi = max_accel_ ? std::min(max_speed_.sup(), (l + e_ * *max_accel_).sup()) : max_speed_.sup();
+    return Interval(lo, hi);
   }
 
   // One step's transition keeps the principle: its state form, the model
@@ -211,66 +315,75 @@ class GridCheck {
   }
 
   std::string prove_cell(const Cell& c) const {
-    const Box2 box{std::max(c.v_lo, outer_.v_lo), std::min(c.v_hi, outer_.v_hi), std::max(c.z_lo, outer_.z_lo),
-                   std::min(c.z_hi, outer_.z_hi)};
+    const Box box = clip(c, outer_);
     std::vector<Interval> x(var_count, Interval(0));
     x[vi(Var::v)] = Interval(box.v_lo, box.v_hi);
     x[vi(Var::z)] = Interval(box.z_lo, box.z_hi);
     x[vi(Var::v_leader)] = x[vi(Var::v_leader_next)] = x[vi(Var::v_leader_next2)] = leader_;
+    if (axis_) x[vi(Var::v_leader)] = Interval(box.l_lo, box.l_hi);
     x[vi(Var::e)] = e_;
     x[vi(Var::dawdle)] = enclosing_interval(pr_.domain[vi(Var::dawdle)]);
     x[vi(Var::dawdle2)] = enclosing_interval(pr_.domain[vi(Var::dawdle2)]);
+    const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
     for (std::uint32_t k = 0; k < c.steps; ++k) {
+      if (free_leader) {
+        x[vi(Var::v_leader_next)] = bounded_step(x[vi(Var::v_leader)]);
+        x[vi(Var::v_leader_next2)] = bounded_step(x[vi(Var::v_leader_next)]);
+      }
       const problem::Built<Interval> b = problem::build(pr_, p_, x);
       if (std::string why = step_kept(b, p_); !why.empty())
-        return "the cell " + box_text(box) + ", step " + std::to_string(k + 1) + " of " + std::to_string(c.steps) + ": " + why;
+        return "the cell " + text(box) + ", step " + std::to_string(k + 1) + " of " + std::to_string(c.steps) + ": " + why;
       const State<Interval> next = b.t.next_state();
       x[vi(Var::v)] = next.v;
       x[vi(Var::z)] = next.z;
+      if (axis_) x[vi(Var::v_leader)] = next.v_leader;
     }
-    const Box2 image{x[vi(Var::v)].inf(), x[vi(Var::v)].sup(), x[vi(Var::z)].inf(), x[vi(Var::z)].sup()};
-    if (!(inner_.v_lo <= image.v_lo && image.v_hi <= inner_.v_hi && inner_.z_lo <= image.z_lo && image.z_hi <= inner_.z_hi))
-      return "the cell " + box_text(box) + ": after " + std::to_string(c.steps) + " steps the state may leave the region (" +
-             box_text(image) + ")";
+    Box image{x[vi(Var::v)].inf(), x[vi(Var::v)].sup(), x[vi(Var::z)].inf(), x[vi(Var::z)].sup(), outer_.l_lo, outer_.l_hi};
+    if (axis_) image.l_lo = x[vi(Var::v_leader)].inf(), image.l_hi = x[vi(Var::v_leader)].sup();
+    if (!inside(image, inner_))
+      return "the cell " + text(box) + ": after " + std::to_string(c.steps) + " steps the state may leave the region (" +
+             text(image) + ")";
     for (std::size_t k : meeting(image))
       if (!cells_[k].in_w)
-        return "the cell " + box_text(box) + ": after " + std::to_string(c.steps) + " steps the state may enter the cell " +
-               box_text({cells_[k].v_lo, cells_[k].v_hi, cells_[k].z_lo, cells_[k].z_hi}) + ", which is not in W";
+        return "the cell " + text(box) + ": after " + std::to_string(c.steps) + " steps the state may enter the cell " +
+               text(cells_[k]) + ", which is not in W";
     return {};
   }
 
   // Is the box inside the union of W's cells? The cells of W meeting it cut
   // it into pieces on their edges; each piece must lie in one of them.
-  bool covered(const Box2& b) const {
+  bool covered(const Box& b) const {
     std::vector<std::size_t> w;
     for (std::size_t k : meeting(b))
       if (cells_[k].in_w) w.push_back(k);
-    std::vector<double> vs = {b.v_lo, b.v_hi}, zs = {b.z_lo, b.z_hi};
+    std::vector<double> vs = {b.v_lo, b.v_hi}, zs = {b.z_lo, b.z_hi}, ls = {b.l_lo, b.l_hi};
+    auto cut = [](std::vector<double>& xs, double lo, double hi, std::initializer_list<double> edges) {
+      for (double x : edges)
+        if (lo < x && x < hi) xs.push_back(x);
+    };
     for (std::size_t k : w) {
-      for (double x : {cells_[k].v_lo, cells_[k].v_hi})
-        if (b.v_lo < x && x < b.v_hi) vs.push_back(x);
-      for (double x : {cells_[k].z_lo, cells_[k].z_hi})
-        if (b.z_lo < x && x < b.z_hi) zs.push_back(x);
+      const Cell& c = cells_[k];
+      cut(vs, b.v_lo, b.v_hi, {c.v_lo, c.v_hi});
+      cut(zs, b.z_lo, b.z_hi, {c.z_lo, c.z_hi});
+      cut(ls, b.l_lo, b.l_hi, {c.l_lo, c.l_hi});
     }
-    std::sort(vs.begin(), vs.end());
-    vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
-    std::sort(zs.begin(), zs.end());
-    zs.erase(std::unique(zs.begin(), zs.end()), zs.end());
-    auto pieces = [](const std::vector<double>& xs) {
+    auto pieces = [](std::vector<double>& xs) {
+      std::sort(xs.begin(), xs.end());
+      xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
       std::vector<std::pair<double, double>> out;
       if (xs.size() == 1) out.push_back({xs[0], xs[0]});
       for (std::size_t i = 0; i + 1 < xs.size(); ++i) out.push_back({xs[i], xs[i + 1]});
       return out;
     };
-    for (const auto& [v0, v1] : pieces(vs))
-      for (const auto& [z0, z1] : pieces(zs)) {
-        bool in = false;
-        for (std::size_t k : w) {
-          const Cell& c = cells_[k];
-          in = in || (c.v_lo <= v0 && v1 <= c.v_hi && c.z_lo <= z0 && z1 <= c.z_hi);
+    const auto pv = pieces(vs), pz = pieces(zs), pl = pieces(ls);
+    for (const auto& [v0, v1] : pv)
+      for (const auto& [z0, z1] : pz)
+        for (const auto& [l0, l1] : pl) {
+          const Box piece{v0, v1, z0, z1, l0, l1};
+          bool in = false;
+          for (std::size_t k : w) in = in || inside(piece, cells_[k]);
+          if (!in) return false;
         }
-        if (!in) return false;
-      }
     return true;
   }
 
@@ -293,34 +406,45 @@ class GridCheck {
         break;
     }
     const Interval tv = enclosing_interval(initial.v), tz = enclosing_interval(initial.z);
+    // The initial leader speeds (in the region, by leader()).
+    Interval tl = leader_;
+    if (axis_) {
+      const Interval l = enclosing_interval(initial.kind != InitialKind::premises && initial.v_leader
+                                                ? *initial.v_leader
+                                                : pr_.domain[vi(Var::v_leader)]);
+      tl = Interval(std::max(l.inf(), leader_.inf()), std::min(l.sup(), leader_.sup()));
+    }
     for (const Cell& c : cells_) {
       if (c.in_w) continue;
-      const Box2 k{std::max(c.v_lo, outer_.v_lo), std::min(c.v_hi, outer_.v_hi), std::max(c.z_lo, outer_.z_lo),
-                   std::min(c.z_hi, outer_.z_hi)};
-      if (k.v_lo > k.v_hi || k.z_lo > k.z_hi) continue;
-      Box2 part = k;
+      const Box k = clip(c, outer_);
+      if (empty(k)) continue;
+      Box part = k;
+      part.l_lo = std::max(k.l_lo, tl.inf()), part.l_hi = std::min(k.l_hi, tl.sup());
       switch (initial.kind) {
         case InitialKind::box:
-          part = {std::max(k.v_lo, tv.inf()), std::min(k.v_hi, tv.sup()), std::max(k.z_lo, tz.inf()), std::min(k.z_hi, tz.sup())};
+          part.v_lo = std::max(k.v_lo, tv.inf()), part.v_hi = std::min(k.v_hi, tv.sup());
+          part.z_lo = std::max(k.z_lo, tz.inf()), part.z_hi = std::min(k.z_hi, tz.sup());
           break;
         case InitialKind::equilibrium: {
           const double lo = std::max(k.v_lo, tv.inf()), hi = std::min(k.v_hi, tv.sup());
           if (lo > hi) continue;
           const Interval z = p_.zeta + p_.tau * Interval(lo, hi);
-          part = {lo, hi, std::max(k.z_lo, z.inf()), std::min(k.z_hi, z.sup())};
+          part.v_lo = lo, part.v_hi = hi;
+          part.z_lo = std::max(k.z_lo, z.inf()), part.z_hi = std::min(k.z_hi, z.sup());
           break;
         }
         case InitialKind::premises: {
-          const State<Interval> s{Interval(k.v_lo, k.v_hi), Interval(k.z_lo, k.z_hi), leader_};
+          if (empty(part)) continue;
+          const State<Interval> s{Interval(k.v_lo, k.v_hi), Interval(k.z_lo, k.z_hi), Interval(part.l_lo, part.l_hi)};
           bool possible = true;
           for (PrincipleId id : pr_.premises)
             if (auto cond = premise_condition(id, p_, s)) possible = possible && !certainly_not(cond->holds());
-          if (possible) return "initial states may lie in the cell " + box_text(k) + ", which is not in W";
+          if (possible) return "initial states may lie in the cell " + text(k) + ", which is not in W";
           continue;
         }
       }
-      if (part.v_lo > part.v_hi || part.z_lo > part.z_hi) continue;
-      if (!covered(part)) return "the initial states in " + box_text(part) + " are not in W";
+      if (empty(part)) continue;
+      if (!covered(part)) return "the initial states in " + text(part) + " are not in W";
     }
     return {};
   }
@@ -329,7 +453,7 @@ class GridCheck {
     if constexpr (std::is_same_v<N, RationalInterval>) return x.bounded(trace_max_bits, trace_keep_bits);
     else return x;
   }
-  template <class N> std::string trace(const LeadIn& l, Box2& end) const {
+  template <class N> std::string trace(const LeadIn& l, Box& end) const {
     const Params<N> p = lift_params<N>(pr_.parameters);
     std::vector<N> x(var_count, N(0));
     x[vi(Var::v)] = num::lift<N>(l.v0);
@@ -345,13 +469,14 @@ class GridCheck {
       x[vi(Var::z)] = shorten(next.z);
       x[vi(Var::v_leader)] = next.v_leader;
     }
-    end = {num::lower(x[vi(Var::v)]), num::upper(x[vi(Var::v)]), num::lower(x[vi(Var::z)]), num::upper(x[vi(Var::z)])};
+    end = {num::lower(x[vi(Var::v)]), num::upper(x[vi(Var::v)]), num::lower(x[vi(Var::z)]), num::upper(x[vi(Var::z)]),
+           num::lower(x[vi(Var::v_leader)]), num::upper(x[vi(Var::v_leader)])};
     return {};
   }
   // A lead-in enclosed by Lohner's QR method: the boxes come from
   // engine/enclosure (the one routine here shared with the engine), and
   // every step from them is proved by this checker's own transitions.
-  std::string qr_trace(const LeadIn& l, Box2& end) const {
+  std::string qr_trace(const LeadIn& l, Box& end) const {
     LeaderScript script;
     script.kind = pr_.leader.kind == LeaderClass::stationary ? LeaderKind::stationary
                   : pr_.leader.kind == LeaderClass::constant ? LeaderKind::constant
@@ -373,10 +498,11 @@ class GridCheck {
         return "the lead-in trace, step " + std::to_string(k + 1) + " of " + std::to_string(l.steps) + ": " + why;
     }
     const auto& last = q.states[steps];
-    end = {last[0].inf(), last[0].sup(), last[1].inf(), last[1].sup()};
+    end = {last[0].inf(), last[0].sup(), last[1].inf(), last[1].sup(), last[2].inf(), last[2].sup()};
     return {};
   }
-  std::string lead_in(const InitialSet& initial) const {
+  // The lead-in's every step, and its end box (v_L included).
+  std::string lead_in(const InitialSet& initial, Box& end) const {
     const LeadIn& l = *g_.lead_in;
     const Range& e = pr_.domain[vi(Var::e)];
     if (initial.kind != InitialKind::box || initial.v.lo != initial.v.hi || initial.z.lo != initial.z.hi ||
@@ -387,26 +513,24 @@ class GridCheck {
       return "the lead-in trace must start at the initial set's one leader speed";
     if (pr_.leader.kind == LeaderClass::bounded) return "a lead-in trace cannot stand for a bounded leader class";
     if (e.lo != e.hi || e.lo != l.e) return "the lead-in trace's step must be the domain's one step";
-    Box2 end{};
     const std::string why = l.arithmetic == TraceArithmetic::exact ? trace<RationalInterval>(l, end)
                             : l.arithmetic == TraceArithmetic::qr  ? qr_trace(l, end)
                                                                    : trace<Interval>(l, end);
-    if (!why.empty()) return why;
-    if (!(outer_.v_lo <= end.v_lo && end.v_hi <= outer_.v_hi && outer_.z_lo <= end.z_lo && end.z_hi <= outer_.z_hi) ||
-        !covered(end))
-      return "the lead-in trace ends at " + box_text(end) + ", not inside W";
-    return {};
+    return why;
   }
 
   const CertifyProblem& pr_;
   const GridProof& g_;
   Params<Interval> p_;
+  bool axis_ = false;  // the leader's speed is a dimension
+  Axis av_, az_, al_;
   std::vector<Cell> cells_;
   std::vector<std::vector<std::size_t>> buckets_;
-  double ov_ = 0, oz_ = 0, bucket_v_ = 1, bucket_z_ = 1;
-  long nv_ = 1, nz_ = 1;
-  Box2 outer_{}, inner_{};
-  Interval leader_{0}, e_{0};
+  double bucket_v_ = 1, bucket_z_ = 1, bucket_l_ = 1;
+  long nv_ = 1, nz_ = 1, nl_ = 1;
+  Box outer_{}, inner_{};
+  Interval leader_{0}, e_{0}, max_speed_{0};
+  std::optional<Interval> max_accel_, max_decel_;
 };
 
 }  // namespace

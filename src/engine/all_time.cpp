@@ -256,16 +256,11 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
   return out;
 }
 
-// Every leader speed a trajectory from the initial set can see, when the
-// class keeps it narrower than the class's range: a constant leader its
-// initial speed, a braking one [0, its initial speed].
-std::optional<Range> leader_reach(const CertifyProblem& pr, const InitialSet& initial) {
-  if (initial.kind == InitialKind::premises || !initial.v_leader) return std::nullopt;
-  switch (pr.leader.kind) {
-    case LeaderClass::constant: return *initial.v_leader;
-    case LeaderClass::braking: return Range{Rational(0), initial.v_leader->hi};
-    default: return std::nullopt;
-  }
+// The initial set's leader speeds, for a grid's target (the grid works
+// out what the class reaches from them).
+std::optional<Range> initial_leader(const InitialSet& initial) {
+  if (initial.kind == InitialKind::premises) return std::nullopt;
+  return initial.v_leader;
 }
 
 std::string trace_key(const CertifyProblem& pr, const Start& st, const Rational& e, const LeaderScript& l,
@@ -587,7 +582,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
                   : initial.kind == InitialKind::equilibrium ? GridTarget::equilibrium
                                                              : GridTarget::premises;
     target.v = initial.v, target.z = initial.z;
-    target.leader = leader_reach(problem, initial);
+    target.leader = initial_leader(initial);
     GridOptions g = *options.region_grid;
     GridResult r = grid_invariant(problem, options.grid_v ? *options.grid_v : problem.domain[vi(Var::v)],
                                   options.grid_z ? *options.grid_z : problem.domain[vi(Var::z)], target, g);
@@ -620,7 +615,15 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     target.kind = GridTarget::box;
     target.v = {rational_from_double(lead.v_end.lo), rational_from_double(lead.v_end.hi)};
     target.z = {rational_from_double(lead.z_end.lo), rational_from_double(lead.z_end.hi)};
-    target.leader = leader_reach(problem, initial);
+    // The leader's speed at the trace's end: its class steps it alone.
+    if (problem.leader.kind != LeaderClass::stationary) {
+      Rational l = lead.v_leader0;
+      if (problem.leader.kind == LeaderClass::braking) {
+        l = l - Rational(static_cast<long>(lead.steps)) * lead.e * problem.leader.decel;
+        if (l < Rational(0)) l = Rational(0);
+      }
+      target.leader = Range{l, l};
+    }
     // Regions centred on the end, on a 1/64 lattice, growing.
     const Rational cv = Rational(static_cast<long>(std::floor(lead.v_end.mid() * 64)), 64L);
     const Rational cz = Rational(static_cast<long>(std::floor(lead.z_end.mid() * 64)), 64L);

@@ -202,6 +202,18 @@ struct Reader {
     g.cells_z = count(member(cells, cp, "z", "a count"), cp + "/z", "a count of at most 2^20");
     g.tree = text(member(node, path, "tree", "the partition's tree"), path + "/tree");
     if (node.contains("leader")) g.leader = range(node["leader"], path + "/leader");
+    // The leader's speed as a dimension: all four members, or none.
+    if (region.contains("v_leader") || origin.contains("v_leader") || width.contains("v_leader") ||
+        cells.contains("v_leader")) {
+      check::GridProof::LeaderAxis l;
+      l.region = range(member(region, rp, "v_leader", "a range (the grid has a leader dimension)"), rp + "/v_leader");
+      l.origin = number(member(origin, op, "v_leader", "a number (the grid has a leader dimension)"), op + "/v_leader");
+      l.width = number(member(width, wp, "v_leader", "a number (the grid has a leader dimension)"), wp + "/v_leader");
+      l.cells = count(member(cells, cp, "v_leader", "a count (the grid has a leader dimension)"), cp + "/v_leader",
+                      "a count of at most 2^20");
+      if (g.leader) fail(path + "/leader", "no leader range: the grid has a leader dimension", node["leader"]);
+      g.leader_axis = l;
+    }
     if (node.contains("lead_in")) {
       const std::string lp = path + "/lead_in";
       const json& l = node["lead_in"];
@@ -313,7 +325,14 @@ json grid_json(const AllTimeResult& a) {
               {"width", {{"v", exact_double_text(g.width_v)}, {"z", exact_double_text(g.width_z)}}},
               {"cells", {{"v", g.cells_v}, {"z", g.cells_z}}},
               {"tree", g.tree}};
-  if (g.leader) out["leader"] = range_json(*g.leader);
+  if (g.leader_axis) {
+    out["region"]["v_leader"] = range_json(*g.leader);
+    out["origin"]["v_leader"] = exact_double_text(g.origin_l);
+    out["width"]["v_leader"] = exact_double_text(g.width_l);
+    out["cells"]["v_leader"] = g.cells_l;
+  } else if (g.leader) {
+    out["leader"] = range_json(*g.leader);
+  }
   if (a.lead_in) {
     const LeadIn& l = *a.lead_in;
     out["lead_in"] = {{"v0", to_exact_string(l.v0)},

@@ -38,7 +38,17 @@ struct GridProof {
   Rational origin_v, origin_z, width_v, width_z;
   unsigned cells_v = 0, cells_z = 0;
   std::string tree;
-  std::optional<Range> leader;  // the leader's speeds, when narrower than its class's range
+  // Without a leader dimension: the leader's speeds at every step, when
+  // narrower than its class's range (m/s).
+  std::optional<Range> leader;
+  // The leader's speed as the third dimension: its region, and the
+  // coarsest grid's origin, width and cells along it (m/s).
+  struct LeaderAxis {
+    Range region;
+    Rational origin, width;
+    unsigned cells = 0;
+  };
+  std::optional<LeaderAxis> leader_axis;
   std::optional<LeadIn> lead_in;
 };
 

@@ -20,14 +20,19 @@
 // and that touch W or the target are halved, so the leaves grow with the
 // boundary of W, not with the area of the region.
 //
-// The leader is abstracted as any speed of its class's range at every step
-// (stationary 0; constant: the domain's v_L range; braking: [0, its top];
-// bounded: [0, max speed]), which over-approximates every leader of the
-// class; or, given GridTarget::leader, any speed of that range, which the
-// caller must show holds every leader speed its initial states can see (a
-// constant leader keeps its initial speed, a braking one stays in [0, it]). Edge cases: a step range with e.lo <= 0 cannot be gridded (no step
+// A moving leader's speed v_L is the grid's third dimension when it can
+// take more than one value: cells are boxes of (v, z, v_L), split in eight,
+// and v_L is stepped as the class allows (constant: kept; braking:
+// max(0, v_L - e d); bounded: anywhere in [v_L - e d, v_L + e a] within
+// [0, max speed]). The v_L extent is what the class can reach from the
+// target's leader speeds: those speeds (constant), [0, their top]
+// (braking), [0, max speed] (bounded). A stationary leader, or one whose
+// extent is a single speed, leaves the grid in the (v, z) plane.
+//
+// Edge cases: a step range with e.lo <= 0 cannot be gridded (no step
 // count makes the enclosure move), so the result is inconclusive with a
-// note; an empty target is covered.
+// note; an empty target is covered; a target whose leader speeds the
+// class cannot have is outside the region (inconclusive, with a note).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -54,29 +59,36 @@ struct GridTarget {
     premises,     // every state of the region where the principle's premises hold
   } kind = box;
   Range v{Rational(0), Rational(0)}, z{Rational(0), Rational(0)};
-  // The leader's speeds at every step from the target, when narrower than
-  // its class's range (m/s).
+  // The target's leader speeds (m/s); default: the domain's v_L range.
+  // Ignored for a stationary leader.
   std::optional<Range> leader;
 };
 
-// A closed cell, in doubles that are exact (dyadic) numbers.
+// A closed cell, in doubles that are exact (dyadic) numbers: m/s, m, m/s.
+// Without a leader dimension, l is the one leader range of every cell.
 struct GridCell {
   double v_lo, v_hi, z_lo, z_hi;
+  double l_lo = 0, l_hi = 0;
 };
 
 struct GridResult {
   Verdict verdict = Verdict::inconclusive;  // certified or inconclusive, never violated
   Range v, z;                               // the gridded region (the problem's domain unless given)
   double origin_v = 0, origin_z = 0, width_v = 0, width_z = 0;  // the coarsest grid
-  std::optional<Range> leader;              // GridTarget::leader, when given
-  unsigned cells_v = 0, cells_z = 0;
+  // A moving leader: the speeds the grid covers (m/s), gridded as a third
+  // dimension (leader_axis) or, when a single speed, that speed at every step.
+  std::optional<Range> leader;
+  bool leader_axis = false;
+  double origin_l = 0, width_l = 0;
+  unsigned cells_v = 0, cells_z = 0, cells_l = 1;
   std::vector<GridCell> invariant;   // the leaves of W
   std::vector<std::uint32_t> invariant_steps;  // K of each, in model steps
   std::vector<GridCell> uncovered;   // target leaves outside W (at most 16)
-  // The partition, for certificates: each coarse cell (v major, z minor)
-  // in preorder, "s" a split into (v lo, z lo), (v lo, z hi), (v hi, z lo),
-  // (v hi, z hi) halves, "K" a leaf of W whose transition is K steps, "o"
-  // a leaf outside W; separated by spaces.
+  // The partition, for certificates: each coarse cell (v major, then z,
+  // then v_L) in preorder, "s" a split into (v lo, z lo), (v lo, z hi),
+  // (v hi, z lo), (v hi, z hi) halves, or with a leader dimension into
+  // eight, each of those halved in v_L (lo first); "K" a leaf of W whose
+  // transition is K steps, "o" a leaf outside W; separated by spaces.
   std::string tree;
   std::uint64_t leaves = 0;          // of the final partition
   std::uint64_t images = 0;          // cell transitions computed
