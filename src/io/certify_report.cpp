@@ -162,8 +162,10 @@ json all_time_to_json(const AllTimeReport& a) {
                    {"steps_per_cell", {{"min", k_min}, {"max", k_max}}},
                    {"model_steps", g.model_steps},
                    {"seconds", g.seconds}};
-    if (g.leader)
+    if (g.leader) {
       out["grid"]["leader"] = {{"min", to_exact_string(g.leader->lo)}, {"max", to_exact_string(g.leader->hi)}};
+      out["grid"]["leader_dimension"] = g.leader_axis;
+    }
     if (r.lead_in)
       out["grid"]["lead_in"] = {{"steps", r.lead_in->steps},
                                 {"arithmetic", to_string(r.lead_in->arithmetic)},
@@ -227,7 +229,9 @@ std::string all_time_detail(const AllTimeReport& report) {
                short_text(r.lead_in->e * Rational(static_cast<long>(r.lead_in->steps))) + " s), then ";
     detail += std::to_string(g.invariant.size()) + " of " + std::to_string(g.leaves) + " cells of v in [" +
               short_text(g.v.lo) + ", " + short_text(g.v.hi) + "] m/s, z in [" + short_text(g.z.lo) + ", " +
-              short_text(g.z.hi) + "] m invariant";
+              short_text(g.z.hi) + "] m" +
+              (g.leader_axis ? ", v_L in [" + short_text(g.leader->lo) + ", " + short_text(g.leader->hi) + "] m/s" : "") +
+              " invariant";
   } else if (r.verdict == Verdict::certified && r.method == "defined everywhere") {
     detail = "the update is defined at every state, wherever the trajectories go";
   } else if (r.verdict == Verdict::certified) {

@@ -648,11 +648,16 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       h << "a grid invariant of " << g.invariant.size() << " of " << g.leaves << " cells over v in ["
         << xml_escape(to_exact_string(g.v.lo)) << ", " << xml_escape(to_exact_string(g.v.hi)) << "] m/s, z in ["
         << xml_escape(to_exact_string(g.z.lo)) << ", " << xml_escape(to_exact_string(g.z.hi)) << "] m";
-      if (g.leader)
+      if (g.leader_axis)
+        h << " and the leader's speed v_L in [" << xml_escape(to_exact_string(g.leader->lo)) << ", "
+          << xml_escape(to_exact_string(g.leader->hi)) << "] m/s as a third dimension, all it can reach from the initial set";
+      else if (g.leader)
         h << ", the leader's speed held in [" << xml_escape(to_exact_string(g.leader->lo)) << ", "
           << xml_escape(to_exact_string(g.leader->hi)) << "] m/s, all it can reach from the initial set";
       h << " (docs/grid.md).</li>\n</ul>\n";
-      h << grid_invariant_svg(g, name + ": the grid invariant W in the (v, z) plane");
+      h << grid_invariant_svg(g, g.leader_axis ? name + ": the grid invariant W projected onto the (v, z) plane (a point is "
+                                                        "drawn when W holds it for some leader speed)"
+                                               : name + ": the grid invariant W in the (v, z) plane");
     } else if (all && all_time[i].result.method == "defined everywhere") {
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: the update is defined at "
         << "every state (no domain condition, no square root, no division but by constants), wherever the "
