@@ -283,8 +283,9 @@ class GridCheck {
     const Range& g = *g_.leader;
     const bool moving = pr_.leader.kind == LeaderClass::constant || pr_.leader.kind == LeaderClass::braking;
     if (!moving) return "a leader range narrower than the class's is only for constant and braking leaders";
-    if (!from) return "a narrower leader range needs the initial set's leader speeds";
-    const Range seen = pr_.leader.kind == LeaderClass::constant ? *from : Range{Rational(0), from->hi};
+    // Without the initial set's speeds, the domain's (the spec's default).
+    const Range start = from ? *from : pr_.domain[vi(Var::v_leader)];
+    const Range seen = pr_.leader.kind == LeaderClass::constant ? start : Range{Rational(0), start.hi};
     if (seen.lo < g.lo || g.hi < seen.hi)
       return "the leader range " + text(g) + " does not hold the speeds " + text(seen) + " the initial states' leader can see";
     return {};
