@@ -193,21 +193,13 @@ class Grid {
             std::min(c.z_hi, outer_.z_hi), std::max(c.l_lo, outer_.l_lo), std::min(c.l_hi, outer_.l_hi)};
   }
 
-  // Every speed a leader of the class can have one step after any speed of
-  // l (leader dimension only). Constant and braking leaders are stepped by
-  // problem::build itself; this is the bounded class's free next speed.
-  Interval leader_step(const Interval& l) const {
-    switch (pr_.leader.kind) {
-      case LeaderClass::constant: return l;
-      case LeaderClass::braking: return num::max(Interval(0), l - e_ * num::lift<Interval>(pr_.leader.decel));
-      case LeaderClass::bounded: {
-        const double lo = max_decel_ ? std::max(0.0, (l - e_ * *max_decel_).inf()) : 0.0;
-        const double hi = max_accel_ ? std::min(max_speed_.sup(), (l + e_ * *max_accel_).sup()) : max_speed_.sup();
-        return Interval(lo, hi);
-      }
-      case LeaderClass::stationary: break;
-    }
-    return Interval(0);
+  // Every speed a bounded leader can have one step after any speed of l:
+  // its free next speed (problem::build steps constant and braking leaders
+  // itself and reads no free speed for them).
+  Interval bounded_step(const Interval& l) const {
+    const double lo = max_decel_ ? std::max(0.0, (l - e_ * *max_decel_).inf()) : 0.0;
+    const double hi = max_accel_ ? std::min(max_speed_.sup(), (l + e_ * *max_accel_).sup()) : max_speed_.sup();
+    return Interval(lo, hi);
   }
 
   // Status, enclosure and K of one cell (docs/grid.md, "one cell").
@@ -224,10 +216,11 @@ class Grid {
     x[vi(Var::dawdle2)] = dawdle2_;
     const double wv = n.cell.v_hi - n.cell.v_lo, wz = n.cell.z_hi - n.cell.z_lo, wl = n.cell.l_hi - n.cell.l_lo;
     const double mv = (c.v_lo + c.v_hi) / 2, mz = (c.z_lo + c.z_hi) / 2, ml = (c.l_lo + c.l_hi) / 2;
+    const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
     for (std::uint64_t k = 0; k < max_steps; ++k) {
-      if (axis_) {
-        x[vi(Var::v_leader_next)] = leader_step(x[vi(Var::v_leader)]);
-        x[vi(Var::v_leader_next2)] = leader_step(x[vi(Var::v_leader_next)]);
+      if (free_leader) {
+        x[vi(Var::v_leader_next)] = bounded_step(x[vi(Var::v_leader)]);
+        x[vi(Var::v_leader_next2)] = bounded_step(x[vi(Var::v_leader_next)]);
       }
       const problem::Built<Interval> b = problem::build(pr_, p_, x);
       const Status s = step_status(b, k == 0);
