@@ -426,24 +426,35 @@ void simulate_from_w(const CertifyProblem& pr, const GridResult& g, double least
   }
 }
 
+// A grid with the leader's speed as a dimension, certified, over a region.
+GridResult leader_grid(const CertifyProblem& p, const GridTarget& t, const Range& v, const Range& z) {
+  GridOptions o;
+  o.max_depth = 5;
+  GridResult g = grid_invariant(p, v, z, t, o);
+  REQUIRE_MESSAGE(g.verdict == Verdict::certified, g.note);
+  CHECK(g.leader_axis);
+  REQUIRE(g.leader);
+  return g;
+}
+
+InitialSet initial_of(const GridTarget& t) {
+  InitialSet i = initial_box(t);
+  i.v_leader = t.leader;
+  return i;
+}
+
 }  // namespace
 
 TEST_CASE("the leader's speed as a grid dimension: a constant leader of any speed in a range") {
   const CertifyProblem p = ba_newell_behind(LeaderClass::constant, PrincipleId::comfort_jam_spacing);
   GridTarget t = box_target(Rational(14), Rational(16), Rational(35), Rational(40));
   t.leader = Range{Rational(14), Rational(16)};
-  GridOptions o;
-  o.max_depth = 5;
-  const GridResult g = grid_invariant(p, {Rational(0), Rational(30)}, {Rational(7), Rational(100)}, t, o);
-  REQUIRE_MESSAGE(g.verdict == Verdict::certified, g.note);
-  CHECK(g.leader_axis);
-  REQUIRE(g.leader);
+  const GridResult g = leader_grid(p, t, {Rational(0), Rational(30)}, {Rational(7), Rational(100)});
   CHECK(g.leader->lo == Rational(14));
   CHECK(g.leader->hi == Rational(16));
   simulate_from_w(p, g, 7, 5);
 
-  InitialSet initial = initial_box(t);
-  initial.v_leader = t.leader;
+  const InitialSet initial = initial_of(t);
   const check::GridProof proof = proof_of(g);
   REQUIRE(proof.leader_axis);
   const check::CheckOutcome ok = check::check_grid(p, initial, proof);
@@ -504,17 +515,11 @@ TEST_CASE("the leader's speed as a grid dimension: a bounded leader, stepped wit
   const CertifyProblem p = ba_newell_behind(LeaderClass::bounded, PrincipleId::minimum_jam_spacing);
   GridTarget t = box_target(Rational(0), Rational(2), Rational(10), Rational(12));
   t.leader = Range{Rational(0), Rational(2)};
-  GridOptions o;
-  o.max_depth = 5;
-  const GridResult g = grid_invariant(p, {Rational(-2), Rational(8)}, {Rational(5), Rational(40)}, t, o);
-  REQUIRE_MESSAGE(g.verdict == Verdict::certified, g.note);
-  CHECK(g.leader_axis);
-  REQUIRE(g.leader);
+  const GridResult g = leader_grid(p, t, {Rational(-2), Rational(8)}, {Rational(5), Rational(40)});
   CHECK(g.leader->lo == Rational(0));
   CHECK(g.leader->hi == Rational(4));  // all a bounded leader can reach
   simulate_from_w(p, g, 5, 9);
-  InitialSet initial = initial_box(t);
-  initial.v_leader = t.leader;
+  const InitialSet initial = initial_of(t);
   const check::GridProof proof = proof_of(g);
   const check::CheckOutcome ok = check::check_grid(p, initial, proof);
   CHECK_MESSAGE(ok.valid, ok.failure);
