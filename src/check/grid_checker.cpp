@@ -38,6 +38,15 @@ Box clip(const Box& a, const Box& b) {
   return {std::max(a.v_lo, b.v_lo), std::min(a.v_hi, b.v_hi), std::max(a.z_lo, b.z_lo),
           std::min(a.z_hi, b.z_hi), std::max(a.l_lo, b.l_lo), std::min(a.l_hi, b.l_hi)};
 }
+// Does the cell touch the image only on a face where the image has width?
+// Then every point of the image on that face lies also in a cell on the
+// image's side of it (docs/grid.md, "Why it is sound"), and the cell need
+// not be in W.
+bool face_only(const Box& image, const Box& cell) {
+  auto touches = [](double lo, double hi, double a, double b) { return lo < hi && (b == lo || a == hi); };
+  return touches(image.v_lo, image.v_hi, cell.v_lo, cell.v_hi) || touches(image.z_lo, image.z_hi, cell.z_lo, cell.z_hi) ||
+         touches(image.l_lo, image.l_hi, cell.l_lo, cell.l_hi);
+}
 bool empty(const Box& b) { return b.v_lo > b.v_hi || b.z_lo > b.z_hi || b.l_lo > b.l_hi; }
 
 std::string box_text(const Box& b, bool with_leader) {
@@ -345,7 +354,7 @@ class GridCheck {
       return "the cell " + text(box) + ": after " + std::to_string(c.steps) + " steps the state may leave the region (" +
              text(image) + ")";
     for (std::size_t k : meeting(image))
-      if (!cells_[k].in_w)
+      if (!cells_[k].in_w && !face_only(image, cells_[k]))
         return "the cell " + text(box) + ": after " + std::to_string(c.steps) + " steps the state may enter the cell " +
                text(cells_[k]) + ", which is not in W";
     return {};

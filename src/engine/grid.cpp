@@ -327,6 +327,24 @@ class Grid {
         for (long m = std::max(0L, m0 - 1); m <= std::min<long>(cells_l_ - 1, m1 + 1); ++m)
           descend((i * cells_z_ + j) * cells_l_ + m, box, out);
   }
+  // The successors of a cell whose enclosure is `image`: the leaves that
+  // meet it in more than a face wherever it has width. A point of the image
+  // on a face lies also in a leaf on the image's side of that face, so W
+  // still holds every point of the image (docs/grid.md, "W"). This keeps
+  // the slabs of a constant leader's speeds apart: a cell's v_L edges are
+  // its image's.
+  void successors(const GridCell& image, std::vector<std::int64_t>& out) const {
+    query(image, out);
+    auto touches_only = [](double lo, double hi, double a, double b) { return lo < hi && (b == lo || a == hi); };
+    out.erase(std::remove_if(out.begin(), out.end(),
+                             [&](std::int64_t j) {
+                               const GridCell& c = nodes_[j].cell;
+                               return touches_only(image.v_lo, image.v_hi, c.v_lo, c.v_hi) ||
+                                      touches_only(image.z_lo, image.z_hi, c.z_lo, c.z_hi) ||
+                                      touches_only(image.l_lo, image.l_hi, c.l_lo, c.l_hi);
+                             }),
+              out.end());
+  }
   void descend(std::int64_t i, const GridCell& box, std::vector<std::int64_t>& out) const {
     const Node& n = nodes_[i];
     if (!meets(n.cell, box)) return;
@@ -347,7 +365,7 @@ class Grid {
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       if (!in_w_[i]) continue;
       succ.clear();
-      query(nodes_[i].image, succ);
+      successors(nodes_[i].image, succ);
       bool ok = true;
       for (std::int64_t j : succ) {
         if (!in_w_[j]) ok = false;
@@ -507,7 +525,7 @@ class Grid {
       stack.pop_back();
       if (!n.has_image) continue;
       near.clear();
-      query(n.image, near);
+      successors(n.image, near);
       for (std::int64_t j : near)
         if (!out[j] && nodes_[j].status != Status::outside) {
           out[j] = 1;
