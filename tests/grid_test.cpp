@@ -528,3 +528,34 @@ TEST_CASE("the leader's speed as a grid dimension: a bounded leader, stepped wit
   harder.leader.max_accel = Rational(3);
   CHECK_FALSE(check::check_grid(harder, initial, proof).valid);
 }
+
+TEST_CASE("the leader's speed as a grid dimension: the IDM behind any constant speed in [19.5, 20.5] m/s") {
+  // specs/idm-follow-range-grid.json: each leader speed has its own
+  // equilibrium. The slabs of leader speeds only touch on faces, which a
+  // cell's image does not need (docs/grid.md, "successors"); a checker that
+  // counted the cells across such a face would reject this grid.
+  const Spec spec = bundled("idm-follow-range-grid.json");
+  const CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
+  const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, all_time_options(spec));
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "grid invariant");
+  REQUIRE(r.grid);
+  const GridResult& g = *r.grid;
+  CHECK(g.leader_axis);
+  REQUIRE(g.leader);
+  CHECK(g.leader->lo == Rational(39, 2));
+  CHECK(g.leader->hi == Rational(41, 2));
+  // W holds cells of narrower leader ranges than the coarse ones.
+  double narrowest = g.width_l;
+  for (const GridCell& c : g.invariant) narrowest = std::min(narrowest, c.l_hi - c.l_lo);
+  CHECK(narrowest < g.width_l);
+  simulate_from_w(p, g, 5, 11);
+  const check::GridProof proof = proof_of(g);
+  const check::CheckOutcome ok = check::check_grid(p, *spec.initial, proof);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // A leader that brakes leaves the speeds of every slab.
+  CertifyProblem braking = p;
+  braking.leader.kind = LeaderClass::braking;
+  braking.leader.decel = Rational(1, 2);
+  CHECK(check::check_grid(braking, *spec.initial, proof).failure.find("may leave the region") != std::string::npos);
+}
