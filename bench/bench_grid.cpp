@@ -69,6 +69,38 @@ int main() {
       }
   }
   std::printf("\n");
+  {
+    // The leader's speed as a third dimension: the IDM behind a constant
+    // leader of any speed in a range, from the box of
+    // specs/idm-follow-range-grid.json.
+    GridTarget t;
+    t.kind = GridTarget::box;
+    t.v = {Rational(19), Rational(21)};
+    t.z = {Rational(40), Rational(43)};
+    struct Case {
+      const char* name;
+      const char* dt;
+      Rational lo, hi, z_max;
+      unsigned depth;
+    };
+    const Case cases[] = {
+        {"idm behind [19.5, 20.5], z <= 64, dt 1/10", "1/10", Rational(39, 2), Rational(41, 2), Rational(64), 6},
+        {"idm behind [20, 21], z <= 64, dt 1/10", "1/10", Rational(20), Rational(21), Rational(64), 6},
+        {"idm behind [20, 21], z <= 50, dt 1/10", "1/10", Rational(20), Rational(21), Rational(50), 9},
+        {"idm behind [20, 20.125], z <= 64, dt 1/100", "1/100", Rational(20), Rational(161, 8), Rational(64), 8},
+        {"idm behind [19.5, 20.5], z <= 64, dt 1/100", "1/100", Rational(39, 2), Rational(41, 2), Rational(64), 8},
+    };
+    for (const Case& c : cases) {
+      CertifyProblem p = problem_of("idm", PrincipleId::minimum_jam_spacing, *parse_rational(c.dt), mu_idm);
+      p.leader.kind = LeaderClass::constant;
+      t.leader = Range{c.lo, c.hi};
+      GridOptions g = o;
+      g.max_depth = c.depth;
+      g.max_leaves = 2000000;
+      run(c.name, p, {Rational(16), Rational(24)}, {Rational(32), c.z_max}, t, g);
+    }
+  }
+  std::printf("\n");
   struct rusage usage;
   getrusage(RUSAGE_SELF, &usage);
   std::printf("peak memory %.1f MiB\n", usage.ru_maxrss / 1024.0);
