@@ -79,24 +79,68 @@ Mat inverse_of_rotation(const Mat& q) {
 
 }  // namespace
 
+struct QrStepper::Impl {
+  StepProgram prog;
+  sym::Evaluator<FastInterval> point_eval;
+  sym::Evaluator<Grad<FastInterval>> jacobian_eval;
+  explicit Impl(StepProgram p) : prog(std::move(p)), point_eval(prog.program), jacobian_eval(prog.program) {}
+};
+
+QrStepper::QrStepper(ModelId model, const ParameterSet& ps, const Rational& e, const Rational& dawdle)
+    : impl_(new Impl(build(model, ps, e, dawdle))) {}
+QrStepper::~QrStepper() { delete impl_; }
+
+QrStepper::Frame QrStepper::frame_of(const FastInterval& v, const FastInterval& z) {
+  Frame f;
+  f.m = {mid(v), mid(z)};
+  f.a = {FastInterval(1), FastInterval(0), FastInterval(0), FastInterval(1)};
+  f.r = {v - FastInterval(f.m[0]), z - FastInterval(f.m[1])};
+  return f;
+}
+
+bool QrStepper::step(Frame& f, const FastInterval& vl, const FastInterval& vl_next, Vec& enclosure) const {
+  // The mean-value step, over H = hull(m + A r, m).
+  const Vec mr = add({FastInterval(f.m[0]), FastInterval(f.m[1])}, mul(f.a, f.r));
+  const Vec h{hull(mr[0], FastInterval(f.m[0])), hull(mr[1], FastInterval(f.m[1]))};
+  std::vector<Grad<FastInterval>> gx = {Grad<FastInterval>::variable(h[0], slot_v, 2),
+                                        Grad<FastInterval>::variable(h[1], slot_z, 2), Grad<FastInterval>::constant(vl),
+                                        Grad<FastInterval>::constant(vl_next)};
+  std::vector<FastInterval> px = {FastInterval(f.m[0]), FastInterval(f.m[1]), vl, vl_next};
+  std::vector<Grad<FastInterval>> grad_values;
+  std::vector<FastInterval> point_values;
+  if (impl_->jacobian_eval.run(gx, grad_values) != sym::EvalStatus::ok ||
+      impl_->point_eval.run(px, point_values) != sym::EvalStatus::ok)
+    return false;
+  const StepProgram& prog = impl_->prog;
+  const Grad<FastInterval>& gv = grad_values[static_cast<std::size_t>(prog.v_next)];
+  const Grad<FastInterval>& gz = grad_values[static_cast<std::size_t>(prog.z_next)];
+  const Mat j{gv.partial(0), gv.partial(1), gz.partial(0), gz.partial(1)};
+  const Vec fm{point_values[static_cast<std::size_t>(prog.v_next)], point_values[static_cast<std::size_t>(prog.z_next)]};
+  const Mat b = mul(j, f.a);
+  const std::array<double, 2> m_next{mid(fm[0]), mid(fm[1])};
+  const Vec delta{fm[0] - FastInterval(m_next[0]), fm[1] - FastInterval(m_next[1])};
+  const Mat q = rotation_of(b, f.r);
+  const Mat q_inv = inverse_of_rotation(q);
+  const Vec r_next = add(mul(mul(q_inv, b), f.r), mul(q_inv, delta));
+  const Vec out = add({FastInterval(m_next[0]), FastInterval(m_next[1])}, mul(q, r_next));
+  if (!finite(r_next[0]) || !finite(r_next[1]) || !finite(out[0]) || !finite(out[1])) return false;
+  f.m = m_next, f.a = q, f.r = r_next;
+  enclosure = out;
+  return true;
+}
+
 EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& ps, const Rational& v0, const Rational& z0,
                                  const Rational& v_leader0, const Rational& e_exact, const LeaderScript& leader,
                                  std::uint64_t max_steps, Clock::time_point deadline, const Rational& dawdle) {
   EnclosedTrace out;
   const UpwardRounding upward;
-  const StepProgram prog = build(model, ps, e_exact, dawdle);
-  const sym::Evaluator<FastInterval> point_eval(prog.program);
-  const sym::Evaluator<Grad<FastInterval>> jacobian_eval(prog.program);
-  std::vector<FastInterval> point_values;
-  std::vector<Grad<FastInterval>> grad_values;
+  const QrStepper stepper(model, ps, e_exact, dawdle);
   const Params<FastInterval> p = lift_params<FastInterval>(ps);
   const FastInterval e = num::lift<FastInterval>(e_exact), eta = num::lift<FastInterval>(dawdle);
 
   // The state as m + A r, and its box (which may be tighter).
   const Vec start{num::lift<FastInterval>(v0), num::lift<FastInterval>(z0)};
-  std::array<double, 2> m{mid(start[0]), mid(start[1])};
-  Mat a{FastInterval(1), FastInterval(0), FastInterval(0), FastInterval(1)};
-  Vec r{start[0] - FastInterval(m[0]), start[1] - FastInterval(m[1])};
+  QrStepper::Frame frame = QrStepper::frame_of(start[0], start[1]);
   std::array<FastInterval, 3> box{start[0], start[1],
                               leader.kind == LeaderKind::stationary ? FastInterval(0) : num::lift<FastInterval>(v_leader0)};
   const bool leader_settles = leader.kind == LeaderKind::stationary || leader.kind == LeaderKind::constant;
@@ -122,39 +166,12 @@ EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& ps, const Ra
     const Vec plain{u.v_next, box[1] + e * (vl_next - u.v_next)};
     out.steps = k + 1;
 
-    // The mean-value step, over H = hull(m + A r, m).
-    const Vec mr = add({FastInterval(m[0]), FastInterval(m[1])}, mul(a, r));
-    const Vec h{hull(mr[0], FastInterval(m[0])), hull(mr[1], FastInterval(m[1]))};
-    std::vector<Grad<FastInterval>> gx = {Grad<FastInterval>::variable(h[0], slot_v, 2),
-                                      Grad<FastInterval>::variable(h[1], slot_z, 2), Grad<FastInterval>::constant(vl),
-                                      Grad<FastInterval>::constant(vl_next)};
-    std::vector<FastInterval> px = {FastInterval(m[0]), FastInterval(m[1]), vl, vl_next};
-    bool lohner = jacobian_eval.run(gx, grad_values) == sym::EvalStatus::ok &&
-                  point_eval.run(px, point_values) == sym::EvalStatus::ok;
-    Vec next = plain;
-    if (lohner) {
-      const Grad<FastInterval>& gv = grad_values[static_cast<std::size_t>(prog.v_next)];
-      const Grad<FastInterval>& gz = grad_values[static_cast<std::size_t>(prog.z_next)];
-      const Mat j{gv.partial(0), gv.partial(1), gz.partial(0), gz.partial(1)};
-      const Vec fm{point_values[static_cast<std::size_t>(prog.v_next)], point_values[static_cast<std::size_t>(prog.z_next)]};
-      const Mat b = mul(j, a);
-      const std::array<double, 2> m_next{mid(fm[0]), mid(fm[1])};
-      const Vec delta{fm[0] - FastInterval(m_next[0]), fm[1] - FastInterval(m_next[1])};
-      const Mat q = rotation_of(b, r);
-      const Mat q_inv = inverse_of_rotation(q);
-      const Vec r_next = add(mul(mul(q_inv, b), r), mul(q_inv, delta));
-      const Vec enclosure = add({FastInterval(m_next[0]), FastInterval(m_next[1])}, mul(q, r_next));
-      lohner = finite(r_next[0]) && finite(r_next[1]) && finite(enclosure[0]) && finite(enclosure[1]);
-      if (lohner) {
-        m = m_next, a = q, r = r_next;
-        next = {meet(enclosure[0], plain[0]), meet(enclosure[1], plain[1])};
-      }
-    }
-    if (!lohner) {  // restart the frame from the plain image
+    Vec next = plain, enclosure;
+    if (stepper.step(frame, vl, vl_next, enclosure)) {
+      next = {meet(enclosure[0], plain[0]), meet(enclosure[1], plain[1])};
+    } else {  // restart the frame from the plain image
       ++out.plain_steps;
-      m = {mid(plain[0]), mid(plain[1])};
-      a = {FastInterval(1), FastInterval(0), FastInterval(0), FastInterval(1)};
-      r = {plain[0] - FastInterval(m[0]), plain[1] - FastInterval(m[1])};
+      frame = QrStepper::frame_of(plain[0], plain[1]);
     }
     if (next[0].sup() > 1e4 || next[0].inf() < -1e4 || next[1].sup() > 1e7 || next[1].inf() < -1e7 ||
         !finite(next[0]) || !finite(next[1])) {

@@ -81,4 +81,40 @@ EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& parameters, 
                                      std::chrono::steady_clock::time_point::max(),
                                  const Rational& dawdle = Rational(0));
 
+// Lohner's QR step on its own, for sets of states that are not one
+// trajectory (a grid cell's box, docs/grid.md): the set is m + A r, and
+// step() moves it as enclose_trajectory does. The leader's speeds may be
+// wide intervals (a constant leader of any speed in a cell's range): the
+// mean-value form is then taken in (v, z) for each leader speed, with the
+// Jacobian over all of them, which holds by the mean value theorem for
+// each fixed speed. Call it inside an UpwardRounding scope. Thread-safe
+// (the step program is read only).
+class QrStepper {
+ public:
+  using Vec = std::array<FastInterval, 2>;
+  using Mat = std::array<FastInterval, 4>;  // row major
+  struct Frame {
+    std::array<double, 2> m{};
+    Mat a{};
+    Vec r{};
+  };
+  QrStepper(ModelId model, const ParameterSet& parameters, const Rational& e, const Rational& dawdle);
+  ~QrStepper();
+  QrStepper(const QrStepper&) = delete;
+  QrStepper& operator=(const QrStepper&) = delete;
+
+  // The box v x z as a frame (A = I).
+  static Frame frame_of(const FastInterval& v, const FastInterval& z);
+  // One step of the set under leader speeds vl (at t) and vl_next (at
+  // t+e): true with an enclosure of (v, z) after it, the frame moved;
+  // false, the frame unchanged, where the Jacobian or the model cannot be
+  // enclosed over the set (a square root of possibly 0, a division by an
+  // enclosure of 0) or the result is not finite.
+  bool step(Frame& frame, const FastInterval& vl, const FastInterval& vl_next, Vec& enclosure) const;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
 }  // namespace cfcert
