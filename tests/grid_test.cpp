@@ -399,7 +399,7 @@ CertifyProblem ba_newell_behind(LeaderClass kind, PrincipleId principle) {
 // (up to a rounding margin).
 void simulate_from_w(const CertifyProblem& pr, const GridResult& g, double least_z, unsigned seed) {
   const Params<double> p = lift_params<double>(pr.parameters);
-  const double e = 0.1;
+  const double e = to_nearest_double(pr.domain[vi(Var::e)].lo);
   auto in_w = [&](double v, double z, double l) {
     for (const GridCell& w : g.invariant)
       if (w.v_lo - 1e-9 <= v && v <= w.v_hi + 1e-9 && w.z_lo - 1e-9 <= z && z <= w.z_hi + 1e-9 && w.l_lo - 1e-9 <= l &&
@@ -558,4 +558,28 @@ TEST_CASE("the leader's speed as a grid dimension: the IDM behind any constant s
   braking.leader.kind = LeaderClass::braking;
   braking.leader.decel = Rational(1, 2);
   CHECK(check::check_grid(braking, *spec.initial, proof).failure.find("may leave the region") != std::string::npos);
+}
+
+TEST_CASE("mean-value images: the IDM near its stop at e = 0.001 s needs far fewer cells than plain boxes") {
+  // Plain boxes wrap round the IDM's spiral into its stop; each step's box
+  // met with Lohner's mean-value form does not (docs/grid.md).
+  const CertifyProblem p = problem_of("idm", PrincipleId::minimum_jam_spacing, Rational(1, 1000));
+  const GridTarget t = box_target(Rational(-1, 100), Rational(1, 100), Rational(699, 100), Rational(701, 100));
+  const Range v{Rational(-1), Rational(1)}, z{Rational(6), Rational(8)};
+  GridOptions o;
+  const GridResult tight = grid_invariant(p, v, z, t, o);
+  REQUIRE_MESSAGE(tight.verdict == Verdict::certified, tight.note);
+  o.mean_value = false;
+  const GridResult plain = grid_invariant(p, v, z, t, o);
+  REQUIRE_MESSAGE(plain.verdict == Verdict::certified, plain.note);
+  CHECK(tight.leaves * 10 < plain.leaves);
+  // What the tighter images claim holds for doubles run from W's cells.
+  simulate_from_w(p, tight, 5, 13);
+  const check::CheckOutcome ok = check::check_grid(p, initial_box(t), proof_of(tight));
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // Claimed for a range of steps, where no mean-value form applies (and the
+  // steps differ), the cells are not proved.
+  CertifyProblem range = p;
+  range.domain[vi(Var::e)] = {Rational(1, 1000), Rational(11, 10000)};
+  CHECK_FALSE(check::check_grid(range, initial_box(t), proof_of(tight)).valid);
 }

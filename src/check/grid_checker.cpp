@@ -3,6 +3,7 @@
 // initial set's cover and the lead-in trace, without the grid engine.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <type_traits>
 
@@ -46,6 +47,12 @@ bool face_only(const Box& image, const Box& cell) {
   auto touches = [](double lo, double hi, double a, double b) { return lo < hi && (b == lo || a == hi); };
   return touches(image.v_lo, image.v_hi, cell.v_lo, cell.v_hi) || touches(image.z_lo, image.z_hi, cell.z_lo, cell.z_hi) ||
          touches(image.l_lo, image.l_hi, cell.l_lo, cell.l_hi);
+}
+// a ∩ b where both hold the same states (never empty in exact arithmetic;
+// should rounding make it so, a is kept).
+Interval meet(const Interval& a, const FastInterval& b) {
+  const double lo = std::max(a.inf(), b.inf()), hi = std::min(a.sup(), b.sup());
+  return lo <= hi ? Interval(lo, hi) : a;
 }
 bool empty(const Box& b) { return b.v_lo > b.v_hi || b.z_lo > b.z_hi || b.l_lo > b.l_hi; }
 
@@ -120,6 +127,14 @@ class GridCheck {
       }
       if (g_.leader) leader_ = enclosing_interval(*g_.leader);
     }
+    // The engine tightens each step's box by Lohner's QR method wherever
+    // the step and the dawdling are single values; so does this check
+    // (the shared QrStepper), or its enclosures would be the wider ones.
+    const Range& e = pr_.domain[vi(Var::e)];
+    const Range& d = pr_.domain[vi(Var::dawdle)];
+    const bool dawdles = model_info(pr_.model).has_disturbance;
+    if (e.lo == e.hi && (!dawdles || d.lo == d.hi))
+      stepper_ = std::make_unique<QrStepper>(pr_.model, pr_.parameters, e.lo, dawdles ? d.lo : Rational(0));
     if (pr_.leader.kind == LeaderClass::bounded) {
       max_speed_ = enclosing_interval({pr_.leader.max_speed, pr_.leader.max_speed});
       if (pr_.leader.max_accel) max_accel_ = enclosing_interval({*pr_.leader.max_accel, *pr_.leader.max_accel});
@@ -335,6 +350,8 @@ class GridCheck {
     x[vi(Var::dawdle)] = enclosing_interval(pr_.domain[vi(Var::dawdle)]);
     x[vi(Var::dawdle2)] = enclosing_interval(pr_.domain[vi(Var::dawdle2)]);
     const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
+    QrStepper::Frame frame;
+    if (stepper_) frame = QrStepper::frame_of(to_fast(x[vi(Var::v)]), to_fast(x[vi(Var::z)]));
     for (std::uint32_t k = 0; k < c.steps; ++k) {
       if (free_leader) {
         x[vi(Var::v_leader_next)] = bounded_step(x[vi(Var::v_leader)]);
@@ -343,7 +360,19 @@ class GridCheck {
       const problem::Built<Interval> b = problem::build(pr_, p_, x);
       if (std::string why = step_kept(b, p_); !why.empty())
         return "the cell " + text(box) + ", step " + std::to_string(k + 1) + " of " + std::to_string(c.steps) + ": " + why;
-      const State<Interval> next = b.t.next_state();
+      State<Interval> next = b.t.next_state();
+      if (stepper_) {
+        // Both the box and the mean-value enclosure hold every state the
+        // cell reaches, so their meet does.
+        const UpwardRounding upward;
+        QrStepper::Vec enc;
+        if (stepper_->step(frame, to_fast(b.t.now.v_leader), to_fast(b.t.v_leader_next), enc)) {
+          next.v = meet(next.v, enc[0]);
+          next.z = meet(next.z, enc[1]);
+        } else {
+          frame = QrStepper::frame_of(to_fast(next.v), to_fast(next.z));
+        }
+      }
       x[vi(Var::v)] = next.v;
       x[vi(Var::z)] = next.z;
       if (axis_) x[vi(Var::v_leader)] = next.v_leader;
@@ -541,6 +570,7 @@ class GridCheck {
   Box outer_{}, inner_{};
   Interval leader_{0}, e_{0}, max_speed_{0};
   std::optional<Interval> max_accel_, max_decel_;
+  std::unique_ptr<QrStepper> stepper_;  // a single step and dawdling
 };
 
 }  // namespace

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 
+#include "cfcert/engine/enclosure.hpp"
 #include "cfcert/engine/problem.hpp"
 
 namespace cfcert {
@@ -108,6 +110,13 @@ class Grid {
     else if (axis_)
       target_outside_ = true;
     e_ = enclosing_interval(pr.domain[vi(Var::e)]);
+    {
+      const Range& e = pr.domain[vi(Var::e)];
+      const Range& d = pr.domain[vi(Var::dawdle)];
+      const bool dawdles = model_info(pr.model).has_disturbance;
+      if (o.mean_value && e.lo == e.hi && Rational(0) < e.lo && (!dawdles || d.lo == d.hi))
+        stepper_ = std::make_unique<QrStepper>(pr.model, pr.parameters, e.lo, dawdles ? d.lo : Rational(0));
+    }
     dawdle_ = enclosing_interval(pr.domain[vi(Var::dawdle)]);
     dawdle2_ = enclosing_interval(pr.domain[vi(Var::dawdle2)]);
     if (pr.leader.kind == LeaderClass::bounded) {
@@ -217,6 +226,8 @@ class Grid {
     const double wv = n.cell.v_hi - n.cell.v_lo, wz = n.cell.z_hi - n.cell.z_lo, wl = n.cell.l_hi - n.cell.l_lo;
     const double mv = (c.v_lo + c.v_hi) / 2, mz = (c.z_lo + c.z_hi) / 2, ml = (c.l_lo + c.l_hi) / 2;
     const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
+    QrStepper::Frame frame;
+    if (stepper_) frame = QrStepper::frame_of(to_fast(x[vi(Var::v)]), to_fast(x[vi(Var::z)]));
     for (std::uint64_t k = 0; k < max_steps; ++k) {
       if (free_leader) {
         x[vi(Var::v_leader_next)] = bounded_step(x[vi(Var::v_leader)]);
@@ -228,7 +239,8 @@ class Grid {
         n.status = s;
         return;
       }
-      const State<Interval> next = b.t.next_state();
+      State<Interval> next = b.t.next_state();
+      if (stepper_) tighten(frame, b.t, next);
       x[vi(Var::v)] = next.v;
       x[vi(Var::z)] = next.z;
       if (axis_) x[vi(Var::v_leader)] = next.v_leader;
@@ -255,6 +267,24 @@ class Grid {
     if (axis_) n.image.l_lo = x[vi(Var::v_leader)].inf(), n.image.l_hi = x[vi(Var::v_leader)].sup();
     n.has_image = true;
     n.status = contains(inner_, n.image) ? Status::good : Status::uncertain;
+  }
+
+  // The next state's box met with the cell's mean-value enclosure (both
+  // hold every state the cell can reach), the frame moved on; where that
+  // cannot be enclosed, the frame restarts from the box.
+  void tighten(QrStepper::Frame& frame, const Transition<Interval>& t, State<Interval>& next) const {
+    const UpwardRounding upward;
+    QrStepper::Vec enc;
+    if (stepper_->step(frame, to_fast(t.now.v_leader), to_fast(t.v_leader_next), enc)) {
+      auto meet = [](const Interval& a, const FastInterval& b) {
+        const double lo = std::max(a.inf(), b.inf()), hi = std::min(a.sup(), b.sup());
+        return lo <= hi ? Interval(lo, hi) : a;
+      };
+      next.v = meet(next.v, enc[0]);
+      next.z = meet(next.z, enc[1]);
+    } else {
+      frame = QrStepper::frame_of(to_fast(next.v), to_fast(next.z));
+    }
   }
 
   // good: the premises, definedness and every obligation certainly hold on
@@ -621,6 +651,7 @@ class Grid {
   std::vector<char> in_w_;
   Interval leader_{0}, target_l_{0}, e_{0}, dawdle_{0}, dawdle2_{0};
   Interval max_speed_{0};
+  std::unique_ptr<QrStepper> stepper_;  // point e and dawdling: mean-value images
   std::optional<Interval> max_accel_, max_decel_;
 };
 

@@ -49,6 +49,7 @@ struct GridOptions {
   std::uint64_t max_steps = 4096;    // model steps per cell transition
   double seconds = 0;                // 0: no limit (verdicts depend on budgets only)
   unsigned threads = 0;              // 0: the machine's hardware threads
+  bool mean_value = true;            // tighten images by Lohner's QR method (point e and dawdling)
 };
 
 // What must lie in W.
