@@ -351,7 +351,10 @@ class GridCheck {
     x[vi(Var::dawdle2)] = enclosing_interval(pr_.domain[vi(Var::dawdle2)]);
     const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
     QrStepper::Frame frame;
-    if (stepper_) frame = QrStepper::frame_of(to_fast(x[vi(Var::v)]), to_fast(x[vi(Var::z)]));
+    if (stepper_) {
+      const UpwardRounding upward;
+      frame = QrStepper::frame_of(to_fast(x[vi(Var::v)]), to_fast(x[vi(Var::z)]));
+    }
     for (std::uint32_t k = 0; k < c.steps; ++k) {
       if (free_leader) {
         x[vi(Var::v_leader_next)] = bounded_step(x[vi(Var::v_leader)]);

@@ -227,7 +227,10 @@ class Grid {
     const double mv = (c.v_lo + c.v_hi) / 2, mz = (c.z_lo + c.z_hi) / 2, ml = (c.l_lo + c.l_hi) / 2;
     const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
     QrStepper::Frame frame;
-    if (stepper_) frame = QrStepper::frame_of(to_fast(x[vi(Var::v)]), to_fast(x[vi(Var::z)]));
+    if (stepper_) {
+      const UpwardRounding upward;
+      frame = QrStepper::frame_of(to_fast(x[vi(Var::v)]), to_fast(x[vi(Var::z)]));
+    }
     for (std::uint64_t k = 0; k < max_steps; ++k) {
       if (free_leader) {
         x[vi(Var::v_leader_next)] = bounded_step(x[vi(Var::v_leader)]);

@@ -103,7 +103,8 @@ class QrStepper {
   QrStepper(const QrStepper&) = delete;
   QrStepper& operator=(const QrStepper&) = delete;
 
-  // The box v x z as a frame (A = I).
+  // The box v x z as a frame (A = I); inside an UpwardRounding scope, as
+  // everything here.
   static Frame frame_of(const FastInterval& v, const FastInterval& z);
   // One step of the set under leader speeds vl (at t) and vl_next (at
   // t+e): true with an enclosure of (v, z) after it, the frame moved;
