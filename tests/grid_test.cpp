@@ -583,3 +583,24 @@ TEST_CASE("mean-value images: the IDM near its stop at e = 0.001 s needs far few
   range.domain[vi(Var::e)] = {Rational(1, 1000), Rational(11, 10000)};
   CHECK_FALSE(check::check_grid(range, initial_box(t), proof_of(tight)).valid);
 }
+
+TEST_CASE("the IDM behind any constant speed in [19.5, 20.5] m/s at e = 0.01 s: the leader's share of an enclosure splits v_L") {
+  // Halving v and z halves K with them, so the leader's share of a cell's
+  // enclosure does not shrink with depth; cells are halved in v_L too unless
+  // that share is negligible (docs/grid.md). At e = 0.01 s the cells' K
+  // steps number in the hundreds.
+  Spec spec = bundled("idm-follow-range-grid.json");
+  CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
+  p.domain[vi(Var::e)] = {Rational(1, 100), Rational(1, 100)};
+  GridTarget t = box_target(spec.initial->v.lo, spec.initial->v.hi, spec.initial->z.lo, spec.initial->z.hi);
+  t.leader = spec.initial->v_leader;
+  GridOptions o;
+  o.max_depth = 8;
+  o.max_leaves = 400000;
+  const GridResult g = grid_invariant(p, *spec.grid->v, *spec.grid->z, t, o);
+  REQUIRE_MESSAGE(g.verdict == Verdict::certified, g.note);
+  CHECK(g.leader_axis);
+  simulate_from_w(p, g, 5, 17);
+  const check::CheckOutcome ok = check::check_grid(p, initial_of(t), proof_of(g));
+  CHECK_MESSAGE(ok.valid, ok.failure);
+}

@@ -520,9 +520,10 @@ class Grid {
 
   // Which dimensions to halve. Without a leader dimension, v and z. With
   // one, the cell's K steps are enclosed again from its middle leader
-  // speed: when that leaves the (v, z) enclosure much as wide, the leader's
-  // spread is not what keeps the cell out of W, and only v and z are
-  // halved; when it narrows it to a quarter or less, only v_L; otherwise all.
+  // speed: when that leaves the (v, z) enclosure nearly as wide (95% or
+  // more), the leader's spread is not what keeps the cell out of W, and
+  // only v and z are halved; when it narrows it to a quarter or less, only
+  // v_L; otherwise all.
   char split_kind(const Node& n, GridResult& out) const {
     const int max = static_cast<int>(options_.max_depth);
     if (!axis_) return 's';
@@ -536,10 +537,15 @@ class Grid {
     out.model_steps += steps;
     if (!n.has_image) return point.has_image ? 's' : 'p';
     if (!point.has_image) return 'p';
-    auto width = [](double lo, double hi) { return std::max(hi - lo, 1e-300); };
-    const double r = std::max((point.image.v_hi - point.image.v_lo) / width(n.image.v_lo, n.image.v_hi),
-                              (point.image.z_hi - point.image.z_lo) / width(n.image.z_lo, n.image.z_hi));
-    return r <= 0.25 ? 'l' : r < 0.75 ? 's' : 'p';
+    // Halving v and z halves K with them, so a leader's share of the
+    // enclosure stays the same at every depth: a cell whose enclosure the
+    // middle speed narrows by a tenth stays that much too wide however fine
+    // it is cut in the plane. So v_L is halved too unless its share is
+    // negligible.
+    auto w = [](double lo, double hi) { return std::max(hi - lo, 1e-300); };
+    const double r = std::max(w(point.image.v_lo, point.image.v_hi) / w(n.image.v_lo, n.image.v_hi),
+                              w(point.image.z_lo, point.image.z_hi) / w(n.image.z_lo, n.image.z_hi));
+    return r <= 0.25 ? 'l' : r < 0.95 ? 's' : 'p';
   }
 
   // The leaves the target can reach through the cells' images (a leaf
