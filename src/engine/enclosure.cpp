@@ -87,8 +87,8 @@ struct QrStepper::Impl {
 };
 
 QrStepper::QrStepper(ModelId model, const ParameterSet& ps, const Rational& e, const Rational& dawdle)
-    : impl_(new Impl(build(model, ps, e, dawdle))) {}
-QrStepper::~QrStepper() { delete impl_; }
+    : impl_(std::make_unique<Impl>(build(model, ps, e, dawdle))) {}
+QrStepper::~QrStepper() = default;
 
 QrStepper::Frame QrStepper::frame_of(const FastInterval& v, const FastInterval& z) {
   Frame f;
