@@ -134,3 +134,58 @@ TEST_CASE("QR enclosure edge cases: undefined at the start, at rest, the deadlin
     CHECK(t.states.size() == 1);
   }
 }
+
+TEST_CASE("QrStepper steps a whole box: double runs from it stay in every enclosure, narrower than plain boxes") {
+  // The IDM near its stop (e = 0.001 s), from a small box of states,
+  // stepped as a grid cell is (docs/grid.md, "Mean-value images"): each
+  // step's plain box met with the QR enclosure, the frame restarting from
+  // the box where the QR step cannot be taken. Beside it, plain boxes alone.
+  Spec spec = default_spec("idm");
+  spec.parameters.set(ParameterId::mu, Rational(100, 3));
+  const QrStepper stepper(ModelId::idm, spec.parameters, Rational(1, 1000), Rational(0));
+  const Params<double> p = lift_params<double>(spec.parameters);
+  const Params<FastInterval> pi = lift_params<FastInterval>(spec.parameters);
+  const double v0 = -0.01, v1 = 0.01, z0 = 6.99, z1 = 7.01;
+  std::vector<State<double>> runs;
+  for (int i = 0; i <= 4; ++i)
+    for (int j = 0; j <= 4; ++j) runs.push_back({v0 + (v1 - v0) * i / 4, z0 + (z1 - z0) * j / 4, 0.0});
+  const UpwardRounding upward;
+  const FastInterval e = num::lift<FastInterval>(Rational(1, 1000));
+  auto plain_step = [&](const QrStepper::Vec& b) {
+    const Update<FastInterval> u = evaluate(ModelId::idm, pi, State<FastInterval>{b[0], b[1], FastInterval(0)}, e,
+                                            FastInterval(0));
+    REQUIRE(certainly(u.defined));
+    return QrStepper::Vec{u.v_next, b[1] - e * u.v_next};
+  };
+  auto width = [](const QrStepper::Vec& b) { return std::max(b[0].sup() - b[0].inf(), b[1].sup() - b[1].inf()); };
+  QrStepper::Vec box{FastInterval(v0, v1), FastInterval(z0, z1)}, plain = box;
+  QrStepper::Frame frame = QrStepper::frame_of(box[0], box[1]);
+  int misses = 0, restarts = 0;
+  const int steps = 2000;  // 2 s, a quarter turn of the spiral
+  for (int k = 0; k < steps; ++k) {
+    QrStepper::Vec next = plain_step(box), enclosure;
+    if (stepper.step(frame, FastInterval(0), FastInterval(0), enclosure)) {
+      for (int d = 0; d < 2; ++d)
+        next[d] = FastInterval(std::max(next[d].inf(), enclosure[d].inf()), std::min(next[d].sup(), enclosure[d].sup()));
+    } else {
+      ++restarts;
+      frame = QrStepper::frame_of(next[0], next[1]);
+    }
+    box = next;
+    plain = plain_step(plain);
+    for (State<double>& s : runs) {
+      const Update<double> du = evaluate(ModelId::idm, p, s, 0.001, 0.0);
+      s = Transition<double>{s, 0.001, du.v_next, 0.0}.next_state();
+      const double margin = 1e-9;
+      if (s.v < box[0].inf() - margin || box[0].sup() + margin < s.v || s.z < box[1].inf() - margin ||
+          box[1].sup() + margin < s.z)
+        ++misses;
+    }
+  }
+  CHECK(misses == 0);
+  CHECK(restarts == 0);
+  // The runs contract; the met box stays about as wide as it started
+  // (0.02), where plain boxes wrap to some thirty times that.
+  CHECK(width(box) < 0.025);
+  CHECK(width(box) * 10 < width(plain));
+}
