@@ -47,6 +47,16 @@ CertifyProblem problem_in(const Spec& spec, PrincipleId id) {
 }
 Spec bundled(const char* name) { return read_spec_file(std::string(CFCERT_SPECS_DIR) + "/" + name); }
 
+// A bundled spec's principle, certified for all time by a grid invariant
+// over the spec's region.
+AllTimeResult certified_by_grid(const Spec& spec, const CertifyProblem& p) {
+  AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, all_time_options(spec));
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "grid invariant");
+  REQUIRE(r.grid);
+  return r;
+}
+
 check::GridProof proof_of(const GridResult& g) {
   check::GridProof p;
   p.v = g.v, p.z = g.z;
@@ -291,10 +301,7 @@ TEST_CASE("the IDM from rest 50 m behind a stopped car: boxes are lost round its
 TEST_CASE("a constant leader keeps its speed: the grid holds it there, and certifies what its whole range cannot") {
   const Spec spec = bundled("idm-follow-grid.json");
   const CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
-  const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, all_time_options(spec));
-  REQUIRE(r.verdict == Verdict::certified);
-  CHECK(r.method == "grid invariant");
-  REQUIRE(r.grid);
+  const AllTimeResult r = certified_by_grid(spec, p);
   REQUIRE(r.grid->leader);
   CHECK(r.grid->leader->lo == Rational(20));
   CHECK(r.grid->leader->hi == Rational(20));
@@ -349,8 +356,7 @@ TEST_CASE("a lead-in behind a constant leader, checked: QR boxes stepped with th
   // from (15 m/s, 35 m) behind the same leader settles into it.
   const Spec spec = bundled("idm-follow-grid.json");
   const CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
-  const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, all_time_options(spec));
-  REQUIRE(r.grid);
+  const AllTimeResult r = certified_by_grid(spec, p);
   InitialSet start;
   start.kind = InitialKind::box;
   start.v = {Rational(15), Rational(15)};
@@ -536,10 +542,7 @@ TEST_CASE("the leader's speed as a grid dimension: the IDM behind any constant s
   // counted the cells across such a face would reject this grid.
   const Spec spec = bundled("idm-follow-range-grid.json");
   const CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
-  const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, all_time_options(spec));
-  REQUIRE(r.verdict == Verdict::certified);
-  CHECK(r.method == "grid invariant");
-  REQUIRE(r.grid);
+  const AllTimeResult r = certified_by_grid(spec, p);
   const GridResult& g = *r.grid;
   CHECK(g.leader_axis);
   REQUIRE(g.leader);
