@@ -502,6 +502,12 @@ class GridCheck {
     x[vi(Var::z)] = num::lift<N>(l.z0);
     x[vi(Var::v_leader)] = pr_.leader.kind == LeaderClass::stationary ? N(0) : num::lift<N>(l.v_leader0);
     x[vi(Var::e)] = num::lift<N>(l.e);
+    // Every dawdling the spec admits, at every step.
+    for (Var d : {Var::dawdle, Var::dawdle2}) {
+      const Range& r = pr_.domain[vi(d)];
+      if constexpr (std::is_same_v<N, RationalInterval>) x[vi(d)] = RationalInterval(r.lo, r.hi);
+      else x[vi(d)] = enclosing_interval(r);
+    }
     for (std::uint64_t k = 0; k < l.steps; ++k) {
       const problem::Built<N> b = problem::build(pr_, p, x);
       if (std::string why = step_kept(b, p); !why.empty())
@@ -525,7 +531,10 @@ class GridCheck {
                                                              : LeaderKind::braking;
     script.speed = l.v_leader0;
     script.decel = pr_.leader.decel;
-    const EnclosedTrace q = enclose_trajectory(pr_.model, pr_.parameters, l.v0, l.z0, l.v_leader0, l.e, script, l.steps);
+    const Range& d = pr_.domain[vi(Var::dawdle)];
+    const EnclosedTrace q = enclose_trajectory(pr_.model, pr_.parameters, l.v0, l.z0, l.v_leader0, l.e, script, l.steps,
+                                               std::chrono::steady_clock::time_point::max(),
+                                               model_info(pr_.model).has_disturbance ? d.lo : Rational(0));
     if (q.steps < l.steps && q.end != EnclosureEnd::at_rest)
       return "the lead-in trace could not be enclosed past step " + std::to_string(q.steps) + " of " +
              std::to_string(l.steps);
@@ -536,6 +545,7 @@ class GridCheck {
     for (std::size_t k = 0; k < steps; ++k) {
       const auto& box = q.states[k];
       x[vi(Var::v)] = box[0], x[vi(Var::z)] = box[1], x[vi(Var::v_leader)] = box[2];
+      x[vi(Var::dawdle)] = enclosing_interval(d), x[vi(Var::dawdle2)] = enclosing_interval(d);
       if (std::string why = step_kept(problem::build(pr_, p_, x), p_); !why.empty())
         return "the lead-in trace, step " + std::to_string(k + 1) + " of " + std::to_string(l.steps) + ": " + why;
     }
@@ -555,6 +565,9 @@ class GridCheck {
       return "the lead-in trace must start at the initial set's one leader speed";
     if (pr_.leader.kind == LeaderClass::bounded) return "a lead-in trace cannot stand for a bounded leader class";
     if (e.lo != e.hi || e.lo != l.e) return "the lead-in trace's step must be the domain's one step";
+    const Range& d = pr_.domain[vi(Var::dawdle)];
+    if (model_info(pr_.model).has_disturbance && d.lo != d.hi && l.arithmetic == TraceArithmetic::qr)
+      return "a lead-in trace under a range of dawdling must enclose every sequence (interval or exact arithmetic)";
     const std::string why = l.arithmetic == TraceArithmetic::exact ? trace<RationalInterval>(l, end)
                             : l.arithmetic == TraceArithmetic::qr  ? qr_trace(l, end)
                                                                    : trace<Interval>(l, end);

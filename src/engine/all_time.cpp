@@ -108,6 +108,7 @@ struct TraceOutcome {
   std::uint64_t steps = 0;
   // Every transition taken certainly kept the principle (no step undecided).
   bool proved = true;
+  bool leader_left = false;  // ended where the scripted leader leaves the domain
   TraceArithmetic arithmetic = TraceArithmetic::interval;  // how the states were enclosed
   Bounds v_end{0, 0}, z_end{0, 0};  // the state after the last step
 };
@@ -148,9 +149,25 @@ namespace {
 // continued soundly (the model possibly undefined on it). With `record`,
 // the state boxes are appended to it; with `from` (N = FastInterval), the
 // states are taken from a recorded trace instead of being computed.
+template <class N> N hull_of(const Range& r) {
+  if constexpr (std::is_same_v<N, RationalInterval>) return RationalInterval(r.lo, r.hi);
+  else if constexpr (std::is_same_v<N, FastInterval>) return to_fast(enclosing_interval(r));
+  else return enclosing_interval(r);
+}
+
+// The inputs of a trace besides the leader: Krauss's dawdling at every
+// step, a range (every sequence in it at once, for a proved trace) or one
+// value (one concrete sequence, for a violation); with `deviation`, each
+// step is also tried with that other dawdling for one step, so that a
+// violation may be the sequence "dawdle until step k, deviation at k".
+struct TraceInputs {
+  Range dawdle{Rational(0), Rational(0)};
+  std::optional<Rational> deviation;
+};
+
 template <class N>
 TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Rational& e_exact,
-                       const LeaderScript& script, const AllTimeOptions& options, const Rational& dawdle,
+                       const LeaderScript& script, const AllTimeOptions& options, const TraceInputs& inputs,
                        Clock::time_point deadline = Clock::time_point::max(), std::vector<Box3>* record = nullptr,
                        const TraceCache::Entry* from = nullptr) {
   constexpr bool fast = std::is_same_v<N, FastInterval>;
@@ -161,7 +178,10 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
                    : fast ? TraceArithmetic::interval
                           : TraceArithmetic::exact;
   const Params<N> p = lift_params<N>(pr.parameters);
-  const N e = num::lift<N>(e_exact), eta = num::lift<N>(dawdle);
+  const N e = num::lift<N>(e_exact), eta = hull_of<N>(inputs.dawdle);
+  const bool disturbed = model_info(pr.model).has_disturbance;
+  const Range& leader_range = pr.domain[vi(Var::v_leader)];
+  const Range& leader_next_range = pr.domain[vi(Var::v_leader_next)];
   State<N> s{num::lift<N>(start.v), num::lift<N>(start.z),
              script.kind == LeaderKind::stationary ? N(0) : num::lift<N>(start.v_leader)};
   const std::uint64_t limit = std::min<std::uint64_t>(
@@ -175,8 +195,23 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       out.end = TraceEnd::lost;
       return out;
     }
+    // The leader must stay one the spec admits: its speed in the domain
+    // (a bounded class's script brakes at max_decel, which a narrowed
+    // v_leader_next range may exclude). Past that the trace says nothing.
+    if (pr.leader.kind != LeaderClass::stationary) {
+      const N vl_next = scripted_leader_speed<N>(script, start.v_leader, k, e_exact);
+      const bool admitted = !(num::lower(s.v_leader) < leader_range.lo) && !(leader_range.hi < num::upper(s.v_leader)) &&
+                            (pr.leader.kind != LeaderClass::bounded ||
+                             (!(num::lower(vl_next) < leader_next_range.lo) && !(leader_next_range.hi < num::upper(vl_next))));
+      if (!admitted) {
+        out.end = TraceEnd::lost;
+        out.leader_left = true;
+        return out;
+      }
+    }
     const Update<N> u = evaluate(pr.model, p, s, e, eta);
-    auto violation = [&](const std::string& name, const std::string& formula, Bounds lhs, Bounds rhs) {
+    auto violation = [&](const std::string& name, const std::string& formula, Bounds lhs, Bounds rhs,
+                         const std::optional<Rational>& deviated = std::nullopt) {
       TraceViolation v;
       v.v0 = start.v, v.z0 = start.z, v.v_leader0 = start.v_leader;
       v.step = k;
@@ -192,7 +227,8 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       v.setup.leader = script;
       v.setup.leader.speed = start.v_leader;
       if (v.setup.leader.kind == LeaderKind::bounded) v.setup.leader.kind = LeaderKind::braking;
-      v.setup.dawdle = dawdle;
+      v.setup.dawdle = inputs.dawdle.lo;
+      if (deviated) v.setup.dawdle_changes.push_back({k, *deviated});
       out.end = TraceEnd::violated;
       out.violation = v;
     };
@@ -225,6 +261,25 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
         return out;
       }
       if (!certainly_not(premises) && !certainly(o.conclusion.holds())) out.proved = false;
+    }
+    // The same state, dawdling otherwise for this one step.
+    if (disturbed && inputs.deviation && !two) {
+      const Update<N> ud = evaluate(pr.model, p, s, e, num::lift<N>(*inputs.deviation));
+      if (certainly(ud.defined)) {
+        const Transition<N> td{s, e, ud.v_next, vl_next};
+        for (const auto& o : obligations(pr.principle, p, td, pr.options)) {
+          if (o.definedness) continue;
+          Tri premises(true);
+          for (const auto& c : o.premises) premises = premises & c.holds();
+          if (certainly(premises) && certainly_not(o.conclusion.holds())) {
+            violation(o.name, o.formula, bounds_of(o.conclusion.lhs), bounds_of(o.conclusion.rhs), inputs.deviation);
+            return out;
+          }
+        }
+      } else if (pr.principle == PrincipleId::well_defined && certainly_not(ud.defined)) {
+        violation("defined", std::string("the update is defined (") + to_string(ud.issue) + ")", {}, {}, inputs.deviation);
+        return out;
+      }
     }
     if (from) {
       // The recorded trace goes no further: as it ended, so does this one.
@@ -291,6 +346,19 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
       ini.domain[vi(Var::v_leader)] = *initial.v_leader;
     ini.equilibrium_line = initial.kind == InitialKind::equilibrium;
     out.push_back({"initial", ini});
+  } else {
+    // The initial set is the domain's states where the principle's own
+    // premises hold. It lies in I at once when I asks no more of a state
+    // (I's premises among those, no template); otherwise that is proved.
+    bool among = templates.empty();
+    for (PrincipleId id : premises)
+      among = among && std::find(problem.premises.begin(), problem.premises.end(), id) != problem.premises.end();
+    if (!among) {
+      CertifyProblem ini = base;
+      ini.question = Question::initial;
+      ini.initial_premises = problem.premises;
+      out.push_back({"initial", ini});
+    }
   }
   CertifyProblem inv = base;
   inv.question = Question::invariance;
@@ -329,10 +397,34 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
 
   // 0. Short traces first: most violations show within seconds of simulated
   // time, and finding one there spares the invariant questions' budgets.
+  // Each trace is one concrete input sequence inside the spec's ranges:
+  // a constant step (either end of a dt range) and a constant dawdling
+  // (either end of its range), each step also tried with the other
+  // dawdling for that one step.
   const Range e = problem.domain[vi(Var::e)];
   std::vector<Rational> steps;
   if (Rational(0) < e.hi) steps.push_back(e.hi);
   if (Rational(0) < e.lo && e.lo != e.hi) steps.push_back(e.lo);
+  const Range dawdling = problem.domain[vi(Var::dawdle)];
+  const bool disturbed = model_info(problem.model).has_disturbance;
+  struct Run {
+    Rational step, dawdle;
+    TraceInputs inputs;
+  };
+  std::vector<Run> runs;
+  for (const Rational& step : steps) {
+    std::vector<Rational> values = {dawdling.lo};
+    if (disturbed && dawdling.lo != dawdling.hi) values.push_back(dawdling.hi);
+    for (const Rational& d : values) {
+      Run r{step, disturbed ? d : Rational(0), {}};
+      r.inputs.dawdle = {r.dawdle, r.dawdle};
+      if (disturbed && dawdling.lo != dawdling.hi) r.inputs.deviation = d == dawdling.lo ? dawdling.hi : dawdling.lo;
+      runs.push_back(r);
+    }
+  }
+  // Every dawdling sequence at once: the inputs of a proved trace.
+  TraceInputs all_inputs;
+  all_inputs.dawdle = disturbed ? dawdling : Range{Rational(0), Rational(0)};
   LeaderScript leader = script;
   if (problem.leader.kind == LeaderClass::bounded) {
     leader.kind = LeaderKind::braking;
@@ -348,14 +440,17 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     std::shared_ptr<TraceCache::Entry> entry = std::make_shared<TraceCache::Entry>();
     std::uint64_t steps = 0, exact_steps = 0;
   };
-  auto make_trace = [&](const Start& st, const Rational& step, const AllTimeOptions& o, std::uint64_t exact_budget,
+  auto make_trace = [&](const Start& st, const Run& run, const AllTimeOptions& o, std::uint64_t exact_budget,
                         Clock::time_point exact_deadline) {
     Made m;
+    const Rational& step = run.step;
+    TraceInputs states_only = run.inputs;
+    states_only.deviation.reset();
     const std::uint64_t limit =
         std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
     CertifyProblem dynamics = problem;  // no obligation but definedness: the states only
     dynamics.principle = PrincipleId::well_defined;
-    TraceOutcome r = run_trace<FastInterval>(dynamics, st, step, leader, o, Rational(0), Clock::time_point::max(),
+    TraceOutcome r = run_trace<FastInterval>(dynamics, st, step, leader, o, states_only, Clock::time_point::max(),
                                          &m.entry->states);
     m.steps += r.steps;
     // Boxes that grew too wide to go on, or that reached the end wide (a
@@ -364,7 +459,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     const bool wide = end[0].sup() - end[0].inf() > 1e-6 || end[1].sup() - end[1].inf() > 1e-6;
     if (r.end == TraceEnd::lost || (r.end == TraceEnd::clean && wide)) {
       EnclosedTrace q = enclose_trajectory(problem.model, problem.parameters, st.v, st.z, st.v_leader, step, leader,
-                                           limit, exact_deadline);
+                                           limit, exact_deadline, run.dawdle);
       m.steps += q.steps;
       const TraceEnd q_end = q.end == EnclosureEnd::undefined ? TraceEnd::violated
                              : q.end == EnclosureEnd::lost || q.end == EnclosureEnd::diverged ? TraceEnd::lost
@@ -380,7 +475,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       std::vector<Box3> states;
       AllTimeOptions exact = o;
       exact.max_steps = std::min(limit, exact_budget);
-      TraceOutcome x = run_trace<RationalInterval>(dynamics, st, step, leader, exact, Rational(0), exact_deadline, &states);
+      TraceOutcome x = run_trace<RationalInterval>(dynamics, st, step, leader, exact, states_only, exact_deadline, &states);
       m.steps += x.steps;
       m.exact_steps = x.steps;
       // Cut short by the budget, not at rest: it did not reach the horizon.
@@ -397,10 +492,10 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     m.entry->end = r.end;
     return m;
   };
-  auto key_of = [&](const Start& st, const Rational& step, const AllTimeOptions& o) {
+  auto key_of = [&](const Start& st, const Run& run, const AllTimeOptions& o) {
     const std::uint64_t limit =
-        std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
-    return trace_key(problem, st, step, leader, limit);
+        std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / run.step)));
+    return trace_key(problem, st, run.step, leader, limit) + " dawdle " + to_exact_string(run.dawdle);
   };
   // One trace, with nothing shared written (so two can run at once). With
   // exact_reruns: its states from the cache when it has them, else made
@@ -412,26 +507,27 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     bool hit = false;
   };
   std::set<std::string> made_here;  // traces this call put in the cache
-  auto one_trace = [&](const Start& st, const Rational& step, const AllTimeOptions& o, bool exact_reruns,
+  auto one_trace = [&](const Start& st, const Run& run, const AllTimeOptions& o, bool exact_reruns,
                        std::uint64_t exact_budget, Clock::time_point exact_deadline) {
     Traced r;
+    const Rational& step = run.step;
     if (exact_reruns) {
-      const std::string key = key_of(st, step, o);
+      const std::string key = key_of(st, run, o);
       std::shared_ptr<const TraceCache::Entry> entry = o.cache->find(key);
       if (entry) {
         r.hit = !made_here.count(key);
       } else {
-        Made m = make_trace(st, step, o, exact_budget, exact_deadline);
+        Made m = make_trace(st, run, o, exact_budget, exact_deadline);
         r.steps += m.steps, r.exact_steps = m.exact_steps;
         r.made = m.entry;
         entry = m.entry;
       }
-      r.t = run_trace<FastInterval>(problem, st, step, leader, o, Rational(0), Clock::time_point::max(), nullptr,
+      r.t = run_trace<FastInterval>(problem, st, step, leader, o, run.inputs, Clock::time_point::max(), nullptr,
                                 entry.get());
       r.steps += r.t.steps;
       return r;
     }
-    r.t = run_trace<FastInterval>(problem, st, step, leader, o, Rational(0));
+    r.t = run_trace<FastInterval>(problem, st, step, leader, o, run.inputs);
     r.steps += r.t.steps;
     return r;
   };
@@ -443,15 +539,15 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                    std::chrono::duration<double>(options.exact_seconds));
     const std::vector<Start> all = starts(problem, initial, options.grid);
-    for (const Rational& step : steps)
+    for (const Run& run : runs)
       for (std::size_t i = 0; i < all.size(); i += 2) {
         const std::size_t n = std::min<std::size_t>(2, all.size() - i);
         const std::uint64_t share = exact_left / n;
         std::vector<Traced> pair(n);
         std::thread second;
         if (n == 2)
-          second = std::thread([&] { pair[1] = one_trace(all[i + 1], step, o, exact_reruns, share, exact_deadline); });
-        pair[0] = one_trace(all[i], step, o, exact_reruns, share, exact_deadline);
+          second = std::thread([&] { pair[1] = one_trace(all[i + 1], run, o, exact_reruns, share, exact_deadline); });
+        pair[0] = one_trace(all[i], run, o, exact_reruns, share, exact_deadline);
         if (second.joinable()) second.join();
         for (std::size_t k = 0; k < n; ++k) {
           const Start& st = all[i + k];
@@ -461,8 +557,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
           exact_left -= std::min(exact_left, r.exact_steps);
           if (r.made) {
             ++o.cache->misses;
-            o.cache->insert(key_of(st, step, o), r.made);
-            made_here.insert(key_of(st, step, o));
+            o.cache->insert(key_of(st, run, o), r.made);
+            made_here.insert(key_of(st, run, o));
           } else if (r.hit) {
             ++o.cache->hits;
           }
@@ -470,7 +566,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
           last = t;
           if (exact_reruns && t.end == TraceEnd::lost)
             out.notes.push_back("the trace from v = " + to_exact_string(st.v) + ", z = " + to_exact_string(st.z) +
-                                " could not be enclosed to its end");
+                                (t.leader_left ? " stopped where its leader leaves the domain"
+                                               : " could not be enclosed to its end"));
           if (t.violation) {
             out.verdict = Verdict::violated;
             out.method = "trace";
@@ -602,6 +699,11 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   const auto own_form = premise_condition(problem.principle, lift_params<RationalInterval>(problem.parameters),
                                           State<RationalInterval>{RationalInterval(initial.v.lo), RationalInterval(initial.z.lo),
                                                                   RationalInterval(all_starts.empty() ? Rational(0) : all_starts[0].v_leader)});
+  // Under a range of dawdling the lead-in must hold for every sequence in
+  // it: one trace with the range at every step, in boxes.
+  if (disturbed && dawdling.lo != dawdling.hi && options.tail_grid && all_starts.size() == 1 && steps.size() == 1 && last &&
+      last->end == TraceEnd::clean && last->proved)
+    last = run_trace<FastInterval>(problem, all_starts[0], steps[0], leader, options, all_inputs);
   if (options.tail_grid && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
       problem.leader.kind != LeaderClass::bounded && last && last->end == TraceEnd::clean && last->proved &&
       (!own_form || certainly(own_form->holds()))) {

@@ -691,7 +691,12 @@ GridResult grid_invariant(const CertifyProblem& problem, const Range& region_v, 
                              !within({zeta + tau * target.v.lo, zeta + tau * target.v.hi}, region_z);
       break;
     }
-    case GridTarget::premises: break;
+    case GridTarget::premises:
+      // Every premise state of the domain is a start: a region short of
+      // the domain leaves some out.
+      grid.target_outside_ = grid.target_outside_ || !within(problem.domain[static_cast<int>(Var::v)], region_v) ||
+                             !within(problem.domain[static_cast<int>(Var::z)], region_z);
+      break;
   }
   grid.target_outside_ = grid.target_outside_ || leader_outside;
   GridResult out = grid.run();

@@ -120,7 +120,8 @@ template <class N>
 SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& cb, const EnclosedTrace* from = nullptr) {
   const Params<N> p = lift_params<N>(setup.parameters);
   const N e = num::lift<N>(setup.dt);
-  const N dawdle = num::lift<N>(setup.dawdle);
+  N dawdle = num::lift<N>(setup.dawdle);
+  std::size_t next_change = 0;  // of setup.dawdle_changes
   const N leader_decel_step = num::lift<N>(setup.leader.decel * setup.dt);
   const double dt = to_nearest_double(setup.dt);
   const auto total = static_cast<std::uint64_t>(floor_to_long(setup.duration / setup.dt));
@@ -137,6 +138,8 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
     const double t = static_cast<double>(k) * dt;
     summary.state(t, bounds_of(v), bounds_of(z), num::approx(position));
     const State<N> s{v, z, v_leader};
+    while (next_change < setup.dawdle_changes.size() && setup.dawdle_changes[next_change].step <= k)
+      dawdle = num::lift<N>(setup.dawdle_changes[next_change++].dawdle);
     const Update<N> u = evaluate(setup.model, p, s, e, dawdle);
     // The enclosure stopped here (the model possibly undefined on its box).
     const bool enclosure_ends = from && k + 1 >= from->states.size() &&
@@ -203,6 +206,13 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
 
 }  // namespace
 
+Rational dawdle_at(const SimulationSetup& setup, std::uint64_t k) {
+  Rational d = setup.dawdle;
+  for (const auto& c : setup.dawdle_changes)
+    if (c.step <= k) d = c.dawdle;
+  return d;
+}
+
 SimulationSummary simulate(const SimulationSetup& setup, Arithmetic arithmetic,
                            const SimulationCallbacks& callbacks) {
   if (!(Rational(0) < setup.dt)) throw std::invalid_argument("simulate: dt must be positive");
@@ -211,6 +221,8 @@ SimulationSummary simulate(const SimulationSetup& setup, Arithmetic arithmetic,
     case Arithmetic::double_precision: return run<double>(setup, callbacks);
     case Arithmetic::interval: return run<Interval>(setup, callbacks);
     case Arithmetic::qr: {
+      if (!setup.dawdle_changes.empty())
+        throw std::invalid_argument("simulate: qr arithmetic takes one dawdling value, not a sequence");
       const auto total = static_cast<std::uint64_t>(floor_to_long(setup.duration / setup.dt));
       const EnclosedTrace q =
           enclose_trajectory(setup.model, setup.parameters, setup.v0, setup.z0, setup.leader.speed, setup.dt,

@@ -75,8 +75,9 @@ std::string to_string(const Template& t);
 
 // What the engine proves over the domain:
 //   principle:  the principle's obligations after one step;
-//   invariance: every premise and template holds again after one step,
-//               and the state stays in the domain;
+//   invariance: the update is defined, and every premise and template
+//               holds again after one step, and the state stays in the
+//               domain;
 //   initial:    every premise and template holds at the state itself.
 enum class Question { principle, invariance, initial };
 
@@ -88,6 +89,9 @@ struct CertifyProblem {
   ParameterSet parameters;
   PrincipleId principle = PrincipleId::comfort_jam_spacing;
   std::vector<PrincipleId> premises;  // assumed at t (their premise forms)
+  // Question::initial over an initial set of premises: the set's own
+  // conditions (its principle's premises), assumed at the state.
+  std::vector<PrincipleId> initial_premises;
   PrincipleOptions options;
   LeaderAssumption leader;
   Box domain;  // every variable; a variable not free has lo == hi

@@ -81,6 +81,11 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
   if (pr.question == Question::principle) return obligations(pr.principle, p, b.t, pr.options);
   std::vector<Obligation<N>> out;
   const State<N> at = pr.question == Question::initial ? b.t.now : b.t.next_state();
+  // For all time every state reached must be defined, not only where the
+  // one-step engine looks: I is inductive only if the update is defined on
+  // all of it (docs/all-time.md).
+  if (pr.question == Question::invariance)
+    out.push_back({"defined", "the update is defined at every state of the invariant", {}, true, {}});
   for (PrincipleId id : pr.premises)
     if (auto c = premise_condition(id, p, at)) out.push_back({principle_info(id).name, principle_info(id).premise_form, {}, false, *c});
   static const char* template_names[] = {"template-1", "template-2", "template-3", "template-4"};
@@ -108,6 +113,14 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
       out.push_back({case_names[i][k], "the invariant's template, where v(t+e) is this branch of the update", when,
                      false, template_condition(pr.templates[i], p, t.next_state())});
     }
+  }
+  if (pr.question == Question::initial && !pr.initial_premises.empty()) {
+    // The initial set is the states where these hold: each conclusion is
+    // proved under them.
+    std::vector<Condition<N>> assumed;
+    for (PrincipleId id : pr.initial_premises)
+      if (auto c = premise_condition(id, p, b.t.now)) assumed.push_back(*c);
+    for (auto& o : out) o.premises.insert(o.premises.end(), assumed.begin(), assumed.end());
   }
   if (pr.question == Question::invariance) {
     const Box& d = pr.domain;

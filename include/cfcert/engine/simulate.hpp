@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "cfcert/model/models.hpp"
 #include "cfcert/number/rational.hpp"
@@ -43,8 +44,18 @@ struct SimulationSetup {
   Rational z0{2500};          // initial spacing, m
   LeaderScript leader;
   Rational dawdle{0};         // Krauss's dawdling eta in [0, 1]
+  // From its step on, each change sets the dawdling (a concrete sequence
+  // of disturbances, as a for-all-time violation reports it); in step order.
+  struct DawdleChange {
+    std::uint64_t step = 0;
+    Rational dawdle{0};
+  };
+  std::vector<DawdleChange> dawdle_changes;
   Rational stop_speed{1, 100};  // speed counted as stopped, m/s
 };
+
+// The dawdling of step k (the transition k -> k + 1) of a setup.
+Rational dawdle_at(const SimulationSetup& setup, std::uint64_t k);
 
 // One step of a trace: the state at time t and the acceleration chosen at t.
 // For Interval and exact runs, lo/hi enclose the value; for double runs
