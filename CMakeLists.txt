@@ -31,9 +31,11 @@ if(CFCERT_BUILD_TESTS)
 endif()
 
 # Interval code relies on the FPU rounding mode: the compiler must not
-# assume round-to-nearest when it folds or reorders floating-point code.
+# assume round-to-nearest when it folds or reorders floating-point code,
+# nor contract a*b+c into one fused operation (rounded once, not outward
+# twice as the interval bounds assume).
 set(CFCERT_WARNINGS -Wall -Wextra)
-set(CFCERT_FP_FLAGS -frounding-math)
+set(CFCERT_FP_FLAGS -frounding-math -ffp-contract=off)
 
 add_library(cfcert_lib
   src/number/rational.cpp
@@ -42,6 +44,7 @@ add_library(cfcert_lib
   src/model/parameters.cpp
   src/model/models.cpp
   src/engine/simulate.cpp
+  src/engine/replay.cpp
   src/engine/linearize.cpp
   src/engine/certify.cpp
   src/check/checker.cpp

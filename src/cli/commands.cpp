@@ -437,6 +437,27 @@ int replay_command(const std::string& path) {
   if (cases.empty()) throw InputError(path, "/principles", "at least one counterexample to replay", "none");
   bool all = true;
   for (const auto& c : cases) {
+    if (c.trace) {
+      const TraceReplay& t = *c.trace;
+      const TraceReplayOutcome r = replay_trace_violation(t);
+      all = all && r.confirmed;
+      std::cout << (r.confirmed ? "confirmed    " : "NOT confirmed ") << principle_info(t.principle).name << "/"
+                << t.obligation << " (" << c.where << "): for all time, from v = " << to_exact_string(t.setup.v0)
+                << " m/s, z = " << to_exact_string(t.setup.z0) << " m, at step " << t.step << " (t = "
+                << to_exact_string(Rational(static_cast<long>(t.step)) * t.setup.dt) << " s)";
+      if (!t.setup.dawdle_changes.empty() || model_info(t.setup.model).has_disturbance)
+        std::cout << ", dawdle " << dawdle_sequence_text(t.setup);
+      if (r.confirmed) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, ": lhs in [%.9g, %.9g], rhs in [%.9g, %.9g]", r.lhs.lo, r.lhs.hi, r.rhs.lo, r.rhs.hi);
+        std::cout << (t.obligation == "defined" ? std::string(": the update is undefined") : std::string(buf)) << " ("
+                  << r.arithmetic << ")";
+      } else {
+        std::cout << ": " << r.why;
+      }
+      std::cout << "\n";
+      continue;
+    }
     const PointCheck check = check_point(c.problem, c.obligation, c.point);
     const bool ok = check.violated();
     all = all && ok;

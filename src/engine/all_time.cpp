@@ -228,7 +228,7 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       v.setup.leader.speed = start.v_leader;
       if (v.setup.leader.kind == LeaderKind::bounded) v.setup.leader.kind = LeaderKind::braking;
       v.setup.dawdle = inputs.dawdle.lo;
-      if (deviated) v.setup.dawdle_changes.push_back({k, *deviated});
+      if (deviated) v.setup.dawdle_changes = {{k, *deviated}, {k + 1, inputs.dawdle.lo}};
       out.end = TraceEnd::violated;
       out.violation = v;
     };

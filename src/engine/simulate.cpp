@@ -213,6 +213,13 @@ Rational dawdle_at(const SimulationSetup& setup, std::uint64_t k) {
   return d;
 }
 
+std::string dawdle_sequence_text(const SimulationSetup& setup) {
+  std::string out = to_exact_string(setup.dawdle);
+  if (setup.dawdle_changes.empty()) return out + " throughout";
+  for (const auto& c : setup.dawdle_changes) out += ", " + to_exact_string(c.dawdle) + " from step " + std::to_string(c.step);
+  return out;
+}
+
 SimulationSummary simulate(const SimulationSetup& setup, Arithmetic arithmetic,
                            const SimulationCallbacks& callbacks) {
   if (!(Rational(0) < setup.dt)) throw std::invalid_argument("simulate: dt must be positive");

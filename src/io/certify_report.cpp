@@ -139,7 +139,7 @@ Verdict overall_verdict(const std::vector<CertifyResult>& results, const std::ve
 namespace {
 json bounds_json(const Bounds& b) { return {{"lower", b.lo}, {"upper", b.hi}}; }
 
-json all_time_to_json(const AllTimeReport& a) {
+json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
   const AllTimeResult& r = a.result;
   json out = {{"verdict", to_string(r.verdict)},
               {"method", r.method},
@@ -198,6 +198,24 @@ json all_time_to_json(const AllTimeReport& a) {
                                   {"v0", to_exact_string(v.setup.v0)},
                                   {"z0", to_exact_string(v.setup.z0)},
                                   {"leader", leader}}}};
+    // What `cfcert replay` needs besides: the model and its parameters,
+    // the principle, and the dawdling of every step.
+    json& replay = violation["replay"];
+    replay["model"] = model_info(v.setup.model).name;
+    json params = json::object();
+    for (const auto& info : parameter_table())
+      if (reads_parameter(p, info.id)) params[info.name] = to_exact_string(v.setup.parameters[info.id]);
+    replay["parameters"] = params;
+    replay["principle"] = principle_info(p.principle).name;
+    replay["obligation"] = v.obligation;
+    replay["step"] = v.step;
+    if (p.principle == PrincipleId::maximum_speed) replay["constraints"] = names(p.options.maximum_speed_constraints);
+    if (model_info(v.setup.model).has_disturbance) {
+      replay["dawdle"] = to_exact_string(v.setup.dawdle);
+      json changes = json::array();
+      for (const auto& c : v.setup.dawdle_changes) changes.push_back({{"step", c.step}, {"dawdle", to_exact_string(c.dawdle)}});
+      replay["dawdle_changes"] = changes;
+    }
     if (v.obligation != "defined") {
       violation["lhs"] = bounds_json(v.lhs);
       violation["rhs"] = bounds_json(v.rhs);
@@ -290,7 +308,7 @@ json certify_report(const Spec& spec, const CertifyBudget& budget, const std::ve
                   {"domain", box_to_json(p, p.domain)},
                   {"one_step", one_step}};
     if (p.principle == PrincipleId::maximum_speed) entry["constraints"] = names(p.options.maximum_speed_constraints);
-    if (i < all_time.size()) entry["all_time"] = all_time_to_json(all_time[i]);
+    if (i < all_time.size()) entry["all_time"] = all_time_to_json(p, all_time[i]);
     principles.push_back(entry);
   }
   const Verdict v = overall_verdict(results, all_time);
@@ -467,6 +485,97 @@ ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& pa
 
 }  // namespace
 
+namespace {
+
+// A for-all-time violation's replay object (certify_report's
+// all_time/violation/replay).
+ReplayCase read_trace_case(const ExactJson& doc, const json& r, const std::string& path) {
+  ReplayCase c;
+  c.where = path;
+  TraceReplay t;
+  auto text = [&](const char* key, const char* what) {
+    return string_at(doc, member(doc, r, path, key, what), path + "/" + key);
+  };
+  const std::string principle = text("principle", "a principle name");
+  t.principle = parse_principle_name(doc.source, path + "/principle", principle);
+  t.obligation = text("obligation", "an obligation name");
+  const auto names_ok = obligation_names(t.principle);
+  if (t.obligation != "defined" && std::find(names_ok.begin(), names_ok.end(), t.obligation) == names_ok.end())
+    throw InputError(doc.source, path + "/obligation", "an obligation of " + principle, "\"" + t.obligation + "\"");
+  const std::string model = text("model", "a model name");
+  const ModelInfo* m = find_model(model);
+  if (!m) throw InputError(doc.source, path + "/model", "a model name", "\"" + model + "\"");
+  SimulationSetup& s = t.setup;
+  s.model = m->id;
+  const json& params = member(doc, r, path, "parameters", "an object of parameters");
+  if (!params.is_object()) throw InputError(doc.source, path + "/parameters", "an object", describe_json(params));
+  for (const auto& item : params.items()) {
+    const std::string ppath = child_pointer(path + "/parameters", item.key());
+    const ParameterInfo* info = find_parameter(item.key());
+    if (!info) throw InputError(doc.source, ppath, "a parameter name", "\"" + item.key() + "\"");
+    const Rational q = exact_number(doc, item.value(), ppath);
+    if (auto expected = check_parameter(*info, q)) throw InputError(doc.source, ppath, *expected, to_exact_string(q));
+    s.parameters.set(info->id, q);
+  }
+  auto number = [&](const char* key) { return exact_number(doc, member(doc, r, path, key, "an exact number"), path + "/" + key); };
+  s.dt = number("dt");
+  if (!(Rational(0) < s.dt)) throw InputError(doc.source, path + "/dt", "a step > 0", to_exact_string(s.dt));
+  s.v0 = number("v0");
+  s.z0 = number("z0");
+  const json& step = member(doc, r, path, "step", "a step number");
+  if (!step.is_number_unsigned()) throw InputError(doc.source, path + "/step", "a whole number >= 0", describe_json(step));
+  t.step = step.get<std::uint64_t>();
+  if (t.step > max_simulation_steps) throw InputError(doc.source, path + "/step", "at most 1e9", std::to_string(t.step));
+  const std::string lpath = path + "/leader";
+  const json& leader = member(doc, r, path, "leader", "a leader object");
+  if (!leader.is_object()) throw InputError(doc.source, lpath, "an object", describe_json(leader));
+  const std::string kind = string_at(doc, member(doc, leader, lpath, "type", "a leader type"), lpath + "/type");
+  if (kind == "stationary") s.leader.kind = LeaderKind::stationary;
+  else if (kind == "constant") s.leader.kind = LeaderKind::constant;
+  else if (kind == "braking") s.leader.kind = LeaderKind::braking;
+  else throw InputError(doc.source, lpath + "/type", "stationary, constant or braking", "\"" + kind + "\"");
+  if (s.leader.kind != LeaderKind::stationary)
+    s.leader.speed = exact_number(doc, member(doc, leader, lpath, "speed", "a speed"), lpath + "/speed");
+  if (s.leader.kind == LeaderKind::braking) {
+    s.leader.decel = exact_number(doc, member(doc, leader, lpath, "decel", "a deceleration"), lpath + "/decel");
+    if (!(Rational(0) < s.leader.decel))
+      throw InputError(doc.source, lpath + "/decel", "a deceleration > 0", to_exact_string(s.leader.decel));
+  }
+  if (r.contains("constraints")) {
+    t.options.maximum_speed_constraints.clear();
+    const json& cs = r["constraints"];
+    if (!cs.is_array()) throw InputError(doc.source, path + "/constraints", "an array", describe_json(cs));
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const std::string ipath = path + "/constraints/" + std::to_string(i);
+      t.options.maximum_speed_constraints.push_back(parse_principle_name(doc.source, ipath, string_at(doc, cs[i], ipath)));
+    }
+  }
+  auto dawdling = [&](const json& node, const std::string& where) {
+    const Rational d = exact_number(doc, node, where);
+    if (d < Rational(0) || Rational(1) < d) throw InputError(doc.source, where, "a dawdling in [0, 1]", to_exact_string(d));
+    return d;
+  };
+  if (r.contains("dawdle")) s.dawdle = dawdling(r["dawdle"], path + "/dawdle");
+  if (r.contains("dawdle_changes")) {
+    const json& cs = r["dawdle_changes"];
+    const std::string cpath = path + "/dawdle_changes";
+    if (!cs.is_array()) throw InputError(doc.source, cpath, "an array", describe_json(cs));
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const std::string ipath = cpath + "/" + std::to_string(i);
+      const json& at = member(doc, cs[i], ipath, "step", "a step number");
+      if (!at.is_number_unsigned()) throw InputError(doc.source, ipath + "/step", "a whole number >= 0", describe_json(at));
+      const std::uint64_t k = at.get<std::uint64_t>();
+      if (!s.dawdle_changes.empty() && k <= s.dawdle_changes.back().step)
+        throw InputError(doc.source, ipath + "/step", "steps in increasing order", std::to_string(k));
+      s.dawdle_changes.push_back({k, dawdling(member(doc, cs[i], ipath, "dawdle", "a dawdling"), ipath + "/dawdle")});
+    }
+  }
+  c.trace = t;
+  return c;
+}
+
+}  // namespace
+
 std::vector<ReplayCase> read_replay_file(const std::string& path) {
   const ExactJson doc = read_exact_json_file(path);
   std::vector<ReplayCase> out;
@@ -481,10 +590,19 @@ std::vector<ReplayCase> read_replay_file(const std::string& path) {
       const json& one = entry["one_step"];
       if (one.is_object() && one.contains("counterexample"))
         out.push_back(read_case(doc, one["counterexample"], p + "/one_step/counterexample"));
+      if (entry.contains("all_time") && entry["all_time"].is_object() && entry["all_time"].contains("violation")) {
+        const json& v = entry["all_time"]["violation"];
+        if (v.is_object() && v.contains("replay"))
+          out.push_back(read_trace_case(doc, v["replay"], p + "/all_time/violation/replay"));
+      }
     }
     return out;
   }
-  out.push_back(read_case(doc, doc.value, ""));
+  // One replay object: a trace's (it has a step and dt) or a counterexample.
+  if (doc.value.is_object() && doc.value.contains("step") && doc.value.contains("dt"))
+    out.push_back(read_trace_case(doc, doc.value, ""));
+  else
+    out.push_back(read_case(doc, doc.value, ""));
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "cfcert/model/models.hpp"
@@ -56,6 +57,8 @@ struct SimulationSetup {
 
 // The dawdling of step k (the transition k -> k + 1) of a setup.
 Rational dawdle_at(const SimulationSetup& setup, std::uint64_t k);
+// "0 throughout", or "0, 1 from step 15, 0 from step 16".
+std::string dawdle_sequence_text(const SimulationSetup& setup);
 
 // One step of a trace: the state at time t and the acceleration chosen at t.
 // For Interval and exact runs, lo/hi enclose the value; for double runs

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cfcert/engine/certify.hpp"
+#include "cfcert/engine/replay.hpp"
 #include "cfcert/io/spec.hpp"
 
 namespace cfcert {
@@ -65,6 +66,7 @@ struct ReplayCase {
   CertifyProblem problem;
   std::string obligation;
   Point point;
+  std::optional<TraceReplay> trace;  // instead: a for-all-time trace's violation
 };
 // Reads a certify report (every counterexample in it) or one
 // counterexample object. Throws InputError naming the file and JSON path.
