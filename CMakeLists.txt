@@ -37,18 +37,37 @@ endif()
 set(CFCERT_WARNINGS -Wall -Wextra)
 set(CFCERT_FP_FLAGS -frounding-math -ffp-contract=off)
 
-add_library(cfcert_lib
+# The trusted base of a certificate check (docs/certificate.md): numbers,
+# models and principles (cfcert_core), and the statement layer with the
+# checker (cfcert_checker), which links no search code. The engines and
+# I/O (cfcert_lib) sit on top. tests/checker_standalone links the checker
+# alone, so a checker that calls engine code does not build.
+add_library(cfcert_core
   src/number/rational.cpp
   src/number/rational_interval.cpp
   src/number/expr.cpp
   src/model/parameters.cpp
   src/model/models.cpp
+  src/principle/principles.cpp
+)
+target_include_directories(cfcert_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(cfcert_core PUBLIC ${CFCERT_FP_FLAGS} PRIVATE ${CFCERT_WARNINGS})
+target_link_libraries(cfcert_core PUBLIC CGAL::CGAL Eigen3::Eigen)
+
+add_library(cfcert_checker
+  src/statement/question.cpp
+  src/check/checker.cpp
+  src/check/grid_checker.cpp
+  src/check/mean_value.cpp
+)
+target_compile_options(cfcert_checker PRIVATE ${CFCERT_WARNINGS})
+target_link_libraries(cfcert_checker PUBLIC cfcert_core)
+
+add_library(cfcert_lib
   src/engine/simulate.cpp
   src/engine/replay.cpp
   src/engine/linearize.cpp
   src/engine/certify.cpp
-  src/check/checker.cpp
-  src/check/grid_checker.cpp
   src/io/certificate.cpp
   src/io/junit.cpp
   src/io/xml.cpp
@@ -59,7 +78,6 @@ add_library(cfcert_lib
   src/engine/grid.cpp
   src/engine/equilibria.cpp
   src/engine/diagram.cpp
-  src/principle/principles.cpp
   src/io/errors.cpp
   src/io/json_exact.cpp
   src/io/spec.cpp
@@ -69,9 +87,9 @@ add_library(cfcert_lib
 )
 target_include_directories(cfcert_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(cfcert_lib PUBLIC ${CFCERT_FP_FLAGS} PRIVATE ${CFCERT_WARNINGS})
-target_compile_definitions(cfcert_lib PUBLIC CFCERT_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(cfcert_core PUBLIC CFCERT_VERSION="${PROJECT_VERSION}")
 find_package(OpenSSL REQUIRED)
-target_link_libraries(cfcert_lib PUBLIC CGAL::CGAL Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+target_link_libraries(cfcert_lib PUBLIC cfcert_checker cfcert_core nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 
 add_executable(cfcert src/cli/main.cpp src/cli/commands.cpp)
 target_compile_options(cfcert PRIVATE ${CFCERT_WARNINGS})

@@ -42,3 +42,10 @@ add_test(NAME proofs_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:c
 add_test(NAME report_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
          SPECS=${PROJECT_SOURCE_DIR}/specs ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py)
+# The checker links no search code: this runner links cfcert_checker alone.
+add_executable(checker_standalone checker_standalone.cpp)
+target_link_libraries(checker_standalone PRIVATE cfcert_checker)
+target_compile_options(checker_standalone PRIVATE -Wall -Wextra)
+add_test(NAME checker_standalone COMMAND checker_standalone)
+# Nor does it include any: its sources' headers are listed, none in engine/.
+add_test(NAME checker_trusted_base COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/trusted-base.sh --check)

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cfcert/engine/all_time.hpp"
-#include "cfcert/engine/problem.hpp"
+#include "cfcert/statement/question.hpp"
 #include "cfcert/io/spec.hpp"
 
 using namespace cfcert;

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "cfcert/engine/problem.hpp"
+#include "cfcert/statement/question.hpp"
 #include "cfcert/number/expr.hpp"
 #include "cfcert/number/expr_eval.hpp"
 #include "cfcert/number/gradient.hpp"

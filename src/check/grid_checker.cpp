@@ -8,8 +8,8 @@
 #include <type_traits>
 
 #include "cfcert/check/checker.hpp"
-#include "cfcert/engine/enclosure.hpp"
-#include "cfcert/engine/problem.hpp"
+#include "cfcert/check/mean_value.hpp"
+#include "cfcert/statement/question.hpp"
 
 namespace cfcert::check {
 
@@ -50,7 +50,7 @@ bool face_only(const Box& image, const Box& cell) {
 }
 // a ∩ b where both hold the same states (never empty in exact arithmetic;
 // should rounding make it so, a is kept).
-Interval meet(const Interval& a, const FastInterval& b) {
+Interval meet(const Interval& a, const Interval& b) {
   const double lo = std::max(a.inf(), b.inf()), hi = std::min(a.sup(), b.sup());
   return lo <= hi ? Interval(lo, hi) : a;
 }
@@ -127,14 +127,15 @@ class GridCheck {
       }
       if (g_.leader) leader_ = enclosing_interval(*g_.leader);
     }
-    // The engine tightens each step's box by Lohner's QR method wherever
-    // the step and the dawdling are single values; so does this check
-    // (the shared QrStepper), or its enclosures would be the wider ones.
+    // The engine tightens each step's box by a mean-value enclosure
+    // wherever the step and the dawdling are single values; so does this
+    // check, with its own (check/mean_value), or its enclosures would be
+    // the wider ones.
     const Range& e = pr_.domain[vi(Var::e)];
     const Range& d = pr_.domain[vi(Var::dawdle)];
     const bool dawdles = model_info(pr_.model).has_disturbance;
     if (e.lo == e.hi && (!dawdles || d.lo == d.hi))
-      stepper_ = std::make_unique<QrStepper>(pr_.model, pr_.parameters, e.lo, dawdles ? d.lo : Rational(0));
+      stepper_ = std::make_unique<MeanValueStep>(pr_.model, pr_.parameters, e.lo, dawdles ? d.lo : Rational(0));
     if (pr_.leader.kind == LeaderClass::bounded) {
       max_speed_ = enclosing_interval({pr_.leader.max_speed, pr_.leader.max_speed});
       if (pr_.leader.max_accel) max_accel_ = enclosing_interval({*pr_.leader.max_accel, *pr_.leader.max_accel});
@@ -350,11 +351,8 @@ class GridCheck {
     x[vi(Var::dawdle)] = enclosing_interval(pr_.domain[vi(Var::dawdle)]);
     x[vi(Var::dawdle2)] = enclosing_interval(pr_.domain[vi(Var::dawdle2)]);
     const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
-    QrStepper::Frame frame;
-    if (stepper_) {
-      const UpwardRounding upward;
-      frame = QrStepper::frame_of(to_fast(x[vi(Var::v)]), to_fast(x[vi(Var::z)]));
-    }
+    MeanValueStep::Set frame;
+    if (stepper_) frame = MeanValueStep::of_box(x[vi(Var::v)], x[vi(Var::z)]);
     for (std::uint32_t k = 0; k < c.steps; ++k) {
       if (free_leader) {
         x[vi(Var::v_leader_next)] = bounded_step(x[vi(Var::v_leader)]);
@@ -367,13 +365,12 @@ class GridCheck {
       if (stepper_) {
         // Both the box and the mean-value enclosure hold every state the
         // cell reaches, so their meet does.
-        const UpwardRounding upward;
-        QrStepper::Vec enc;
-        if (stepper_->step(frame, to_fast(b.t.now.v_leader), to_fast(b.t.v_leader_next), enc)) {
+        std::array<Interval, 2> enc;
+        if (stepper_->step(frame, b.t.now.v_leader, b.t.v_leader_next, enc)) {
           next.v = meet(next.v, enc[0]);
           next.z = meet(next.z, enc[1]);
         } else {
-          frame = QrStepper::frame_of(to_fast(next.v), to_fast(next.z));
+          frame = MeanValueStep::of_box(next.v, next.z);
         }
       }
       x[vi(Var::v)] = next.v;
@@ -521,36 +518,46 @@ class GridCheck {
            num::lower(x[vi(Var::v_leader)]), num::upper(x[vi(Var::v_leader)])};
     return {};
   }
-  // A lead-in enclosed by Lohner's QR method: the boxes come from
-  // engine/enclosure (the one routine here shared with the engine), and
-  // every step from them is proved by this checker's own transitions.
+  // A lead-in the engine enclosed by Lohner's QR method: enclosed again
+  // here, each step's box the plain image met with this checker's own
+  // mean-value set, and every step from the box proved.
   std::string qr_trace(const LeadIn& l, Box& end) const {
-    LeaderScript script;
-    script.kind = pr_.leader.kind == LeaderClass::stationary ? LeaderKind::stationary
-                  : pr_.leader.kind == LeaderClass::constant ? LeaderKind::constant
-                                                             : LeaderKind::braking;
-    script.speed = l.v_leader0;
-    script.decel = pr_.leader.decel;
     const Range& d = pr_.domain[vi(Var::dawdle)];
-    const EnclosedTrace q = enclose_trajectory(pr_.model, pr_.parameters, l.v0, l.z0, l.v_leader0, l.e, script, l.steps,
-                                               std::chrono::steady_clock::time_point::max(),
-                                               model_info(pr_.model).has_disturbance ? d.lo : Rational(0));
-    if (q.steps < l.steps && q.end != EnclosureEnd::at_rest)
-      return "the lead-in trace could not be enclosed past step " + std::to_string(q.steps) + " of " +
-             std::to_string(l.steps);
-    // At rest before the end: the last box holds every later state.
-    const std::size_t steps = std::min<std::size_t>(l.steps, q.states.size() - 1);
+    const MeanValueStep stepper(pr_.model, pr_.parameters, l.e, model_info(pr_.model).has_disturbance ? d.lo : Rational(0));
     std::vector<Interval> x(var_count, Interval(0));
+    x[vi(Var::v)] = num::lift<Interval>(l.v0);
+    x[vi(Var::z)] = num::lift<Interval>(l.z0);
+    x[vi(Var::v_leader)] = pr_.leader.kind == LeaderClass::stationary ? Interval(0) : num::lift<Interval>(l.v_leader0);
     x[vi(Var::e)] = e_;
-    for (std::size_t k = 0; k < steps; ++k) {
-      const auto& box = q.states[k];
-      x[vi(Var::v)] = box[0], x[vi(Var::z)] = box[1], x[vi(Var::v_leader)] = box[2];
-      x[vi(Var::dawdle)] = enclosing_interval(d), x[vi(Var::dawdle2)] = enclosing_interval(d);
-      if (std::string why = step_kept(problem::build(pr_, p_, x), p_); !why.empty())
+    x[vi(Var::dawdle)] = x[vi(Var::dawdle2)] = enclosing_interval(d);
+    MeanValueStep::Set set = MeanValueStep::of_box(x[vi(Var::v)], x[vi(Var::z)]);
+    for (std::uint64_t k = 0; k < l.steps; ++k) {
+      const problem::Built<Interval> b = problem::build(pr_, p_, x);
+      if (std::string why = step_kept(b, p_); !why.empty())
         return "the lead-in trace, step " + std::to_string(k + 1) + " of " + std::to_string(l.steps) + ": " + why;
+      State<Interval> next = b.t.next_state();
+      // At rest for good: the box maps into itself behind a leader whose
+      // speed no longer changes, so it holds every later state.
+      const Interval& vl = b.t.now.v_leader;
+      const Interval& vl_next = b.t.v_leader_next;
+      const bool leader_fixed = vl.inf() == vl_next.inf() && vl.sup() == vl_next.sup() &&
+                                (pr_.leader.kind != LeaderClass::braking || (vl.inf() == 0 && vl.sup() == 0));
+      if (leader_fixed && x[vi(Var::v)].inf() <= next.v.inf() && next.v.sup() <= x[vi(Var::v)].sup() &&
+          x[vi(Var::z)].inf() <= next.z.inf() && next.z.sup() <= x[vi(Var::z)].sup())
+        break;
+      std::array<Interval, 2> enc;
+      if (stepper.step(set, vl, vl_next, enc)) {
+        next.v = meet(next.v, enc[0]);
+        next.z = meet(next.z, enc[1]);
+      } else {
+        set = MeanValueStep::of_box(next.v, next.z);
+      }
+      x[vi(Var::v)] = next.v;
+      x[vi(Var::z)] = next.z;
+      x[vi(Var::v_leader)] = next.v_leader;
     }
-    const auto& last = q.states[steps];
-    end = {last[0].inf(), last[0].sup(), last[1].inf(), last[1].sup(), last[2].inf(), last[2].sup()};
+    end = {x[vi(Var::v)].inf(), x[vi(Var::v)].sup(), x[vi(Var::z)].inf(), x[vi(Var::z)].sup(),
+           x[vi(Var::v_leader)].inf(), x[vi(Var::v_leader)].sup()};
     return {};
   }
   // The lead-in's every step, and its end box (v_L included).
@@ -586,7 +593,7 @@ class GridCheck {
   Box outer_{}, inner_{};
   Interval leader_{0}, e_{0}, max_speed_{0};
   std::optional<Interval> max_accel_, max_decel_;
-  std::unique_ptr<QrStepper> stepper_;  // a single step and dawdling
+  std::unique_ptr<MeanValueStep> stepper_;  // a single step and dawdling
 };
 
 }  // namespace

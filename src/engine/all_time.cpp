@@ -8,27 +8,8 @@
 #include <thread>
 #include <type_traits>
 
-#include "cfcert/engine/problem.hpp"
 
 namespace cfcert {
-
-const char* to_string(InitialKind k) {
-  switch (k) {
-    case InitialKind::box: return "box";
-    case InitialKind::equilibrium: return "equilibrium";
-    case InitialKind::premises: return "premises";
-  }
-  return "?";
-}
-
-const char* to_string(TraceArithmetic a) {
-  switch (a) {
-    case TraceArithmetic::interval: return "interval";
-    case TraceArithmetic::qr: return "qr";
-    case TraceArithmetic::exact: return "exact";
-  }
-  return "?";
-}
 
 namespace {
 
@@ -329,43 +310,6 @@ std::string trace_key(const CertifyProblem& pr, const Start& st, const Rational&
 }
 
 }  // namespace
-
-std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
-                                                   const std::vector<PrincipleId>& premises,
-                                                   const std::vector<Template>& templates) {
-  std::vector<InvariantQuestion> out;
-  CertifyProblem base = problem;
-  base.premises = premises;
-  base.templates = templates;
-  if (initial.kind != InitialKind::premises) {
-    CertifyProblem ini = base;
-    ini.question = Question::initial;
-    ini.domain[vi(Var::v)] = initial.v;
-    ini.domain[vi(Var::z)] = initial.z;
-    if (problem.leader.kind != LeaderClass::stationary && initial.v_leader)
-      ini.domain[vi(Var::v_leader)] = *initial.v_leader;
-    ini.equilibrium_line = initial.kind == InitialKind::equilibrium;
-    out.push_back({"initial", ini});
-  } else {
-    // The initial set is the domain's states where the principle's own
-    // premises hold. It lies in I at once when I asks no more of a state
-    // (I's premises among those, no template); otherwise that is proved.
-    bool among = templates.empty();
-    for (PrincipleId id : premises)
-      among = among && std::find(problem.premises.begin(), problem.premises.end(), id) != problem.premises.end();
-    if (!among) {
-      CertifyProblem ini = base;
-      ini.question = Question::initial;
-      ini.initial_premises = problem.premises;
-      out.push_back({"initial", ini});
-    }
-  }
-  CertifyProblem inv = base;
-  inv.question = Question::invariance;
-  out.push_back({"inductive", inv});
-  out.push_back({"principle", base});
-  return out;
-}
 
 AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& initial, const LeaderScript& script,
                                const AllTimeOptions& given, const CertifyBudget& budget) {

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "cfcert/engine/enclosure.hpp"
-#include "cfcert/engine/problem.hpp"
+#include "cfcert/statement/question.hpp"
 
 namespace cfcert {
 

@@ -15,7 +15,7 @@
 #include "cfcert/io/errors.hpp"
 #include "cfcert/io/simulation_report.hpp"
 #include "cfcert/io/svg_plot.hpp"
-#include "cfcert/engine/problem.hpp"
+#include "cfcert/statement/question.hpp"
 
 namespace cfcert {
 

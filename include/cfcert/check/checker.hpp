@@ -2,7 +2,7 @@
 // The certificate checker (docs/certificate.md): re-validates what a
 // certificate claims without the search engines. Its trust base is the
 // statement of the questions (the model and principle templates, the
-// symbolic form they are built in, engine/problem.hpp) and exact rational
+// symbolic form they are built in, statement/question.hpp) and exact rational
 // interval arithmetic; not the branch and bound, its heuristics, its
 // double-precision tiers or its bookkeeping.
 //
@@ -17,9 +17,7 @@
 #include <utility>
 #include <vector>
 
-#include "cfcert/engine/all_time.hpp"
-#include "cfcert/engine/certify.hpp"
-#include "cfcert/engine/diagram.hpp"
+#include "cfcert/statement/question.hpp"
 
 namespace cfcert::check {
 

@@ -34,19 +34,6 @@
 
 namespace cfcert {
 
-enum class InitialKind {
-  box,          // v, z (and v_leader) ranges
-  equilibrium,  // z = zeta + tau v, v in a range
-  premises,     // every state of the domain where the principle's premises hold
-};
-const char* to_string(InitialKind k);
-
-struct InitialSet {
-  InitialKind kind = InitialKind::premises;
-  Range v{Rational(0), Rational(0)}, z{Rational(0), Rational(0)};
-  std::optional<Range> v_leader;  // moving leaders; default: the domain's v_L range
-};
-
 // The enclosures of traces run to the horizon, kept for the next principle:
 // every principle of a spec follows the same trajectories, so the costly
 // ones (exact reruns) are computed once. Each state is kept as an
@@ -94,29 +81,6 @@ struct AllTimeOptions {
   GridOptions tail_grid_options{16, 6, 100000, 4096, 0, 0};
 };
 
-// Exact traces keep their numbers short: past trace_max_bits each end of
-// an enclosure is rounded outward to trace_keep_bits significant bits, so
-// the enclosure stays rigorous (the lead-in checker uses the same).
-inline constexpr std::size_t trace_max_bits = 512;
-inline constexpr unsigned trace_keep_bits = 128;
-
-// How a trace's states were enclosed, tried in this order: boxes of
-// outward-rounded doubles; Lohner's QR method in doubles
-// (engine/enclosure.hpp) when the boxes grow too wide; exact rational
-// intervals, within the exact budgets, when that fails too.
-enum class TraceArithmetic { interval, qr, exact };
-const char* to_string(TraceArithmetic a);  // "interval", "qr", "exact"
-
-// The proved trace before a grid invariant (method "trace into a grid
-// invariant"): from the exact initial state, `steps` steps of e, every one
-// certainly keeping the principle, its states enclosed as `arithmetic` says.
-struct LeadIn {
-  Rational v0, z0, v_leader0;
-  Rational e;
-  std::uint64_t steps = 0;
-  TraceArithmetic arithmetic = TraceArithmetic::interval;
-  Bounds v_end{0, 0}, z_end{0, 0};  // the enclosure of the state reached
-};
 
 // The first certain violation on a trace.
 struct TraceViolation {
@@ -147,19 +111,6 @@ struct AllTimeResult {
   std::optional<GridResult> grid;     // the grid invariant (grid methods)
   std::optional<LeadIn> lead_in;      // the trace into it ("trace into a grid invariant")
 };
-
-// The one-step questions that together prove a principle for all time on
-// an invariant I (the premises and templates): "initial", the initial set
-// lies in I (box and equilibrium initial sets; the premises' states are I);
-// "inductive", I keeps its conditions and the domain's bounds one step
-// later; "principle", the principle holds one step ahead everywhere on I.
-struct InvariantQuestion {
-  const char* role;
-  CertifyProblem problem;
-};
-std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
-                                                   const std::vector<PrincipleId>& premises,
-                                                   const std::vector<Template>& templates);
 
 // problem: the one-step problem of the principle (its premises, domain,
 // leader). script: the leader of the traces (for a bounded leader class,

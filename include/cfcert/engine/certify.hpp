@@ -24,81 +24,9 @@
 #include <string>
 #include <vector>
 
-#include "cfcert/model/models.hpp"
-#include "cfcert/number/rational_interval.hpp"
-#include "cfcert/principle/principles.hpp"
+#include "cfcert/statement/question.hpp"
 
 namespace cfcert {
-
-// The free variables of a one-step question.
-enum class Var : int { v, z, v_leader, v_leader_next, v_leader_next2, e, dawdle, dawdle2 };
-inline constexpr int var_count = 8;
-const char* var_name(Var x);  // "v", "z", "v_leader", ...
-const char* var_unit(Var x);  // "m/s", "m", "s", "1"
-
-// How the leader's next speeds are determined.
-enum class LeaderClass {
-  stationary,  // v_L = 0
-  constant,    // v_L(t+e) = v_L(t)
-  braking,     // v_L(t+e) = max(0, v_L(t) - e b)
-  bounded,     // any v_L(t+e) in [0, max_speed], within the optional
-               // acceleration and deceleration bounds
-};
-const char* to_string(LeaderClass c);
-
-struct LeaderAssumption {
-  LeaderClass kind = LeaderClass::stationary;
-  Rational decel{0};                    // braking leader, m/s^2
-  Rational max_speed{0};                // bounded leader, m/s
-  std::optional<Rational> max_accel;    // bounded leader, m/s^2
-  std::optional<Rational> max_decel;    // bounded leader, m/s^2
-};
-
-struct Range {
-  Rational lo, hi;
-};
-using Box = std::array<Range, var_count>;
-// The tightest interval of doubles that encloses the range.
-Interval enclosing_interval(const Range& r);
-using Point = std::array<Rational, var_count>;
-
-// A set-shaping condition on the clearance c = z - zeta + v_L^2/(2 beta)
-// (m) at a state, for invariant sets (docs/all-time.md):
-//   time_gap           c >= tau v
-//   stopping_distance  c >= v tau' + v^2 / (2 beta)
-//   braking_envelope   c >= v^2 / (2 b)
-struct Template {
-  enum Kind { time_gap, stopping_distance, braking_envelope } kind = time_gap;
-  Rational b{1};  // braking_envelope's deceleration, m/s^2
-};
-std::string to_string(const Template& t);
-
-// What the engine proves over the domain:
-//   principle:  the principle's obligations after one step;
-//   invariance: the update is defined, and every premise and template
-//               holds again after one step, and the state stays in the
-//               domain;
-//   initial:    every premise and template holds at the state itself.
-enum class Question { principle, invariance, initial };
-
-struct CertifyProblem {
-  Question question = Question::principle;
-  std::vector<Template> templates;  // extra premises (and, for invariance, conclusions)
-  bool equilibrium_line = false;    // z = zeta + tau v (z not free)
-  ModelId model = ModelId::newell;
-  ParameterSet parameters;
-  PrincipleId principle = PrincipleId::comfort_jam_spacing;
-  std::vector<PrincipleId> premises;  // assumed at t (their premise forms)
-  // Question::initial over an initial set of premises: the set's own
-  // conditions (its principle's premises), assumed at the state.
-  std::vector<PrincipleId> initial_premises;
-  PrincipleOptions options;
-  LeaderAssumption leader;
-  Box domain;  // every variable; a variable not free has lo == hi
-};
-
-// Which variables the problem reads (others are fixed at their lo).
-std::array<bool, var_count> free_variables(const CertifyProblem& p);
 
 struct CertifyBudget {
   std::uint64_t max_boxes = 200000;  // per obligation
@@ -107,9 +35,6 @@ struct CertifyBudget {
   unsigned threads = 0;    // 0: the machine's hardware threads
   bool record_cover = false;  // keep each certified obligation's cover (certificates)
 };
-
-enum class Verdict { certified, violated, inconclusive };
-const char* to_string(Verdict v);
 
 // What an exact re-evaluation of one point says.
 struct PointCheck {
@@ -137,25 +62,6 @@ struct CertifyStats {
   int depth = 0;
   double seconds = 0;
 };
-
-// The proof of a certified obligation (docs/certificate.md): the tree of
-// box splits from the domain, in preorder, each leaf saying how its box was
-// decided. A split's first child is [lo, cut] in its variable, the second
-// [cut, hi].
-struct CoverNode {
-  enum Kind : char {
-    split = 's',
-    interval = 'i',   // every branch of the margin >= 0 by interval evaluation
-    gradient = 'g',   // the margin >= 0 by exact derivatives (monotone faces, mean value)
-    branches = 'b',   // each branch >= 0, by intervals or by exact derivatives
-    discarded = 'd',  // the premises certainly fail
-    undefined = 'u',  // the model is certainly undefined
-  };
-  Kind kind = interval;
-  int var = -1;  // split: the variable cut
-  Rational cut{0};
-};
-using Cover = std::vector<CoverNode>;
 
 struct ObligationResult {
   std::string name, formula;
@@ -195,13 +101,5 @@ struct SymbolicObligation {
 };
 std::vector<SymbolicObligation> symbolic_obligations(const CertifyProblem& problem);
 
-// Names of a principle's obligations.
-std::vector<std::string> obligation_names(PrincipleId id);
-// Names of a problem's obligations (its principle's, or its question's).
-std::vector<std::string> obligation_names(const CertifyProblem& problem);
-
-// The shortest rational in [lo + w/4, hi - w/4] (w = hi - lo): a split
-// point that keeps reported numbers short.
-Rational short_rational_near_middle(const Rational& lo, const Rational& hi);
 
 }  // namespace cfcert

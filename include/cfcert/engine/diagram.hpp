@@ -47,9 +47,6 @@ struct DiagramShape {
 // worst end decided exactly). Uniqueness, in (v, z): 'i' (g != 0 by
 // intervals) or 'g' (on the node that decides g's zeros there, value != 0
 // or dg/dv < 0).
-struct DiagramCover {
-  Cover at_zero, at_mu, unique;
-};
 
 struct DiagramResult {
   Verdict verdict = Verdict::inconclusive;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cfcert/model/models.hpp"
+#include "cfcert/number/bounds.hpp"
 #include "cfcert/number/rational.hpp"
 
 namespace cfcert {
@@ -63,10 +64,6 @@ std::string dawdle_sequence_text(const SimulationSetup& setup);
 // One step of a trace: the state at time t and the acceleration chosen at t.
 // For Interval and exact runs, lo/hi enclose the value; for double runs
 // lo == hi.
-struct Bounds {
-  double lo, hi;
-  double mid() const { return lo == hi ? lo : 0.5 * lo + 0.5 * hi; }
-};
 struct TraceRow {
   std::uint64_t step;
   double t;          // s

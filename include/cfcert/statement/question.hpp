@@ -1,15 +1,186 @@
 #pragma once
-// The statement of a one-step question, in any number type: the
-// transition from the free variables, the obligations of the problem
-// (its principle's, or its invariant question's) and their premises.
-// Shared by the search (engine/certify.cpp) and the certificate checker
-// (check/checker.cpp), which must agree on what is proved, not on how.
+// The statement of what cfcert proves, shared by the search engines and
+// the certificate checker (which must agree on what is proved, not on
+// how): the free variables and their domain, the leader class, the
+// question (a principle one step ahead, an invariant's induction or its
+// initial set), the transition built from them in any number type, the
+// obligations and their premises, the for-all-time questions of an
+// invariant, and the shape of a proof (a cover). No search code: the
+// checker links this, the number, model and principle code, and nothing
+// of engine/ (docs/certificate.md, "What is trusted").
+#include <array>
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
-#include "cfcert/engine/certify.hpp"
 #include "cfcert/model/gipps.hpp"
+#include "cfcert/model/models.hpp"
+#include "cfcert/number/bounds.hpp"
 #include "cfcert/number/expr.hpp"
+#include "cfcert/number/rational_interval.hpp"
+#include "cfcert/principle/principles.hpp"
+
+namespace cfcert {
+
+// The free variables of a one-step question.
+enum class Var : int { v, z, v_leader, v_leader_next, v_leader_next2, e, dawdle, dawdle2 };
+inline constexpr int var_count = 8;
+const char* var_name(Var x);  // "v", "z", "v_leader", ...
+const char* var_unit(Var x);  // "m/s", "m", "s", "1"
+
+// How the leader's next speeds are determined.
+enum class LeaderClass {
+  stationary,  // v_L = 0
+  constant,    // v_L(t+e) = v_L(t)
+  braking,     // v_L(t+e) = max(0, v_L(t) - e b)
+  bounded,     // any v_L(t+e) in [0, max_speed], within the optional
+               // acceleration and deceleration bounds
+};
+const char* to_string(LeaderClass c);
+
+struct LeaderAssumption {
+  LeaderClass kind = LeaderClass::stationary;
+  Rational decel{0};                    // braking leader, m/s^2
+  Rational max_speed{0};                // bounded leader, m/s
+  std::optional<Rational> max_accel;    // bounded leader, m/s^2
+  std::optional<Rational> max_decel;    // bounded leader, m/s^2
+};
+
+struct Range {
+  Rational lo, hi;
+};
+using Box = std::array<Range, var_count>;
+// The tightest interval of doubles that encloses the range.
+Interval enclosing_interval(const Range& r);
+using Point = std::array<Rational, var_count>;
+
+// A set-shaping condition on the clearance c = z - zeta + v_L^2/(2 beta)
+// (m) at a state, for invariant sets (docs/all-time.md):
+//   time_gap           c >= tau v
+//   stopping_distance  c >= v tau' + v^2 / (2 beta)
+//   braking_envelope   c >= v^2 / (2 b)
+struct Template {
+  enum Kind { time_gap, stopping_distance, braking_envelope } kind = time_gap;
+  Rational b{1};  // braking_envelope's deceleration, m/s^2
+};
+std::string to_string(const Template& t);
+
+// What the engine proves over the domain:
+//   principle:  the principle's obligations after one step;
+//   invariance: the update is defined, and every premise and template
+//               holds again after one step, and the state stays in the
+//               domain;
+//   initial:    every premise and template holds at the state itself.
+enum class Question { principle, invariance, initial };
+
+struct CertifyProblem {
+  Question question = Question::principle;
+  std::vector<Template> templates;  // extra premises (and, for invariance, conclusions)
+  bool equilibrium_line = false;    // z = zeta + tau v (z not free)
+  ModelId model = ModelId::newell;
+  ParameterSet parameters;
+  PrincipleId principle = PrincipleId::comfort_jam_spacing;
+  std::vector<PrincipleId> premises;  // assumed at t (their premise forms)
+  // Question::initial over an initial set of premises: the set's own
+  // conditions (its principle's premises), assumed at the state.
+  std::vector<PrincipleId> initial_premises;
+  PrincipleOptions options;
+  LeaderAssumption leader;
+  Box domain;  // every variable; a variable not free has lo == hi
+};
+
+// Which variables the problem reads (others are fixed at their lo).
+std::array<bool, var_count> free_variables(const CertifyProblem& p);
+
+enum class Verdict { certified, violated, inconclusive };
+const char* to_string(Verdict v);
+
+// The proof of a certified obligation (docs/certificate.md): the tree of
+// box splits from the domain, in preorder, each leaf saying how its box was
+// decided. A split's first child is [lo, cut] in its variable, the second
+// [cut, hi].
+struct CoverNode {
+  enum Kind : char {
+    split = 's',
+    interval = 'i',   // every branch of the margin >= 0 by interval evaluation
+    gradient = 'g',   // the margin >= 0 by exact derivatives (monotone faces, mean value)
+    branches = 'b',   // each branch >= 0, by intervals or by exact derivatives
+    discarded = 'd',  // the premises certainly fail
+    undefined = 'u',  // the model is certainly undefined
+  };
+  Kind kind = interval;
+  int var = -1;  // split: the variable cut
+  Rational cut{0};
+};
+using Cover = std::vector<CoverNode>;
+
+// Names of a principle's obligations.
+std::vector<std::string> obligation_names(PrincipleId id);
+// Names of a problem's obligations (its principle's, or its question's).
+std::vector<std::string> obligation_names(const CertifyProblem& problem);
+
+enum class InitialKind {
+  box,          // v, z (and v_leader) ranges
+  equilibrium,  // z = zeta + tau v, v in a range
+  premises,     // every state of the domain where the principle's premises hold
+};
+const char* to_string(InitialKind k);
+
+struct InitialSet {
+  InitialKind kind = InitialKind::premises;
+  Range v{Rational(0), Rational(0)}, z{Rational(0), Rational(0)};
+  std::optional<Range> v_leader;  // moving leaders; default: the domain's v_L range
+};
+
+// Exact traces keep their numbers short: past trace_max_bits each end of
+// an enclosure is rounded outward to trace_keep_bits significant bits, so
+// the enclosure stays rigorous (the lead-in checker uses the same).
+inline constexpr std::size_t trace_max_bits = 512;
+inline constexpr unsigned trace_keep_bits = 128;
+
+// How a trace's states were enclosed, tried in this order: boxes of
+// outward-rounded doubles; Lohner's QR method in doubles
+// (engine/enclosure.hpp) when the boxes grow too wide; exact rational
+// intervals, within the exact budgets, when that fails too.
+enum class TraceArithmetic { interval, qr, exact };
+const char* to_string(TraceArithmetic a);  // "interval", "qr", "exact"
+
+// The proved trace before a grid invariant (method "trace into a grid
+// invariant"): from the exact initial state, `steps` steps of e, every one
+// certainly keeping the principle, its states enclosed as `arithmetic` says.
+struct LeadIn {
+  Rational v0, z0, v_leader0;
+  Rational e;
+  std::uint64_t steps = 0;
+  TraceArithmetic arithmetic = TraceArithmetic::interval;
+  Bounds v_end{0, 0}, z_end{0, 0};  // the enclosure of the state reached
+};
+
+// The one-step questions that together prove a principle for all time on
+// an invariant I (the premises and templates): "initial", the initial set
+// lies in I (box and equilibrium initial sets; the premises' states are I);
+// "inductive", I keeps its conditions and the domain's bounds one step
+// later; "principle", the principle holds one step ahead everywhere on I.
+struct InvariantQuestion {
+  const char* role;
+  CertifyProblem problem;
+};
+std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
+                                                   const std::vector<PrincipleId>& premises,
+                                                   const std::vector<Template>& templates);
+
+// The shortest rational in [lo + w/4, hi - w/4] (w = hi - lo): a split
+// point that keeps reported numbers short.
+Rational short_rational_near_middle(const Rational& lo, const Rational& hi);
+
+// The proofs of a fundamental diagram (engine/diagram.hpp).
+struct DiagramCover {
+  Cover at_zero, at_mu, unique;
+};
+
+}  // namespace cfcert
 
 namespace cfcert::problem {
 

@@ -1,0 +1,172 @@
+#include "cfcert/statement/question.hpp"
+
+#include <algorithm>
+
+namespace cfcert {
+
+namespace {
+constexpr int vi(Var x) { return static_cast<int>(x); }
+}  // namespace
+
+using problem::build;
+using problem::problem_obligations;
+
+const char* var_name(Var x) {
+  static const char* names[] = {"v", "z", "v_leader", "v_leader_next", "v_leader_next2", "e", "dawdle", "dawdle2"};
+  return names[static_cast<int>(x)];
+}
+const char* var_unit(Var x) {
+  static const char* units[] = {"m/s", "m", "m/s", "m/s", "m/s", "s", "1", "1"};
+  return units[static_cast<int>(x)];
+}
+const char* to_string(LeaderClass c) {
+  switch (c) {
+    case LeaderClass::stationary: return "stationary";
+    case LeaderClass::constant: return "constant";
+    case LeaderClass::braking: return "braking";
+    case LeaderClass::bounded: return "bounded";
+  }
+  return "?";
+}
+const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::certified: return "certified";
+    case Verdict::violated: return "violated";
+    case Verdict::inconclusive: return "inconclusive";
+  }
+  return "?";
+}
+
+Interval enclosing_interval(const Range& r) {
+  return Interval(enclosing_doubles(r.lo).first, enclosing_doubles(r.hi).second);
+}
+
+std::string to_string(const Template& t) {
+  switch (t.kind) {
+    case Template::time_gap: return "clearance >= tau v";
+    case Template::stopping_distance: return "clearance >= v tau' + v^2/(2 beta)";
+    case Template::braking_envelope: return "clearance >= v^2/(2 b), b = " + to_exact_string(t.b) + " m/s^2";
+  }
+  return "?";
+}
+
+std::array<bool, var_count> free_variables(const CertifyProblem& p) {
+  std::array<bool, var_count> f{};
+  const bool two = is_two_step(p.principle);
+  const bool moving = p.leader.kind != LeaderClass::stationary;
+  f[static_cast<int>(Var::v)] = f[static_cast<int>(Var::z)] = f[static_cast<int>(Var::e)] = true;
+  f[static_cast<int>(Var::v_leader)] = moving;
+  f[static_cast<int>(Var::v_leader_next)] = p.leader.kind == LeaderClass::bounded;
+  f[static_cast<int>(Var::v_leader_next2)] = two && p.leader.kind == LeaderClass::bounded;
+  f[static_cast<int>(Var::dawdle)] = model_info(p.model).has_disturbance;
+  f[static_cast<int>(Var::dawdle2)] = two && model_info(p.model).has_disturbance;
+  if (p.equilibrium_line) f[static_cast<int>(Var::z)] = false;
+  if (p.question == Question::initial) {  // no step is taken
+    f[static_cast<int>(Var::e)] = f[static_cast<int>(Var::v_leader_next)] = f[static_cast<int>(Var::dawdle)] = false;
+    f[static_cast<int>(Var::v_leader_next2)] = f[static_cast<int>(Var::dawdle2)] = false;
+  }
+  return f;
+}
+
+std::vector<std::string> obligation_names(PrincipleId id) {
+  sym::Program program;
+  sym::ScopedProgram scope(program);
+  using sym::Expr;
+  ParameterSet defaults;
+  const Params<Expr> p = lift_params<Expr>(defaults);
+  Transition<Expr> t{State<Expr>{Expr::variable(0), Expr::variable(1), Expr::variable(2)}, Expr::variable(3),
+                     Expr::variable(4), Expr::variable(5), Expr::variable(6), Expr::variable(7)};
+  std::vector<std::string> names;
+  for (const auto& o : obligations(id, p, t)) names.emplace_back(o.name);
+  return names;
+}
+
+std::vector<std::string> obligation_names(const CertifyProblem& problem) {
+  if (problem.question == Question::principle) return obligation_names(problem.principle);
+  sym::Program program;
+  sym::ScopedProgram scope(program);
+  using sym::Expr;
+  const Params<Expr> p = lift_params<Expr>(problem.parameters);
+  std::vector<Expr> x;
+  for (int i = 0; i < var_count; ++i) x.push_back(Expr::variable(i));
+  std::vector<std::string> names;
+  for (const auto& o : problem_obligations(problem, p, build(problem, p, x))) names.emplace_back(o.name);
+  return names;
+}
+
+const char* to_string(InitialKind k) {
+  switch (k) {
+    case InitialKind::box: return "box";
+    case InitialKind::equilibrium: return "equilibrium";
+    case InitialKind::premises: return "premises";
+  }
+  return "?";
+}
+
+const char* to_string(TraceArithmetic a) {
+  switch (a) {
+    case TraceArithmetic::interval: return "interval";
+    case TraceArithmetic::qr: return "qr";
+    case TraceArithmetic::exact: return "exact";
+  }
+  return "?";
+}
+
+std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
+                                                   const std::vector<PrincipleId>& premises,
+                                                   const std::vector<Template>& templates) {
+  std::vector<InvariantQuestion> out;
+  CertifyProblem base = problem;
+  base.premises = premises;
+  base.templates = templates;
+  if (initial.kind != InitialKind::premises) {
+    CertifyProblem ini = base;
+    ini.question = Question::initial;
+    ini.domain[vi(Var::v)] = initial.v;
+    ini.domain[vi(Var::z)] = initial.z;
+    if (problem.leader.kind != LeaderClass::stationary && initial.v_leader)
+      ini.domain[vi(Var::v_leader)] = *initial.v_leader;
+    ini.equilibrium_line = initial.kind == InitialKind::equilibrium;
+    out.push_back({"initial", ini});
+  } else {
+    // The initial set is the domain's states where the principle's own
+    // premises hold. It lies in I at once when I asks no more of a state
+    // (I's premises among those, no template); otherwise that is proved.
+    bool among = templates.empty();
+    for (PrincipleId id : premises)
+      among = among && std::find(problem.premises.begin(), problem.premises.end(), id) != problem.premises.end();
+    if (!among) {
+      CertifyProblem ini = base;
+      ini.question = Question::initial;
+      ini.initial_premises = problem.premises;
+      out.push_back({"initial", ini});
+    }
+  }
+  CertifyProblem inv = base;
+  inv.question = Question::invariance;
+  out.push_back({"inductive", inv});
+  out.push_back({"principle", base});
+  return out;
+}
+
+namespace {
+// The simplest rational (smallest denominator) in [a, b], 0 < a <= b.
+Rational simplest_positive(const Rational& a, const Rational& b) {
+  const CGAL::Gmpz fa = a.numerator() / a.denominator();  // floor, a > 0
+  const Rational f(fa);
+  if (f == a) return a;
+  if (!(b < f + Rational(1))) return f + Rational(1);
+  return f + Rational(1) / simplest_positive(Rational(1) / (b - f), Rational(1) / (a - f));
+}
+}  // namespace
+
+Rational short_rational_near_middle(const Rational& lo, const Rational& hi) {
+  if (!(lo < hi)) return lo;
+  const Rational quarter = (hi - lo) / Rational(4);
+  const Rational a = lo + quarter, b = hi - quarter;
+  if (!(Rational(0) < a) && !(b < Rational(0))) return Rational(0);
+  if (b < Rational(0)) return -simplest_positive(-b, -a);
+  return simplest_positive(a, b);
+}
+
+}  // namespace cfcert
