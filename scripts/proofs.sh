@@ -13,11 +13,11 @@ mode=${1:-make}
 # proof folder, then the command that proves it (run from the repository root).
 proofs=(
   "lemma-3-1-newell|certify"
-  "lemma-3-2-newell-diagram|diagram --z-max 200"
+  "lemma-3-2-newell-diagram|diagram"
   "lemma-3-3-ba-newell|certify"
-  "lemma-3-4-ba-newell-diagram|diagram --z-max 200"
-  "gipps-simplified-diagram|diagram --z-max 200"
-  "gipps-diagram|diagram --z-max 200"
+  "lemma-3-4-ba-newell-diagram|diagram"
+  "gipps-simplified-diagram|diagram"
+  "gipps-diagram|diagram"
   "gipps-simplified-stationary|certify"
   "gipps-simplified-deceleration|certify"
   "bda-newell-beta-threshold|certify"
@@ -36,9 +36,8 @@ for entry in "${proofs[@]}"; do
       case $rc in 0|1|3) echo "made $dir/certificate.json" ;; *) echo "FAILED $dir (exit $rc)"; exit "$rc" ;; esac
       ;;
     --check)
-      all=()
-      [ "${command[0]}" = certify ] && all=(--require-all)
-      if "$CFCERT" check "$dir/certificate.json" --spec "$dir/spec.json" "${all[@]}" >"$dir/.check.out" 2>&1; then
+      # Against its spec, which must be proved whole (check's default).
+      if "$CFCERT" check "$dir/certificate.json" --spec "$dir/spec.json" >"$dir/.check.out" 2>&1; then
         echo "valid    $dir"
       else
         echo "REJECTED $dir:"; cat "$dir/.check.out"; status=1

@@ -19,6 +19,7 @@ set(CFCERT_TEST_UNITS
   checker_test
   grid_test
   enclosure_test
+  soundness_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

@@ -14,46 +14,14 @@
 #include "cfcert/io/certificate.hpp"
 #include "cfcert/io/errors.hpp"
 #include "cfcert/io/spec.hpp"
+#include "certificates.hpp"
 
 using namespace cfcert;
 using check::CheckOutcome;
 using check::PrincipleClaim;
 
 namespace {
-std::string spec_path(const char* name) { return std::string(CFCERT_SPECS_DIR) + "/" + name; }
-
-struct Made {
-  Spec spec;
-  std::vector<CertifyProblem> problems;
-  std::vector<CertifyResult> results;
-  std::vector<AllTimeReport> all_time;
-  CertificateFile certificate;
-};
-
-CertificateFile round_trip(const nlohmann::json& j, const std::string& stem) {
-  const auto path = std::filesystem::temp_directory_path() / ("cfcert-" + stem + "-certificate.json");
-  std::ofstream(path) << j.dump(1);
-  CertificateFile c = read_certificate_file(path.string());
-  std::filesystem::remove(path);
-  return c;
-}
-
-Made make(const Spec& spec, const std::string& stem) {
-  Made m{spec, certify_problems(spec), {}, {}, {}};
-  CertifyBudget budget;
-  budget.record_cover = true;
-  budget.threads = 1;
-  for (const auto& p : m.problems) m.results.push_back(certify(p, budget));
-  if (spec.initial)
-    for (const auto& p : m.problems) {
-      AllTimeReport a;
-      a.result = certify_all_time(p, *spec.initial, spec.leader, {}, budget);
-      m.all_time.push_back(std::move(a));
-    }
-  m.certificate = round_trip(certificate_to_json(stem, m.problems, m.results, spec.initial, m.all_time), stem);
-  return m;
-}
-Made make(const char* name) { return make(read_spec_file(spec_path(name)), name); }
+using namespace certificates;
 
 PrincipleClaim claim(const Made& m, PrincipleId id) {
   for (const auto& c : m.certificate.claims)

@@ -112,6 +112,19 @@ sed 's/"z": {"decimal": "[^"]*", "exact": "[^"]*"}/"z": {"exact": "600"}/' "$wor
 has "$work/cx-bad.json" '"exact": "600"'
 expect 1 "replay a tampered counterexample" -- "$CFCERT" replay "$work/cx-bad.json"
 has "$work/out" "^NOT confirmed"
+# For all time: Krauss dawdling for one step at 15 breaks bounded deceleration;
+# the report names the sequence and replay re-encloses the run to it.
+printf '{"model": "krauss", "dt": 0.1, "leader": {"type": "stationary"}, "initial": {"type": "box", "v": 20, "z": 200}, "principles": {"bounded-deceleration": {}}}' >"$work/krauss-dawdle.json"
+expect 1 "a dawdling sequence violates for all time" -- "$CFCERT" certify "$work/krauss-dawdle.json" --json "$work/kd.json"
+has "$work/out" "^bounded-deceleration  *violated  *trace .*step 15"
+expect 0 "replay the for-all-time violation" -- "$CFCERT" replay "$work/kd.json"
+has "$work/out" "^confirmed    bounded-deceleration/deceleration (/principles/0/all_time/violation/replay): for all time, from v = 20 m/s, z = 200 m, at step 15 (t = 1.5 s), dawdle 0, 1 from step 15, 0 from step 16"
+python3 -c "import json,sys; r=json.load(open(sys.argv[1])); t=r['principles'][0]['all_time']['violation']['replay']; t['dawdle_changes']=[]; json.dump(t, open(sys.argv[2],'w'))" "$work/kd.json" "$work/kd-none.json"
+expect 1 "the same run without its dawdling step does not replay" -- "$CFCERT" replay "$work/kd-none.json"
+has "$work/out" "^NOT confirmed .*does not certainly fail at step 15"
+sed 's/"dawdle": "0"/"dawdle": "2"/' "$work/kd-none.json" >"$work/kd-bad.json"
+expect 2 "a dawdling outside [0, 1]" -- "$CFCERT" replay "$work/kd-bad.json"
+has "$work/err" "kd-bad.json: /dawdle: expected a dawdling in \[0, 1\], got 2"
 expect 3 "certify with a spent budget" -- "$CFCERT" certify "$SPECS/gipps.json" --principle comfort-jam-spacing --max-boxes 2
 has "$work/out" "inconclusive .*unresolved; smallest"
 expect 0 "json report to stdout" -- "$CFCERT" certify --model newell --principle speed-limit --json -
@@ -150,7 +163,7 @@ for f in "${specs[@]}"; do
   expect 0 "$name report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/$name.report.json"
   # Its certificate: valid, matching the spec, and proving every certified verdict of the report.
   expect 0 "$name certificate matches the schema" -- validate "$SPECS/certificate.schema.json" "$work/$name.cert.json"
-  expect 0 "$name certificate checks" -- "$CFCERT" check "$work/$name.cert.json" --spec "$f"
+  expect 0 "$name certificate checks" -- "$CFCERT" check "$work/$name.cert.json" --spec "$f" --partial
   expect 0 "$name certificate proves every certified verdict" -- /usr/bin/python3 -c '
 import json, sys
 report, cert = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
@@ -186,7 +199,11 @@ has "$work/err" '/initial/type: expected one of "box", "equilibrium", "premises"
 expect 1 "all time: a grid near the IDM's stop" -- "$CFCERT" certify "$SPECS/idm-stop-grid.json" --json "$work/grid.json" --certificate "$work/grid.cert.json"
 has "$work/out" "^minimum-jam-spacing  *certified  *grid invariant .*cells of v in \[-2, 2\] m/s, z in \[5, 11\] m invariant"
 has "$work/grid.json" '"invariant_cells"'
-expect 0 "grid certificate checks" -- "$CFCERT" check "$work/grid.cert.json" --spec "$SPECS/idm-stop-grid.json"
+expect 6 "a grid certificate of part of a spec, whole by default" -- "$CFCERT" check "$work/grid.cert.json" --spec "$SPECS/idm-stop-grid.json"
+has "$work/out" "asks for more than the certificate proves: comfort-jam-spacing is not proved for all time"
+expect 0 "grid certificate checks" -- "$CFCERT" check "$work/grid.cert.json" --spec "$SPECS/idm-stop-grid.json" --partial
+has "$work/out" "^what is proved:"
+has "$work/out" "for all time from the box initial set v in \[-1, 1\] m/s, z in \[6, 9\] m, by a grid invariant"
 /usr/bin/python3 - "$work/grid.cert.json" "$work/grid-k1.cert.json" <<'PY'
 import json, sys
 c = json.load(open(sys.argv[1]))

@@ -476,20 +476,92 @@ int replay_command(const std::string& path) {
   return all ? code(ExitCode::ok) : code(ExitCode::violated);
 }
 
-int check_command(const std::string& path, const std::string& spec_path, bool require_all) {
+namespace {
+
+std::string range_or_value(const Range& r) {
+  return r.lo == r.hi ? to_exact_string(r.lo) : "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]";
+}
+
+// What a valid claim proves, every part of its statement: the model and
+// its parameters, the leader class, the domain of every free variable, the
+// premises, and for all time the initial set and the invariant.
+std::string claim_statement(const check::PrincipleClaim& claim) {
+  const CertifyProblem& p = claim.problem;
+  std::ostringstream out;
+  out << "  " << principle_info(p.principle).name << ": " << principle_info(p.principle).formula << "\n";
+  out << "    model " << model_info(p.model).name << ",";
+  const auto& read = model_info(p.model).parameters;
+  const auto& by_principles = principle_parameters();
+  bool first_parameter = true;
+  for (const auto& info : parameter_table())
+    if (std::find(read.begin(), read.end(), info.id) != read.end() ||
+        std::find(by_principles.begin(), by_principles.end(), info.id) != by_principles.end())
+      out << (first_parameter ? " " : ", ") << info.name << " = " << to_exact_string(p.parameters[info.id]), first_parameter = false;
+  out << "\n    leader " << to_string(p.leader.kind);
+  if (p.leader.kind == LeaderClass::braking) out << " at " << to_exact_string(p.leader.decel) << " m/s^2";
+  if (p.leader.kind == LeaderClass::bounded) {
+    out << ", v_L <= " << to_exact_string(p.leader.max_speed) << " m/s";
+    if (p.leader.max_accel) out << ", accel <= " << to_exact_string(*p.leader.max_accel) << " m/s^2";
+    if (p.leader.max_decel) out << ", decel <= " << to_exact_string(*p.leader.max_decel) << " m/s^2";
+  }
+  out << "\n    for every";
+  const auto free = free_variables(p);
+  bool first = true;
+  for (int i = 0; i < var_count; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    const Var x = static_cast<Var>(i);
+    out << (first ? " " : ", ") << var_name(x) << " in " << range_or_value(p.domain[i]) << " " << var_unit(x);
+    first = false;
+  }
+  out << "\n    where";
+  if (p.premises.empty()) out << " (no premise)";
+  for (std::size_t i = 0; i < p.premises.size(); ++i)
+    out << (i ? " and " : " ") << principle_info(p.premises[i]).premise_form;
+  if (p.principle == PrincipleId::maximum_speed) {
+    out << "\n    against";
+    for (PrincipleId c : p.options.maximum_speed_constraints) out << " " << principle_info(c).name;
+  }
+  if (claim.one_step) out << "\n    one step ahead";
+  if (const auto& a = claim.all_time) {
+    out << "\n    for all time from the " << to_string(a->initial.kind) << " initial set";
+    if (a->initial.kind != InitialKind::premises) out << " v in " << range_or_value(a->initial.v) << " m/s";
+    if (a->initial.kind == InitialKind::box) out << ", z in " << range_or_value(a->initial.z) << " m";
+    if (a->initial.kind != InitialKind::premises && a->initial.v_leader)
+      out << ", v_L in " << range_or_value(*a->initial.v_leader) << " m/s";
+    if (a->defined_everywhere) {
+      out << ", as the update is defined at every state";
+    } else if (a->grid) {
+      out << ", by a grid invariant over v in " << range_or_value(a->grid->v) << " m/s, z in "
+          << range_or_value(a->grid->z) << " m";
+      if (a->grid->lead_in) out << " after a lead-in trace of " << a->grid->lead_in->steps << " steps";
+    } else {
+      out << ", by the inductive invariant";
+      for (std::size_t i = 0; i < a->premises.size(); ++i)
+        out << (i ? " and " : " ") << principle_info(a->premises[i]).premise_form;
+      for (const auto& t : a->templates) out << " and " << to_string(t);
+    }
+  }
+  out << "\n";
+  return out.str();
+}
+
+}  // namespace
+
+int check_command(const std::string& path, const std::string& spec_path, bool partial) {
   const auto start = std::chrono::steady_clock::now();
-  const CertificateFile certificate = read_certificate_file(path);
+  CertificateFile certificate = read_certificate_file(path);
   const std::size_t n = certificate.claims.size();
   const std::string what = (n || !certificate.diagram ? std::to_string(n) + (n == 1 ? " principle" : " principles") : std::string()) +
                            (n && certificate.diagram ? " and " : "") + (certificate.diagram ? "the fundamental diagram" : "");
   std::cout << "check " << path << ": " << what << (certificate.spec.empty() ? "" : ", made from " + certificate.spec) << "\n";
+  if (certificate.claims.empty() && !certificate.diagram) {
+    std::cout << "rejected: the certificate proves nothing (no principle, no diagram)\n";
+    return code(ExitCode::rejected);
+  }
   for (const auto& claim : certificate.claims) {
-    // What is claimed, so that a valid certificate is read for what it proves.
+    // The gist of what is claimed; the whole statement follows a valid check.
     const Box& d = claim.problem.domain;
-    auto range = [&](Var x) {
-      const Range& r = d[static_cast<int>(x)];
-      return r.lo == r.hi ? to_exact_string(r.lo) : "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]";
-    };
+    auto range = [&](Var x) { return range_or_value(d[static_cast<int>(x)]); };
     std::cout << "  claims on model " << model_info(claim.problem.model).name << ", leader "
               << to_string(claim.problem.leader.kind) << ", e in " << range(Var::e) << " s, v in " << range(Var::v)
               << " m/s, z in " << range(Var::z) << " m\n";
@@ -503,11 +575,15 @@ int check_command(const std::string& path, const std::string& spec_path, bool re
       std::cout << "rejected: the certificate does not match " << spec_path << ": " << drift << "\n";
       return code(ExitCode::rejected);
     }
-    const std::string missing = require_all ? certificate_missing(certificate, spec) : std::string();
+    const std::string missing = partial ? std::string() : certificate_missing(certificate, spec);
     if (!missing.empty()) {
-      std::cout << "rejected: " << spec_path << " selects principles the certificate does not prove: " << missing << "\n";
+      std::cout << "rejected: " << spec_path << " asks for more than the certificate proves: " << missing << "\n";
       return code(ExitCode::rejected);
     }
+    // The statement checked is the spec's, rebuilt from it: the
+    // certificate's copy of it is read only to report a difference.
+    restate_from_spec(certificate, spec);
+    std::cout << "  the statement of every claim is rebuilt from " << spec_path << "\n";
   }
   std::uint64_t leaves = 0;
   if (const auto& d = certificate.diagram) {
@@ -541,6 +617,11 @@ int check_command(const std::string& path, const std::string& spec_path, bool re
                   static_cast<unsigned long long>(c.leaves), ms);
     std::cout << line;
   }
+  std::cout << "what is proved:\n";
+  for (const auto& claim : certificate.claims) std::cout << claim_statement(claim);
+  if (const auto& d = certificate.diagram)
+    std::cout << "  the fundamental diagram of " << model_info(d->model).name << " at e = " << to_exact_string(d->e)
+              << " s: one steady speed in [0, mu] for every z in " << range_or_value(d->z) << " m\n";
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   char line[120];
   std::snprintf(line, sizeof line, "valid: %s, %llu boxes, %.2f s\n", what.c_str(),
@@ -622,7 +703,9 @@ int phases_command(const PhasesOptions& o) {
 int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsigned samples,
                     const std::string& certificate) {
   const Spec spec = spec_of(o, "diagram");
-  const auto z_max = parse_rational(z_max_text);
+  // The spacings: --z-max, else the spec's diagram.z_max, else 200 m.
+  const auto z_max = z_max_text.empty() ? std::optional<Rational>(spec.diagram ? spec.diagram->z_max : Rational(200))
+                                        : parse_rational(z_max_text);
   const Rational zeta = spec.parameters[ParameterId::zeta];
   if (!z_max || !(zeta < *z_max) || Rational(100000) < *z_max)
     throw InputError("command line", "--z-max", "a spacing in (zeta, 100000] m", z_max_text);
@@ -800,24 +883,29 @@ int run(int argc, char** argv) {
   matrix->footer("Exit codes: 0 all certified, 1 some violated, 3 none violated but some inconclusive, 2 bad input.");
 
   std::string check_path, check_spec;
-  bool check_all = false;
+  bool check_partial = false, check_all = false;
   CLI::App* check = app.add_subcommand("check", "Re-validate a certificate without the search engines (docs/certificate.md)");
   check->add_option("certificate", check_path, "Certificate file (JSON)")->required();
-  check->add_option("--spec", check_spec, "Also reject the certificate if it does not match this spec");
-  check->add_flag("--require-all", check_all, "With --spec: also reject it if a principle of the spec is not proved")
+  check->add_option("--spec", check_spec,
+                    "Check the certificate against this spec: the statement is rebuilt from it, and every principle "
+                    "and question it asks must be proved");
+  check->add_flag("--partial", check_partial, "With --spec: accept a certificate that proves only some of what the spec asks")
       ->needs(check->get_option("--spec"));
+  check->add_flag("--require-all", check_all, "With --spec: every principle of the spec must be proved (the default)")
+      ->needs(check->get_option("--spec"))
+      ->excludes(check->get_option("--partial"));
   check->footer("Exit codes: 0 valid, 6 rejected (the first failing obligation is named), 2 bad input.");
 
   app.add_subcommand("principles", "List the principles: id, order, formula, equation, premise form");
 
   ModelOptions diag;
-  std::string z_max = "200";
+  std::string z_max;
   unsigned samples = 64;
   CLI::App* diagram = app.add_subcommand("diagram", "The fundamental diagram: one steady speed per density, and its shape");
   diagram->add_option("spec", diag.spec_path, "Spec file (JSON; docs/spec.md)");
   diagram->add_option("--model", diag.model, "Model name, instead of a spec file");
   diagram->add_option("--set", diag.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
-  diagram->add_option("--z-max", z_max, "Largest spacing covered, m (default 200)");
+  diagram->add_option("--z-max", z_max, "Largest spacing covered, m (default: the spec's diagram.z_max, else 200)");
   diagram->add_option("--samples", samples, "Spacings at which V is enclosed (default 64)")->check(CLI::Range(3u, 100000u));
   diagram->add_option("--json", diag.json, "Write the JSON report to FILE ('-' for standard output)");
   std::string diagram_certificate;
@@ -845,7 +933,7 @@ int run(int argc, char** argv) {
     if (simulate->parsed()) return simulate_command(sim);
     if (certify->parsed()) return certify_command(cert);
     if (replay->parsed()) return replay_command(replay_path);
-    if (check->parsed()) return check_command(check_path, check_spec, check_all);
+    if (check->parsed()) return check_command(check_path, check_spec, check_partial);
     if (matrix->parsed()) return matrix_command(mat);
     if (phases->parsed()) return phases_command(ph);
     if (app.got_subcommand("principles")) return principles_command();

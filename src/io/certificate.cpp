@@ -464,6 +464,16 @@ CertificateFile read_certificate_file(const std::string& path) {
 }
 
 std::string certificate_missing(const CertificateFile& certificate, const Spec& spec) {
+  if (spec.diagram) {
+    const Rational zeta = spec.parameters[ParameterId::zeta];
+    if (!certificate.diagram) return "the fundamental diagram is not proved";
+    const Range& z = certificate.diagram->z;
+    if (zeta < z.lo || z.hi < spec.diagram->z_max)
+      return "the fundamental diagram is proved for z in [" + to_exact_string(z.lo) + ", " + to_exact_string(z.hi) +
+             "] m, not for all of [" + to_exact_string(zeta) + ", " + to_exact_string(spec.diagram->z_max) + "] m";
+    // A diagram spec asks for principles only where it selects them.
+    if (spec.principles.empty()) return {};
+  }
   for (const auto& p : certify_problems(spec)) {
     const char* name = principle_info(p.principle).name;
     const check::PrincipleClaim* c = nullptr;
@@ -535,6 +545,25 @@ std::string certificate_drift(const CertificateFile& certificate, const Spec& sp
     }
   }
   return {};
+}
+
+void restate_from_spec(CertificateFile& certificate, const Spec& spec) {
+  const std::vector<CertifyProblem> problems = certify_problems(spec);
+  for (auto& claim : certificate.claims) {
+    bool found = false;
+    for (const auto& p : problems)
+      if (p.principle == claim.problem.principle) claim.problem = p, found = true;
+    if (!found) throw std::invalid_argument("the spec does not select " + std::string(principle_info(claim.problem.principle).name));
+    if (claim.all_time) {
+      if (!spec.initial) throw std::invalid_argument("the spec has no initial set");
+      claim.all_time->initial = *spec.initial;
+    }
+  }
+  if (auto& d = certificate.diagram) {
+    d->model = spec.model;
+    d->parameters = spec.parameters;
+    d->e = single_step(spec);
+  }
 }
 
 }  // namespace cfcert

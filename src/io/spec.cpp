@@ -1,4 +1,5 @@
 #include "cfcert/io/spec.hpp"
+#include "cfcert/io/simulation_report.hpp"
 
 #include <algorithm>
 
@@ -404,7 +405,7 @@ Spec parse_spec(const ExactJson& doc) {
   spec.source = doc.source;
   const json& root = require_object(doc, doc.value, "");
   reject_unknown_keys(doc, root, "", {"description", "model", "parameters", "dt", "leader", "simulation",
-                                      "domain", "principles", "budget", "initial", "horizon", "grid"});
+                                      "domain", "principles", "budget", "initial", "horizon", "grid", "diagram"});
   if (!root.contains("model")) throw InputError(doc.source, "/model", "a model name", "nothing (the key is missing)");
   spec.model = parse_model_name(doc.source, "/model", require_string(doc, root["model"], "/model")).id;
   if (root.contains("description"))
@@ -501,6 +502,18 @@ Spec parse_spec(const ExactJson& doc) {
     spec.grid = grid;
   }
 
+  if (root.contains("diagram")) {
+    const json& d = require_object(doc, root["diagram"], "/diagram");
+    reject_unknown_keys(doc, d, "/diagram", {"z_max"});
+    Spec::DiagramSetting diagram;
+    if (d.contains("z_max")) {
+      diagram.z_max = exact_number(doc, d["z_max"], "/diagram/z_max");
+      if (!(spec.parameters[ParameterId::zeta] < diagram.z_max) || Rational(100000) < diagram.z_max)
+        throw InputError(doc.source, "/diagram/z_max", "a spacing in (zeta, 100000] m", to_exact_string(diagram.z_max));
+    }
+    spec.diagram = diagram;
+  }
+
   if (root.contains("simulation")) {
     const json& sim = require_object(doc, root["simulation"], "/simulation");
     reject_unknown_keys(doc, sim, "/simulation", {"v0", "z0", "T", "dawdle", "stop_speed"});
@@ -554,6 +567,55 @@ void validate_spec(const Spec& spec) {
                      to_exact_string(spec.parameters[ParameterId::zeta_min]));
   if (spec.leader.kind == LeaderKind::braking && spec.leader.decel == Rational(0))
     throw InputError(spec.source, "/leader/decel", "a deceleration > 0 for a braking leader", "none");
+  // Settings that the leader or the model would silently ignore.
+  const char* kind = to_string(spec.leader.kind);
+  if (spec.leader.kind == LeaderKind::stationary && spec.leader.speed_given)
+    throw InputError(spec.source, "/leader/speed", "no speed for a stationary leader (or --set leader_speed)",
+                     to_exact_string(spec.leader.speed));
+  if (spec.leader.kind != LeaderKind::braking && spec.leader.decel != Rational(0))
+    throw InputError(spec.source, "/leader/decel", std::string("no decel except for a braking leader, not a ") + kind + " one",
+                     to_exact_string(spec.leader.decel));
+  if (!m.has_disturbance && spec.dawdle)
+    throw InputError(spec.source, "/simulation/dawdle",
+                     std::string("no dawdle (or --set dawdle) for ") + m.name + ", which has no disturbance",
+                     to_exact_string(*spec.dawdle));
+  if (!m.has_disturbance && spec.domain.count(Var::dawdle))
+    throw InputError(spec.source, "/domain/dawdle", std::string("no dawdle range for ") + m.name + ", which has no disturbance",
+                     "a range");
+  if (spec.initial) {
+    const InitialSet& init = *spec.initial;
+    if (init.v_leader && spec.leader.kind == LeaderKind::stationary)
+      throw InputError(spec.source, "/initial/v_leader", "no leader speed behind a stationary leader", "a range");
+    // A scripted leader starts at its speed: initial leader speeds that
+    // leave it out describe another leader than the spec's.
+    if (init.v_leader && spec.leader.speed_given &&
+        (spec.leader.kind == LeaderKind::constant || spec.leader.kind == LeaderKind::braking) &&
+        (spec.leader.speed < init.v_leader->lo || init.v_leader->hi < spec.leader.speed))
+      throw InputError(spec.source, "/initial/v_leader",
+                       std::string("leader speeds that include the ") + kind + " leader's own, " +
+                           to_exact_string(spec.leader.speed) + " m/s",
+                       "[" + to_exact_string(init.v_leader->lo) + ", " + to_exact_string(init.v_leader->hi) + "]");
+    const Box d = certify_domain(spec);
+    auto inside = [](const Range& a, const Range& b) { return !(a.lo < b.lo) && !(b.hi < a.hi); };
+    const Range& dv = d[static_cast<int>(Var::v)];
+    const Range& dz = d[static_cast<int>(Var::z)];
+    auto text = [](const Range& r) { return "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]"; };
+    if (init.kind != InitialKind::premises && !inside(init.v, dv))
+      throw InputError(spec.source, "/initial/v", "speeds inside the domain's v " + text(dv), text(init.v));
+    if (init.kind == InitialKind::box && !inside(init.z, dz))
+      throw InputError(spec.source, "/initial/z", "spacings inside the domain's z " + text(dz), text(init.z));
+    if (init.kind == InitialKind::equilibrium) {
+      const Rational zeta = spec.parameters[ParameterId::zeta], tau = spec.parameters[ParameterId::tau];
+      const Range z{zeta + tau * init.v.lo, zeta + tau * init.v.hi};
+      if (!inside(z, dz))
+        throw InputError(spec.source, "/initial/v", "equilibrium spacings zeta + tau v inside the domain's z " + text(dz),
+                         text(z));
+    }
+    const Range& dl = d[static_cast<int>(Var::v_leader)];
+    if (init.v_leader && spec.leader.kind != LeaderKind::stationary && !inside(*init.v_leader, dl))
+      throw InputError(spec.source, "/initial/v_leader", "leader speeds inside the domain's v_leader " + text(dl),
+                       text(*init.v_leader));
+  }
 }
 
 SimulationSetup simulation_setup(const Spec& spec) {
@@ -576,9 +638,16 @@ SimulationSetup simulation_setup(const Spec& spec) {
   if (s.leader.kind == LeaderKind::bounded)
     throw InputError(spec.source, "/leader/type", "a scripted leader for simulate (stationary, constant or braking)",
                      "\"bounded\" (a class of leaders, for certify)");
-  if (Rational(static_cast<long>(max_simulation_steps)) < s.duration / s.dt)
-    throw InputError(spec.source, "/simulation/T", "T / dt at most 1e9 steps",
-                     to_exact_string(s.duration / s.dt) + " steps");
+  if (Rational(static_cast<long>(max_simulation_steps)) < s.duration / s.dt) {
+    // Blame what the spec set: a tiny dt, or else a long T.
+    const bool dt_given = spec.dt.has_value();
+    const char* path = dt_given && !spec.duration ? "/dt" : spec.duration && !dt_given ? "/simulation/T" : "/dt and /simulation/T";
+    throw InputError(spec.source, path,
+                     "T / dt at most 1e9 steps (T = " + to_exact_string(s.duration) + " s, dt = " +
+                         (to_exact_string(s.dt).size() > 30 ? "about " + format_double(to_nearest_double(s.dt))
+                                                            : to_exact_string(s.dt)) + " s)",
+                     "more steps");
+  }
   return s;
 }
 
@@ -626,6 +695,7 @@ json spec_to_json(const Spec& spec) {
     out["initial"] = init;
   }
   if (spec.horizon) out["horizon"] = to_exact_string(*spec.horizon);
+  if (spec.diagram) out["diagram"] = {{"z_max", to_exact_string(spec.diagram->z_max)}};
   if (spec.grid) {
     json g = {{"cells", spec.grid->cells}, {"depth", spec.grid->depth}, {"max_cells", spec.grid->max_cells}};
     for (const auto& [key, r] : {std::pair{"v", spec.grid->v}, std::pair{"z", spec.grid->z}})

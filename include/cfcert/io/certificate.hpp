@@ -45,6 +45,13 @@ std::string certificate_drift(const CertificateFile& certificate, const Spec& sp
 // ahead; empty if it proves them all.
 std::string certificate_missing(const CertificateFile& certificate, const Spec& spec);
 
+// Replaces the statement of every claim (problem, initial set; the
+// diagram's model, parameters and step) by the spec's, so that the checker
+// proves what the spec says, not the certificate's copy of it. Throws
+// std::invalid_argument where the spec lacks a claimed principle or the
+// initial set (certificate_drift reports these first).
+void restate_from_spec(CertificateFile& certificate, const Spec& spec);
+
 // The cover as text: splits "VAR:CUT", leaves one letter (i g b d u).
 std::string cover_to_text(const Cover& cover);
 

@@ -55,6 +55,13 @@ struct Spec {
     std::uint64_t max_cells = 100000;
   };
   std::optional<GridSetting> grid;
+  // The fundamental diagram the spec asks for (`cfcert diagram`, and what
+  // `cfcert check --spec` requires of a diagram certificate): one steady
+  // speed for every spacing in [zeta, z_max] (m).
+  struct DiagramSetting {
+    Rational z_max{200};
+  };
+  std::optional<DiagramSetting> diagram;
 };
 
 // The for-all-time options a spec sets (horizon, grid).
