@@ -11,6 +11,20 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(CFCERT_BUILD_TESTS "Build the doctest suite" ON)
 option(CFCERT_BUILD_BENCH "Build the benchmarks" ON)
+# Memory and undefined-behaviour checks on every target (scripts/sanitize.sh).
+option(CFCERT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# libFuzzer targets for the parsers, with both sanitizers; needs clang (scripts/fuzz.sh).
+option(CFCERT_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(CFCERT_SANITIZE OR CFCERT_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CFCERT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CFCERT_FUZZ needs clang (configure with CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Every dependency is a Debian package; scripts/setup-deps.sh installs them.
 function(cfcert_require pkg debian)
@@ -101,4 +115,7 @@ if(CFCERT_BUILD_TESTS)
 endif()
 if(CFCERT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CFCERT_FUZZ)
+  add_subdirectory(fuzz)
 endif()

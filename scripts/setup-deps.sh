@@ -5,6 +5,8 @@
 set -euo pipefail
 packages=(cmake g++ make libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
           nlohmann-json3-dev doctest-dev libcli11-dev libssl-dev python3 python3-jsonschema chromium)
+# `setup-deps.sh fuzz`: also clang and its compiler-rt (libFuzzer, the sanitizers' runtime).
+[ "${1:-}" = fuzz ] && packages+=(clang libclang-rt-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

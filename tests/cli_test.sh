@@ -163,7 +163,13 @@ for f in "${specs[@]}"; do
   expect 0 "$name report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/$name.report.json"
   # Its certificate: valid, matching the spec, and proving every certified verdict of the report.
   expect 0 "$name certificate matches the schema" -- validate "$SPECS/certificate.schema.json" "$work/$name.cert.json"
-  expect 0 "$name certificate checks" -- "$CFCERT" check "$work/$name.cert.json" --spec "$f" --partial
+  # (Nothing certified within the second: a certificate of nothing, rejected as such.)
+  if grep -q '"principle"' "$work/$name.cert.json"; then
+    expect 0 "$name certificate checks" -- "$CFCERT" check "$work/$name.cert.json" --spec "$f" --partial
+  else
+    expect 6 "$name certificate of nothing" -- "$CFCERT" check "$work/$name.cert.json" --spec "$f" --partial
+    has "$work/out" "the certificate proves nothing"
+  fi
   expect 0 "$name certificate proves every certified verdict" -- /usr/bin/python3 -c '
 import json, sys
 report, cert = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
@@ -190,7 +196,7 @@ has "$work/bda-at.json" '"min_spacing": -214.'
 expect 0 "all-time report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/bda-at.json"
 printf '{"model": "newell", "initial": {"type": "box", "v": 0, "z": 5000}}' >"$work/farinit.json"
 expect 2 "initial set outside the domain" -- "$CFCERT" certify "$work/farinit.json" --principle speed-limit
-has "$work/err" "farinit.json: /initial: expected an initial set inside the domain"
+has "$work/err" "farinit.json: /initial/z: expected spacings inside the domain's z \[0, "
 printf '{"model": "newell", "initial": {"type": "line"}}' >"$work/badinit.json"
 expect 2 "unknown initial type" -- "$CFCERT" certify "$work/badinit.json"
 has "$work/err" '/initial/type: expected one of "box", "equilibrium", "premises"'

@@ -296,3 +296,34 @@ TEST_CASE("Adversary: no certified verdict of a disturbed or bounded-leader spec
   CHECK(certified > 0);
   CHECK(violated > 0);
 }
+
+TEST_CASE("Review: initial states where the model is undefined are not inside an invariant they break") {
+  // Every initial state has z <= 1 < zeta, where simplified Gipps takes the
+  // square root of a negative number.
+  const Made m = make(spec_of(R"({"model": "gipps-simplified", "dt": 0.1, "leader": {"type": "stationary"},
+    "initial": {"type": "box", "v": {"min": 0, "max": 1}, "z": {"min": 0, "max": 1}},
+    "principles": {"comfort-jam-spacing": {"premises": ["comfort-jam-spacing", "forward-travel"]}}})"),
+                      "gipps-undefined-start");
+  const AllTimeResult& r = all_time_of(m, PrincipleId::comfort_jam_spacing);
+  CHECK(r.verdict != Verdict::certified);
+  // Nor does a cover that calls the initial box undefined prove it inside I.
+  const CertifyProblem& p = problem_of(m, PrincipleId::comfort_jam_spacing);
+  const auto questions = invariant_questions(p, *m.spec.initial, p.premises, {});
+  REQUIRE(std::string(questions.at(0).role) == "initial");
+  check::QuestionProof proof{"initial", {}};
+  for (const auto& name : obligation_names(questions[0].problem))
+    proof.obligations.push_back({name, Cover{CoverNode{CoverNode::undefined, -1, Rational(0)}}});
+  CHECK_FALSE(check::check_question(questions[0].problem, proof).valid);
+}
+
+TEST_CASE("Review: a definedness obligation is not proved by calling its box undefined") {
+  const Made m = make(spec_of(R"({"model": "idm", "dt": 0.1, "leader": {"type": "stationary"},
+    "domain": {"v": {"min": 0, "max": 1}, "z": {"min": 1, "max": 4}}, "principles": {"well-defined": {}}})"),
+                      "idm-undefined");
+  const CertifyProblem& p = problem_of(m, PrincipleId::well_defined);
+  CHECK(m.results.at(0).verdict == Verdict::violated);
+  const check::QuestionProof proof{"one_step", {{"defined", Cover{CoverNode{CoverNode::undefined, -1, Rational(0)}}}}};
+  const check::CheckOutcome out = check::check_question(p, proof);
+  CHECK_FALSE(out.valid);
+  CHECK(out.failure.find("the obligation is that the model is defined") != std::string::npos);
+}

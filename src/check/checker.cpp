@@ -232,6 +232,9 @@ class LeafChecker {
         }
         return "no premise is shown to fail on it";
       case CoverNode::undefined:
+        // Where the obligation is definedness itself, an undefined box is
+        // its failure, not an exemption.
+        if (st_.definedness) return "the obligation is that the model is defined; the box claims it is not";
         if (certainly_not(defined(x))) return {};
         return "the model is not shown undefined on all of it";
       case CoverNode::interval:

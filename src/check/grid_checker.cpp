@@ -259,8 +259,9 @@ class GridCheck {
     if (t != "o") {
       char* end = nullptr;
       const unsigned long k = std::strtoul(t.c_str(), &end, 10);
-      if (*end != '\0' || k == 0 || k > 1000000) return "tree entry " + std::to_string(at - 1) + " is \"" + t + "\", not " + (axis_ ? "s, p, l" : "s") +
-                                                                   ", o or a step count";
+      if (*end != '\0' || k == 0 || k > max_cell_steps)
+        return "tree entry " + std::to_string(at - 1) + " is \"" + (t.size() > 20 ? t.substr(0, 17) + "..." : t) +
+               "\", not " + (axis_ ? "s, p, l" : "s") + ", o or a step count of at most " + std::to_string(max_cell_steps);
       leaf.in_w = true;
       leaf.steps = static_cast<std::uint32_t>(k);
     }
@@ -572,6 +573,9 @@ class GridCheck {
       return "the lead-in trace must start at the initial set's one leader speed";
     if (pr_.leader.kind == LeaderClass::bounded) return "a lead-in trace cannot stand for a bounded leader class";
     if (e.lo != e.hi || e.lo != l.e) return "the lead-in trace's step must be the domain's one step";
+    if (l.steps > max_trace_steps)
+      return "the lead-in trace has " + std::to_string(l.steps) + " steps, more than the " + std::to_string(max_trace_steps) +
+             " a trace may have";
     const Range& d = pr_.domain[vi(Var::dawdle)];
     if (model_info(pr_.model).has_disturbance && d.lo != d.hi && l.arithmetic == TraceArithmetic::qr)
       return "a lead-in trace under a range of dawdling must enclose every sequence (interval or exact arithmetic)";

@@ -198,10 +198,14 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
     AllTimeOptions options = all_time_options(spec);
     TraceCache cache;  // the principles of a spec share their traces
     options.cache = &cache;
-    for (const auto& p : problems) {
+    for (std::size_t i = 0; i < problems.size(); ++i) {
+      const CertifyProblem& p = problems[i];
       AllTimeReport a;
+      // The time limit is the principle's, one step and for all time together.
+      CertifyBudget left = budget;
+      if (budget.time_limit > 0) left.time_limit = std::max(1e-3, budget.time_limit - results[i].stats.seconds);
       try {
-        a.result = certify_all_time(p, *spec.initial, spec.leader, options, budget);
+        a.result = certify_all_time(p, *spec.initial, spec.leader, options, left);
       } catch (const std::invalid_argument& e) {
         throw InputError(spec.source, "/initial", "an initial set inside the domain (/domain)", e.what());
       }
@@ -218,6 +222,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
         // Interval boxes first; then the QR method, then exact rationals,
         // when the enclosure grows too wide.
         for (Arithmetic arithmetic : {Arithmetic::interval, Arithmetic::qr, Arithmetic::exact}) {
+          if (arithmetic == Arithmetic::qr && !run.dawdle_changes.empty()) continue;  // QR takes one dawdling
           std::unique_ptr<AtomicFile> csv_file;
           std::unique_ptr<CsvTraceWriter> csv;
           SimulationCallbacks callbacks;
@@ -812,6 +817,13 @@ int principles_command() {
 }  // namespace
 
 int run(int argc, char** argv) {
+  // CLI11's Range lets NaN through (every comparison with it is false).
+  const CLI::Validator finite(
+      [](std::string& input) {
+        const double x = std::strtod(input.c_str(), nullptr);
+        return std::isfinite(x) ? std::string() : "a finite number, not " + input;
+      },
+      "", "finite");
   CLI::App app{"cfcert: formal verification of car-following models"};
   app.set_version_flag("--version", std::string("cfcert ") + CFCERT_VERSION);
   app.require_subcommand(1);
@@ -849,6 +861,7 @@ int run(int argc, char** argv) {
   certify->add_option("--max-depth", cert.max_depth, "Splits per box before giving up (default 64)")
       ->check(CLI::Range(0, 1000));
   certify->add_option("--time-limit", cert.time_limit, "Seconds per principle, 0 for none (default 60)")
+      ->check(finite)
       ->check(CLI::Range(0.0, 86400.0));
   certify->add_option("--threads", cert.threads, "Worker threads (default: one per hardware thread)")
       ->check(CLI::Range(0u, 256u));
@@ -879,6 +892,7 @@ int run(int argc, char** argv) {
   matrix->add_option("--max-boxes", mat.max_boxes, "Boxes per obligation before giving up (default 50000)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
   matrix->add_option("--time-limit", mat.time_limit, "Seconds per principle, 0 for none (default 0: the same verdicts on every machine)")
+      ->check(finite)
       ->check(CLI::Range(0.0, 86400.0));
   matrix->footer("Exit codes: 0 all certified, 1 some violated, 3 none violated but some inconclusive, 2 bad input.");
 
@@ -924,8 +938,9 @@ int run(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? code(ExitCode::ok) : code(ExitCode::usage);
+    if (e.get_exit_code() == 0) return app.exit(e) == 0 ? code(ExitCode::ok) : code(ExitCode::usage);  // --help, --version
+    std::cerr << "cfcert: error: command line: " << e.what() << "\n" << "Run with --help for more information.\n";
+    return code(ExitCode::usage);
   }
 
   try {
@@ -945,6 +960,13 @@ int run(int argc, char** argv) {
   } catch (const IoError& e) {
     std::cerr << "cfcert: error: " << e.what() << "\n";
     return code(ExitCode::io_error);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "cfcert: internal error: out of memory\n";
+    return code(ExitCode::internal);
+  } catch (const std::exception& e) {
+    // A bug, not bad input: said as such, never as a verdict.
+    std::cerr << "cfcert: internal error: " << e.what() << "\n";
+    return code(ExitCode::internal);
   }
   return code(ExitCode::usage);
 }

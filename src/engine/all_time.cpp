@@ -314,6 +314,13 @@ std::string trace_key(const CertifyProblem& pr, const Start& st, const Rational&
 AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& initial, const LeaderScript& script,
                                const AllTimeOptions& given, const CertifyBudget& budget) {
   const auto t0 = Clock::now();
+  // The principle's time limit bounds every phase below (0: none).
+  const Clock::time_point deadline =
+      budget.time_limit > 0
+          ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget.time_limit))
+          : Clock::time_point::max();
+  auto seconds_left = [&] { return std::max(1e-3, std::chrono::duration<double>(deadline - Clock::now()).count()); };
+  auto out_of_time = [&] { return Clock::now() > deadline; };
   TraceCache own;  // when the caller shares none: traces to the horizon go through it all the same
   AllTimeOptions options = given;
   if (!options.cache) options.cache = &own;
@@ -394,8 +401,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
         std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
     CertifyProblem dynamics = problem;  // no obligation but definedness: the states only
     dynamics.principle = PrincipleId::well_defined;
-    TraceOutcome r = run_trace<FastInterval>(dynamics, st, step, leader, o, states_only, Clock::time_point::max(),
-                                         &m.entry->states);
+    TraceOutcome r = run_trace<FastInterval>(dynamics, st, step, leader, o, states_only, deadline, &m.entry->states);
     m.steps += r.steps;
     // Boxes that grew too wide to go on, or that reached the end wide (a
     // spiral settling more slowly than it wraps): again in a rotating frame.
@@ -466,12 +472,11 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
         r.made = m.entry;
         entry = m.entry;
       }
-      r.t = run_trace<FastInterval>(problem, st, step, leader, o, run.inputs, Clock::time_point::max(), nullptr,
-                                entry.get());
+      r.t = run_trace<FastInterval>(problem, st, step, leader, o, run.inputs, deadline, nullptr, entry.get());
       r.steps += r.t.steps;
       return r;
     }
-    r.t = run_trace<FastInterval>(problem, st, step, leader, o, run.inputs);
+    r.t = run_trace<FastInterval>(problem, st, step, leader, o, run.inputs, deadline);
     r.steps += r.t.steps;
     return r;
   };
@@ -480,8 +485,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   // outcomes are taken in the starts' order. True when a violation is found
   // (then in out).
   auto search_traces = [&](const AllTimeOptions& o, bool exact_reruns) {
-    const auto exact_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                   std::chrono::duration<double>(options.exact_seconds));
+    const auto exact_deadline = std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                                 std::chrono::duration<double>(options.exact_seconds)));
     const std::vector<Start> all = starts(problem, initial, options.grid);
     for (const Run& run : runs)
       for (std::size_t i = 0; i < all.size(); i += 2) {
@@ -499,7 +504,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
           ++out.traces;
           out.steps += r.steps;
           exact_left -= std::min(exact_left, r.exact_steps);
-          if (r.made) {
+          if (r.made && !out_of_time()) {  // a trace cut short by the clock is not kept for the next principle
             ++o.cache->misses;
             o.cache->insert(key_of(st, run, o), r.made);
             made_here.insert(key_of(st, run, o));
@@ -556,6 +561,12 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   if (options.invariant_seconds > 0 && (capped.time_limit <= 0 || capped.time_limit > options.invariant_seconds))
     capped.time_limit = options.invariant_seconds;
   for (const auto& candidate : candidates) {
+    if (out_of_time()) {
+      out.notes.push_back("the time limit ran out before every invariant was tried");
+      break;
+    }
+    if (deadline != Clock::time_point::max())
+      capped.time_limit = std::min(capped.time_limit > 0 ? capped.time_limit : 1e18, seconds_left());
     const auto& templates = candidate.templates;
     std::string failure;
     auto certified = [&](const CertifyProblem& q, CertifyResult& r) {
@@ -625,6 +636,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     target.v = initial.v, target.z = initial.z;
     target.leader = initial_leader(initial);
     GridOptions g = *options.region_grid;
+    if (deadline != Clock::time_point::max()) g.seconds = std::min(g.seconds > 0 ? g.seconds : 1e18, seconds_left());
     GridResult r = grid_invariant(problem, options.grid_v ? *options.grid_v : problem.domain[vi(Var::v)],
                                   options.grid_z ? *options.grid_z : problem.domain[vi(Var::z)], target, g);
     if (r.verdict == Verdict::certified) {
@@ -636,7 +648,12 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
 
   // 2. A trace that violates it, to the horizon.
   const std::vector<Start> all_starts = starts(problem, initial, options.grid);
-  if (search_traces(options, true)) return out;
+  if (!out_of_time() && search_traces(options, true)) return out;
+  if (out_of_time()) {
+    out.notes.push_back("the time limit (" + std::to_string(budget.time_limit) + " s) ran out");
+    out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return out;
+  }
 
   // 3. One initial state, one step and a deterministic leader: a trace
   // whose every step is proved, into a grid invariant around its end.
@@ -647,7 +664,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   // it: one trace with the range at every step, in boxes.
   if (disturbed && dawdling.lo != dawdling.hi && options.tail_grid && all_starts.size() == 1 && steps.size() == 1 && last &&
       last->end == TraceEnd::clean && last->proved)
-    last = run_trace<FastInterval>(problem, all_starts[0], steps[0], leader, options, all_inputs);
+    last = run_trace<FastInterval>(problem, all_starts[0], steps[0], leader, options, all_inputs, deadline);
   if (options.tail_grid && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
       problem.leader.kind != LeaderClass::bounded && last && last->end == TraceEnd::clean && last->proved &&
       (!own_form || certainly(own_form->holds()))) {
@@ -675,6 +692,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     const Rational cz = Rational(static_cast<long>(std::floor(lead.z_end.mid() * 64)), 64L);
     GridOptions g = options.tail_grid_options;
     if (options.invariant_seconds > 0) g.seconds = options.invariant_seconds;
+    if (deadline != Clock::time_point::max()) g.seconds = std::min(g.seconds > 0 ? g.seconds : 1e18, seconds_left());
     for (const Rational& r : {Rational(1, 4), Rational(1), Rational(4)}) {
       GridResult res = grid_invariant(problem, {cv - r, cv + r}, {cz - r, cz + r}, target, g);
       if (res.verdict == Verdict::certified) {

@@ -22,6 +22,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Boxes per round of the branch and bound, at most (between rounds the
+// deadline is checked; a box costs microseconds to milliseconds).
+constexpr std::size_t max_round = 8192;
+
 using namespace problem;  // build, problem_obligations, premise_conditions
 
 std::size_t obligation_index(const CertifyProblem& pr, const std::string& name) {
@@ -503,7 +507,9 @@ class ObligationSearch {
         break;
       }
       // The next round: the pending boxes in order, as many as the limit allows.
-      std::size_t take = std::min<std::size_t>(pending_.size(), static_cast<std::size_t>(box_limit - st.boxes));
+      // At most max_round boxes, so that the deadline is looked at often
+      // enough; the rest stay pending ahead of this round's children.
+      std::size_t take = std::min<std::size_t>({pending_.size(), static_cast<std::size_t>(box_limit - st.boxes), max_round});
       std::vector<BoxResult> results(take);
       auto work = [&](unsigned t) {
         for (std::size_t i = t; i < take; i += threads_)

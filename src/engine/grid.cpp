@@ -1,6 +1,7 @@
 #include "cfcert/engine/grid.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -140,8 +141,15 @@ class Grid {
     if (target_outside_) return out;
     const unsigned threads =
         std::max(1u, options_.threads ? options_.threads : std::thread::hardware_concurrency());
+    if (options_.seconds > 0)
+      deadline_ = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.seconds));
     for (;;) {
-      evaluate_unknown(threads, out);
+      // Cells left unevaluated at the deadline stay unknown, so nothing is
+      // certified from a round cut short.
+      if (!evaluate_unknown(threads, out)) {
+        out.note = "the time limit was reached";
+        break;
+      }
       fixpoint();
       const std::vector<std::int64_t> missing = uncovered();
       if (missing.empty()) {
@@ -320,7 +328,8 @@ class Grid {
     return s;
   }
 
-  void evaluate_unknown(unsigned threads, GridResult& out) {
+  // False when the deadline cut the round short.
+  bool evaluate_unknown(unsigned threads, GridResult& out) {
     std::vector<std::size_t> todo;
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       Node& n = nodes_[i];
@@ -329,8 +338,13 @@ class Grid {
       else todo.push_back(i);
     }
     std::vector<std::uint64_t> steps(threads, 0);
+    std::atomic<bool> late{false};
     auto work = [&](unsigned t) {
-      for (std::size_t k = t; k < todo.size(); k += threads) evaluate(nodes_[todo[k]], steps[t]);
+      for (std::size_t k = t; k < todo.size(); k += threads) {
+        if (k % 8 == t % 8 && Clock::now() > deadline_) late = true;
+        if (late) return;
+        evaluate(nodes_[todo[k]], steps[t]);
+      }
     };
     if (threads == 1 || todo.size() < 64) {
       work(0);
@@ -342,6 +356,7 @@ class Grid {
     }
     out.images += todo.size();
     for (std::uint64_t s : steps) out.model_steps += s;
+    return !late;
   }
 
   // Leaves that meet a box (closed), appended to out.
@@ -646,6 +661,7 @@ class Grid {
 
  public:
   bool target_outside_ = false;
+  Clock::time_point deadline_ = Clock::time_point::max();
 
  private:
   const CertifyProblem& pr_;

@@ -90,12 +90,16 @@ struct Reader {
     if (r.hi < r.lo) throw InputError(doc.source, path, "min <= max", to_exact_string(r.lo) + " > " + to_exact_string(r.hi));
     return r;
   }
-  std::vector<PrincipleId> principles(const json& node, const std::string& path) const {
+  std::vector<PrincipleId> principles(const json& node, const std::string& path, bool as_premises = false) const {
     std::vector<PrincipleId> out;
     const json& a = array(node, path, "an array of principle names");
     for (std::size_t i = 0; i < a.size(); ++i) {
       const std::string ip = path + "/" + std::to_string(i);
-      out.push_back(parse_principle_name(doc.source, ip, text(a[i], ip)));
+      const PrincipleId id = parse_principle_name(doc.source, ip, text(a[i], ip));
+      if (as_premises && !principle_info(id).premise_form)
+        throw InputError(doc.source, ip, "a principle usable as a premise (one with a premise form)",
+                         std::string("\"") + principle_info(id).name + "\"");
+      out.push_back(id);
     }
     return out;
   }
@@ -128,10 +132,13 @@ struct Reader {
     p.model = model(member(node, path, "model", "a model name"), path + "/model");
     p.parameters = parameters(member(node, path, "parameters", "an object of every parameter"), path + "/parameters");
     p.leader = leader_from_json(doc, member(node, path, "leader", "a leader object"), path + "/leader");
-    p.premises = principles(member(node, path, "premises", "an array of principle names"), path + "/premises");
-    if (principle == PrincipleId::maximum_speed)
+    p.premises = principles(member(node, path, "premises", "an array of principle names"), path + "/premises", true);
+    if (principle == PrincipleId::maximum_speed) {
       p.options.maximum_speed_constraints =
           principles(member(node, path, "constraints", "an array of principle names"), path + "/constraints");
+      if (p.options.maximum_speed_constraints.empty())
+        throw InputError(doc.source, path + "/constraints", "at least one constraint for maximum-speed", "an empty array");
+    }
     const std::string dp = path + "/domain";
     const json& domain = member(node, path, "domain", "an object of ranges, one per variable");
     for (int i = 0; i < var_count; ++i) {
@@ -391,8 +398,9 @@ json certificate_to_json(const std::string& spec_name, const std::vector<Certify
           {"principles", principles}};
 }
 
-CertificateFile read_certificate_file(const std::string& path) {
-  const ExactJson doc = read_exact_json_file(path);
+CertificateFile read_certificate_file(const std::string& path) { return parse_certificate(read_exact_json_file(path)); }
+
+CertificateFile parse_certificate(const ExactJson& doc) {
   const Reader r{doc};
   CertificateFile out;
   out.source = doc.source;
@@ -434,7 +442,7 @@ CertificateFile read_certificate_file(const std::string& path) {
       }
       const std::string inv = ap + "/invariant";
       const json& invariant = r.member(a, ap, "invariant", "the invariant {premises, templates}");
-      at.premises = r.principles(r.member(invariant, inv, "premises", "an array of principle names"), inv + "/premises");
+      at.premises = r.principles(r.member(invariant, inv, "premises", "an array of principle names"), inv + "/premises", true);
       at.templates = r.templates(r.member(invariant, inv, "templates", "an array of templates"), inv + "/templates");
       const std::string qp = ap + "/questions";
       const json& qs = r.array(r.member(a, ap, "questions", "an array of questions"), qp, "an array of questions");

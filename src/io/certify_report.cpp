@@ -414,12 +414,17 @@ LeaderAssumption leader_from_json(const ExactJson& doc, const json& leader, cons
   for (LeaderClass k : {LeaderClass::stationary, LeaderClass::constant, LeaderClass::braking, LeaderClass::bounded})
     if (type == to_string(k)) l.kind = k, found = true;
   if (!found) throw InputError(doc.source, lpath + "/type", "stationary, constant, braking or bounded", "\"" + type + "\"");
-  if (l.kind == LeaderClass::braking)
-    l.decel = exact_number(doc, member(doc, leader, lpath, "decel", "a deceleration"), lpath + "/decel");
+  // Decelerations, accelerations and speed bounds are positive, as a spec's are.
+  auto positive = [&](const json& node, const std::string& path) {
+    const Rational q = exact_number(doc, node, path);
+    if (!(Rational(0) < q) || Rational(1000) < q) throw InputError(doc.source, path, "a number in (0, 1000]", to_exact_string(q));
+    return q;
+  };
+  if (l.kind == LeaderClass::braking) l.decel = positive(member(doc, leader, lpath, "decel", "a deceleration"), lpath + "/decel");
   if (l.kind == LeaderClass::bounded) {
-    l.max_speed = exact_number(doc, member(doc, leader, lpath, "max_speed", "a speed"), lpath + "/max_speed");
-    if (leader.contains("max_accel")) l.max_accel = exact_number(doc, leader["max_accel"], lpath + "/max_accel");
-    if (leader.contains("max_decel")) l.max_decel = exact_number(doc, leader["max_decel"], lpath + "/max_decel");
+    l.max_speed = positive(member(doc, leader, lpath, "max_speed", "a speed"), lpath + "/max_speed");
+    if (leader.contains("max_accel")) l.max_accel = positive(leader["max_accel"], lpath + "/max_accel");
+    if (leader.contains("max_decel")) l.max_decel = positive(leader["max_decel"], lpath + "/max_decel");
   }
   return l;
 }
@@ -459,7 +464,11 @@ ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& pa
   if (!premises.is_array()) throw InputError(doc.source, path + "/premises", "an array", describe_json(premises));
   for (std::size_t i = 0; i < premises.size(); ++i) {
     const std::string ipath = path + "/premises/" + std::to_string(i);
-    p.premises.push_back(parse_principle_name(doc.source, ipath, string_at(doc, premises[i], ipath)));
+    const PrincipleId id = parse_principle_name(doc.source, ipath, string_at(doc, premises[i], ipath));
+    if (!principle_info(id).premise_form)
+      throw InputError(doc.source, ipath, "a principle usable as a premise (one with a premise form)",
+                       std::string("\"") + principle_info(id).name + "\"");
+    p.premises.push_back(id);
   }
   if (cx.contains("constraints")) {
     p.options.maximum_speed_constraints.clear();

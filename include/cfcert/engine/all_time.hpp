@@ -59,7 +59,7 @@ class TraceCache {
 
 struct AllTimeOptions {
   Rational horizon{300};            // s of simulated time per trace
-  std::uint64_t max_steps = 2'000'000;  // per trace
+  std::uint64_t max_steps = max_trace_steps;  // per trace
   unsigned grid = 5;                // initial states per side of the initial set
   std::uint64_t exact_steps = 150'000;  // exact re-runs of traces, per question, at most
   double exact_seconds = 10;             // and at most this long
@@ -78,7 +78,7 @@ struct AllTimeOptions {
   std::optional<Range> grid_v, grid_z;
   // For one initial state: a grid around the end of its proved trace.
   bool tail_grid = true;
-  GridOptions tail_grid_options{16, 6, 100000, 4096, 0, 0};
+  GridOptions tail_grid_options{16, 6, 100000, max_cell_steps, 0, 0};
 };
 
 

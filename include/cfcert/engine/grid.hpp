@@ -46,7 +46,7 @@ struct GridOptions {
   unsigned cells = 16;               // per side of the coarsest grid
   unsigned max_depth = 7;            // halvings of a coarsest cell per side
   std::uint64_t max_leaves = 200000;  // at most
-  std::uint64_t max_steps = 4096;    // model steps per cell transition
+  std::uint64_t max_steps = max_cell_steps;  // model steps per cell transition
   double seconds = 0;                // 0: no limit (verdicts depend on budgets only)
   unsigned threads = 0;              // 0: the machine's hardware threads
   bool mean_value = true;            // tighten images by Lohner's QR method (point e and dawdling)

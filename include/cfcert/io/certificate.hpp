@@ -34,6 +34,7 @@ nlohmann::json diagram_certificate_to_json(const std::string& spec_name, const c
 // Reads a certificate. Throws InputError naming the file, the JSON path and
 // what was expected.
 CertificateFile read_certificate_file(const std::string& path);
+CertificateFile parse_certificate(const ExactJson& doc);
 
 // Where a certificate and a spec disagree on what is claimed (model,
 // parameters, domain, leader, premises, initial set): the first

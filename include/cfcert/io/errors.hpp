@@ -14,6 +14,7 @@ enum class ExitCode : int {
   io_error = 4,      // a file could not be written
   undefined = 5,     // simulate: the model became undefined during the run
   rejected = 6,      // check: the certificate does not prove what it claims
+  internal = 7,      // an internal error (a bug or out of memory): no verdict
 };
 
 // Bad input: names where (a file or "command line"), the JSON path or

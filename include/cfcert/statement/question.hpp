@@ -134,6 +134,11 @@ struct InitialSet {
   std::optional<Range> v_leader;  // moving leaders; default: the domain's v_L range
 };
 
+// Limits no proof may exceed: the engines' defaults, and what the checker
+// accepts (a certificate past them is rejected before any work).
+inline constexpr std::uint64_t max_trace_steps = 2'000'000;  // steps of one trace (a lead-in)
+inline constexpr std::uint64_t max_cell_steps = 4096;        // model steps of one grid cell's transition
+
 // Exact traces keep their numbers short: past trace_max_bits each end of
 // an enclosure is rounded outward to trace_keep_bits significant bits, so
 // the enclosure stays rigorous (the lead-in checker uses the same).
@@ -223,6 +228,14 @@ Built<N> build(const CertifyProblem& pr, const Params<N>& p, const std::vector<N
   b.t = Transition<N>{now, e, u1.v_next, vl1};
   b.defined = u1.defined;
   b.issue = u1.issue;
+  // The initial question takes no step: whether the update is defined at a
+  // state says nothing of whether the state lies in I, so no box of it is
+  // exempt as undefined (and I's own definedness is the inductive question's).
+  if (pr.question == Question::initial) {
+    b.defined = Tri(true);
+    b.issue = DomainIssue::none;
+    return b;
+  }
   b.cases = u1.cases;
   if (is_two_step(pr.principle) && !certainly_not(u1.defined)) {
     const State<N> next = b.t.next_state();

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Fuzzes the parsers with libFuzzer under AddressSanitizer and
+# UndefinedBehaviorSanitizer: `scripts/fuzz.sh [SECONDS]` (default 60 per
+# target; CI runs 60, docs/testing.md gives a longer run). Builds with clang
+# into build-fuzz/, seeds each target from specs/ and proofs/, runs two
+# targets at a time, and fails on any crash, leak, undefined behaviour or
+# timeout (the input is kept in build-fuzz/artifacts/).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+seconds=${1:-60}
+"$root/scripts/setup-deps.sh" fuzz
+build="$root/build-fuzz"
+CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCFCERT_FUZZ=ON \
+  -DCFCERT_BUILD_TESTS=OFF -DCFCERT_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build" -j"$(nproc)" --target fuzz_spec fuzz_certificate fuzz_number >/dev/null
+mkdir -p "$build/artifacts"
+seed() {  # target, then its seed files
+  local dir="$build/corpus/$1"; shift
+  mkdir -p "$dir"
+  cp "$@" "$dir/" 2>/dev/null || true
+  echo "$dir"
+}
+spec_corpus=$(seed fuzz_spec "$root"/specs/[!c]*.json "$root"/proofs/*/spec.json)
+cert_corpus=$(seed fuzz_certificate "$root"/proofs/*/certificate.json)
+number_corpus="$build/corpus/fuzz_number"
+mkdir -p "$number_corpus"
+for n in 0 7 -1.5 0.73 100/3 1e400 1e-400 9e9999 12345678901234567890123 "\"1/3\""; do
+  printf '%s' "$n" >"$number_corpus/$(printf '%s' "$n" | md5sum | cut -c1-8)"
+done
+run() {  # target corpus
+  "$build/fuzz/$1" "$2" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    -artifact_prefix="$build/artifacts/$1-" -print_final_stats=1 >"$build/$1.log" 2>&1
+}
+status=0
+run fuzz_spec "$spec_corpus" & a=$!
+run fuzz_certificate "$cert_corpus" & b=$!
+wait $a || status=1
+wait $b || status=1
+run fuzz_number "$number_corpus" || status=1
+for t in fuzz_spec fuzz_certificate fuzz_number; do
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$build/$t.log" | grep -o '[0-9]*$' || echo "?")
+  if grep -qE 'ERROR: (AddressSanitizer|libFuzzer)|runtime error|SUMMARY: UndefinedBehaviorSanitizer' "$build/$t.log"; then
+    echo "fuzz: $t FAILED after $runs runs:"; tail -30 "$build/$t.log"; status=1
+  else
+    echo "fuzz: $t clean, $runs runs in $seconds s"
+  fi
+done
+[ $status -eq 0 ] && echo "3 passed, 0 failed" || echo "fuzz: failures (see above)"
+exit $status
