@@ -306,5 +306,39 @@ has "$work/out" "stable spiral; the approach spirals through v < 0"
 expect 3 "equilibria without an isolated stop" -- "$CFCERT" equilibria --model krauss
 has "$work/out" "no isolated stop"
 
+# Outputs: never an input, never one file twice, never a device or a
+# read-only file; through a symbolic link; whole or not at all.
+expect 2 "the same file for two outputs" -- "$CFCERT" simulate --model newell --json "$work/twice" --csv "$work/twice"
+has "$work/err" "command line: --csv: expected an output that is not the output of --json"
+[ ! -e "$work/twice" ] && ok || bad "a refused output was written"
+expect 2 "a report and a certificate in one file" -- "$CFCERT" certify "$SPECS/newell.json" --json "$work/one" --certificate "$work/one"
+cp "$SPECS/newell.json" "$work/input.json"
+expect 2 "an output that is the input" -- "$CFCERT" simulate "$work/input.json" --json "$work/input.json"
+has "$work/err" "expected an output that is not the input"
+cmp -s "$SPECS/newell.json" "$work/input.json" && ok || bad "the input spec was changed"
+expect 2 "a device as output" -- "$CFCERT" simulate --model newell --json /dev/null
+has "$work/err" "not a regular file"
+printf 'keep' >"$work/readonly.json"; chmod 444 "$work/readonly.json"
+expect 2 "a read-only output" -- "$CFCERT" simulate --model newell --json "$work/readonly.json"
+[ "$(cat "$work/readonly.json")" = keep ] && ok || bad "a read-only file was replaced"
+printf '{}' >"$work/target.json"; ln -sf "$work/target.json" "$work/link.json"
+expect 0 "an output through a symbolic link" -- "$CFCERT" simulate --model newell --json "$work/link.json"
+[ -L "$work/link.json" ] && ok || bad "the link was replaced by a file"
+has "$work/target.json" '"command": "simulate"'
+mkdir -p "$work/foreign"; printf 'theirs' >"$work/foreign/index.html"
+expect 4 "a folder with someone else's index.html" -- "$CFCERT" certify "$SPECS/newell.json" --principle speed-limit --report "$work/foreign"
+[ "$(cat "$work/foreign/index.html")" = theirs ] && ok || bad "a foreign folder was replaced"
+expect 0 "a report" -- "$CFCERT" certify "$SPECS/newell.json" --principle speed-limit --report "$work/rep"
+expect 1 "a report replacing an earlier one" -- "$CFCERT" certify "$SPECS/newell.json" --principle forward-travel --report "$work/rep"
+has "$work/rep/index.html" "forward-travel"
+[ -z "$(ls -d "$work"/rep.* 2>/dev/null)" ] && ok || bad "a temporary report folder was left behind"
+# SIGINT during a long run removes its temporary.
+"$CFCERT" simulate --model newell --set dt=0.001 --set T=100000 --arithmetic exact --csv "$work/long.csv" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 50); do ls "$work"/long.csv.tmp.* >/dev/null 2>&1 && break; sleep 0.1; done
+kill -INT "$pid"; wait "$pid"; rc=$?
+[ "$rc" -eq 130 ] && ok || bad "SIGINT: exit $rc, expected 130"
+[ -z "$(ls "$work"/long.csv* 2>/dev/null)" ] && ok || bad "SIGINT left $(ls "$work"/long.csv*)"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -34,6 +34,28 @@ namespace cfcert::cli {
 
 namespace {
 
+// Refuses, before any work, an output that is an input, the same file as
+// another output, or not a regular file (a device, a FIFO, a folder) or
+// not writable: with --json X --csv X one would destroy the other, and
+// /dev/null or a read-only file would be replaced by a regular file.
+void guard_outputs(const std::vector<std::string>& inputs, const std::vector<std::pair<const char*, std::string>>& outputs) {
+  std::vector<std::pair<std::string, std::string>> taken;  // target, what holds it
+  for (const auto& in : inputs)
+    if (!in.empty()) taken.push_back({output_target(in), "the input " + in});
+  for (const auto& [option, path] : outputs) {
+    if (path.empty() || path == "-") continue;
+    const std::string target = output_target(path);
+    for (const auto& [t, what] : taken)
+      if (t == target) throw InputError("command line", option, "an output that is not " + what, path);
+    try {
+      check_output_file(target);
+    } catch (const IoError& e) {
+      throw InputError("command line", option, "a regular file that may be written, or a new one", e.what());
+    }
+    taken.push_back({target, std::string("the output of ") + option});
+  }
+}
+
 int code(ExitCode c) { return static_cast<int>(c); }
 
 std::string parameter_lines(const std::vector<ParameterId>& ids, const char* indent) {
@@ -94,6 +116,7 @@ struct SimulateOptions {
 int simulate_command(const SimulateOptions& o) {
   if (o.spec_path.empty() == o.model.empty())
     throw InputError("command line", "simulate", "either a spec file or --model NAME (exactly one)");
+  guard_outputs({o.spec_path}, {{"--json", o.json}, {"--csv", o.csv}, {"--figure", o.figure}});
   Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
   for (const auto& a : o.assignments) apply_assignment(spec, a);
   const SimulationSetup setup = simulation_setup(spec);
@@ -321,6 +344,10 @@ int severity(int rc) {
 }
 
 int certify_command(const CertifyOptions& options) {
+  if (options.spec_paths.size() <= 1)
+    guard_outputs(options.spec_paths, {{"--json", options.json}, {"--certificate", options.certificate}, {"--junit", options.junit}});
+  else
+    guard_outputs(options.spec_paths, {{"--junit", options.junit}});
   std::vector<JunitSuite> suites;
   auto finish = [&](int rc) {
     if (!options.junit.empty()) write_file_atomically(options.junit, junit_xml(suites));
@@ -382,6 +409,7 @@ struct MatrixOptions {
 // The model x principle table of verdicts over specs, in Markdown.
 int matrix_command(const MatrixOptions& o) {
   if (o.spec_paths.empty()) throw InputError("command line", "matrix", "at least one spec file");
+  guard_outputs(o.spec_paths, {{"--out", o.out}});
   CertifyBudget budget;
   budget.max_boxes = o.max_boxes;
   budget.time_limit = o.time_limit;
@@ -666,6 +694,7 @@ struct PhasesOptions {
 };
 
 int phases_command(const PhasesOptions& o) {
+  guard_outputs({o.model.spec_path}, {{"--out", o.out}});
   const Spec spec = spec_of(o.model, "phases");
   if (o.out.empty()) throw InputError("command line", "--out", "an SVG file to write");
   const ParameterSet& ps = spec.parameters;
@@ -707,6 +736,7 @@ int phases_command(const PhasesOptions& o) {
 
 int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsigned samples,
                     const std::string& certificate) {
+  guard_outputs({o.spec_path}, {{"--json", o.json}, {"--certificate", certificate}});
   const Spec spec = spec_of(o, "diagram");
   // The spacings: --z-max, else the spec's diagram.z_max, else 200 m.
   const auto z_max = z_max_text.empty() ? std::optional<Rational>(spec.diagram ? spec.diagram->z_max : Rational(200))
@@ -763,6 +793,7 @@ int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsign
 }
 
 int equilibria_command(const ModelOptions& o) {
+  guard_outputs({o.spec_path}, {{"--json", o.json}});
   const Spec spec = spec_of(o, "equilibria");
   const Rational e = single_step(spec);
   StopEquilibrium s;
@@ -935,6 +966,7 @@ int run(int argc, char** argv) {
   equilibria->add_option("--json", eq.json, "Write the JSON report to FILE ('-' for standard output)");
   equilibria->footer("Exit codes: 0 the stop found and classified, 3 no isolated stop, 2 bad input.");
 
+  remove_temporaries_on_signal();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -191,8 +192,9 @@ namespace {
 // plot area {left, top, width, height}.
 void plane_axes(std::ostream& o, std::array<double, 4> range, std::array<double, 4> area, double height,
                 const std::string& title) {
-  const auto [v0, v1, z0, z1] = range;
-  const auto [left, top, pw, ph] = area;
+  // Plain variables, not structured bindings: the lambdas below capture them.
+  const double v0 = range[0], v1 = range[1], z0 = range[2], z1 = range[3];
+  const double left = area[0], top = area[1], pw = area[2], ph = area[3];
   auto sx = [&](double v) { return left + (v - v0) / (v1 - v0) * pw; };
   auto sy = [&](double z) { return top + (z1 - z) / (z1 - z0) * ph; };
   auto num = [](double x) {
@@ -455,6 +457,9 @@ SimulationSetup counterexample_setup(const CertifyProblem& p, const Counterexamp
   return s;
 }
 
+// Written into every report, so that a later one may replace it.
+constexpr const char* report_marker = ".cfcert-report";
+
 void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
@@ -678,10 +683,12 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   h << "</body>\n</html>\n";
   files.push_back({"report.md", md.str()});
   files.push_back({"index.html", h.str()});
-  // A fresh directory beside DIR, renamed into place. An existing DIR is
-  // replaced only when it is an earlier report (it has index.html), never
-  // when it is a file, another directory, or the working directory or one
-  // of its parents.
+  // A fresh directory beside DIR, swapped into place when complete. An
+  // existing DIR is replaced only when it is an earlier report (it holds
+  // the marker cfcert writes into every report), never when it is a file,
+  // another directory, or the working directory or one of its parents; it
+  // stays whole until the new report is complete.
+  files.push_back({report_marker, std::string("cfcert report\n")});
   const fs::path target(dir);
   std::error_code probe;
   if (fs::exists(target, probe)) {
@@ -691,25 +698,45 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       if (p == there) throw IoError(dir + ": is the working directory or one of its parents");
       if (p == p.parent_path()) break;
     }
-    if (!fs::is_empty(target) && !fs::exists(target / "index.html"))
-      throw IoError(dir + ": exists and is not a cfcert report (no index.html); not replacing it");
+    if (!fs::is_empty(target) && !fs::exists(target / report_marker))
+      throw IoError(dir + ": exists and is not a cfcert report (no " + std::string(report_marker) + "); not replacing it");
   }
-  const fs::path tmp = fs::path(dir + ".partial-" + std::to_string(::getpid()));
+  std::string pattern = dir + ".partial-XXXXXX";
+  if (!::mkdtemp(pattern.data())) throw IoError(dir + ": a temporary folder beside it cannot be created");
+  const fs::path tmp(pattern);
   std::error_code ec;
-  fs::remove_all(tmp, ec);
-  if (!fs::create_directories(tmp, ec) || ec) throw IoError(tmp.string() + ": cannot be created");
-  try {
-    for (const auto& [name, text] : files) write_text(tmp / name, text);
-  } catch (...) {
+  register_temporary(tmp.string(), true);
+  auto discard = [&] {
     fs::remove_all(tmp, ec);
+    for (const auto& f : files) unregister_temporary((tmp / f.first).string());
+    unregister_temporary(tmp.string());
+  };
+  try {
+    for (const auto& [name, text] : files) {
+      register_temporary((tmp / name).string());
+      write_text(tmp / name, text);
+    }
+  } catch (...) {
+    discard();
     throw;
   }
-  if (fs::exists(target)) fs::remove_all(target, ec);
+  // The old report moves aside only now, and goes once the new one is in.
+  const fs::path old(pattern + ".old");
+  const bool had = fs::exists(target);
+  if (had) fs::rename(target, old, ec);
+  if (ec) {
+    discard();
+    throw IoError(dir + ": the earlier report cannot be moved aside");
+  }
   fs::rename(tmp, target, ec);
   if (ec) {
-    fs::remove_all(tmp, ec);
+    if (had) fs::rename(old, target, ec);
+    discard();
     throw IoError(dir + ": cannot be written");
   }
+  for (const auto& f : files) unregister_temporary((tmp / f.first).string());
+  unregister_temporary(tmp.string());
+  if (had) fs::remove_all(old, ec);
 }
 
 }  // namespace cfcert

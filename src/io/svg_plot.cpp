@@ -72,8 +72,11 @@ std::string svg_plot(const Plot& plot, int width, int height) {
       xmin = std::min(xmin, p[0]), xmax = std::max(xmax, p[0]);
       ymin = std::min(ymin, p[1]), ymax = std::max(ymax, p[1]);
     }
-  auto [x0, x1] = widen(plot.x_range ? *plot.x_range : std::make_pair(xmin, xmax));
-  auto [y0, y1] = widen(plot.y_range ? *plot.y_range : std::make_pair(ymin, ymax));
+  // Plain variables, not structured bindings: the lambdas below capture them.
+  const auto xs = widen(plot.x_range ? *plot.x_range : std::make_pair(xmin, xmax));
+  const auto ys = widen(plot.y_range ? *plot.y_range : std::make_pair(ymin, ymax));
+  const double x0 = xs.first, x1 = xs.second;
+  double y0 = ys.first, y1 = ys.second;
   if (!plot.y_range) {  // a margin, so that curves do not run along the frame
     const double pad = 0.05 * (y1 - y0);
     y0 -= pad, y1 += pad;
