@@ -2,17 +2,14 @@
 # Fuzzes the parsers with libFuzzer under AddressSanitizer and
 # UndefinedBehaviorSanitizer: `scripts/fuzz.sh [SECONDS]` (default 60 per
 # target; CI runs 60, docs/testing.md gives a longer run). Builds with clang
-# into build-fuzz/, seeds each target from specs/ and proofs/, runs two
+# into build-sanitize/ (scripts/sanitized-build.sh), seeds each target from specs/ and proofs/, runs two
 # targets at a time, and fails on any crash, leak, undefined behaviour or
-# timeout (the input is kept in build-fuzz/artifacts/).
+# timeout (the input is kept in build-sanitize/artifacts/).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
-"$root/scripts/setup-deps.sh" fuzz
-build="$root/build-fuzz"
-CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCFCERT_FUZZ=ON \
-  -DCFCERT_BUILD_TESTS=OFF -DCFCERT_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build" -j"$(nproc)" --target fuzz_spec fuzz_certificate fuzz_number >/dev/null
+"$root/scripts/sanitized-build.sh" fuzz_spec fuzz_certificate fuzz_number
+build="$root/build-sanitize"
 mkdir -p "$build/artifacts"
 seed() {  # target, then its seed files
   local dir="$build/corpus/$1"; shift

@@ -35,6 +35,11 @@ endforeach()
 # The command line, end to end.
 add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
          SPECS=${PROJECT_SOURCE_DIR}/specs bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+# Hostile input and outputs: malformed, huge and inconsistent specs and
+# certificates, outputs that are inputs or devices, signals (fast enough to
+# run under the sanitizers too).
+add_test(NAME hostile_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
+         SPECS=${PROJECT_SOURCE_DIR}/specs bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh)
 # proofs/: the certificates of the paper's results check against their specs.
 add_test(NAME proofs_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
          ROOT=${PROJECT_SOURCE_DIR} bash ${CMAKE_CURRENT_SOURCE_DIR}/proofs_test.sh)

@@ -3,6 +3,7 @@
 set -u
 : "${CFCERT:?path to the cfcert binary}" "${SPECS:?path to specs/}"
 work=$(mktemp -d)
+ROOT_DIR="$SPECS/.."
 trap 'rm -rf "$work"' EXIT
 passed=0 failed=0
 ok() { passed=$((passed + 1)); }
@@ -306,39 +307,25 @@ has "$work/out" "stable spiral; the approach spirals through v < 0"
 expect 3 "equilibria without an isolated stop" -- "$CFCERT" equilibria --model krauss
 has "$work/out" "no isolated stop"
 
-# Outputs: never an input, never one file twice, never a device or a
-# read-only file; through a symbolic link; whole or not at all.
-expect 2 "the same file for two outputs" -- "$CFCERT" simulate --model newell --json "$work/twice" --csv "$work/twice"
-has "$work/err" "command line: --csv: expected an output that is not the output of --json"
-[ ! -e "$work/twice" ] && ok || bad "a refused output was written"
-expect 2 "a report and a certificate in one file" -- "$CFCERT" certify "$SPECS/newell.json" --json "$work/one" --certificate "$work/one"
-cp "$SPECS/newell.json" "$work/input.json"
-expect 2 "an output that is the input" -- "$CFCERT" simulate "$work/input.json" --json "$work/input.json"
-has "$work/err" "expected an output that is not the input"
-cmp -s "$SPECS/newell.json" "$work/input.json" && ok || bad "the input spec was changed"
-expect 2 "a device as output" -- "$CFCERT" simulate --model newell --json /dev/null
-has "$work/err" "not a regular file"
-printf 'keep' >"$work/readonly.json"; chmod 444 "$work/readonly.json"
-expect 2 "a read-only output" -- "$CFCERT" simulate --model newell --json "$work/readonly.json"
-[ "$(cat "$work/readonly.json")" = keep ] && ok || bad "a read-only file was replaced"
-printf '{}' >"$work/target.json"; ln -sf "$work/target.json" "$work/link.json"
-expect 0 "an output through a symbolic link" -- "$CFCERT" simulate --model newell --json "$work/link.json"
-[ -L "$work/link.json" ] && ok || bad "the link was replaced by a file"
-has "$work/target.json" '"command": "simulate"'
-mkdir -p "$work/foreign"; printf 'theirs' >"$work/foreign/index.html"
-expect 4 "a folder with someone else's index.html" -- "$CFCERT" certify "$SPECS/newell.json" --principle speed-limit --report "$work/foreign"
-[ "$(cat "$work/foreign/index.html")" = theirs ] && ok || bad "a foreign folder was replaced"
-expect 0 "a report" -- "$CFCERT" certify "$SPECS/newell.json" --principle speed-limit --report "$work/rep"
-expect 1 "a report replacing an earlier one" -- "$CFCERT" certify "$SPECS/newell.json" --principle forward-travel --report "$work/rep"
-has "$work/rep/index.html" "forward-travel"
-[ -z "$(ls -d "$work"/rep.* 2>/dev/null)" ] && ok || bad "a temporary report folder was left behind"
-# SIGINT during a long run removes its temporary.
-"$CFCERT" simulate --model newell --set dt=0.001 --set T=100000 --arithmetic exact --csv "$work/long.csv" >/dev/null 2>&1 &
-pid=$!
-for _ in $(seq 50); do ls "$work"/long.csv.tmp.* >/dev/null 2>&1 && break; sleep 0.1; done
-kill -INT "$pid"; wait "$pid"; rc=$?
-[ "$rc" -eq 130 ] && ok || bad "SIGINT: exit $rc, expected 130"
-[ -z "$(ls "$work"/long.csv* 2>/dev/null)" ] && ok || bad "SIGINT left $(ls "$work"/long.csv*)"
+"$CFCERT" certify "$SPECS/idm-all-time.json" --principle minimum-jam-spacing --certificate "$work/lead.cert.json" >/dev/null 2>&1
+for steps in 9223372036854775808 2000001; do
+  sed "s/\"steps\": [0-9]*/\"steps\": $steps/" "$work/lead.cert.json" >"$work/lead-$steps.cert.json"
+  expect 6 "a lead-in of $steps steps is refused at once" -- timeout 20 "$CFCERT" check "$work/lead-$steps.cert.json"
+done
+has "$work/out" "more than the 2000000 a trace may have"
+python3 -c "
+import json, re, sys
+c = json.load(open(sys.argv[1]))
+g = c['principles'][0]['all_time']['grid']; g['tree'] = re.sub(r'\b[0-9]+\b', '1000000', g['tree'], count=1)
+json.dump(c, open(sys.argv[2], 'w'))
+" "$work/lead.cert.json" "$work/cell.cert.json"
+expect 6 "a cell of 10^6 steps is refused at once" -- timeout 20 "$CFCERT" check "$work/cell.cert.json"
+has "$work/out" "a step count of at most 4096"
+# The time limit bounds every phase: three principles, one second each.
+start=$(date +%s)
+"$CFCERT" certify "$SPECS/idm-stop-grid.json" --set dt=0.0001 --time-limit 1 >/dev/null 2>&1
+took=$(( $(date +%s) - start ))
+[ "$took" -le 8 ] && ok || bad "--time-limit 1 with three principles took $took s"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

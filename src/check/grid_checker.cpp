@@ -54,6 +54,19 @@ Interval meet(const Interval& a, const Interval& b) {
   const double lo = std::max(a.inf(), b.inf()), hi = std::min(a.sup(), b.sup());
   return lo <= hi ? Interval(lo, hi) : a;
 }
+// One step of a mean-value set: the plain image `next` met with the set's
+// enclosure (both hold every state reached), or, where the set cannot be
+// stepped, the set restarted from the plain image.
+void tighten(const MeanValueStep& stepper, MeanValueStep::Set& set, const Interval& vl, const Interval& vl_next,
+             State<Interval>& next) {
+  std::array<Interval, 2> enc;
+  if (stepper.step(set, vl, vl_next, enc)) {
+    next.v = meet(next.v, enc[0]);
+    next.z = meet(next.z, enc[1]);
+  } else {
+    set = MeanValueStep::of_box(next.v, next.z);
+  }
+}
 bool empty(const Box& b) { return b.v_lo > b.v_hi || b.z_lo > b.z_hi || b.l_lo > b.l_hi; }
 
 std::string box_text(const Box& b, bool with_leader) {
@@ -366,13 +379,7 @@ class GridCheck {
       if (stepper_) {
         // Both the box and the mean-value enclosure hold every state the
         // cell reaches, so their meet does.
-        std::array<Interval, 2> enc;
-        if (stepper_->step(frame, b.t.now.v_leader, b.t.v_leader_next, enc)) {
-          next.v = meet(next.v, enc[0]);
-          next.z = meet(next.z, enc[1]);
-        } else {
-          frame = MeanValueStep::of_box(next.v, next.z);
-        }
+        tighten(*stepper_, frame, b.t.now.v_leader, b.t.v_leader_next, next);
       }
       x[vi(Var::v)] = next.v;
       x[vi(Var::z)] = next.z;
@@ -546,13 +553,7 @@ class GridCheck {
       if (leader_fixed && x[vi(Var::v)].inf() <= next.v.inf() && next.v.sup() <= x[vi(Var::v)].sup() &&
           x[vi(Var::z)].inf() <= next.z.inf() && next.z.sup() <= x[vi(Var::z)].sup())
         break;
-      std::array<Interval, 2> enc;
-      if (stepper.step(set, vl, vl_next, enc)) {
-        next.v = meet(next.v, enc[0]);
-        next.z = meet(next.z, enc[1]);
-      } else {
-        set = MeanValueStep::of_box(next.v, next.z);
-      }
+      tighten(stepper, set, vl, vl_next, next);
       x[vi(Var::v)] = next.v;
       x[vi(Var::z)] = next.z;
       x[vi(Var::v_leader)] = next.v_leader;

@@ -148,6 +148,7 @@ class Grid {
       // certified from a round cut short.
       if (!evaluate_unknown(threads, out)) {
         out.note = "the time limit was reached";
+        in_w_.assign(nodes_.size(), 0);  // W is not known for a round cut short
         break;
       }
       fixpoint();

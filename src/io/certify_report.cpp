@@ -431,6 +431,39 @@ LeaderAssumption leader_from_json(const ExactJson& doc, const json& leader, cons
 
 namespace {
 
+// The parts a one-step counterexample and a trace's replay share.
+ModelId model_at(const ExactJson& doc, const json& node, const std::string& path) {
+  const std::string model = string_at(doc, member(doc, node, path, "model", "a model name"), path + "/model");
+  const ModelInfo* m = find_model(model);
+  if (!m) throw InputError(doc.source, path + "/model", "a model name", "\"" + model + "\"");
+  return m->id;
+}
+
+ParameterSet parameters_at(const ExactJson& doc, const json& node, const std::string& path) {
+  ParameterSet out;
+  const json& params = member(doc, node, path, "parameters", "an object of parameters");
+  if (!params.is_object()) throw InputError(doc.source, path + "/parameters", "an object", describe_json(params));
+  for (const auto& item : params.items()) {
+    const std::string ppath = child_pointer(path + "/parameters", item.key());
+    const ParameterInfo* info = find_parameter(item.key());
+    if (!info) throw InputError(doc.source, ppath, "a parameter name", "\"" + item.key() + "\"");
+    const Rational q = exact_number(doc, item.value(), ppath);
+    if (auto expected = check_parameter(*info, q)) throw InputError(doc.source, ppath, *expected, to_exact_string(q));
+    out.set(info->id, q);
+  }
+  return out;
+}
+
+std::vector<PrincipleId> constraints_at(const ExactJson& doc, const json& cs, const std::string& path) {
+  if (!cs.is_array()) throw InputError(doc.source, path + "/constraints", "an array", describe_json(cs));
+  std::vector<PrincipleId> out;
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    const std::string ipath = path + "/constraints/" + std::to_string(i);
+    out.push_back(parse_principle_name(doc.source, ipath, string_at(doc, cs[i], ipath)));
+  }
+  return out;
+}
+
 ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& path) {
   ReplayCase c;
   c.where = path.empty() ? "/" : path;
@@ -445,20 +478,8 @@ ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& pa
     throw InputError(doc.source, path + "/obligation", "an obligation of " + principle + " (" + list + ")",
                      "\"" + c.obligation + "\"");
   }
-  const std::string model = string_at(doc, member(doc, cx, path, "model", "a model name"), path + "/model");
-  const ModelInfo* m = find_model(model);
-  if (!m) throw InputError(doc.source, path + "/model", "a model name", "\"" + model + "\"");
-  p.model = m->id;
-  const json& params = member(doc, cx, path, "parameters", "an object of parameters");
-  if (!params.is_object()) throw InputError(doc.source, path + "/parameters", "an object", describe_json(params));
-  for (const auto& item : params.items()) {
-    const std::string ppath = child_pointer(path + "/parameters", item.key());
-    const ParameterInfo* info = find_parameter(item.key());
-    if (!info) throw InputError(doc.source, ppath, "a parameter name", "\"" + item.key() + "\"");
-    const Rational q = exact_number(doc, item.value(), ppath);
-    if (auto expected = check_parameter(*info, q)) throw InputError(doc.source, ppath, *expected, to_exact_string(q));
-    p.parameters.set(info->id, q);
-  }
+  p.model = model_at(doc, cx, path);
+  p.parameters = parameters_at(doc, cx, path);
   p.leader = leader_from_json(doc, member(doc, cx, path, "leader", "a leader object"), path + "/leader");
   const json& premises = member(doc, cx, path, "premises", "an array of principle names");
   if (!premises.is_array()) throw InputError(doc.source, path + "/premises", "an array", describe_json(premises));
@@ -470,15 +491,7 @@ ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& pa
                        std::string("\"") + principle_info(id).name + "\"");
     p.premises.push_back(id);
   }
-  if (cx.contains("constraints")) {
-    p.options.maximum_speed_constraints.clear();
-    const json& cs = cx["constraints"];
-    if (!cs.is_array()) throw InputError(doc.source, path + "/constraints", "an array", describe_json(cs));
-    for (std::size_t i = 0; i < cs.size(); ++i) {
-      const std::string ipath = path + "/constraints/" + std::to_string(i);
-      p.options.maximum_speed_constraints.push_back(parse_principle_name(doc.source, ipath, string_at(doc, cs[i], ipath)));
-    }
-  }
+  if (cx.contains("constraints")) p.options.maximum_speed_constraints = constraints_at(doc, cx["constraints"], path);
   const json& point = member(doc, cx, path, "point", "an object of variable values");
   const auto free = free_variables(p);
   for (auto& q : c.point) q = Rational(0);
@@ -511,21 +524,9 @@ ReplayCase read_trace_case(const ExactJson& doc, const json& r, const std::strin
   const auto names_ok = obligation_names(t.principle);
   if (t.obligation != "defined" && std::find(names_ok.begin(), names_ok.end(), t.obligation) == names_ok.end())
     throw InputError(doc.source, path + "/obligation", "an obligation of " + principle, "\"" + t.obligation + "\"");
-  const std::string model = text("model", "a model name");
-  const ModelInfo* m = find_model(model);
-  if (!m) throw InputError(doc.source, path + "/model", "a model name", "\"" + model + "\"");
   SimulationSetup& s = t.setup;
-  s.model = m->id;
-  const json& params = member(doc, r, path, "parameters", "an object of parameters");
-  if (!params.is_object()) throw InputError(doc.source, path + "/parameters", "an object", describe_json(params));
-  for (const auto& item : params.items()) {
-    const std::string ppath = child_pointer(path + "/parameters", item.key());
-    const ParameterInfo* info = find_parameter(item.key());
-    if (!info) throw InputError(doc.source, ppath, "a parameter name", "\"" + item.key() + "\"");
-    const Rational q = exact_number(doc, item.value(), ppath);
-    if (auto expected = check_parameter(*info, q)) throw InputError(doc.source, ppath, *expected, to_exact_string(q));
-    s.parameters.set(info->id, q);
-  }
+  s.model = model_at(doc, r, path);
+  s.parameters = parameters_at(doc, r, path);
   auto number = [&](const char* key) { return exact_number(doc, member(doc, r, path, key, "an exact number"), path + "/" + key); };
   s.dt = number("dt");
   if (!(Rational(0) < s.dt)) throw InputError(doc.source, path + "/dt", "a step > 0", to_exact_string(s.dt));
@@ -550,15 +551,7 @@ ReplayCase read_trace_case(const ExactJson& doc, const json& r, const std::strin
     if (!(Rational(0) < s.leader.decel))
       throw InputError(doc.source, lpath + "/decel", "a deceleration > 0", to_exact_string(s.leader.decel));
   }
-  if (r.contains("constraints")) {
-    t.options.maximum_speed_constraints.clear();
-    const json& cs = r["constraints"];
-    if (!cs.is_array()) throw InputError(doc.source, path + "/constraints", "an array", describe_json(cs));
-    for (std::size_t i = 0; i < cs.size(); ++i) {
-      const std::string ipath = path + "/constraints/" + std::to_string(i);
-      t.options.maximum_speed_constraints.push_back(parse_principle_name(doc.source, ipath, string_at(doc, cs[i], ipath)));
-    }
-  }
+  if (r.contains("constraints")) t.options.maximum_speed_constraints = constraints_at(doc, r["constraints"], path);
   auto dawdling = [&](const json& node, const std::string& where) {
     const Rational d = exact_number(doc, node, where);
     if (d < Rational(0) || Rational(1) < d) throw InputError(doc.source, where, "a dawdling in [0, 1]", to_exact_string(d));

@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# Hostile input and outputs, end to end: malformed, huge and inconsistent
+# specs and certificates, outputs that are inputs or devices, signals.
+set -u
+: "${CFCERT:?path to the cfcert binary}" "${SPECS:?path to specs/}"
+work=$(mktemp -d)
+ROOT_DIR="$SPECS/.."
+trap 'rm -rf "$work"' EXIT
+passed=0 failed=0
+ok() { passed=$((passed + 1)); }
+bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
+# expect CODE DESCRIPTION -- COMMAND...: runs it, saving stdout/stderr.
+expect() {
+  local want=$1 what=$2; shift 3
+  "$@" >"$work/out" 2>"$work/err"
+  local got=$?
+  if [ "$got" -eq "$want" ]; then ok; else bad "$what: exit $got, expected $want"; cat "$work/err"; fi
+}
+has() { if grep -q -- "$2" "$1"; then ok; else bad "$1 lacks '$2'"; fi; }
+
+# What the cases below tamper with: a certify report with a counterexample,
+# and Lemma 3.1's certificate.
+expect 1 "certify BDA-Newell" -- "$CFCERT" certify "$SPECS/bda-newell.json" --principle comfort-jam-spacing --json "$work/bda.json"
+expect 0 "certificate of Lemma 3.1" -- "$CFCERT" certify "$SPECS/newell-lemma-3-1.json" --certificate "$work/l31.cert.json"
+
+# Hostile input: each is exit 2 with the file, the JSON path and what was expected.
+python3 -c "print('[' * 100000 + ']' * 100000)" >"$work/deep.json"
+expect 2 "JSON nested 10^5 deep" -- "$CFCERT" certify "$work/deep.json"
+has "$work/err" "deep.json: expected valid JSON, got at most 256 nested arrays and objects"
+printf '{"model": "newell", "dt": 1e400}' >"$work/e400.json"
+expect 2 "a literal past any double, read exactly, then range-checked" -- "$CFCERT" certify "$work/e400.json"
+has "$work/err" "e400.json: /dt: expected a number in (0, 100\] s, got 1000000000"
+python3 -c "print('{\"model\": \"newell\", \"dt\": ' + '9' * 5000 + '}')" >"$work/digits.json"
+expect 2 "a 5000-digit literal" -- "$CFCERT" certify "$work/digits.json"
+has "$work/err" "digits.json: /dt: expected a number in (0, 100\] s, got 9999.*(5000 characters)"
+printf '{"model": "newell", "dt": 1e99999}' >"$work/e5.json"
+expect 2 "an exponent of five digits" -- "$CFCERT" certify "$work/e5.json"
+has "$work/err" "e5.json: /dt: expected a number whose exponent has at most 4 digits, got 1e99999"
+printf '{"model": "newell", "dt": 1e-400}' >"$work/tiny.json"
+expect 2 "a tiny dt is blamed on dt" -- "$CFCERT" simulate "$work/tiny.json"
+has "$work/err" "tiny.json: /dt: expected T / dt at most 1e9 steps"
+expect 2 "a folder as the spec" -- "$CFCERT" certify "$work"
+has "$work/err" "expected a file, got a directory"
+expect 2 "an option error in the documented form" -- "$CFCERT" certify "$SPECS/newell.json" --threads -1
+has "$work/err" "^cfcert: error: command line: --threads"
+expect 2 "a time limit of NaN" -- "$CFCERT" certify "$SPECS/newell.json" --time-limit nan
+has "$work/err" "command line: --time-limit: a finite number"
+python3 -c "print('{\"model\": \"newell\", \"' + 'k' * 1000000 + '\": 1}')" >"$work/longkey.json"
+expect 2 "a megabyte key is named, cut short" -- "$CFCERT" certify "$work/longkey.json"
+[ "$(wc -c <"$work/err")" -lt 2000 ] && ok || bad "the error repeats the whole key ($(wc -c <"$work/err") bytes)"
+printf '{"model": "newell", "leader": {"type": "stationary", "speed": 3}}' >"$work/stspeed.json"
+expect 2 "a stationary leader with a speed" -- "$CFCERT" certify "$work/stspeed.json"
+has "$work/err" "stspeed.json: /leader/speed: expected no speed for a stationary leader"
+expect 2 "--set leader_speed behind a stationary leader" -- "$CFCERT" simulate --model newell --set leader_speed=5
+printf '{"model": "newell", "leader": {"type": "stationary", "decel": 1}}' >"$work/stdecel.json"
+expect 2 "a stationary leader with a decel" -- "$CFCERT" certify "$work/stdecel.json"
+printf '{"model": "idm", "simulation": {"dawdle": 0.5}}' >"$work/dawdle.json"
+expect 2 "dawdling for a model without it" -- "$CFCERT" simulate "$work/dawdle.json"
+has "$work/err" "dawdle.json: /simulation/dawdle: expected no dawdle (or --set dawdle) for idm"
+expect 2 "--set dawdle for a model without it" -- "$CFCERT" simulate --model idm --set dawdle=0.5
+printf '{"model": "idm", "domain": {"dawdle": {"min": 0, "max": 1}}}' >"$work/dawdled.json"
+expect 2 "a dawdle range for a model without it" -- "$CFCERT" certify "$work/dawdled.json"
+printf '{"model": "idm", "initial": {"type": "box", "v": 0, "z": 50, "v_leader": 3}}' >"$work/vlst.json"
+expect 2 "initial leader speeds behind a stationary leader" -- "$CFCERT" certify "$work/vlst.json"
+has "$work/err" "vlst.json: /initial/v_leader: expected no leader speed behind a stationary leader"
+printf '{"model": "idm", "leader": {"type": "constant", "speed": 20}, "domain": {"v_leader": {"min": 0, "max": 30}}, "initial": {"type": "box", "v": 20, "z": 50, "v_leader": 25}}' >"$work/vlc.json"
+expect 2 "a constant leader at 20 with initial leader speed 25" -- "$CFCERT" certify "$work/vlc.json"
+has "$work/err" "vlc.json: /initial/v_leader: expected leader speeds that include the constant leader's own, 20 m/s, got \[25, 25\]"
+printf '{"model": "newell", "initial": {"type": "box", "v": 0, "z": 5000}}' >"$work/farinit2.json"
+expect 2 "matrix on an initial set outside the domain" -- "$CFCERT" matrix "$work/farinit2.json"
+has "$work/err" "farinit2.json: /initial/z: expected spacings inside the domain's z"
+# Replay of malformed counterexamples: bad input, not "NOT confirmed".
+python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1])); cx = r['principles'][0]['one_step']['counterexample']
+bad = dict(cx); bad['premises'] = ['bounded-jerk']; json.dump(bad, open(sys.argv[2], 'w'))
+bad = dict(cx); bad['leader'] = {'type': 'braking', 'decel': '-1'}; json.dump(bad, open(sys.argv[3], 'w'))
+" "$work/bda.json" "$work/cx-noform.json" "$work/cx-decel.json"
+expect 2 "replay: a premise without a form" -- "$CFCERT" replay "$work/cx-noform.json"
+has "$work/err" "/premises/0: expected a principle usable as a premise"
+expect 2 "replay: a leader braking at -1" -- "$CFCERT" replay "$work/cx-decel.json"
+has "$work/err" "/leader/decel: expected a number in (0, 1000\], got -1"
+# Certificates that prove less than they claim, or than the spec asks.
+python3 -c "
+import json, sys
+c = json.load(open(sys.argv[1])); c['principles'] = []; json.dump(c, open(sys.argv[2], 'w'))
+" "$work/l31.cert.json" "$work/nothing.cert.json"
+expect 6 "a certificate of no principle" -- "$CFCERT" check "$work/nothing.cert.json"
+has "$work/out" "the certificate proves nothing"
+expect 6 "... against a diagram's spec too" -- "$CFCERT" check "$work/nothing.cert.json" --spec "$ROOT_DIR/proofs/lemma-3-2-newell-diagram/spec.json"
+has "$work/out" "the certificate proves nothing"
+expect 6 "a principle's certificate is not a diagram spec's proof" -- "$CFCERT" check "$work/l31.cert.json" --spec "$ROOT_DIR/proofs/lemma-3-2-newell-diagram/spec.json"
+expect 0 "a diagram certificate of [7, 8] only" -- "$CFCERT" diagram "$ROOT_DIR/proofs/gipps-diagram/spec.json" --z-max 8 --certificate "$work/d8.cert.json"
+expect 6 "... is not the proof of [7, 200]" -- "$CFCERT" check "$work/d8.cert.json" --spec "$ROOT_DIR/proofs/gipps-diagram/spec.json"
+has "$work/out" "the fundamental diagram is proved for z in \[7, 8\] m, not for all of \[7, 200\] m"
+python3 -c "
+import json, sys
+c = json.load(open(sys.argv[1]))
+for p in c['principles']:
+    p['problem']['constraints'] = []
+    p['principle'] = 'maximum-speed'
+json.dump(c, open(sys.argv[2], 'w'))
+" "$work/l31.cert.json" "$work/maxspeed.cert.json"
+expect 2 "maximum speed against no constraint" -- "$CFCERT" check "$work/maxspeed.cert.json"
+has "$work/err" "/constraints: expected at least one constraint for maximum-speed"
+# Outputs: never an input, never one file twice, never a device or a
+# read-only file; through a symbolic link; whole or not at all.
+expect 2 "the same file for two outputs" -- "$CFCERT" simulate --model newell --json "$work/twice" --csv "$work/twice"
+has "$work/err" "command line: --csv: expected an output that is not the output of --json"
+[ ! -e "$work/twice" ] && ok || bad "a refused output was written"
+expect 2 "a report and a certificate in one file" -- "$CFCERT" certify "$SPECS/newell.json" --json "$work/one" --certificate "$work/one"
+cp "$SPECS/newell.json" "$work/input.json"
+expect 2 "an output that is the input" -- "$CFCERT" simulate "$work/input.json" --json "$work/input.json"
+has "$work/err" "expected an output that is not the input"
+cmp -s "$SPECS/newell.json" "$work/input.json" && ok || bad "the input spec was changed"
+expect 2 "a device as output" -- "$CFCERT" simulate --model newell --json /dev/null
+has "$work/err" "not a regular file"
+printf 'keep' >"$work/readonly.json"; chmod 444 "$work/readonly.json"
+expect 2 "a read-only output" -- "$CFCERT" simulate --model newell --json "$work/readonly.json"
+[ "$(cat "$work/readonly.json")" = keep ] && ok || bad "a read-only file was replaced"
+printf '{}' >"$work/target.json"; ln -sf "$work/target.json" "$work/link.json"
+expect 0 "an output through a symbolic link" -- "$CFCERT" simulate --model newell --json "$work/link.json"
+[ -L "$work/link.json" ] && ok || bad "the link was replaced by a file"
+has "$work/target.json" '"command": "simulate"'
+mkdir -p "$work/foreign"; printf 'theirs' >"$work/foreign/index.html"
+expect 4 "a folder with someone else's index.html" -- "$CFCERT" certify "$SPECS/newell.json" --principle speed-limit --report "$work/foreign"
+[ "$(cat "$work/foreign/index.html")" = theirs ] && ok || bad "a foreign folder was replaced"
+expect 0 "a report" -- "$CFCERT" certify "$SPECS/newell.json" --principle speed-limit --report "$work/rep"
+expect 1 "a report replacing an earlier one" -- "$CFCERT" certify "$SPECS/newell.json" --principle forward-travel --report "$work/rep"
+has "$work/rep/index.html" "forward-travel"
+[ -z "$(ls -d "$work"/rep.* 2>/dev/null)" ] && ok || bad "a temporary report folder was left behind"
+# SIGINT during a long run removes its temporary.
+"$CFCERT" simulate --model newell --set dt=0.001 --set T=100000 --arithmetic exact --csv "$work/long.csv" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 50); do ls "$work"/long.csv.tmp.* >/dev/null 2>&1 && break; sleep 0.1; done
+kill -INT "$pid"; wait "$pid"; rc=$?
+[ "$rc" -eq 130 ] && ok || bad "SIGINT: exit $rc, expected 130"
+[ -z "$(ls "$work"/long.csv* 2>/dev/null)" ] && ok || bad "SIGINT left $(ls "$work"/long.csv*)"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
