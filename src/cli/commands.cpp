@@ -759,6 +759,9 @@ int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsign
   text << "fundamental diagram of " << model_info(spec.model).name << " (e = " << to_exact_string(e)
        << " s), spacings [" << to_exact_string(r.z_range.lo) << ", " << to_exact_string(r.z_range.hi) << "] m: "
        << to_string(r.verdict) << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n"
+       << (model_info(spec.model).has_disturbance
+               ? "  the noise-free steady state: dawdling 0 at every step, whatever the spec's dawdle range\n"
+               : "")
        << "  free-flow speed " << g6(sh.free_flow_speed) << " m/s, critical density "
        << g6(sh.critical_density) << " 1/m (spacing " << g6(sh.critical_spacing)
        << " m), capacity " << g6(sh.capacity) << " 1/s, jam density " << g6(sh.jam_density)
