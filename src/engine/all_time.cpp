@@ -690,10 +690,14 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     // Regions centred on the end, on a 1/64 lattice, growing.
     const Rational cv = Rational(static_cast<long>(std::floor(lead.v_end.mid() * 64)), 64L);
     const Rational cz = Rational(static_cast<long>(std::floor(lead.z_end.mid() * 64)), 64L);
-    GridOptions g = options.tail_grid_options;
-    if (options.invariant_seconds > 0) g.seconds = options.invariant_seconds;
-    if (deadline != Clock::time_point::max()) g.seconds = std::min(g.seconds > 0 ? g.seconds : 1e18, seconds_left());
     for (const Rational& r : {Rational(1, 4), Rational(1), Rational(4)}) {
+      if (out_of_time()) {
+        out.notes.push_back("the time limit ran out before a grid within " + to_exact_string(r) + " of the trace's end");
+        break;
+      }
+      GridOptions g = options.tail_grid_options;
+      if (options.invariant_seconds > 0) g.seconds = options.invariant_seconds;
+      if (deadline != Clock::time_point::max()) g.seconds = std::min(g.seconds > 0 ? g.seconds : 1e18, seconds_left());
       GridResult res = grid_invariant(problem, {cv - r, cv + r}, {cz - r, cz + r}, target, g);
       if (res.verdict == Verdict::certified) {
         out.grid = std::move(res);
