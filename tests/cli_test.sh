@@ -69,7 +69,8 @@ expect 2 "no command" -- "$CFCERT"
 expect 2 "unknown option" -- "$CFCERT" simulate --model idm --colour
 
 # A file that cannot be written: exit 4.
-expect 4 "unwritable csv" -- "$CFCERT" simulate --model newell --set T=1 --csv "$work/no/such/dir/t.csv"
+expect 2 "a csv in a missing folder, refused before the run" -- "$CFCERT" simulate --model newell --set T=1 --csv "$work/no/such/dir/t.csv"
+has "$work/err" "command line: --csv: .*no folder"
 has "$work/err" "cannot write"
 
 # The model becomes undefined: exit 5, and the trace up to there is kept.

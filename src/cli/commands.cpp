@@ -344,6 +344,8 @@ int severity(int rc) {
 }
 
 int certify_command(const CertifyOptions& options) {
+  if (!options.report.empty() && std::filesystem::exists(options.report) && !std::filesystem::is_directory(options.report))
+    throw InputError("command line", "--report", "a folder for the report", options.report + ", a file");
   if (options.spec_paths.size() <= 1)
     guard_outputs(options.spec_paths, {{"--json", options.json}, {"--certificate", options.certificate}, {"--junit", options.junit}});
   else

@@ -76,7 +76,13 @@ std::string output_target(const std::string& path) {
 
 void check_output_file(const std::string& path) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return;  // a new file
+  if (::stat(path.c_str(), &st) != 0) {  // a new file: its folder must be there
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+      throw IoError("cannot write " + path + ": no folder " + parent.string());
+    return;
+  }
   if (S_ISDIR(st.st_mode)) throw IoError("cannot write " + path + ": it is a folder");
   if (!S_ISREG(st.st_mode)) throw IoError("cannot write " + path + ": not a regular file (a device or a FIFO); refusing to replace it");
   // By its mode bits, not access(): root may write anything, but a file
