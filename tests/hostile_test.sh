@@ -88,6 +88,23 @@ json.dump(c, open(sys.argv[2], 'w'))
 " "$work/l31.cert.json" "$work/maxspeed.cert.json"
 expect 2 "maximum speed against no constraint" -- "$CFCERT" check "$work/maxspeed.cert.json"
 has "$work/err" "/constraints: expected at least one constraint for maximum-speed"
+# Forged grid certificates (found by review): a 70-level chain of splits
+# whose fine-cell count overflowed the checker's index, so that W's cells
+# had no successors (accepted), or the index was out of range (a crash).
+DATA="$(dirname "$0")/data"
+expect 6 "a grid tree split 70 deep" -- "$CFCERT" check "$DATA/forged-deep-grid.cert.json" --spec "$SPECS/idm-all-time.json" --partial
+has "$work/out" "the tree splits too deep"
+expect 6 "a grid whose cell count overflows" -- "$CFCERT" check "$DATA/forged-overflow-grid.cert.json"
+has "$work/out" "the tree splits too deep"
+printf '{"model": "idm", "parameters": {"zeta": 7, "zeta_min": 5, "tau": 1.6, "mu": 30, "alpha": 0.73, "beta": 1.67, "delta": 4}, "principle": "forward-travel", "obligation": "defined", "step": 3, "dt": "0.1", "T": "1", "v0": "0", "z0": "50", "leader": {"type": "stationary"}}' >"$work/replay-defined.json"
+expect 2 "replay: an obligation the principle lacks" -- "$CFCERT" replay "$work/replay-defined.json"
+has "$work/err" "/obligation: expected an obligation of forward-travel"
+sed 's/"obligation": "defined"/"obligation": "speed", "dawdle": "0.5"/' "$work/replay-defined.json" >"$work/replay-dawdle.json"
+expect 2 "replay: dawdling for a model without it" -- "$CFCERT" replay "$work/replay-dawdle.json"
+sed 's/"zeta_min": 5/"zeta_min": 8/; s/"obligation": "defined"/"obligation": "speed"/' "$work/replay-defined.json" >"$work/replay-zeta.json"
+expect 2 "replay: zeta_min above zeta" -- "$CFCERT" replay "$work/replay-zeta.json"
+has "$work/err" "/parameters/zeta_min: expected zeta_min <= zeta"
+
 # Outputs: never an input, never one file twice, never a device or a
 # read-only file; through a symbolic link; whole or not at all.
 expect 2 "the same file for two outputs" -- "$CFCERT" simulate --model newell --json "$work/twice" --csv "$work/twice"

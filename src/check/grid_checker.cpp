@@ -223,13 +223,16 @@ class GridCheck {
       fine_v = std::min(fine_v, c.v_hi - c.v_lo), fine_z = std::min(fine_z, c.z_hi - c.z_lo),
       fine_l = std::min(fine_l, c.l_hi - c.l_lo);
     bucket_v_ = fine_v, bucket_z_ = fine_z, bucket_l_ = axis_ ? fine_l : 1;
-    nv_ = static_cast<long>(std::ceil(av_.cells * av_.width / bucket_v_));
-    nz_ = static_cast<long>(std::ceil(az_.cells * az_.width / bucket_z_));
-    nl_ = axis_ ? static_cast<long>(std::ceil(al_.cells * al_.width / bucket_l_)) : 1;
-    while (static_cast<double>(nv_) * nz_ * nl_ > (1 << 20)) {
-      bucket_v_ *= 2, bucket_z_ *= 2, nv_ = (nv_ + 1) / 2, nz_ = (nz_ + 1) / 2;
-      if (axis_) bucket_l_ *= 2, nl_ = (nl_ + 1) / 2;
+    // Counted in doubles and halved there, so that no count past a long's
+    // range is ever converted (the tree's depth bounds them as well).
+    double cv = std::ceil(av_.cells * av_.width / bucket_v_), cz = std::ceil(az_.cells * az_.width / bucket_z_);
+    double cl = axis_ ? std::ceil(al_.cells * al_.width / bucket_l_) : 1;
+    while (cv * cz * cl > (1 << 20)) {
+      bucket_v_ *= 2, bucket_z_ *= 2, cv = std::ceil(cv / 2), cz = std::ceil(cz / 2);
+      if (axis_) bucket_l_ *= 2, cl = std::ceil(cl / 2);
     }
+    if (!(cv >= 1 && cz >= 1 && cl >= 1)) return "the grid's cells cannot be indexed";
+    nv_ = static_cast<long>(cv), nz_ = static_cast<long>(cz), nl_ = static_cast<long>(cl);
     buckets_.assign(static_cast<std::size_t>(nv_ * nz_ * nl_), {});
     for (std::size_t k = 0; k < cells_.size(); ++k) {
       const Cell& c = cells_[k];
@@ -250,7 +253,7 @@ class GridCheck {
       auto halves = [](double lo, double mid, double hi) {
         return lo < mid && mid < hi && rational_from_double(mid) * Rational(2) == rational_from_double(lo) + rational_from_double(hi);
       };
-      if (depth >= 80 || (plane && (!halves(c.v_lo, mv, c.v_hi) || !halves(c.z_lo, mz, c.z_hi))) ||
+      if (depth >= static_cast<int>(max_grid_depth) || (plane && (!halves(c.v_lo, mv, c.v_hi) || !halves(c.z_lo, mz, c.z_hi))) ||
           (halve_l && !halves(c.l_lo, ml, c.l_hi)))
         return "the tree splits too deep";
       // Children in the engine's order: the bits of k, high to low, halve
@@ -284,8 +287,11 @@ class GridCheck {
     return {};
   }
 
+  // Clamped as a double first: a far point must not overflow the long.
   long index(double x, double origin, double bucket, long n) const {
-    return std::clamp(static_cast<long>(std::floor((x - origin) / bucket)), 0L, n - 1);
+    const double k = std::floor((x - origin) / bucket);
+    if (!(k > 0)) return 0;  // NaN too: meeting() looks at every cell then
+    return k >= static_cast<double>(n - 1) ? n - 1 : static_cast<long>(k);
   }
   long index_v(double x) const { return index(x, av_.origin, bucket_v_, nv_); }
   long index_z(double x) const { return index(x, az_.origin, bucket_z_, nz_); }
@@ -293,6 +299,12 @@ class GridCheck {
   // The cells meeting a box (closed), each once.
   std::vector<std::size_t> meeting(const Box& b) const {
     std::vector<std::size_t> out;
+    // A box with a bound that is not a number meets every cell.
+    for (double x : {b.v_lo, b.v_hi, b.z_lo, b.z_hi, b.l_lo, b.l_hi})
+      if (std::isnan(x)) {
+        for (std::size_t k = 0; k < cells_.size(); ++k) out.push_back(k);
+        return out;
+      }
     for (long a = std::max(0L, index_v(b.v_lo) - 1); a <= std::min(nv_ - 1, index_v(b.v_hi) + 1); ++a)
       for (long c = std::max(0L, index_z(b.z_lo) - 1); c <= std::min(nz_ - 1, index_z(b.z_hi) + 1); ++c)
         for (long d = std::max(0L, index_l(b.l_lo) - 1); d <= std::min(nl_ - 1, index_l(b.l_hi) + 1); ++d)

@@ -451,6 +451,9 @@ ParameterSet parameters_at(const ExactJson& doc, const json& node, const std::st
     if (auto expected = check_parameter(*info, q)) throw InputError(doc.source, ppath, *expected, to_exact_string(q));
     out.set(info->id, q);
   }
+  if (out[ParameterId::zeta] < out[ParameterId::zeta_min])
+    throw InputError(doc.source, path + "/parameters/zeta_min", "zeta_min <= zeta (" + to_exact_string(out[ParameterId::zeta]) + " m)",
+                     to_exact_string(out[ParameterId::zeta_min]));
   return out;
 }
 
@@ -522,7 +525,7 @@ ReplayCase read_trace_case(const ExactJson& doc, const json& r, const std::strin
   t.principle = parse_principle_name(doc.source, path + "/principle", principle);
   t.obligation = text("obligation", "an obligation name");
   const auto names_ok = obligation_names(t.principle);
-  if (t.obligation != "defined" && std::find(names_ok.begin(), names_ok.end(), t.obligation) == names_ok.end())
+  if (std::find(names_ok.begin(), names_ok.end(), t.obligation) == names_ok.end())
     throw InputError(doc.source, path + "/obligation", "an obligation of " + principle, "\"" + t.obligation + "\"");
   SimulationSetup& s = t.setup;
   s.model = model_at(doc, r, path);
@@ -557,6 +560,9 @@ ReplayCase read_trace_case(const ExactJson& doc, const json& r, const std::strin
     if (d < Rational(0) || Rational(1) < d) throw InputError(doc.source, where, "a dawdling in [0, 1]", to_exact_string(d));
     return d;
   };
+  if (!model_info(s.model).has_disturbance && (r.contains("dawdle") || r.contains("dawdle_changes")))
+    throw InputError(doc.source, path + (r.contains("dawdle") ? "/dawdle" : "/dawdle_changes"),
+                     std::string("no dawdling for ") + model_info(s.model).name + ", which has no disturbance", "some");
   if (r.contains("dawdle")) s.dawdle = dawdling(r["dawdle"], path + "/dawdle");
   if (r.contains("dawdle_changes")) {
     const json& cs = r["dawdle_changes"];

@@ -138,6 +138,7 @@ struct InitialSet {
 // accepts (a certificate past them is rejected before any work).
 inline constexpr std::uint64_t max_trace_steps = 2'000'000;  // steps of one trace (a lead-in)
 inline constexpr std::uint64_t max_cell_steps = 4096;        // model steps of one grid cell's transition
+inline constexpr unsigned max_grid_depth = 30;               // halvings of a coarse grid cell
 
 // Exact traces keep their numbers short: past trace_max_bits each end of
 // an enclosure is rounded outward to trace_keep_bits significant bits, so
