@@ -105,6 +105,14 @@ sed 's/"zeta_min": 5/"zeta_min": 8/; s/"obligation": "defined"/"obligation": "sp
 expect 2 "replay: zeta_min above zeta" -- "$CFCERT" replay "$work/replay-zeta.json"
 has "$work/err" "/parameters/zeta_min: expected zeta_min <= zeta"
 
+# Unknown commands and options are named, with the nearest command.
+expect 2 "a misspelt command" -- "$CFCERT" certfy "$SPECS/newell.json"
+has "$work/err" "^cfcert: error: command line: unknown command certfy; did you mean certify?"
+expect 2 "an unknown command" -- "$CFCERT" frobnicate
+has "$work/err" "unknown command frobnicate; the commands are models, simulate"
+expect 2 "an option before any command" -- "$CFCERT" --bogus
+has "$work/err" "^cfcert: error: command line: unknown option --bogus"
+
 # Outputs: never an input, never one file twice, never a device or a
 # read-only file; through a symbolic link; whole or not at all.
 expect 2 "the same file for two outputs" -- "$CFCERT" simulate --model newell --json "$work/twice" --csv "$work/twice"

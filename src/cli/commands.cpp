@@ -972,6 +972,45 @@ int run(int argc, char** argv) {
   equilibria->footer("Exit codes: 0 the stop found and classified, 3 no isolated stop, 2 bad input.");
 
   remove_temporaries_on_signal();
+  // An unknown command or option before any command is named as such, with
+  // the nearest command (CLI11 would only say that a command is required).
+  if (argc > 1) {
+    const std::string first = argv[1];
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    const bool known = std::find(names.begin(), names.end(), first) != names.end();
+    const bool flag = first == "--help" || first == "-h" || first == "--version";
+    if (!known && !flag) {
+      auto distance = [](const std::string& a, const std::string& b) {  // Levenshtein
+        std::vector<std::size_t> row(b.size() + 1);
+        for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+        for (std::size_t i = 1; i <= a.size(); ++i) {
+          std::size_t diagonal = row[0];
+          row[0] = i;
+          for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diagonal = up;
+          }
+        }
+        return row[b.size()];
+      };
+      std::string listed;  // from the command table, so it cannot go stale
+      for (std::size_t i = 0; i < names.size(); ++i)
+        listed += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+      std::string nearest = names.empty() ? std::string() : names.front();
+      for (const auto& n : names)
+        if (distance(first, n) < distance(first, nearest)) nearest = n;
+      std::cerr << "cfcert: error: command line: " << (first.rfind('-', 0) == 0 ? "unknown option " : "unknown command ")
+                << (first.size() > 40 ? first.substr(0, 37) + "..." : first)
+                << (first.rfind('-', 0) == 0 ? std::string("; options come after a command")
+                    : distance(first, nearest) <= std::max<std::size_t>(2, first.size() / 3)
+                        ? "; did you mean " + nearest + "?"
+                        : "; the commands are " + listed)
+                << "\nRun with --help for the commands.\n";
+      return code(ExitCode::usage);
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
