@@ -98,6 +98,7 @@ add_library(cfcert_lib
   src/io/atomic_file.cpp
   src/io/simulation_report.cpp
   src/io/certify_report.cpp
+  src/io/readable.cpp
 )
 target_include_directories(cfcert_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(cfcert_lib PUBLIC ${CFCERT_FP_FLAGS} PRIVATE ${CFCERT_WARNINGS})

@@ -22,8 +22,10 @@
 #include "cfcert/engine/simulate.hpp"
 #include "cfcert/io/certificate.hpp"
 #include "cfcert/io/certify_report.hpp"
+#include "cfcert/io/readable.hpp"
 #include "cfcert/io/atomic_file.hpp"
 #include "cfcert/io/errors.hpp"
+#include "cfcert/io/formats.hpp"
 #include "cfcert/io/html_report.hpp"
 #include "cfcert/io/junit.hpp"
 #include "cfcert/io/simulation_report.hpp"
@@ -207,9 +209,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   const std::vector<CertifyProblem> problems = certify_problems(spec);
   std::ostream& text = o.json == "-" ? std::cerr : std::cout;
   const Box& d = problems.front().domain;
-  auto range = [](const Range& r) {
-    return r.lo == r.hi ? to_exact_string(r.lo) : "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]";
-  };
+  auto range = [](const Range& r) { return r.lo == r.hi ? readable(r.lo) : "[" + readable(r.lo) + ", " + readable(r.hi) + "]"; };
   text << "certify " << (o.spec_path.empty() ? "--model " + o.model : o.spec_path) << ": model "
        << model_info(spec.model).name << ", e = " << range(d[static_cast<int>(Var::e)]) << " s, leader "
        << to_string(problems.front().leader.kind) << ", v in " << range(d[static_cast<int>(Var::v)])
@@ -469,46 +469,57 @@ int matrix_command(const MatrixOptions& o) {
 
 int replay_command(const std::string& path) {
   const std::vector<ReplayCase> cases = read_replay_file(path);
-  if (cases.empty()) throw InputError(path, "/principles", "at least one counterexample to replay", "none");
-  bool all = true;
+  if (cases.empty()) {
+    // A report without counterexamples: nothing fails, so nothing to replay.
+    std::cout << "nothing to replay: " << path
+              << " holds no counterexample and no violating trace (a certified or inconclusive report is re-checked "
+                 "with `cfcert check` on its certificate)\n";
+    return code(ExitCode::ok);
+  }
+  std::size_t confirmed = 0, points = 0, traces = 0;
   for (const auto& c : cases) {
     if (c.trace) {
+      ++traces;
       const TraceReplay& t = *c.trace;
       const TraceReplayOutcome r = replay_trace_violation(t);
-      all = all && r.confirmed;
+      confirmed += r.confirmed;
       std::cout << (r.confirmed ? "confirmed    " : "NOT confirmed ") << principle_info(t.principle).name << "/"
-                << t.obligation << " (" << c.where << "): for all time, from v = " << to_exact_string(t.setup.v0)
-                << " m/s, z = " << to_exact_string(t.setup.z0) << " m, at step " << t.step << " (t = "
-                << to_exact_string(Rational(static_cast<long>(t.step)) * t.setup.dt) << " s)";
+                << t.obligation << " (" << c.where << "): for all time, from v = " << readable(t.setup.v0)
+                << " m/s, z = " << readable(t.setup.z0) << " m, at step " << t.step << " (t = "
+                << readable(Rational(static_cast<long>(t.step)) * t.setup.dt) << " s)";
       if (!t.setup.dawdle_changes.empty() || model_info(t.setup.model).has_disturbance)
         std::cout << ", dawdle " << dawdle_sequence_text(t.setup);
       if (r.confirmed) {
-        char buf[128];
-        std::snprintf(buf, sizeof buf, ": lhs in [%.9g, %.9g], rhs in [%.9g, %.9g]", r.lhs.lo, r.lhs.hi, r.rhs.lo, r.rhs.hi);
-        std::cout << (t.obligation == "defined" ? std::string(": the update is undefined") : std::string(buf)) << " ("
-                  << r.arithmetic << ")";
+        std::cout << (t.obligation == "defined" ? std::string(": the update is undefined")
+                                                : ": " + violated_sides(readable(r.lhs), r.relation, readable(r.rhs), ""))
+                  << " (" << r.arithmetic << ")";
       } else {
         std::cout << ": " << r.why;
       }
       std::cout << "\n";
       continue;
     }
+    ++points;
     const PointCheck check = check_point(c.problem, c.obligation, c.point);
     const bool ok = check.violated();
-    all = all && ok;
+    confirmed += ok;
     Counterexample cx{c.obligation, "", c.point, check};
     for (const auto& o : obligations(c.problem.principle, lift_params<RationalInterval>(c.problem.parameters),
                                      Transition<RationalInterval>{}, c.problem.options))
       if (c.obligation == o.name) cx.formula = o.formula;
     std::cout << (ok ? "confirmed    " : "NOT confirmed ") << principle_info(c.problem.principle).name << "/"
-              << c.obligation << " (" << c.where << "): " << counterexample_line(c.problem, cx);
+              << c.obligation << " (" << c.where << "): " << counterexample_line(c.problem, cx) << " (exact)";
     if (!ok) {
       std::cout << " [premises " << to_string(check.premises) << ", defined " << to_string(check.defined)
                 << ", holds " << to_string(check.holds) << "]";
     }
     std::cout << "\n";
   }
-  return all ? code(ExitCode::ok) : code(ExitCode::violated);
+  std::cout << "replayed " << count_of(points, "one-step counterexample", "one-step counterexamples") << " and "
+            << count_of(traces, "for-all-time trace", "for-all-time traces") << ": " << confirmed << " confirmed";
+  if (confirmed < cases.size()) std::cout << ", " << cases.size() - confirmed << " NOT confirmed";
+  std::cout << "\n";
+  return confirmed == cases.size() ? code(ExitCode::ok) : code(ExitCode::violated);
 }
 
 namespace {
@@ -775,8 +786,8 @@ int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsign
     for (const auto& d : r.samples)
       samples_json.push_back({{"z", to_exact_string(d.z)}, {"k", d.k}, {"v", {{"lower", d.v.lo}, {"upper", d.v.hi}}},
                               {"q", {{"lower", d.q.lo}, {"upper", d.q.hi}}}});
-    const nlohmann::json report = {
-        {"tool", {{"name", "cfcert"}, {"version", CFCERT_VERSION}}},
+    nlohmann::json report = format_header(diagram_report_format);
+    report.update(nlohmann::json{
         {"spec", spec_to_json(spec)},
         {"e", to_exact_string(e)},
         {"fundamental_diagram",
@@ -786,7 +797,7 @@ int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsign
                      {"critical_density", sh.critical_density}, {"capacity", sh.capacity},
                      {"jam_density", sh.jam_density}, {"wave_speed", sh.wave_speed},
                      {"triangular", sh.triangular}, {"time_gap", sh.time_gap}}},
-          {"samples", samples_json}, {"boxes", r.boxes}, {"seconds", r.seconds}}}};
+          {"samples", samples_json}, {"boxes", r.boxes}, {"seconds", r.seconds}}}});
     write_file_atomically(o.json, report.dump(2) + "\n");
   }
   switch (r.verdict) {
@@ -822,8 +833,8 @@ int equilibria_command(const ModelOptions& o) {
        << s.classification << (s.backward_travel ? "; the approach spirals through v < 0 (backward travel)" : "")
        << "\n";
   if (!o.json.empty()) {
-    const nlohmann::json report = {
-        {"tool", {{"name", "cfcert"}, {"version", CFCERT_VERSION}}},
+    nlohmann::json report = format_header(equilibria_report_format);
+    report.update(nlohmann::json{
         {"spec", spec_to_json(spec)},
         {"stop", {{"v", 0}, {"z", to_nearest_double(s.z)}, {"e", to_exact_string(e)},
                   {"a_v", {{"lower", s.a_v.lo}, {"upper", s.a_v.hi}}},
@@ -832,7 +843,7 @@ int equilibria_command(const ModelOptions& o) {
                   {"eigenvalues", {{{"re", s.eigenvalues[0].real()}, {"im", s.eigenvalues[0].imag()}},
                                    {{"re", s.eigenvalues[1].real()}, {"im", s.eigenvalues[1].imag()}}}},
                   {"classification", s.classification},
-                  {"backward_travel", s.backward_travel}}}};
+                  {"backward_travel", s.backward_travel}}}});
     write_file_atomically(o.json, report.dump(2) + "\n");
   }
   return code(ExitCode::ok);

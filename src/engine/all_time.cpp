@@ -192,14 +192,14 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
     }
     const Update<N> u = evaluate(pr.model, p, s, e, eta);
     auto violation = [&](const std::string& name, const std::string& formula, Bounds lhs, Bounds rhs,
-                         const std::optional<Rational>& deviated = std::nullopt) {
+                         const std::optional<Rational>& deviated = std::nullopt, const char* relation = "") {
       TraceViolation v;
       v.v0 = start.v, v.z0 = start.z, v.v_leader0 = start.v_leader;
       v.step = k;
       v.time = Rational(static_cast<long>(k)) * e_exact;
       v.obligation = name, v.formula = formula;
       v.v = bounds_of(s.v), v.z = bounds_of(s.z), v.v_leader = bounds_of(s.v_leader);
-      v.lhs = lhs, v.rhs = rhs;
+      v.lhs = lhs, v.rhs = rhs, v.relation = relation;
       v.setup.model = pr.model;
       v.setup.parameters = pr.parameters;
       v.setup.dt = e_exact;
@@ -238,7 +238,8 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       Tri premises(true);
       for (const auto& c : o.premises) premises = premises & c.holds();
       if (certainly(premises) && certainly_not(o.conclusion.holds())) {
-        violation(o.name, o.formula, bounds_of(o.conclusion.lhs), bounds_of(o.conclusion.rhs));
+        const auto sides = formula_sides(o);
+        violation(o.name, o.formula, bounds_of(sides.left), bounds_of(sides.right), std::nullopt, sides.relation);
         return out;
       }
       if (!certainly_not(premises) && !certainly(o.conclusion.holds())) out.proved = false;
@@ -253,7 +254,9 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
           Tri premises(true);
           for (const auto& c : o.premises) premises = premises & c.holds();
           if (certainly(premises) && certainly_not(o.conclusion.holds())) {
-            violation(o.name, o.formula, bounds_of(o.conclusion.lhs), bounds_of(o.conclusion.rhs), inputs.deviation);
+            const auto sides = formula_sides(o);
+            violation(o.name, o.formula, bounds_of(sides.left), bounds_of(sides.right), inputs.deviation,
+                      sides.relation);
             return out;
           }
         }

@@ -70,9 +70,11 @@ PointCheck check_point_at(const CertifyProblem& pr, const Params<RationalInterva
   }
   c.v_next = b.t.v_next;
   c.z_next = b.t.z_next();
-  c.lhs = o.conclusion.lhs;
-  c.rhs = o.conclusion.rhs;
-  c.margin = c.lhs - c.rhs;
+  const auto sides = formula_sides(o);
+  c.lhs = sides.left;
+  c.rhs = sides.right;
+  c.relation = sides.relation;
+  c.margin = o.conclusion.lhs - o.conclusion.rhs;
   c.holds = certainly(b.defined) ? o.conclusion.holds() : tri_unknown();
   return c;
 }

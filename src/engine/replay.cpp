@@ -76,8 +76,10 @@ TraceReplayOutcome replay_trace_violation(const TraceReplay& r) {
       if (r.obligation != o.name) continue;
       Tri premises(true);
       for (const auto& c : o.premises) premises = premises & c.holds();
-      out.lhs = {o.conclusion.lhs.inf(), o.conclusion.lhs.sup()};
-      out.rhs = {o.conclusion.rhs.inf(), o.conclusion.rhs.sup()};
+      const auto sides = formula_sides(o);
+      out.lhs = {sides.left.inf(), sides.left.sup()};
+      out.rhs = {sides.right.inf(), sides.right.sup()};
+      out.relation = sides.relation;
       if (certainly(premises) && certainly_not(o.conclusion.holds())) {
         out.confirmed = true;
         out.why.clear();

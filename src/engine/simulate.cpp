@@ -116,6 +116,28 @@ template <class N> N keep_bounded(const N& x) {
 // With `from` (N = Interval), the states are that enclosure's instead of
 // being stepped here (its first box is the lifted start, as here); past
 // its end at rest, they stay in its last box.
+// t = k e, s, as the double nearest the exact k e where e = p/q has small
+// integers (k p / q in doubles is then one rounding: 124999 * 0.001 reads
+// 124.999, not 124.99900000000001); k times the double e otherwise.
+class StepTime {
+ public:
+  explicit StepTime(const Rational& e) : e_(to_nearest_double(e)) {
+    const CGAL::Gmpz limit(1L << 40);
+    if (CGAL::Gmpz(0) < e.numerator() && e.numerator() < limit && e.denominator() < limit) {
+      p_ = CGAL::to_double(e.numerator()), q_ = CGAL::to_double(e.denominator());
+      exact_ = true;
+    }
+  }
+  double operator()(std::uint64_t k) const {
+    if (exact_ && static_cast<double>(k) * p_ < 9007199254740992.0) return static_cast<double>(k) * p_ / q_;
+    return static_cast<double>(k) * e_;
+  }
+
+ private:
+  double e_, p_ = 0, q_ = 1;
+  bool exact_ = false;
+};
+
 template <class N>
 SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& cb, const EnclosedTrace* from = nullptr) {
   const Params<N> p = lift_params<N>(setup.parameters);
@@ -123,7 +145,7 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
   N dawdle = num::lift<N>(setup.dawdle);
   std::size_t next_change = 0;  // of setup.dawdle_changes
   const N leader_decel_step = num::lift<N>(setup.leader.decel * setup.dt);
-  const double dt = to_nearest_double(setup.dt);
+  const StepTime time_of(setup.dt);
   const auto total = static_cast<std::uint64_t>(floor_to_long(setup.duration / setup.dt));
 
   N v = num::lift<N>(setup.v0), z = num::lift<N>(setup.z0);
@@ -135,7 +157,7 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
   SummaryBuilder summary(setup.parameters, setup.stop_speed);
   std::uint64_t k = 0;
   for (; k < total; ++k) {
-    const double t = static_cast<double>(k) * dt;
+    const double t = time_of(k);
     summary.state(t, bounds_of(v), bounds_of(z), num::approx(position));
     const State<N> s{v, z, v_leader};
     while (next_change < setup.dawdle_changes.size() && setup.dawdle_changes[next_change].step <= k)
@@ -185,14 +207,14 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
       out.undefined_certain =
           num::lower(v) > 1e4 || num::upper(v) < -1e4 || num::lower(z) > 1e7 || num::upper(z) < -1e7;
       out.undefined_step = k + 1;
-      out.undefined_time = static_cast<double>(k + 1) * dt;
+      out.undefined_time = time_of(k + 1);
       ++k;
       break;
     }
   }
   auto& out = summary.summary();
   if (out.completed) {
-    const double t = static_cast<double>(k) * dt;
+    const double t = time_of(k);
     summary.state(t, bounds_of(v), bounds_of(z), num::approx(position));
     if (cb.row) {
       const Bounds none{0, 0};

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "cfcert/io/errors.hpp"
+#include "cfcert/io/formats.hpp"
 #include "cfcert/io/json_exact.hpp"
 
 namespace cfcert {
@@ -11,8 +12,8 @@ using nlohmann::json;
 
 namespace {
 
-constexpr const char* format_name = "cfcert-certificate";
-constexpr int format_version = 1;
+constexpr const char* format_name = certificate_format.name;
+constexpr int format_version = certificate_format.version;
 
 json names_json(const std::vector<PrincipleId>& ids) {
   json out = json::array();

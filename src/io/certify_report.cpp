@@ -5,7 +5,9 @@
 #include <sstream>
 
 #include "cfcert/io/errors.hpp"
+#include "cfcert/io/formats.hpp"
 #include "cfcert/io/json_exact.hpp"
+#include "cfcert/io/readable.hpp"
 #include "cfcert/io/simulation_report.hpp"
 
 namespace cfcert {
@@ -62,29 +64,33 @@ json stats_to_json(const CertifyStats& s) {
           {"seconds", s.seconds}};
 }
 
-// For the table: the exact text when short, else ~ 7 significant digits.
-std::string short_text(const Rational& q) {
-  const std::string exact = to_exact_string(q);
-  if (exact.size() <= 12) return exact;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "~%.7g", to_nearest_double(q));
-  return buf;
-}
+std::string short_text(const Rational& q) { return readable(q); }
 
 std::string range_text(const Range& r) {
   if (r.lo == r.hi) return short_text(r.lo);
   return "[" + short_text(r.lo) + ", " + short_text(r.hi) + "]";
 }
 
-std::string value_text(const RationalInterval& x) {
-  const std::string lo = short_text(x.lower()), hi = short_text(x.upper());
-  if (lo == hi) return lo;
-  return "[" + lo + ", " + hi + "]";
-}
+std::string value_text(const RationalInterval& x) { return readable(x); }
 
 }  // namespace
 
 json leader_to_json(const LeaderAssumption& l) { return leader_to_json_impl(l); }
+
+std::string negated_relation(const std::string& relation) {
+  if (relation == ">=") return "<";
+  if (relation == ">") return "<=";
+  if (relation == "<=") return ">";
+  if (relation == "<") return ">=";
+  return "vs";
+}
+
+std::string violated_sides(const std::string& left, const std::string& relation, const std::string& right,
+                           const std::string& margin) {
+  std::string out = "left " + left + " " + negated_relation(relation) + " right " + right;
+  if (!margin.empty()) out += " (margin " + margin + ")";
+  return out;
+}
 
 json value_to_json(const RationalInterval& x) {
   if (x.is_point()) return {{"exact", to_exact_string(x.lower())}, {"decimal", decimal(x.lower())}};
@@ -113,6 +119,7 @@ json counterexample_to_json(const CertifyProblem& p, const Counterexample& cx) {
               {"defined", certainly(cx.check.defined)}};
   if (p.principle == PrincipleId::maximum_speed) out["constraints"] = names(p.options.maximum_speed_constraints);
   if (certainly(cx.check.defined)) {
+    out["relation"] = cx.check.relation;  // lhs relation rhs is what the formula asks
     out["values"] = {{"v_next", value_to_json(cx.check.v_next)},
                      {"z_next", value_to_json(cx.check.z_next)},
                      {"lhs", value_to_json(cx.check.lhs)},
@@ -218,6 +225,7 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
     }
     if (v.obligation != "defined") {
       violation["lhs"] = bounds_json(v.lhs);
+      violation["relation"] = v.relation;
       violation["rhs"] = bounds_json(v.rhs);
     }
     if (!a.trace_csv.empty()) violation["trace_csv"] = a.trace_csv;
@@ -235,11 +243,8 @@ std::string all_time_detail(const AllTimeReport& report) {
     const TraceViolation& v = *r.violation;
     detail = "from v = " + short_text(v.v0) + " m/s, z = " + short_text(v.z0) + " m: at t = " + short_text(v.time) +
              " s (step " + std::to_string(v.step) + ") " + v.formula + " fails";
-    if (v.obligation != "defined") {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, ": lhs %.6g, rhs %.6g", v.lhs.mid(), v.rhs.mid());
-      detail += buf;
-    }
+    if (v.obligation != "defined")
+      detail += ": " + violated_sides(readable(v.lhs), v.relation, readable(v.rhs), "");
   } else if (r.verdict == Verdict::certified && r.grid) {
     const GridResult& g = *r.grid;
     if (r.lead_in)
@@ -313,13 +318,14 @@ json certify_report(const Spec& spec, const CertifyBudget& budget, const std::ve
   }
   const Verdict v = overall_verdict(results, all_time);
   const int exit_code = v == Verdict::certified ? 0 : v == Verdict::violated ? 1 : 3;
-  return {{"tool", {{"name", "cfcert"}, {"version", CFCERT_VERSION}}},
-          {"spec", spec_to_json(spec)},
+  json out = format_header(certify_report_format);
+  out.update(json{{"spec", spec_to_json(spec)},
           {"budget", {{"max_boxes", budget.max_boxes}, {"max_depth", budget.max_depth},
                       {"time_limit", budget.time_limit}}},
           {"verdict", to_string(v)},
           {"exit_code", exit_code},
-          {"principles", principles}};
+          {"principles", principles}});
+  return out;
 }
 
 std::string counterexample_line(const CertifyProblem& p, const Counterexample& cx) {
@@ -334,8 +340,8 @@ std::string counterexample_line(const CertifyProblem& p, const Counterexample& c
   }
   out << ": " << cx.formula << " fails";
   if (certainly(cx.check.defined))
-    out << ": lhs " << value_text(cx.check.lhs) << ", rhs " << value_text(cx.check.rhs) << " (margin "
-        << value_text(cx.check.margin) << ")";
+    out << ": " << violated_sides(value_text(cx.check.lhs), cx.check.relation, value_text(cx.check.rhs),
+                                  value_text(cx.check.margin));
   else
     out << " (" << to_string(cx.check.issue) << ")";
   return out.str();
@@ -346,7 +352,7 @@ std::string one_step_detail(const CertifyProblem& problem, const CertifyResult& 
   if (r.counterexample) {
     detail = counterexample_line(problem, *r.counterexample);
   } else if (r.verdict == Verdict::inconclusive) {
-    detail = std::to_string(r.unresolved_total) + " boxes unresolved";
+    detail = count_of(r.unresolved_total, "box", "boxes") + " unresolved";
     if (!r.unresolved.empty()) {
       const auto& u = r.unresolved.front();
       detail += "; smallest: ";
@@ -362,8 +368,8 @@ std::string one_step_detail(const CertifyProblem& problem, const CertifyResult& 
   } else if (r.vacuous) {
     detail = "vacuous: the premises leave no state in the domain";
   } else if (r.stats.partly_undefined || r.stats.undefined) {
-    detail = "where the model is defined (" + std::to_string(r.stats.undefined + r.stats.partly_undefined) +
-             " boxes wholly or partly undefined)";
+    detail = "where the model is defined (" + count_of(r.stats.undefined + r.stats.partly_undefined, "box", "boxes") +
+             " wholly or partly undefined)";
   }
   return detail;
 }

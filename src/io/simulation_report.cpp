@@ -1,6 +1,8 @@
 #include "cfcert/io/simulation_report.hpp"
 
 #include <charconv>
+
+#include "cfcert/io/formats.hpp"
 #include <cmath>
 
 namespace cfcert {
@@ -9,8 +11,13 @@ using nlohmann::json;
 
 std::string format_double(double x) {
   if (std::isnan(x)) return "nan";
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, x);
+  // Plain notation where it stays short ("0.0001", not "1e-04"); still the
+  // shortest text that reads back as x.
+  char buffer[64];
+  const double a = std::fabs(x);
+  const bool plain = x == 0 || (a >= 1e-5 && a < 1e15);
+  const auto r = plain ? std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::fixed)
+                       : std::to_chars(buffer, buffer + sizeof buffer, x);
   return std::string(buffer, r.ptr);
 }
 
@@ -101,12 +108,13 @@ json simulation_report(const Spec& spec, const SimulationSetup& setup, Arithmeti
               {"T", to_exact_string(setup.duration)}, {"stop_speed", to_exact_string(setup.stop_speed)}};
   if (model_info(setup.model).has_disturbance) sim["dawdle"] = to_exact_string(setup.dawdle);
   used["simulation"] = sim;
-  return json{{"tool", {{"name", "cfcert"}, {"version", CFCERT_VERSION}}},
-              {"command", "simulate"},
+  json out = format_header(simulation_report_format);
+  out.update(json{{"command", "simulate"},
               {"arithmetic", to_string(arithmetic)},
               {"spec", used},
               {"status", status},
-              {"summary", summary_to_json(summary)}};
+              {"summary", summary_to_json(summary)}});
+  return out;
 }
 
 std::string summary_line(const SimulationSummary& s) {

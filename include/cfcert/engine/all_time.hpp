@@ -89,7 +89,8 @@ struct TraceViolation {
   Rational time{0};            // s, = step * e
   std::string obligation, formula;
   Bounds v, z, v_leader;       // the state at the step
-  Bounds lhs, rhs;             // both sides of the failed inequality (empty for well-defined)
+  std::string relation;        // ">=", ">", "<=" or "<" between lhs and rhs
+  Bounds lhs, rhs;             // the failed inequality's sides as its formula reads them (empty for well-defined)
   SimulationSetup setup;       // the run that reproduces it (cfcert simulate)
 };
 

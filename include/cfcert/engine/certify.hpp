@@ -40,7 +40,10 @@ struct CertifyBudget {
 struct PointCheck {
   Tri in_domain{true}, premises{true}, defined{true}, holds{true};
   DomainIssue issue = DomainIssue::none;
-  RationalInterval v_next, z_next, lhs, rhs, margin;  // margin = lhs - rhs (>= 0 holds)
+  // lhs and rhs as the formula reads them ("lhs <= rhs" or "lhs >= rhs");
+  // margin is the slack, >= 0 where the obligation holds, < 0 where violated.
+  RationalInterval v_next, z_next, lhs, rhs, margin;
+  std::string relation = ">=";
   bool violated() const;  // confirmed: in domain, premises and definedness certain, and fails
 };
 

@@ -28,7 +28,8 @@ struct TraceReplayOutcome {
   bool confirmed = false;
   std::string arithmetic;  // of the enclosure that reached the step
   std::string why;         // when not confirmed
-  Bounds lhs{0, 0}, rhs{0, 0};
+  Bounds lhs{0, 0}, rhs{0, 0};  // as the formula reads them
+  std::string relation;
 };
 
 // Throws std::invalid_argument for an obligation the principle does not have.

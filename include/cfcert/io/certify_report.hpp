@@ -58,6 +58,12 @@ std::string all_time_detail(const AllTimeReport& report);
 std::string verdict_table(const std::vector<CertifyProblem>& problems, const std::vector<CertifyResult>& results);
 
 // "v = 0 m/s, z = 7 m, e = 1/1000 s: z(t+e) >= zeta fails: 6.97 < 7"
+// A failed "left <= right" as the true statement "left L > right R (margin M)";
+// the margin is the slack, negative where violated ("" leaves it out).
+std::string negated_relation(const std::string& relation);
+std::string violated_sides(const std::string& left, const std::string& relation, const std::string& right,
+                           const std::string& margin);
+
 std::string counterexample_line(const CertifyProblem& problem, const Counterexample& cx);
 
 // A counterexample to replay, as read back from a file.

@@ -35,7 +35,8 @@ nlohmann::json summary_to_json(const SimulationSummary& summary);
 // One human line: "peak_speed=30 m/s min_spacing=7.0 m ...".
 std::string summary_line(const SimulationSummary& summary);
 
-// The shortest text that reads back as the same double.
+// The shortest text that reads back as the same double, in plain notation
+// for 1e-5 <= |x| < 1e15.
 std::string format_double(double x);
 
 }  // namespace cfcert

@@ -77,7 +77,20 @@ template <class N> struct Obligation {
   std::vector<Condition<N>> premises;  // besides the premise principles
   bool definedness = false;            // well-defined: the update must be defined
   Condition<N> conclusion{};           // meaningless when definedness
+  bool upper = false;                  // the formula reads conclusion.rhs <= conclusion.lhs
 };
+
+// The conclusion's two sides as its formula reads them, left first, in the
+// formula's own units; the slack conclusion.margin() is >= 0 where it holds.
+template <class N> struct FormulaSides {
+  N left, right;
+  const char* relation;  // ">=", ">", "<=" or "<"
+};
+template <class N> FormulaSides<N> formula_sides(const Obligation<N>& o) {
+  const Condition<N>& c = o.conclusion;
+  if (o.upper) return {c.rhs, c.lhs, c.strict ? "<" : "<="};
+  return {c.lhs, c.rhs, c.strict ? ">" : ">="};
+}
 
 // Which upper bounds maximum-speed maximizes against (default: all three).
 struct PrincipleOptions {
@@ -120,13 +133,13 @@ std::vector<Obligation<N>> obligations(PrincipleId id, const Params<N>& p, const
     case PrincipleId::forward_travel:
       return {O{"speed", "v(t+e) >= 0", {}, false, C{t.v_next, N(0)}}};
     case PrincipleId::speed_limit:
-      return {O{"speed", "v(t+e) <= mu", {}, false, C{p.mu, t.v_next}}};
+      return {O{"speed", "v(t+e) <= mu", {}, false, C{p.mu, t.v_next}, true}};
     case PrincipleId::minimum_time_gap:
       return {O{"time-gap", "v(t+e) <= (z(t) - zeta) / tau", {}, false,
-                C{speed_bound(id, p, t), t.v_next}}};
+                C{speed_bound(id, p, t), t.v_next}, true}};
     case PrincipleId::bounded_acceleration:
       return {O{"acceleration", "v(t+e) <= v(t) + e alpha (1 - v(t)/mu)", {}, false,
-                C{speed_bound(id, p, t), t.v_next}}};
+                C{speed_bound(id, p, t), t.v_next}, true}};
     case PrincipleId::bounded_deceleration:
       return {O{"deceleration", "v(t+e) >= v(t) - e beta", {}, false,
                 C{t.v_next, t.now.v - t.e * p.beta}}};
@@ -145,9 +158,9 @@ std::vector<Obligation<N>> obligations(PrincipleId id, const Params<N>& p, const
       // e may range down to 0 without a division.
       const N second_difference = t.v_next2 - N(2) * t.v_next + t.now.v;
       const N bound = t.e * t.e * p.jerk_max;
-      return {O{"jerk-upper", "(v(t+2e) - 2 v(t+e) + v(t)) / e^2 <= j_max", {}, false,
-                C{bound, second_difference}},
-              O{"jerk-lower", "(v(t+2e) - 2 v(t+e) + v(t)) / e^2 >= -j_max", {}, false,
+      return {O{"jerk-upper", "v(t+2e) - 2 v(t+e) + v(t) <= e^2 j_max", {}, false,
+                C{bound, second_difference}, true},
+              O{"jerk-lower", "v(t+2e) - 2 v(t+e) + v(t) >= -e^2 j_max", {}, false,
                 C{second_difference, N(0) - bound}}};
     }
     case PrincipleId::maximum_speed: {
@@ -155,7 +168,7 @@ std::vector<Obligation<N>> obligations(PrincipleId id, const Params<N>& p, const
       for (std::size_t i = 1; i < options.maximum_speed_constraints.size(); ++i)
         allowed = num::min(allowed, speed_bound(options.maximum_speed_constraints[i], p, t));
       return {O{"not-slower", "v(t+e) >= min(selected upper bounds)", {}, false, C{t.v_next, allowed}},
-              O{"not-faster", "v(t+e) <= min(selected upper bounds)", {}, false, C{allowed, t.v_next}}};
+              O{"not-faster", "v(t+e) <= min(selected upper bounds)", {}, false, C{allowed, t.v_next}, true}};
     }
     case PrincipleId::well_defined:
       return {O{"defined", "the update is defined", {}, true, C{}}};
@@ -180,6 +193,12 @@ std::optional<Condition<N>> premise_condition(PrincipleId id, const Params<N>& p
       return C{principle_detail::clearance(p, s), principle_detail::stopping_distance(p, s.v)};
     default: return std::nullopt;
   }
+}
+
+// Whether the premise form reads as an upper bound ("v(t) <= mu"): its
+// condition's sides are then the formula's right and left.
+inline bool premise_reads_upper(PrincipleId id) {
+  return id == PrincipleId::speed_limit || id == PrincipleId::minimum_time_gap;
 }
 
 // Does the principle hold after the transition (every obligation whose

@@ -272,7 +272,8 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
   if (pr.question == Question::invariance)
     out.push_back({"defined", "the update is defined at every state of the invariant", {}, true, {}});
   for (PrincipleId id : pr.premises)
-    if (auto c = premise_condition(id, p, at)) out.push_back({principle_info(id).name, principle_info(id).premise_form, {}, false, *c});
+    if (auto c = premise_condition(id, p, at)) out.push_back({principle_info(id).name, principle_info(id).premise_form, {}, false, *c,
+                                                           premise_reads_upper(id)});
   static const char* template_names[] = {"template-1", "template-2", "template-3", "template-4"};
   if (pr.templates.size() > 4) throw std::invalid_argument("at most 4 templates");
   // For the inductive question a template is quadratic in v(t+e): where the

@@ -1,0 +1,85 @@
+#include "cfcert/io/readable.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace cfcert {
+
+namespace {
+
+// "1.500000" -> "1.5", "20.000" -> "20"; leaves an exponent alone.
+std::string cut_zeros(std::string s) {
+  const auto e = s.find('e');
+  std::string exponent = e == std::string::npos ? "" : s.substr(e);
+  if (e != std::string::npos) s.resize(e);
+  if (s.find('.') != std::string::npos) {
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+  }
+  return s + exponent;
+}
+
+// Significant digits of a decimal text, 0 for zero.
+std::size_t significant_digits(const std::string& exact) {
+  std::string d;
+  for (char c : exact)
+    if (c >= '0' && c <= '9') d += c;
+  const auto first = d.find_first_not_of('0');
+  if (first == std::string::npos) return 0;
+  d = d.substr(first);
+  if (exact.find('.') == std::string::npos) {
+    while (!d.empty() && d.back() == '0') d.pop_back();  // 3000000 has 1
+  }
+  return d.size();
+}
+
+}  // namespace
+
+std::string readable(double x, int digits) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  if (x == 0) return "0";
+  char buf[64];
+  const double a = std::fabs(x);
+  if (a >= 1e-4 && a < 1e9) {
+    // Plain notation with `digits` significant digits.
+    const int magnitude = static_cast<int>(std::floor(std::log10(a)));
+    const int decimals = std::max(0, digits - 1 - magnitude);
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
+    std::string s = cut_zeros(buf);
+    return s == "-0" ? "0" : s;
+  }
+  std::snprintf(buf, sizeof buf, "%.*e", std::max(0, digits - 1), x);
+  std::string s = buf;  // "1.500000e-07"
+  const auto e = s.find('e');
+  std::string mantissa = cut_zeros(s.substr(0, e));
+  int exponent = std::stoi(s.substr(e + 1));
+  return mantissa + "e" + std::to_string(exponent);
+}
+
+std::string readable(const Rational& q) {
+  const std::string exact = to_exact_string(q);
+  if (exact.find('/') == std::string::npos && significant_digits(exact) <= 10 && exact.size() <= 14) return exact;
+  return "~" + readable(to_nearest_double(q));
+}
+
+std::string readable(const RationalInterval& x) {
+  if (x.is_point()) return readable(x.lower());
+  const std::string lo = readable(x.lower()), hi = readable(x.upper());
+  auto bare = [](const std::string& s) { return s.rfind('~', 0) == 0 ? s.substr(1) : s; };
+  if (bare(lo) == bare(hi)) return "~" + bare(lo);
+  return "[" + lo + ", " + hi + "]";
+}
+
+std::string readable(const Bounds& b) {
+  if (b.lo == b.hi) return readable(b.lo);
+  const std::string lo = readable(b.lo), hi = readable(b.hi);
+  if (lo == hi) return "~" + lo;
+  return "[" + lo + ", " + hi + "]";
+}
+
+std::string count_of(std::uint64_t n, const std::string& singular, const std::string& plural) {
+  return std::to_string(n) + " " + (n == 1 ? singular : plural);
+}
+
+}  // namespace cfcert
