@@ -144,9 +144,14 @@ has "$work/out" "colour"
 # Every bundled spec: certify, validate the report, replay its counterexamples.
 for f in "${specs[@]}"; do
   name=$(basename "$f" .json)
-  "$CFCERT" certify "$f" --time-limit 1 --json "$work/$name.report.json" --certificate "$work/$name.cert.json" >/dev/null 2>&1
+  "$CFCERT" certify "$f" --time-limit 1 --json "$work/$name.report.json" --certificate "$work/$name.cert.json" >"$work/$name.out" 2>&1
   rc=$?
   case $rc in 0|1|3) ok ;; *) bad "certify $name: exit $rc" ;; esac
+  # A person reads the table: counts agree with their nouns, no fraction of
+  # more than 12 characters, no float noise like 124.99900000000001.
+  if grep -En "(^|[^0-9])1 (boxes|cells|steps|traces|specs)|[0-9]{6,}/[0-9]{6,}|[0-9]\.[0-9]*0000000000[0-9]" "$work/$name.out"; then
+    bad "$name: the table has unreadable numbers or wrong plurals (above)"
+  else ok; fi
   expect 0 "$name report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/$name.report.json"
   # Its certificate: valid, matching the spec, and proving every certified verdict of the report.
   expect 0 "$name certificate matches the schema" -- validate "$SPECS/certificate.schema.json" "$work/$name.cert.json"
@@ -166,10 +171,25 @@ for p in report["principles"]:
         if p.get(kind, {}).get("verdict") == "certified" and kind not in claims.get(p["id"], {}):
             sys.exit(p["id"] + ": " + kind + " certified but not in the certificate")
 ' "$work/$name.report.json" "$work/$name.cert.json"
-  if grep -q '"counterexample"' "$work/$name.report.json"; then
+  expect 0 "$name counterexamples read as their formulas failing" -- /usr/bin/python3 "$ROOT_DIR/tests/check_sides.py" "$work/$name.report.json"
+  if grep -q '"counterexample"\|"violation"' "$work/$name.report.json"; then
     expect 0 "$name counterexamples replay" -- "$CFCERT" replay "$work/$name.report.json"
+    has "$work/out" "^replayed .*: [0-9]* confirmed$"
+  else
+    expect 0 "$name: a report without counterexamples has nothing to replay" -- "$CFCERT" replay "$work/$name.report.json"
+    has "$work/out" "^nothing to replay: "
   fi
 done
+
+# Times in a CSV are k e rounded once: 0.001 s steps read 124.999, not 124.99900000000001.
+expect 0 "simulate: CSV times" -- "$CFCERT" simulate "$SPECS/idm.json" --csv "$work/idm.csv"
+if grep -Eq "^[0-9]+\.[0-9]{5,}," "$work/idm.csv"; then bad "CSV times carry float noise: $(grep -Em1 "^[0-9]+\.[0-9]{5,}," "$work/idm.csv")"; else ok; fi
+has "$work/idm.csv" "^124.999,"
+expect 0 "simulate --json" -- "$CFCERT" simulate "$SPECS/idm.json" --json "$work/idm-sim.json"
+expect 0 "the simulation report matches its schema" -- validate "$SPECS/simulation.schema.json" "$work/idm-sim.json"
+expect 5 "simulate where the model is undefined" -- "$CFCERT" simulate "$SPECS/idm.json" --set z0=4 --json "$work/idm-undef.json"
+expect 0 "an undefined run's report matches the schema" -- validate "$SPECS/simulation.schema.json" "$work/idm-undef.json"
+has "$work/idm-sim.json" '"format": "cfcert-simulation-report"'
 
 # For all time: an invariant, and a violating trace with its CSV.
 expect 0 "all time: BA-Newell" -- "$CFCERT" certify "$SPECS/ba-newell-all-time.json"
@@ -258,6 +278,28 @@ failure = suites[1].find("testcase/failure")
 assert failure.get("type") == "violated" and "z(t+e) >= zeta fails" in failure.get("message")
 assert "\"obligation\": \"spacing\"" in failure.text
 ' "$work/j.xml"
+expect 0 "JUnit: classnames without path dots, a timestamp, the host and the spec's hash" -- /usr/bin/python3 -c '
+import sys, re, hashlib, xml.etree.ElementTree as ET
+root = ET.parse(sys.argv[1]).getroot()
+for suite, spec in zip(root.findall("testsuite"), sys.argv[2:]):
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d", suite.get("timestamp") or ""), suite.attrib
+    assert suite.get("hostname"), suite.attrib
+    props = {p.get("name"): p.get("value") for p in suite.findall("properties/property")}
+    assert props["spec"] == spec, props
+    assert props["spec_sha256"] == hashlib.sha256(open(spec, "rb").read()).hexdigest(), props
+    for case in suite.findall("testcase"):
+        name = case.get("classname")
+        assert name.startswith("cfcert.") and "." not in name[len("cfcert."):], name
+' "$work/j.xml" "$SPECS/newell-lemma-3-1.json" "$SPECS/bda-newell.json"
+# A spec whose file name is not UTF-8: the JUnit XML stays well-formed.
+odd="$work/odd"$'\xff'".json"
+cp "$SPECS/newell-lemma-3-1.json" "$odd"
+expect 0 "a spec file name that is not UTF-8" -- "$CFCERT" certify "$odd" --principle speed-limit --junit "$work/odd.xml"
+expect 0 "its JUnit XML parses" -- /usr/bin/python3 -c '
+import sys, xml.etree.ElementTree as ET
+suite = ET.parse(sys.argv[1]).getroot().find("testsuite")
+assert "\ufffd" in suite.get("name"), suite.get("name")
+' "$work/odd.xml"
 printf '{"model": "newell", "dt": -1}' >"$work/baddt.json"
 expect 2 "a bad spec among several: exit 2, the others still run" -- "$CFCERT" certify "$SPECS/newell-lemma-3-1.json" "$work/baddt.json" --principle speed-limit --junit "$work/j2.xml"
 has "$work/out" "^  certified       .*newell-lemma-3-1.json"

@@ -186,6 +186,7 @@ struct CertifyOptions {
 
 // One spec (or --model); its JUnit test cases go to *suite.
 int certify_one(const CertifyOptions& o, JunitSuite* suite) {
+  const std::string started = junit_timestamp();
   if (o.spec_path.empty() == o.model.empty())
     throw InputError("command line", "certify", "either a spec file or --model NAME (exactly one)");
   Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
@@ -243,9 +244,12 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
           a.trace_csv = (std::filesystem::path(o.traces) / (stem + "-" + principle_info(p.principle).name + ".csv")).string();
         }
         // Interval boxes first; then the QR method, then exact rationals,
-        // when the enclosure grows too wide.
+        // while the enclosure is too wide for figures a person reads.
+        const auto steps = static_cast<std::uint64_t>(floor_to_long(run.duration / run.dt));
+        std::string widest;
         for (Arithmetic arithmetic : {Arithmetic::interval, Arithmetic::qr, Arithmetic::exact}) {
           if (arithmetic == Arithmetic::qr && !run.dawdle_changes.empty()) continue;  // QR takes one dawdling
+          if (arithmetic == Arithmetic::exact && steps > figure_exact_steps) continue;
           std::unique_ptr<AtomicFile> csv_file;
           std::unique_ptr<CsvTraceWriter> csv;
           SimulationCallbacks callbacks;
@@ -254,11 +258,21 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
             csv = std::make_unique<CsvTraceWriter>(csv_file->stream(), true);
             callbacks.row = [&](const TraceRow& r) { csv->write(r); };
           }
-          a.metrics = simulate(run, arithmetic, callbacks);
-          if (a.metrics->completed || a.metrics->undefined_certain || arithmetic == Arithmetic::exact) {
+          const SimulationSummary m = simulate(run, arithmetic, callbacks);
+          const bool narrow = m.max_width_speed <= figure_enclosure_width && m.max_width_spacing <= figure_enclosure_width;
+          if ((m.completed || m.undefined_certain) && narrow) {
+            a.metrics = m;
             if (csv_file) csv_file->commit();
             break;
           }
+          widest = std::string(to_string(arithmetic)) +
+                   (narrow ? ": the run stopped where the model is possibly undefined"
+                           : ": enclosures " + readable(std::max(m.max_width_speed, m.max_width_spacing)) + " wide");
+        }
+        if (!a.metrics) {
+          a.metrics_note = "no metrics: no enclosure of the trace stayed within " + readable(figure_enclosure_width) +
+                           " (last tried " + widest + "); the violation itself is confirmed at its step";
+          if (!a.trace_csv.empty()) a.trace_csv.clear();
         }
       }
       all_time.push_back(std::move(a));
@@ -275,9 +289,16 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   if (suite) {
     const std::string spec_name = o.spec_path.empty() ? "--model " + o.model : o.spec_path;
     suite->name = spec_name;
+    suite->timestamp = started;
+    suite->hostname = host_name();
+    suite->properties.push_back({"spec", spec_name});
+    if (!o.spec_path.empty() && std::filesystem::is_regular_file(o.spec_path))
+      suite->properties.push_back({"spec_sha256", file_sha256(o.spec_path)});
+    suite->properties.push_back({"cfcert_version", CFCERT_VERSION});
+    const std::string classname = o.spec_path.empty() ? "cfcert." + o.model : junit_classname(o.spec_path);
     for (std::size_t i = 0; i < problems.size(); ++i) {
       const char* name = principle_info(problems[i].principle).name;
-      JunitCase c{std::string(name) + " (one step)", spec_name, results[i].stats.seconds, JunitCase::passed, "", "", ""};
+      JunitCase c{std::string(name) + " (one step)", classname, results[i].stats.seconds, JunitCase::passed, "", "", ""};
       if (results[i].verdict != Verdict::certified) {
         const bool violated = results[i].verdict == Verdict::violated;
         c.outcome = violated ? JunitCase::failure : JunitCase::error;
@@ -292,7 +313,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
       suite->cases.push_back(std::move(c));
       if (i >= all_time.size()) continue;
       const AllTimeResult& a = all_time[i].result;
-      JunitCase t{std::string(name) + " (for all time)", spec_name, a.seconds, JunitCase::passed, "", "", ""};
+      JunitCase t{std::string(name) + " (for all time)", classname, a.seconds, JunitCase::passed, "", "", ""};
       if (a.verdict != Verdict::certified) {
         t.outcome = a.verdict == Verdict::violated ? JunitCase::failure : JunitCase::error;
         t.type = to_string(a.verdict);
@@ -385,7 +406,10 @@ int certify_command(const CertifyOptions& options) {
     } catch (const InputError& e) {
       std::cerr << "cfcert: error: " << e.what() << "\n";
       suites.back().name = path;
-      suites.back().cases.push_back({"spec", path, 0, JunitCase::error, "bad input", e.what(), e.what()});
+      suites.back().timestamp = junit_timestamp();
+      suites.back().hostname = host_name();
+      suites.back().properties = {{"spec", path}};
+      suites.back().cases.push_back({"spec", junit_classname(path), 0, JunitCase::error, "bad input", e.what(), e.what()});
       rc = code(ExitCode::usage);
     }
     std::cout << "\n";

@@ -232,6 +232,7 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
     out["violation"] = violation;
   }
   if (a.metrics) out["metrics"] = summary_to_json(*a.metrics);
+  else if (!a.metrics_note.empty()) out["metrics_note"] = a.metrics_note;
   return out;
 }
 }  // namespace

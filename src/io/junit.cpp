@@ -1,6 +1,10 @@
 #include "cfcert/io/junit.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <ctime>
+#include <filesystem>
 #include <sstream>
 
 #include "cfcert/io/xml.hpp"
@@ -16,6 +20,29 @@ std::string seconds(double s) {
 }
 
 }  // namespace
+
+std::string junit_classname(const std::string& spec_path) {
+  std::string stem = std::filesystem::path(spec_path).stem().string();
+  if (stem.empty()) stem = spec_path;
+  for (char& c : stem)
+    if (c == '.' || c == ' ' || c == '/' || c == '\\') c = '_';
+  return "cfcert." + stem;
+}
+
+std::string junit_timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &local);
+  return buf;
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "localhost";
+  return buf[0] ? buf : "localhost";
+}
 
 std::string junit_xml(const std::vector<JunitSuite>& suites) {
   std::size_t tests = 0, failures = 0, errors = 0;
@@ -35,7 +62,16 @@ std::string junit_xml(const std::vector<JunitSuite>& suites) {
     double t = 0;
     for (const auto& c : s.cases) f += c.outcome == JunitCase::failure, e += c.outcome == JunitCase::error, t += c.seconds;
     out << "  <testsuite name=\"" << xml_escape(s.name) << "\" tests=\"" << s.cases.size() << "\" failures=\"" << f
-        << "\" errors=\"" << e << "\" time=\"" << seconds(t) << "\">\n";
+        << "\" errors=\"" << e << "\" time=\"" << seconds(t) << "\"";
+    if (!s.timestamp.empty()) out << " timestamp=\"" << xml_escape(s.timestamp) << "\"";
+    if (!s.hostname.empty()) out << " hostname=\"" << xml_escape(s.hostname) << "\"";
+    out << ">\n";
+    if (!s.properties.empty()) {
+      out << "    <properties>\n";
+      for (const auto& [name, value] : s.properties)
+        out << "      <property name=\"" << xml_escape(name) << "\" value=\"" << xml_escape(value) << "\"/>\n";
+      out << "    </properties>\n";
+    }
     for (const auto& c : s.cases) {
       out << "    <testcase name=\"" << xml_escape(c.name) << "\" classname=\"" << xml_escape(c.classname) << "\" time=\""
           << seconds(c.seconds) << "\"";

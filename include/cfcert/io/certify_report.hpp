@@ -26,9 +26,20 @@ LeaderAssumption leader_from_json(const ExactJson& doc, const nlohmann::json& no
 nlohmann::json counterexample_to_json(const CertifyProblem& problem, const Counterexample& cx);
 
 // A for-all-time verdict with the figures of its trace, if any.
+// The figures a report shows of a trace (its metrics, its plots) come from
+// an enclosure no wider than this in speed (m/s) and spacing (m): a sound
+// but blown-up box reads as nonsense ("min speed -44.8 m/s" for -0.009375).
+inline constexpr double figure_enclosure_width = 1e-3;
+// Exact rationals are tried for a trace's figures up to this many steps.
+inline constexpr std::uint64_t figure_exact_steps = 20000;
+
 struct AllTimeReport {
   AllTimeResult result;
-  std::optional<SimulationSummary> metrics;  // of the violating trace, run on
+  // Of the violating trace, run on; only from an enclosure no wider than
+  // figure_enclosure_width (boxes, QR, then exact rationals); none when
+  // every arithmetic was wider, and metrics_note says why.
+  std::optional<SimulationSummary> metrics;
+  std::string metrics_note;
   std::string trace_csv;                     // where its trace was written ("" if not)
 };
 

@@ -4,8 +4,13 @@
 
 namespace cfcert {
 
-// Text escaped for XML character data and attribute values: & < > " ' as
-// entities; the control characters XML 1.0 forbids are dropped.
+// The text with every byte that is not part of well-formed UTF-8 replaced
+// by U+FFFD (a file name may be any bytes; XML and HTML must be UTF-8).
+std::string valid_utf8(const std::string& text);
+
+// Text escaped for XML character data and attribute values: invalid UTF-8
+// replaced as by valid_utf8, & < > " ' as entities; the control characters
+// XML 1.0 forbids are dropped, U+FFFE and U+FFFF replaced.
 std::string xml_escape(const std::string& text);
 
 }  // namespace cfcert
