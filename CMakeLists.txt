@@ -106,7 +106,7 @@ target_compile_definitions(cfcert_core PUBLIC CFCERT_VERSION="${PROJECT_VERSION}
 find_package(OpenSSL REQUIRED)
 target_link_libraries(cfcert_lib PUBLIC cfcert_checker cfcert_core nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 
-add_executable(cfcert src/cli/main.cpp src/cli/commands.cpp)
+add_executable(cfcert src/cli/main.cpp src/cli/commands.cpp src/cli/progress.cpp)
 target_compile_options(cfcert PRIVATE ${CFCERT_WARNINGS})
 target_link_libraries(cfcert PRIVATE cfcert_lib CLI11::CLI11)
 

@@ -181,6 +181,18 @@ for p in report["principles"]:
   fi
 done
 
+# Progress: one line redrawn on a terminal's standard error, cleared when
+# done; nothing at all when standard error is a file.
+expect 3 "progress on a terminal" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$SPECS/idm.json" --principle minimum-time-gap --time-limit 1.5
+has "$work/out" 'idm.json: minimum-time-gap, one step, [0-9,]* boxes ([0-9,]*/s), [0-9.]* s'
+has "$work/out" '\\r\\x1b\[Kprinciple  *verdict'
+expect 3 "no progress line with --no-progress" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$SPECS/idm.json" --principle minimum-time-gap --time-limit 1 --no-progress
+if grep -q 'boxes (' "$work/out"; then bad "--no-progress still shows progress"; else ok; fi
+expect 3 "no progress when standard error is a file" -- "$CFCERT" certify "$SPECS/idm.json" --principle minimum-time-gap --time-limit 1
+if grep -q $'\x1b' "$work/err" "$work/out" || grep -q 'boxes (' "$work/err"; then bad "progress escapes in a file"; else ok; fi
+expect 1 "progress for all time counts steps" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$SPECS/bda-newell-all-time.json" --principle comfort-jam-spacing --time-limit 5
+has "$work/out" 'comfort-jam-spacing, for all time, .*[0-9,]* steps'
+
 # Times in a CSV are k e rounded once: 0.001 s steps read 124.999, not 124.99900000000001.
 expect 0 "simulate: CSV times" -- "$CFCERT" simulate "$SPECS/idm.json" --csv "$work/idm.csv"
 if grep -Eq "^[0-9]+\.[0-9]{5,}," "$work/idm.csv"; then bad "CSV times carry float noise: $(grep -Em1 "^[0-9]+\.[0-9]{5,}," "$work/idm.csv")"; else ok; fi

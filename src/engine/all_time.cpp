@@ -172,9 +172,12 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
     if constexpr (fast)
       if (from) s = State<N>{to_fast(from->states[k][0]), to_fast(from->states[k][1]), to_fast(from->states[k][2])};
     if (record) record->push_back({to_interval(s.v), to_interval(s.z), to_interval(s.v_leader)});
-    if (k % 256 == 0 && Clock::now() > deadline) {
-      out.end = TraceEnd::lost;
-      return out;
+    if (k % 256 == 0) {
+      if (k) count_progress(&ProgressCounters::steps, options.progress, 256);
+      if (Clock::now() > deadline) {
+        out.end = TraceEnd::lost;
+        return out;
+      }
     }
     // The leader must stay one the spec admits: its speed in the domain
     // (a bounded class's script brakes at max_decel, which a narrowed
@@ -639,6 +642,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     target.v = initial.v, target.z = initial.z;
     target.leader = initial_leader(initial);
     GridOptions g = *options.region_grid;
+    g.progress = options.progress;
     if (deadline != Clock::time_point::max()) g.seconds = std::min(g.seconds > 0 ? g.seconds : 1e18, seconds_left());
     GridResult r = grid_invariant(problem, options.grid_v ? *options.grid_v : problem.domain[vi(Var::v)],
                                   options.grid_z ? *options.grid_z : problem.domain[vi(Var::z)], target, g);
@@ -699,6 +703,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
         break;
       }
       GridOptions g = options.tail_grid_options;
+      g.progress = options.progress;
       if (options.invariant_seconds > 0) g.seconds = options.invariant_seconds;
       if (deadline != Clock::time_point::max()) g.seconds = std::min(g.seconds > 0 ? g.seconds : 1e18, seconds_left());
       GridResult res = grid_invariant(problem, {cv - r, cv + r}, {cz - r, cz + r}, target, g);

@@ -500,7 +500,8 @@ class ObligationSearch {
 
   // Processes boxes until `box_limit` boxes in all, a violation, or the
   // deadline (checked between rounds).
-  void advance(std::uint64_t box_limit, int max_depth, bool use_deadline, Clock::time_point deadline) {
+  void advance(std::uint64_t box_limit, int max_depth, bool use_deadline, Clock::time_point deadline,
+               ProgressCounters* progress) {
     const auto start = Clock::now();
     CertifyStats& st = run_.result.stats;
     while (!finished() && st.boxes < box_limit) {
@@ -525,6 +526,7 @@ class ObligationSearch {
         work(0);
         for (auto& th : pool) th.join();
       }
+      count_progress(&ProgressCounters::boxes, progress, take);
       std::vector<Pending> next;
       const Counterexample* best = nullptr;
       for (std::size_t i = 0; i < take; ++i) {
@@ -689,7 +691,7 @@ CertifyResult certify(const CertifyProblem& problem, const CertifyBudget& budget
   for (std::uint64_t stage = 256;; stage *= 2) {
     const std::uint64_t limit = std::min(stage, budget.max_boxes);
     for (std::size_t k = 0; k < count && !violated; ++k) {
-      searches[k]->advance(limit, budget.max_depth, budget.time_limit > 0, deadline);
+      searches[k]->advance(limit, budget.max_depth, budget.time_limit > 0, deadline, budget.progress);
       violated = searches[k]->violated();
     }
     if (violated || limit == budget.max_boxes) break;

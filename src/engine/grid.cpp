@@ -345,6 +345,7 @@ class Grid {
         if (k % 8 == t % 8 && Clock::now() > deadline_) late = true;
         if (late) return;
         evaluate(nodes_[todo[k]], steps[t]);
+        count_progress(&ProgressCounters::cells, options_.progress, 1);
       }
     };
     if (threads == 1 || todo.size() < 64) {

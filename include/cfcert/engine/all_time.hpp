@@ -79,6 +79,7 @@ struct AllTimeOptions {
   // For one initial state: a grid around the end of its proved trace.
   bool tail_grid = true;
   GridOptions tail_grid_options{16, 6, 100000, max_cell_steps, 0, 0};
+  ProgressCounters* progress = nullptr;  // advanced per trace steps and grid cells (display only)
 };
 
 

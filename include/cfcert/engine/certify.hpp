@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "cfcert/engine/progress.hpp"
 #include "cfcert/statement/question.hpp"
 
 namespace cfcert {
@@ -34,6 +35,7 @@ struct CertifyBudget {
   double time_limit = 60;  // s per principle; 0: none
   unsigned threads = 0;    // 0: the machine's hardware threads
   bool record_cover = false;  // keep each certified obligation's cover (certificates)
+  ProgressCounters* progress = nullptr;  // advanced as boxes are processed (display only)
 };
 
 // What an exact re-evaluation of one point says.

@@ -50,6 +50,7 @@ struct GridOptions {
   double seconds = 0;                // 0: no limit (verdicts depend on budgets only)
   unsigned threads = 0;              // 0: the machine's hardware threads
   bool mean_value = true;            // tighten images by Lohner's QR method (point e and dawdling)
+  ProgressCounters* progress = nullptr;  // advanced per cell image (display only)
 };
 
 // What must lie in W.
