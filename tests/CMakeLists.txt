@@ -56,3 +56,6 @@ target_compile_options(checker_standalone PRIVATE -Wall -Wextra)
 add_test(NAME checker_standalone COMMAND checker_standalone)
 # Nor does it include any: its sources' headers are listed, none in engine/.
 add_test(NAME checker_trusted_base COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/trusted-base.sh --check)
+# docs/figures/ is what the tool draws now (as docs/verdicts.md is what it decides).
+add_test(NAME figures_current COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
+         bash ${PROJECT_SOURCE_DIR}/scripts/figures.sh --check)
