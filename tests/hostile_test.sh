@@ -112,6 +112,16 @@ expect 2 "an unknown command" -- "$CFCERT" frobnicate
 has "$work/err" "unknown command frobnicate; the commands are models, simulate"
 expect 2 "an option before any command" -- "$CFCERT" --bogus
 has "$work/err" "^cfcert: error: command line: unknown option --bogus"
+expect 2 "version as a command" -- "$CFCERT" version
+has "$work/err" "^cfcert: error: command line: unknown command version; did you mean --version?"
+# Every error a command-line mistake makes has the one form.
+for args in "certify --bogus" "phases $SPECS/newell.json" "check" "simulate --model nope" "certify $SPECS/newell.json --threads -1"; do
+  # shellcheck disable=SC2086
+  "$CFCERT" $args >"$work/out" 2>"$work/err"
+  rc=$?
+  [ $rc -eq 2 ] && ok || bad "cfcert $args: exit $rc, expected 2"
+  head -1 "$work/err" | grep -q "^cfcert: error: command line: " && ok || bad "cfcert $args: the error is not in the one form: $(head -1 "$work/err")"
+done
 
 # Outputs: never an input, never one file twice, never a device or a
 # read-only file; through a symbolic link; whole or not at all.

@@ -1065,6 +1065,8 @@ int run(int argc, char** argv) {
       std::cerr << "cfcert: error: command line: " << (first.rfind('-', 0) == 0 ? "unknown option " : "unknown command ")
                 << (first.size() > 40 ? first.substr(0, 37) + "..." : first)
                 << (first.rfind('-', 0) == 0 ? std::string("; options come after a command")
+                    : first == "version" || first == "help"
+                        ? "; did you mean --" + first + "?"
                     : distance(first, nearest) <= std::max<std::size_t>(2, first.size() / 3)
                         ? "; did you mean " + nearest + "?"
                         : "; the commands are " + listed)
