@@ -570,8 +570,14 @@ int replay_command(const std::string& path) {
 
 namespace {
 
+// Exact, as proved, and readable when the exact text is not ("100/3 (~33.33333)").
+std::string exact_and_readable(const Rational& q) {
+  const std::string exact = to_exact_string(q), shown = readable(q);
+  return shown == exact ? exact : exact + " (" + shown + ")";
+}
+
 std::string range_or_value(const Range& r) {
-  return r.lo == r.hi ? to_exact_string(r.lo) : "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]";
+  return r.lo == r.hi ? exact_and_readable(r.lo) : "[" + exact_and_readable(r.lo) + ", " + exact_and_readable(r.hi) + "]";
 }
 
 // What a valid claim proves, every part of its statement: the model and
@@ -588,7 +594,9 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
   for (const auto& info : parameter_table())
     if (std::find(read.begin(), read.end(), info.id) != read.end() ||
         std::find(by_principles.begin(), by_principles.end(), info.id) != by_principles.end())
-      out << (first_parameter ? " " : ", ") << info.name << " = " << to_exact_string(p.parameters[info.id]), first_parameter = false;
+      out << (first_parameter ? " " : ", ") << info.name << " = " << exact_and_readable(p.parameters[info.id])
+          << (std::string(info.unit) == "1" ? "" : std::string(" ") + info.unit),
+          first_parameter = false;
   out << "\n    leader " << to_string(p.leader.kind);
   if (p.leader.kind == LeaderClass::braking) out << " at " << to_exact_string(p.leader.decel) << " m/s^2";
   if (p.leader.kind == LeaderClass::bounded) {
