@@ -73,6 +73,15 @@ expect 2 "a csv in a missing folder, refused before the run" -- "$CFCERT" simula
 has "$work/err" "command line: --csv: .*no folder"
 has "$work/err" "cannot write"
 
+# Every output path is looked at before any work: no verdict is computed
+# (no table printed) for a run whose outputs cannot be written.
+expect 2 "certify --json into a missing folder, refused before the run" -- "$CFCERT" certify "$SPECS/idm.json" --json "$work/no/such/r.json"
+has "$work/err" "command line: --json: "
+if grep -q "verdict" "$work/out"; then bad "certify computed verdicts before refusing its --json"; else ok; fi
+touch "$work/a-file"
+expect 2 "certify --report onto a file, refused before the run" -- "$CFCERT" certify "$SPECS/idm.json" --report "$work/a-file"
+if grep -q "verdict" "$work/out"; then bad "certify computed verdicts before refusing its --report"; else ok; fi
+
 # The model becomes undefined: exit 5, and the trace up to there is kept.
 expect 5 "undefined model" -- "$CFCERT" simulate --model idm --set z0=5 --csv "$work/u.csv"
 has "$work/out" "undefined"
@@ -202,8 +211,28 @@ expect 0 "the simulation report matches its schema" -- validate "$SPECS/simulati
 expect 5 "simulate where the model is undefined" -- "$CFCERT" simulate "$SPECS/idm.json" --set z0=4 --json "$work/idm-undef.json"
 expect 0 "an undefined run's report matches the schema" -- validate "$SPECS/simulation.schema.json" "$work/idm-undef.json"
 has "$work/idm-sim.json" '"format": "cfcert-simulation-report"'
+# Every JSON output names its format and version.
+expect 0 "diagram --json" -- "$CFCERT" diagram "$SPECS/newell.json" --json "$work/diag.json"
+has "$work/diag.json" '"format": "cfcert-diagram-report"'
+expect 0 "equilibria --json" -- "$CFCERT" equilibria "$SPECS/idm.json" --json "$work/eq.json"
+has "$work/eq.json" '"format": "cfcert-equilibria-report"'
+for f in "$work/diag.json" "$work/eq.json" "$work/idm-sim.json"; do has "$f" '"version": 1'; done
+# Decimals for a person: 0.0001, not 1e-04.
+if grep -h '"decimal": "[-0-9.]*e-0[1-4]"' "$work"/*.report.json; then bad "a report's decimal is in exponent form (above)"; else ok; fi
 
 # For all time: an invariant, and a violating trace with its CSV.
+# The metrics of a violating trace come from a narrow enclosure: BDA-Newell
+# at beta = 9.375 stops just short of zeta with v(t+e) ~ -0.0009 m/s, which
+# a blown-up box once reported as -44.8 m/s and 298 m.
+expect 1 "all time: BDA-Newell at beta = 9.375" -- "$CFCERT" certify "$SPECS/bda-newell-all-time.json" --principle forward-travel --set beta=9.375 --json "$work/bda-9375.json"
+expect 0 "its metrics are those of a narrow enclosure" -- /usr/bin/python3 -c '
+import json, sys
+a = json.load(open(sys.argv[1]))["principles"][0]["all_time"]
+m = a["metrics"]
+assert m["max_width_speed"] <= 1e-3 and m["max_width_spacing"] <= 1e-3, m
+assert -0.01 < m["min_speed"] < 0, m["min_speed"]
+assert abs(m["final_spacing"] - 7) < 0.01, m["final_spacing"]
+' "$work/bda-9375.json"
 expect 0 "all time: BA-Newell" -- "$CFCERT" certify "$SPECS/ba-newell-all-time.json"
 has "$work/out" "^comfort-jam-spacing  *certified  *inductive invariant .*z(t) >= zeta"
 mkdir -p "$work/traces"
