@@ -63,6 +63,8 @@ add_library(cfcert_core
   src/model/parameters.cpp
   src/model/models.cpp
   src/principle/principles.cpp
+  src/formula/formula.cpp
+  src/formula/evaluate.cpp
 )
 target_include_directories(cfcert_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(cfcert_core PUBLIC ${CFCERT_FP_FLAGS} PRIVATE ${CFCERT_WARNINGS})

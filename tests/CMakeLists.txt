@@ -21,6 +21,7 @@ set(CFCERT_TEST_UNITS
   enclosure_test
   soundness_test
   output_test
+  formula_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

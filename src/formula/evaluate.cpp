@@ -1,0 +1,61 @@
+#include "cfcert/formula/evaluate.hpp"
+
+#include <mpfr.h>
+
+namespace cfcert::formula {
+
+namespace {
+
+// One MPFR number for the length of a call.
+class Mpfr {
+ public:
+  explicit Mpfr(mpfr_prec_t bits) { mpfr_init2(x_, bits); }
+  ~Mpfr() { mpfr_clear(x_); }
+  Mpfr(const Mpfr&) = delete;
+  Mpfr& operator=(const Mpfr&) = delete;
+  mpfr_ptr get() { return x_; }
+
+ private:
+  mpfr_t x_;
+};
+
+void apply(Increasing f, mpfr_ptr out, mpfr_srcptr in, mpfr_rnd_t rounding) {
+  switch (f) {
+    case Increasing::exp: mpfr_exp(out, in, rounding); break;
+    case Increasing::log: mpfr_log(out, in, rounding); break;
+    case Increasing::tanh: mpfr_tanh(out, in, rounding); break;
+  }
+}
+
+// f(x) rounded in one direction; x a double, so it is exact at 53 bits.
+double one_end(Increasing f, double x, mpfr_rnd_t rounding) {
+  Mpfr in(53), out(53);
+  mpfr_set_d(in.get(), x, MPFR_RNDN);
+  apply(f, out.get(), in.get(), rounding);
+  return mpfr_get_d(out.get(), rounding);
+}
+
+// f(q) rounded in one direction: q rounded the same way first (f is
+// increasing), at 128 bits, then read back exactly as a rational.
+Rational one_end(Increasing f, const Rational& q, mpfr_rnd_t rounding) {
+  constexpr mpfr_prec_t bits = 128;
+  Mpfr in(bits), out(bits);
+  mpfr_set_q(in.get(), q.mpq(), rounding);
+  apply(f, out.get(), in.get(), rounding);
+  if (!mpfr_number_p(out.get())) throw std::domain_error("exp, log or tanh outside the range of exact enclosures");
+  Rational r;
+  mpfr_get_q(r.mpq(), out.get());
+  return r;
+}
+
+}  // namespace
+
+std::pair<double, double> enclose_increasing(Increasing f, double lo, double hi) {
+  return {one_end(f, lo, MPFR_RNDD), one_end(f, hi, MPFR_RNDU)};
+}
+
+std::pair<Rational, Rational> enclose_increasing(Increasing f, const Rational& lo, const Rational& hi) {
+  return {one_end(f, lo, MPFR_RNDD), one_end(f, hi, MPFR_RNDU)};
+}
+
+}  // namespace cfcert::formula
