@@ -206,6 +206,10 @@ has "$work/out" 'comfort-jam-spacing, for all time, .*[0-9,]* steps'
 expect 0 "simulate: CSV times" -- "$CFCERT" simulate "$SPECS/idm.json" --csv "$work/idm.csv"
 if grep -Eq "^[0-9]+\.[0-9]{5,}," "$work/idm.csv"; then bad "CSV times carry float noise: $(grep -Em1 "^[0-9]+\.[0-9]{5,}," "$work/idm.csv")"; else ok; fi
 has "$work/idm.csv" "^124.999,"
+# Differences of times are one rounding too (time_to_stop 48.486, not 48.486000000000004).
+expect 0 "simulate: figures of times" -- "$CFCERT" simulate "$SPECS/idm.json" --json "$work/idm-times.json"
+has "$work/idm-times.json" '"time_to_stop": 48.486,'
+
 expect 0 "simulate --json" -- "$CFCERT" simulate "$SPECS/idm.json" --json "$work/idm-sim.json"
 expect 0 "the simulation report matches its schema" -- validate "$SPECS/simulation.schema.json" "$work/idm-sim.json"
 expect 5 "simulate where the model is undefined" -- "$CFCERT" simulate "$SPECS/idm.json" --set z0=4 --json "$work/idm-undef.json"
@@ -367,7 +371,7 @@ has "$work/verdicts.md" "^| newell-lemma-3-1 | newell | ✓ | · | ✓ |"
 # The fundamental diagram and the stop.
 expect 0 "diagram" -- "$CFCERT" diagram "$SPECS/gipps-simplified.json" --json "$work/fd.json"
 has "$work/out" "certified"
-has "$work/out" "triangular: V = min(v_f, (z - zeta)/T), T = 1 s"
+has "$work/out" "triangular: V = min(v_f, (z - zeta)/T), T = ~1 s"
 has "$work/fd.json" '"wave_speed": -\(6\.99\|7\.0\)'
 expect 2 "diagram with a bad z-max" -- "$CFCERT" diagram --model newell --z-max 3
 has "$work/err" "--z-max: expected a spacing in (zeta, 100000] m, got 3"

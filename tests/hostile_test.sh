@@ -105,6 +105,70 @@ sed 's/"zeta_min": 5/"zeta_min": 8/; s/"obligation": "defined"/"obligation": "sp
 expect 2 "replay: zeta_min above zeta" -- "$CFCERT" replay "$work/replay-zeta.json"
 has "$work/err" "/parameters/zeta_min: expected zeta_min <= zeta"
 
+# Replay trusts nothing a report says: a counterexample whose claims were
+# changed is NOT confirmed (each disagreement named), and a violated verdict
+# without its counterexample is bad input.
+"$CFCERT" certify "$SPECS/newell.json" --principle forward-travel --json "$work/ft.json" >/dev/null 2>&1
+expect 0 "replay: the report as written" -- "$CFCERT" replay "$work/ft.json"
+tamper() {  # tamper NAME PYTHON-STATEMENT-ON-cx
+  /usr/bin/python3 -c '
+import json, sys
+r = json.load(open(sys.argv[1])); cx = r["principles"][0]["one_step"]["counterexample"]
+exec(sys.argv[3])
+json.dump(r, open(sys.argv[2], "w"))' "$work/ft.json" "$work/$1.json" "$2"
+}
+tamper lhs 'cx["values"]["lhs"] = {"exact": "5", "decimal": "5"}'
+expect 1 "replay: a changed lhs" -- "$CFCERT" replay "$work/lhs.json"
+has "$work/out" "but the report is wrong: lhs is -4.375, not 5"
+tamper relation 'cx["relation"] = "<="'
+expect 1 "replay: a changed relation" -- "$CFCERT" replay "$work/relation.json"
+has "$work/out" "the relation is >=, not <="
+tamper margin 'cx["values"]["margin"] = {"exact": "4.375", "decimal": "4.375"}'
+expect 1 "replay: a changed margin" -- "$CFCERT" replay "$work/margin.json"
+tamper decimal 'cx["values"]["lhs"]["decimal"] = "7"'
+expect 1 "replay: a decimal that is not its exact value" -- "$CFCERT" replay "$work/decimal.json"
+tamper formula 'cx["formula"] = "v(t+e) <= 0"'
+expect 1 "replay: a changed formula" -- "$CFCERT" replay "$work/formula.json"
+tamper holds 'cx["point"]["z"] = {"exact": "7", "decimal": "7"}'
+expect 1 "replay: a point that does not violate" -- "$CFCERT" replay "$work/holds.json"
+has "$work/out" "v(t+e) >= 0 holds: left 0 >= right 0"
+tamper nocx 'del r["principles"][0]["one_step"]["counterexample"]'
+expect 2 "replay: a violated verdict without its counterexample" -- "$CFCERT" replay "$work/nocx.json"
+has "$work/err" "/principles/0/one_step/counterexample: expected the counterexample of the violated verdict"
+tamper eneg 'cx["point"]["e"] = {"exact": "-0.001", "decimal": "-0.001"}'
+expect 2 "replay: a negative step" -- "$CFCERT" replay "$work/eneg.json"
+# For all time: the violation object's own claims are compared too.
+"$CFCERT" certify "$SPECS/bda-newell-all-time.json" --principle comfort-jam-spacing --json "$work/at.json" >/dev/null 2>&1
+/usr/bin/python3 -c '
+import json, sys
+r = json.load(open(sys.argv[1])); v = r["principles"][0]["all_time"]["violation"]
+v["step"] = 5; v["relation"] = "<="
+json.dump(r, open(sys.argv[2], "w"))' "$work/at.json" "$work/at-bad.json"
+expect 1 "replay: a trace whose violation object was changed" -- "$CFCERT" replay "$work/at-bad.json"
+has "$work/out" "its step is 5, its replay's"
+has "$work/out" "the relation is >=, not <="
+
+# Two specs of one name write the same outputs: refused before any run.
+mkdir -p "$work/a" "$work/b" "$work/outs"
+cp "$SPECS/newell.json" "$work/a/x.json"; cp "$SPECS/ba-newell.json" "$work/b/x.json"
+expect 2 "two specs of one name with --json DIR" -- "$CFCERT" certify "$work/a/x.json" "$work/b/x.json" --json "$work/outs"
+has "$work/err" "are both x"
+[ -z "$(ls "$work/outs")" ] && ok || bad "outputs were written before the refusal"
+# A name with a newline and a control byte: the JUnit XML reads it back.
+nl="$work/nl"$'\n'"na"$'\x01'"me.json"
+cp "$SPECS/newell-lemma-3-1.json" "$nl"
+expect 0 "a spec name with a newline" -- "$CFCERT" certify "$nl" --principle speed-limit --junit "$work/nl.xml"
+expect 0 "its JUnit attributes keep the newline, the control byte marked" -- /usr/bin/python3 -c '
+import sys, xml.etree.ElementTree as ET
+suite = ET.parse(sys.argv[1]).getroot().find("testsuite")
+assert "\n" in suite.get("name") and "\ufffd" in suite.get("name"), repr(suite.get("name"))
+case = suite.find("testcase")
+assert case.get("classname") == "cfcert.nl_na_me", case.get("classname")
+' "$work/nl.xml"
+# equilibria without a stop still writes its JSON.
+expect 3 "equilibria: no isolated stop" -- "$CFCERT" equilibria "$SPECS/krauss.json" --json "$work/kr.json"
+has "$work/kr.json" '"reason": "no isolated stop'
+
 # Unknown commands and options are named, with the nearest command.
 expect 2 "a misspelt command" -- "$CFCERT" certfy "$SPECS/newell.json"
 has "$work/err" "^cfcert: error: command line: unknown command certfy; did you mean certify?"

@@ -121,7 +121,9 @@ TEST_CASE("XML text from any bytes: invalid UTF-8 becomes U+FFFD, valid UTF-8 st
   CHECK(valid_utf8("\xC0\xAF") == "\xEF\xBF\xBD\xEF\xBF\xBD");           // overlong
   CHECK(valid_utf8("\xED\xA0\x80") == "\xEF\xBF\xBD\xEF\xBF\xBD\xEF\xBF\xBD");  // a surrogate
   CHECK(valid_utf8("\xF0\x9F\x9A\x97") == "\xF0\x9F\x9A\x97");           // U+1F697
-  CHECK(xml_escape("a<\xfe>&\x01") == "a&lt;\xEF\xBF\xBD&gt;&amp;");
+  CHECK(xml_escape("a<\xfe>&\x01") == "a&lt;\xEF\xBF\xBD&gt;&amp;\xEF\xBF\xBD");  // no byte just dropped
+  CHECK(xml_attribute("a\nb\tc\r") == "a&#10;b&#9;c&#13;");
+  CHECK(xml_escape("a\nb") == "a\nb");
 }
 
 TEST_CASE("JUnit classnames carry no path dots") {
@@ -131,4 +133,18 @@ TEST_CASE("JUnit classnames carry no path dots") {
   CHECK(ts.size() == 19);
   CHECK(ts[10] == 'T');
   CHECK(!host_name().empty());
+}
+
+TEST_CASE("readable at any magnitude, and two sides told apart") {
+  CHECK(readable(*parse_rational("-3e-329")) == "~-3e-329");
+  CHECK(readable(*parse_rational("1e-330")) == "~1e-330");
+  CHECK(decimal_text(*parse_rational("-3e-329")) == "-3e-329");
+  CHECK(decimal_text(Rational(1, 3)) == "0.3333333333333333");
+  CHECK(readable(Rational(0)) == "0");
+  const Bounds lhs{31.38998616855, 31.38998616865}, rhs{31.38998617467, 31.38998617477};
+  const auto [l, r] = readable_apart(lhs, rhs);
+  CHECK(l != r);
+  CHECK(l.size() < 30);
+  CHECK(unit_suffix("1") == "");
+  CHECK(unit_suffix("m/s") == " m/s");
 }

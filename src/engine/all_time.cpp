@@ -1,6 +1,7 @@
 #include "cfcert/engine/all_time.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -599,8 +600,10 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       proofs.push_back(std::move(r));
       if (!holds) {
         const std::string role = q.role;
-        why = role == "initial"     ? "the initial set is not inside it"
-              : role == "inductive" ? "it is not inductive"
+        const bool undecided = proofs.back().verdict == Verdict::inconclusive;
+        why = role == "initial"     ? (undecided ? "the initial set is not proved inside it" : "the initial set is not inside it")
+              : role == "inductive" ? (undecided ? "it is not proved inductive" : "it is not inductive")
+              : undecided           ? "the principle is not proved one step ahead on it"
                                     : "the principle does not hold one step ahead on it";
         break;
       }
@@ -657,7 +660,10 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   const std::vector<Start> all_starts = starts(problem, initial, options.grid);
   if (!out_of_time() && search_traces(options, true)) return out;
   if (out_of_time()) {
-    out.notes.push_back("the time limit (" + std::to_string(budget.time_limit) + " s) ran out");
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%.3g", budget.time_limit);
+    out.notes.push_back(std::string("the time limit ran out (") + limit +
+                        " s for the search for all time: the principle's limit less what one step took)");
     out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return out;
   }

@@ -34,88 +34,6 @@ namespace {
 
 template <class N> Bounds bounds_of(const N& x) { return {num::lower(x), num::upper(x)}; }
 
-// Streaming figures of a trace.
-class SummaryBuilder {
- public:
-  SummaryBuilder(const ParameterSet& p, const Rational& stop_speed)
-      : zeta_(to_nearest_double(p[ParameterId::zeta])),
-        zeta_min_(to_nearest_double(p[ParameterId::zeta_min])),
-        tau_reaction_(to_nearest_double(p[ParameterId::tau_reaction])),
-        beta_(to_nearest_double(p[ParameterId::beta])),
-        stop_speed_(to_nearest_double(stop_speed)) {}
-
-  // A state at time t; position X of the follower (m).
-  void state(double t, const Bounds& v, const Bounds& z, double position) {
-    const double vm = v.mid(), zm = z.mid();
-    if (first_) {
-      s_.peak_speed = s_.min_speed = vm;
-      s_.min_spacing = zm;
-      first_ = false;
-    }
-    if (vm > s_.peak_speed) { s_.peak_speed = vm; s_.peak_speed_time = t; }
-    if (vm < s_.min_speed) { s_.min_speed = vm; s_.min_speed_time = t; }
-    if (zm < s_.min_spacing) { s_.min_spacing = zm; s_.min_spacing_time = t; }
-    if (vm < 0 && !s_.backward_travel_time) s_.backward_travel_time = t;
-    if (zm < zeta_ && !s_.comfort_spacing_violation_time) s_.comfort_spacing_violation_time = t;
-    if (zm < zeta_min_ && !s_.minimum_spacing_violation_time) s_.minimum_spacing_violation_time = t;
-    if (s_.braking_onset_time && !s_.stop_time && vm <= stop_speed_) {
-      s_.stop_time = t;
-      s_.stop_spacing = zm;
-      s_.stopping_distance = position - onset_position_;
-      s_.time_to_stop = t - *s_.braking_onset_time;
-    }
-    if (!s_.wide_time && (v.hi - v.lo > 1e-6 || z.hi - z.lo > 1e-6)) s_.wide_time = t;
-    s_.max_width_speed = std::max(s_.max_width_speed, v.hi - v.lo);
-    s_.max_width_spacing = std::max(s_.max_width_spacing, z.hi - z.lo);
-    s_.final_time = t;
-    s_.final_speed = vm;
-    s_.final_spacing = zm;
-  }
-
-  // The acceleration chosen at the state just recorded.
-  void acceleration(double t, const Bounds& v, const Bounds& z, const Bounds& a, double position) {
-    const double am = a.mid();
-    if (have_previous_) {
-      const double jerk = std::abs(am - previous_a_) / (t - previous_t_);
-      if (jerk > s_.max_jerk) { s_.max_jerk = jerk; s_.max_jerk_time = t; }
-    }
-    have_previous_ = true, previous_a_ = am, previous_t_ = t;
-    if (am > s_.max_accel) s_.max_accel = am;
-    if (-am > s_.max_decel) { s_.max_decel = -am; s_.max_decel_time = t; }
-    if (am < 0 && !s_.braking_onset_time) {
-      const double vm = v.mid();
-      s_.braking_onset_time = t;
-      s_.braking_onset_spacing = z.mid();
-      s_.braking_onset_speed = vm;
-      s_.safe_stopping_spacing_at_onset = zeta_ + vm * tau_reaction_ + vm * vm / (2 * beta_);
-      onset_position_ = position;
-    }
-  }
-
-  SimulationSummary& summary() { return s_; }
-
- private:
-  double zeta_, zeta_min_, tau_reaction_, beta_, stop_speed_;
-  double onset_position_ = 0;
-  bool first_ = true;
-  bool have_previous_ = false;  // an acceleration before this one
-  double previous_a_ = 0, previous_t_ = 0;
-  SimulationSummary s_;
-};
-
-// Exact runs keep their numbers exact up to this size (bits); past it the
-// ends are rounded outward, so the run stays a rigorous enclosure.
-constexpr std::size_t exact_max_bits = 4096;
-constexpr unsigned exact_keep_bits = 256;
-
-template <class N> N keep_bounded(const N& x) {
-  if constexpr (std::is_same_v<N, RationalInterval>) return x.bounded(exact_max_bits, exact_keep_bits);
-  else return x;
-}
-
-// With `from` (N = Interval), the states are that enclosure's instead of
-// being stepped here (its first box is the lifted start, as here); past
-// its end at rest, they stay in its last box.
 // t = k e, s, as the double nearest the exact k e where e = p/q has small
 // integers (k p / q in doubles is then one rounding: 124999 * 0.001 reads
 // 124.999, not 124.99900000000001); k times the double e otherwise.
@@ -138,6 +56,93 @@ class StepTime {
   bool exact_ = false;
 };
 
+// Streaming figures of a trace.
+class SummaryBuilder {
+ public:
+  SummaryBuilder(const ParameterSet& p, const Rational& stop_speed, const Rational& e)
+      : time_of_(e),
+        zeta_(to_nearest_double(p[ParameterId::zeta])),
+        zeta_min_(to_nearest_double(p[ParameterId::zeta_min])),
+        tau_reaction_(to_nearest_double(p[ParameterId::tau_reaction])),
+        beta_(to_nearest_double(p[ParameterId::beta])),
+        stop_speed_(to_nearest_double(stop_speed)) {}
+
+  // A state at time t; position X of the follower (m).
+  void state(std::uint64_t k, double t, const Bounds& v, const Bounds& z, double position) {
+    const double vm = v.mid(), zm = z.mid();
+    if (first_) {
+      s_.peak_speed = s_.min_speed = vm;
+      s_.min_spacing = zm;
+      first_ = false;
+    }
+    if (vm > s_.peak_speed) { s_.peak_speed = vm; s_.peak_speed_time = t; }
+    if (vm < s_.min_speed) { s_.min_speed = vm; s_.min_speed_time = t; }
+    if (zm < s_.min_spacing) { s_.min_spacing = zm; s_.min_spacing_time = t; }
+    if (vm < 0 && !s_.backward_travel_time) s_.backward_travel_time = t;
+    if (zm < zeta_ && !s_.comfort_spacing_violation_time) s_.comfort_spacing_violation_time = t;
+    if (zm < zeta_min_ && !s_.minimum_spacing_violation_time) s_.minimum_spacing_violation_time = t;
+    if (s_.braking_onset_time && !s_.stop_time && vm <= stop_speed_) {
+      s_.stop_time = t;
+      s_.stop_spacing = zm;
+      s_.stopping_distance = position - onset_position_;
+      s_.time_to_stop = time_of_(k - onset_step_);  // one rounding, as every time
+    }
+    if (!s_.wide_time && (v.hi - v.lo > 1e-6 || z.hi - z.lo > 1e-6)) s_.wide_time = t;
+    s_.max_width_speed = std::max(s_.max_width_speed, v.hi - v.lo);
+    s_.max_width_spacing = std::max(s_.max_width_spacing, z.hi - z.lo);
+    s_.final_time = t;
+    s_.final_speed = vm;
+    s_.final_spacing = zm;
+  }
+
+  // The acceleration chosen at the state just recorded.
+  void acceleration(std::uint64_t k, double t, const Bounds& v, const Bounds& z, const Bounds& a, double position) {
+    const double am = a.mid();
+    if (have_previous_) {
+      const double jerk = std::abs(am - previous_a_) / (t - previous_t_);
+      if (jerk > s_.max_jerk) { s_.max_jerk = jerk; s_.max_jerk_time = t; }
+    }
+    have_previous_ = true, previous_a_ = am, previous_t_ = t;
+    if (am > s_.max_accel) s_.max_accel = am;
+    if (-am > s_.max_decel) { s_.max_decel = -am; s_.max_decel_time = t; }
+    if (am < 0 && !s_.braking_onset_time) {
+      const double vm = v.mid();
+      s_.braking_onset_time = t;
+      s_.braking_onset_spacing = z.mid();
+      s_.braking_onset_speed = vm;
+      s_.safe_stopping_spacing_at_onset = zeta_ + vm * tau_reaction_ + vm * vm / (2 * beta_);
+      onset_position_ = position;
+      onset_step_ = k;
+    }
+  }
+
+  SimulationSummary& summary() { return s_; }
+
+ private:
+  StepTime time_of_;
+  double zeta_, zeta_min_, tau_reaction_, beta_, stop_speed_;
+  double onset_position_ = 0;
+  std::uint64_t onset_step_ = 0;
+  bool first_ = true;
+  bool have_previous_ = false;  // an acceleration before this one
+  double previous_a_ = 0, previous_t_ = 0;
+  SimulationSummary s_;
+};
+
+// Exact runs keep their numbers exact up to this size (bits); past it the
+// ends are rounded outward, so the run stays a rigorous enclosure.
+constexpr std::size_t exact_max_bits = 4096;
+constexpr unsigned exact_keep_bits = 256;
+
+template <class N> N keep_bounded(const N& x) {
+  if constexpr (std::is_same_v<N, RationalInterval>) return x.bounded(exact_max_bits, exact_keep_bits);
+  else return x;
+}
+
+// With `from` (N = Interval), the states are that enclosure's instead of
+// being stepped here (its first box is the lifted start, as here); past
+// its end at rest, they stay in its last box.
+
 template <class N>
 SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& cb, const EnclosedTrace* from = nullptr) {
   const Params<N> p = lift_params<N>(setup.parameters);
@@ -154,11 +159,11 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
   N v_leader = v_leader_start;
   N position(0);  // follower's X, m, from its start
 
-  SummaryBuilder summary(setup.parameters, setup.stop_speed);
+  SummaryBuilder summary(setup.parameters, setup.stop_speed, setup.dt);
   std::uint64_t k = 0;
   for (; k < total; ++k) {
     const double t = time_of(k);
-    summary.state(t, bounds_of(v), bounds_of(z), num::approx(position));
+    summary.state(k, t, bounds_of(v), bounds_of(z), num::approx(position));
     const State<N> s{v, z, v_leader};
     while (next_change < setup.dawdle_changes.size() && setup.dawdle_changes[next_change].step <= k)
       dawdle = num::lift<N>(setup.dawdle_changes[next_change++].dawdle);
@@ -180,7 +185,7 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
       break;
     }
     const N a = (u.v_next - v) / e;
-    summary.acceleration(t, bounds_of(v), bounds_of(z), bounds_of(a), num::approx(position));
+    summary.acceleration(k, t, bounds_of(v), bounds_of(z), bounds_of(a), num::approx(position));
     if (cb.row)
       cb.row(TraceRow{k, t, bounds_of(v), bounds_of(z), bounds_of(v_leader), bounds_of(a), u.phases, false, false});
     // The leader's next speed (braking: from its start, so rounding does
@@ -215,7 +220,7 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
   auto& out = summary.summary();
   if (out.completed) {
     const double t = time_of(k);
-    summary.state(t, bounds_of(v), bounds_of(z), num::approx(position));
+    summary.state(k, t, bounds_of(v), bounds_of(z), num::approx(position));
     if (cb.row) {
       const Bounds none{0, 0};
       cb.row(TraceRow{k, t, bounds_of(v), bounds_of(z), bounds_of(v_leader), none, PhaseSet{}, true, false});

@@ -1,6 +1,8 @@
 #include "cfcert/io/certify_report.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iomanip>
 #include <sstream>
 
@@ -16,7 +18,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string decimal(const Rational& q) { return format_double(to_nearest_double(q)); }
+std::string decimal(const Rational& q) { return decimal_text(q); }
 
 bool reads_parameter(const CertifyProblem& p, ParameterId id) {
   const auto& m = model_info(p.model).parameters;
@@ -83,6 +85,13 @@ std::string negated_relation(const std::string& relation) {
   if (relation == "<=") return ">";
   if (relation == "<") return ">=";
   return "vs";
+}
+
+Bounds trace_margin(const Bounds& lhs, const std::string& relation, const Bounds& rhs) {
+  const bool upper = relation == "<=" || relation == "<";
+  const Bounds& big = upper ? rhs : lhs;
+  const Bounds& small = upper ? lhs : rhs;
+  return {big.lo - small.hi, big.hi - small.lo};
 }
 
 std::string violated_sides(const std::string& left, const std::string& relation, const std::string& right,
@@ -237,6 +246,8 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
 }
 }  // namespace
 
+json all_time_json(const CertifyProblem& problem, const AllTimeReport& report) { return all_time_to_json(problem, report); }
+
 std::string all_time_detail(const AllTimeReport& report) {
   const AllTimeResult& r = report.result;
   std::string detail;
@@ -244,8 +255,10 @@ std::string all_time_detail(const AllTimeReport& report) {
     const TraceViolation& v = *r.violation;
     detail = "from v = " + short_text(v.v0) + " m/s, z = " + short_text(v.z0) + " m: at t = " + short_text(v.time) +
              " s (step " + std::to_string(v.step) + ") " + v.formula + " fails";
-    if (v.obligation != "defined")
-      detail += ": " + violated_sides(readable(v.lhs), v.relation, readable(v.rhs), "");
+    if (v.obligation != "defined") {
+      const auto [left, right] = readable_apart(v.lhs, v.rhs);
+      detail += ": " + violated_sides(left, v.relation, right, readable(trace_margin(v.lhs, v.relation, v.rhs)));
+    }
   } else if (r.verdict == Verdict::certified && r.grid) {
     const GridResult& g = *r.grid;
     if (r.lead_in)
@@ -335,16 +348,27 @@ std::string counterexample_line(const CertifyProblem& p, const Counterexample& c
   bool first = true;
   for (int i = 0; i < var_count; ++i) {
     if (!free[static_cast<std::size_t>(i)]) continue;
-    out << (first ? "" : ", ") << var_name(static_cast<Var>(i)) << " = " << short_text(cx.point[i]) << " "
-        << var_unit(static_cast<Var>(i));
+    out << (first ? "" : ", ") << var_name(static_cast<Var>(i)) << " = " << short_text(cx.point[i])
+        << unit_suffix(var_unit(static_cast<Var>(i)));
     first = false;
   }
-  out << ": " << cx.formula << " fails";
-  if (certainly(cx.check.defined))
-    out << ": " << violated_sides(value_text(cx.check.lhs), cx.check.relation, value_text(cx.check.rhs),
-                                  value_text(cx.check.margin));
+  const PointCheck& c = cx.check;
+  out << ": " << cx.formula;
+  if (cx.obligation == "defined") {
+    out << (certainly_not(c.defined) ? " fails (" + std::string(to_string(c.issue)) + ")"
+            : certainly(c.defined)   ? " holds: the update is defined there"
+                                     : " is undecided there");
+    return out.str();
+  }
+  if (!certainly(c.defined)) return out.str() + " is not decided: the update is not certainly defined there (" + to_string(c.issue) + ")";
+  const auto [left, right] = readable_apart(c.lhs, c.rhs);
+  if (certainly_not(c.holds))
+    out << " fails: " << violated_sides(left, c.relation, right, value_text(c.margin));
+  else if (certainly(c.holds))
+    out << " holds: left " << left << " " << c.relation << " right " << right << " (margin " << value_text(c.margin) << ")";
   else
-    out << " (" << to_string(cx.check.issue) << ")";
+    out << " is undecided: left " << left << ", right " << right << " (margin " << value_text(c.margin) << ")";
+  if (!certainly(c.premises)) out << "; its premises " << (certainly_not(c.premises) ? "do not hold" : "are undecided");
   return out.str();
 }
 
@@ -410,6 +434,26 @@ Rational exact_at(const ExactJson& doc, const json& node, const std::string& pat
   // A value object {"exact": ...} or a bare number/string.
   if (node.is_object()) return exact_number(doc, member(doc, node, path, "exact", "an exact number"), path + "/exact");
   return exact_number(doc, node, path);
+}
+
+// A value as a report writes it: {"exact"} or {"lower", "upper"}.
+RationalInterval claimed_value(const ExactJson& doc, const json& node, const std::string& path) {
+  if (node.is_object() && node.contains("exact")) return RationalInterval(exact_at(doc, node, path));
+  if (!node.is_object()) throw InputError(doc.source, path, "a value {\"exact\"} or {\"lower\", \"upper\"}", describe_json(node));
+  const Rational lo = exact_number(doc, member(doc, node, path, "lower", "a lower end"), path + "/lower");
+  const Rational hi = exact_number(doc, member(doc, node, path, "upper", "an upper end"), path + "/upper");
+  if (hi < lo) throw InputError(doc.source, path, "lower <= upper", to_exact_string(lo) + " > " + to_exact_string(hi));
+  return RationalInterval(lo, hi);
+}
+
+// A "decimal" text, as a double.
+double decimal_at(const ExactJson& doc, const json& node, const std::string& path) {
+  const std::string text = string_at(doc, node, path);
+  char* end = nullptr;
+  const double d = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || std::isnan(d))
+    throw InputError(doc.source, path, "a decimal number", "\"" + text.substr(0, 40) + "\"");
+  return d;
 }
 
 }  // namespace
@@ -512,12 +556,74 @@ ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& pa
                           child_pointer(path + "/point", name));
   }
   for (int i = 0; i < var_count; ++i) p.domain[i] = {c.point[i], c.point[i]};
+  // A step is in [0, 100] s (a spec's domain may reach e = 0) and a
+  // dawdling in [0, 1], as in a spec.
+  const Rational& e = c.point[static_cast<int>(Var::e)];
+  if (free[static_cast<std::size_t>(Var::e)] && (e < Rational(0) || Rational(100) < e))
+    throw InputError(doc.source, path + "/point/e", "a step in [0, 100] s", to_exact_string(e));
+  for (Var d : {Var::dawdle, Var::dawdle2}) {
+    const Rational& x = c.point[static_cast<int>(d)];
+    if (free[static_cast<std::size_t>(d)] && (x < Rational(0) || Rational(1) < x))
+      throw InputError(doc.source, path + "/point/" + var_name(d), "a dawdling in [0, 1]", to_exact_string(x));
+  }
+  // What it claims, for replay to compare with what it recomputes.
+  ReplayClaims& claims = c.claims;
+  if (cx.contains("formula")) claims.formula = string_at(doc, cx["formula"], path + "/formula");
+  if (cx.contains("relation")) claims.relation = string_at(doc, cx["relation"], path + "/relation");
+  if (cx.contains("defined")) {
+    if (!cx["defined"].is_boolean()) throw InputError(doc.source, path + "/defined", "true or false", describe_json(cx["defined"]));
+    claims.defined = cx["defined"].get<bool>();
+  }
+  for (int i = 0; i < var_count; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    const char* name = var_name(static_cast<Var>(i));
+    const json& x = point[name];
+    if (x.is_object() && x.contains("decimal"))
+      claims.decimals.push_back({std::string("point/") + name,
+                                 {decimal_at(doc, x["decimal"], child_pointer(path + "/point", name) + "/decimal"),
+                                  RationalInterval(c.point[i])}});
+  }
+  if (cx.contains("values")) {
+    const json& values = cx["values"];
+    if (!values.is_object()) throw InputError(doc.source, path + "/values", "an object", describe_json(values));
+    for (const auto& [key, node] : values.items()) {
+      const std::string vpath = child_pointer(path + "/values", key);
+      const RationalInterval x = claimed_value(doc, node, vpath);
+      claims.values.push_back({key, x});
+      if (node.contains("decimal")) claims.decimals.push_back({"values/" + key, {decimal_at(doc, node["decimal"], vpath + "/decimal"), x}});
+    }
+  }
   return c;
 }
 
 }  // namespace
 
 namespace {
+
+// What a for-all-time violation object says besides its replay object.
+void read_trace_claims(const ExactJson& doc, const json& v, const std::string& path, ReplayClaims& claims) {
+  if (v.contains("step")) {
+    if (!v["step"].is_number_unsigned()) throw InputError(doc.source, path + "/step", "a whole number >= 0", describe_json(v["step"]));
+    claims.step = v["step"].get<std::uint64_t>();
+  }
+  if (v.contains("obligation")) claims.obligation = string_at(doc, v["obligation"], path + "/obligation");
+  if (v.contains("formula")) claims.formula = string_at(doc, v["formula"], path + "/formula");
+  if (v.contains("relation")) claims.relation = string_at(doc, v["relation"], path + "/relation");
+  auto bounds = [&](const char* key) {
+    const std::string bpath = path + "/" + key;
+    const RationalInterval x = claimed_value(doc, v[key], bpath);
+    return Bounds{enclosing_doubles(x.lower()).first, enclosing_doubles(x.upper()).second};
+  };
+  if (v.contains("lhs")) claims.lhs = bounds("lhs");
+  if (v.contains("rhs")) claims.rhs = bounds("rhs");
+  if (v.contains("initial_state")) {
+    const json& s = v["initial_state"];
+    const std::string spath = path + "/initial_state";
+    claims.v0 = exact_at(doc, member(doc, s, spath, "v", "the initial speed"), spath + "/v");
+    claims.z0 = exact_at(doc, member(doc, s, spath, "z", "the initial spacing"), spath + "/z");
+  }
+  if (v.contains("time")) claims.time = exact_at(doc, v["time"], path + "/time");
+}
 
 // A for-all-time violation's replay object (certify_report's
 // all_time/violation/replay).
@@ -602,13 +708,27 @@ std::vector<ReplayCase> read_replay_file(const std::string& path) {
       const std::string p = "/principles/" + std::to_string(i);
       const json& entry = principles[i];
       if (!entry.is_object() || !entry.contains("one_step")) continue;
+      // A violated verdict names what violates it: without it there is
+      // nothing to confirm, and the report proves nothing.
+      auto violated = [](const json& result) {
+        return result.is_object() && result.contains("verdict") && result["verdict"] == "violated";
+      };
       const json& one = entry["one_step"];
       if (one.is_object() && one.contains("counterexample"))
         out.push_back(read_case(doc, one["counterexample"], p + "/one_step/counterexample"));
-      if (entry.contains("all_time") && entry["all_time"].is_object() && entry["all_time"].contains("violation")) {
-        const json& v = entry["all_time"]["violation"];
-        if (v.is_object() && v.contains("replay"))
-          out.push_back(read_trace_case(doc, v["replay"], p + "/all_time/violation/replay"));
+      else if (violated(one))
+        throw InputError(doc.source, p + "/one_step/counterexample", "the counterexample of the violated verdict",
+                         "nothing (the key is missing)");
+      const json* at = entry.contains("all_time") ? &entry["all_time"] : nullptr;
+      if (at && at->is_object() && at->contains("violation")) {
+        const json& v = (*at)["violation"];
+        const std::string vpath = p + "/all_time/violation";
+        ReplayCase c = read_trace_case(doc, member(doc, v, vpath, "replay", "the violation's replay object"), vpath + "/replay");
+        read_trace_claims(doc, v, vpath, c.claims);
+        out.push_back(std::move(c));
+      } else if (at && violated(*at)) {
+        throw InputError(doc.source, p + "/all_time/violation", "the violating trace of the violated verdict",
+                         "nothing (the key is missing)");
       }
     }
     return out;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -24,8 +25,9 @@ std::string seconds(double s) {
 std::string junit_classname(const std::string& spec_path) {
   std::string stem = std::filesystem::path(spec_path).stem().string();
   if (stem.empty()) stem = spec_path;
+  // Letters, digits, '-' and '_' only: no dots, spaces or control bytes.
   for (char& c : stem)
-    if (c == '.' || c == ' ' || c == '/' || c == '\\') c = '_';
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) c = '_';
   return "cfcert." + stem;
 }
 
@@ -61,26 +63,26 @@ std::string junit_xml(const std::vector<JunitSuite>& suites) {
     std::size_t f = 0, e = 0;
     double t = 0;
     for (const auto& c : s.cases) f += c.outcome == JunitCase::failure, e += c.outcome == JunitCase::error, t += c.seconds;
-    out << "  <testsuite name=\"" << xml_escape(s.name) << "\" tests=\"" << s.cases.size() << "\" failures=\"" << f
+    out << "  <testsuite name=\"" << xml_attribute(s.name) << "\" tests=\"" << s.cases.size() << "\" failures=\"" << f
         << "\" errors=\"" << e << "\" time=\"" << seconds(t) << "\"";
-    if (!s.timestamp.empty()) out << " timestamp=\"" << xml_escape(s.timestamp) << "\"";
-    if (!s.hostname.empty()) out << " hostname=\"" << xml_escape(s.hostname) << "\"";
+    if (!s.timestamp.empty()) out << " timestamp=\"" << xml_attribute(s.timestamp) << "\"";
+    if (!s.hostname.empty()) out << " hostname=\"" << xml_attribute(s.hostname) << "\"";
     out << ">\n";
     if (!s.properties.empty()) {
       out << "    <properties>\n";
       for (const auto& [name, value] : s.properties)
-        out << "      <property name=\"" << xml_escape(name) << "\" value=\"" << xml_escape(value) << "\"/>\n";
+        out << "      <property name=\"" << xml_attribute(name) << "\" value=\"" << xml_attribute(value) << "\"/>\n";
       out << "    </properties>\n";
     }
     for (const auto& c : s.cases) {
-      out << "    <testcase name=\"" << xml_escape(c.name) << "\" classname=\"" << xml_escape(c.classname) << "\" time=\""
+      out << "    <testcase name=\"" << xml_attribute(c.name) << "\" classname=\"" << xml_attribute(c.classname) << "\" time=\""
           << seconds(c.seconds) << "\"";
       if (c.outcome == JunitCase::passed) {
         out << "/>\n";
         continue;
       }
       const char* tag = c.outcome == JunitCase::failure ? "failure" : "error";
-      out << ">\n      <" << tag << " type=\"" << xml_escape(c.type) << "\" message=\"" << xml_escape(c.message) << "\">"
+      out << ">\n      <" << tag << " type=\"" << xml_attribute(c.type) << "\" message=\"" << xml_attribute(c.message) << "\">"
           << xml_escape(c.details) << "</" << tag << ">\n    </testcase>\n";
     }
     out << "  </testsuite>\n";

@@ -1,7 +1,11 @@
 #include "cfcert/io/readable.hpp"
 
+#include <mpfr.h>
+
 #include <cmath>
 #include <cstdio>
+
+#include "cfcert/io/simulation_report.hpp"
 
 namespace cfcert {
 
@@ -57,26 +61,69 @@ std::string readable(double x, int digits) {
   return mantissa + "e" + std::to_string(exponent);
 }
 
-std::string readable(const Rational& q) {
-  const std::string exact = to_exact_string(q);
-  if (exact.find('/') == std::string::npos && significant_digits(exact) <= 10 && exact.size() <= 14) return exact;
-  return "~" + readable(to_nearest_double(q));
+namespace {
+
+// q to `digits` significant digits in exponent form, at any magnitude.
+std::string scientific(const Rational& q, int digits) {
+  mpfr_t x;
+  mpfr_init2(x, 128);
+  mpfr_set_q(x, q.mpq(), MPFR_RNDN);
+  mpfr_exp_t exponent = 0;
+  char* text = mpfr_get_str(nullptr, &exponent, 10, static_cast<std::size_t>(digits), x, MPFR_RNDN);
+  std::string m = text;
+  mpfr_free_str(text);
+  mpfr_clear(x);
+  std::string sign;
+  if (!m.empty() && m[0] == '-') sign = "-", m.erase(0, 1);
+  std::string mantissa = m.substr(0, 1) + (m.size() > 1 ? "." + m.substr(1) : "");
+  return sign + cut_zeros(mantissa) + "e" + std::to_string(static_cast<long>(exponent) - 1);
 }
 
-std::string readable(const RationalInterval& x) {
-  if (x.is_point()) return readable(x.lower());
-  const std::string lo = readable(x.lower()), hi = readable(x.upper());
+bool double_is_near(const Rational& q, double d) {
+  if (std::isinf(d)) return false;
+  if (d == 0) return q == Rational(0);
+  return std::fabs(d) >= 1e-300;
+}
+
+}  // namespace
+
+std::string readable(const Rational& q, int digits) {
+  const std::string exact = to_exact_string(q);
+  if (exact.find('/') == std::string::npos && significant_digits(exact) <= 10 && exact.size() <= 14) return exact;
+  const double d = to_nearest_double(q);
+  return "~" + (double_is_near(q, d) ? readable(d, digits) : scientific(q, digits));
+}
+
+std::string decimal_text(const Rational& q) {
+  const double d = to_nearest_double(q);
+  return double_is_near(q, d) ? format_double(d) : scientific(q, 17);
+}
+
+std::string readable(const RationalInterval& x, int digits) {
+  if (x.is_point()) return readable(x.lower(), digits);
+  const std::string lo = readable(x.lower(), digits), hi = readable(x.upper(), digits);
   auto bare = [](const std::string& s) { return s.rfind('~', 0) == 0 ? s.substr(1) : s; };
   if (bare(lo) == bare(hi)) return "~" + bare(lo);
   return "[" + lo + ", " + hi + "]";
 }
 
-std::string readable(const Bounds& b) {
-  if (b.lo == b.hi) return readable(b.lo);
-  const std::string lo = readable(b.lo), hi = readable(b.hi);
+std::string readable(const Bounds& b, int digits) {
+  if (b.lo == b.hi) return readable(b.lo, digits);
+  const std::string lo = readable(b.lo, digits), hi = readable(b.hi, digits);
   if (lo == hi) return "~" + lo;
   return "[" + lo + ", " + hi + "]";
 }
+
+template <class X> std::pair<std::string, std::string> apart(const X& a, const X& b) {
+  for (int digits = 7;; ++digits) {
+    std::pair<std::string, std::string> out{readable(a, digits), readable(b, digits)};
+    if (out.first != out.second || digits >= 17) return out;
+  }
+}
+std::pair<std::string, std::string> readable_apart(const RationalInterval& a, const RationalInterval& b) { return apart(a, b); }
+std::pair<std::string, std::string> readable_apart(const Bounds& a, const Bounds& b) { return apart(a, b); }
+
+std::string unit_suffix(const std::string& unit) { return unit.empty() || unit == "1" ? "" : " " + unit; }
 
 std::string count_of(std::uint64_t n, const std::string& singular, const std::string& plural) {
   return std::to_string(n) + " " + (n == 1 ? singular : plural);

@@ -62,7 +62,12 @@ std::string xml_escape(const std::string& text) {
       case '"': out += "&quot;"; break;
       case '\'': out += "&apos;"; break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' && c != '\r') break;
+        // Control characters XML 1.0 forbids become U+FFFD, so that a
+        // name that holds one does not read as another name.
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' && c != '\r') {
+          out += "\xEF\xBF\xBD";
+          break;
+        }
         // U+FFFE and U+FFFF (EF BF BE/BF) are not XML characters either.
         if (c == '\xEF' && i + 2 < valid.size() && valid[i + 1] == '\xBF' &&
             (valid[i + 2] == '\xBE' || valid[i + 2] == '\xBF')) {
@@ -72,6 +77,18 @@ std::string xml_escape(const std::string& text) {
         }
         out += c;
     }
+  }
+  return out;
+}
+
+std::string xml_attribute(const std::string& text) {
+  std::string out;
+  for (const char c : xml_escape(text)) {
+    // An attribute's newlines and tabs would read back as spaces.
+    if (c == '\n') out += "&#10;";
+    else if (c == '\r') out += "&#13;";
+    else if (c == '\t') out += "&#9;";
+    else out += c;
   }
   return out;
 }

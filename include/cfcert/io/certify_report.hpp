@@ -64,6 +64,8 @@ std::string all_time_table(const std::vector<CertifyProblem>& problems, const st
 // the invariant, or the last thing tried.
 std::string one_step_detail(const CertifyProblem& problem, const CertifyResult& result);
 std::string all_time_detail(const AllTimeReport& report);
+// A principle's "all_time" entry of the report.
+nlohmann::json all_time_json(const CertifyProblem& problem, const AllTimeReport& report);
 
 // The verdict table (one line per principle, counterexample in one line).
 std::string verdict_table(const std::vector<CertifyProblem>& problems, const std::vector<CertifyResult>& results);
@@ -72,18 +74,37 @@ std::string verdict_table(const std::vector<CertifyProblem>& problems, const std
 // A failed "left <= right" as the true statement "left L > right R (margin M)";
 // the margin is the slack, negative where violated ("" leaves it out).
 std::string negated_relation(const std::string& relation);
+// The slack of "lhs relation rhs" on enclosures (>= 0 where it holds), in
+// doubles: for display, not for deciding.
+Bounds trace_margin(const Bounds& lhs, const std::string& relation, const Bounds& rhs);
 std::string violated_sides(const std::string& left, const std::string& relation, const std::string& right,
                            const std::string& margin);
 
 std::string counterexample_line(const CertifyProblem& problem, const Counterexample& cx);
 
 // A counterexample to replay, as read back from a file.
+// What a counterexample or violation says of itself besides its inputs:
+// replay recomputes each and confirms only when every one agrees.
+struct ReplayClaims {
+  std::optional<std::string> formula, relation, obligation;
+  std::optional<bool> defined;
+  // values: lhs, rhs, margin, v_next, z_next (exact points or enclosures)
+  std::vector<std::pair<std::string, RationalInterval>> values;
+  // decimals that must be the nearest double of their exact value
+  std::vector<std::pair<std::string, std::pair<double, RationalInterval>>> decimals;
+  // For all time: the violation object's own step, sides and start.
+  std::optional<std::uint64_t> step;
+  std::optional<Bounds> lhs, rhs;
+  std::optional<Rational> v0, z0, time;
+};
+
 struct ReplayCase {
   std::string where;  // JSON path of the counterexample in its file
   CertifyProblem problem;
   std::string obligation;
   Point point;
   std::optional<TraceReplay> trace;  // instead: a for-all-time trace's violation
+  ReplayClaims claims;
 };
 // Reads a certify report (every counterexample in it) or one
 // counterexample object. Throws InputError naming the file and JSON path.
