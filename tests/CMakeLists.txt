@@ -20,6 +20,7 @@ set(CFCERT_TEST_UNITS
   grid_test
   enclosure_test
   soundness_test
+  html_report_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

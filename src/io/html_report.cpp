@@ -10,10 +10,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "cfcert/io/atomic_file.hpp"
 #include "cfcert/io/errors.hpp"
+#include "cfcert/io/readable.hpp"
 #include "cfcert/io/simulation_report.hpp"
 #include "cfcert/io/svg_plot.hpp"
 #include "cfcert/statement/question.hpp"
@@ -28,28 +30,76 @@ constexpr const char* green = "#2ca02c";
 constexpr const char* grey = "#7f7f7f";
 constexpr const char* black = "#111111";
 constexpr const char* orange = "#ff7f0e";
+constexpr const char* magenta = "#c2185b";
 
 double d(const Rational& q) { return to_nearest_double(q); }
 
-// A vertical reference line at x over [y0, y1].
-PlotSeries vertical(const std::string& label, double x, double y0, double y1, const std::string& colour) {
-  return {label, {{x, y0}, {x, y1}}, colour, true};
+PlotSeries make_series(const std::string& label, const std::string& colour, bool dashed,
+                       std::vector<std::array<double, 2>> points = {}) {
+  PlotSeries s;
+  s.label = label, s.colour = colour, s.dashed = dashed, s.points = std::move(points);
+  return s;
 }
 
-std::pair<double, double> extent(const std::vector<TracePoint>& pts, double TracePoint::*field) {
+// Text as valid UTF-8: each byte that does not start a well-formed sequence
+// (a file name in another encoding) becomes U+FFFD, so that index.html
+// stays well-formed whatever the spec's path.
+std::string valid_utf8(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = b[i];
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the second byte's range
+    if (c < 0x80)
+      len = 1;
+    else if (c >= 0xC2 && c <= 0xDF)
+      len = 2;
+    else if (c >= 0xE0 && c <= 0xEF)
+      len = 3, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+    else if (c >= 0xF0 && c <= 0xF4)
+      len = 4, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+    bool ok = len > 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) {
+      const unsigned char x = b[i + k];
+      ok = k == 1 ? (x >= lo && x <= hi) : (x >= 0x80 && x <= 0xBF);
+    }
+    if (ok) {
+      out.append(s, i, len);
+      i += len;
+    } else {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    }
+  }
+  return out;
+}
+
+// Text for the page: valid UTF-8, escaped.
+std::string esc(const std::string& s) { return xml_escape(valid_utf8(s)); }
+
+std::pair<double, double> extent(const std::vector<TracePoint>& pts, double TracePoint::*field,
+                                 bool drop_last = false) {
   double lo = INFINITY, hi = -INFINITY;
-  for (const auto& p : pts)
-    if (std::isfinite(p.*field)) lo = std::min(lo, p.*field), hi = std::max(hi, p.*field);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (drop_last && i + 1 == pts.size()) break;
+    const double x = pts[i].*field;
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  }
   if (!(lo <= hi)) return {0, 1};
   return {lo, hi};
 }
 
-// zeta + B(v) = zeta + v tau' + v^2/(2 beta) as (x = spacing, y = speed) or swapped.
+// zeta + B(v) = zeta + v tau' + v^2/(2 beta) as (x = spacing, y = speed) or
+// swapped; drawn where the axes reach, not widening them.
 PlotSeries braking_curve(const ParameterSet& p, double v_max, bool spacing_on_x) {
-  PlotSeries s{"zeta + B(v)", {}, orange, true};
+  PlotSeries s = make_series("zeta + B(v)", orange, true);
+  s.sets_range = false;
   const double zeta = d(p[ParameterId::zeta]), tr = d(p[ParameterId::tau_reaction]), beta = d(p[ParameterId::beta]);
-  for (int i = 0; i <= 60; ++i) {
-    const double v = v_max * i / 60.0, z = zeta + v * tr + v * v / (2 * beta);
+  for (int i = 0; i <= 120; ++i) {
+    const double v = v_max * i / 120.0, z = zeta + v * tr + v * v / (2 * beta);
     s.points.push_back(spacing_on_x ? std::array<double, 2>{z, v} : std::array<double, 2>{v, z});
   }
   return s;
@@ -57,7 +107,7 @@ PlotSeries braking_curve(const ParameterSet& p, double v_max, bool spacing_on_x)
 
 PlotSeries series_of(const std::vector<TracePoint>& pts, double TracePoint::*x, double TracePoint::*y,
                      const std::string& label, bool drop_last = false) {
-  PlotSeries s{label, {}, blue, false};
+  PlotSeries s = make_series(label, blue, false);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (drop_last && i + 1 == pts.size()) break;  // the last row has no acceleration
     s.points.push_back({pts[i].*x, pts[i].*y});
@@ -65,12 +115,41 @@ PlotSeries series_of(const std::vector<TracePoint>& pts, double TracePoint::*x, 
   return s;
 }
 
+// A mark as a series of one point on the panel (x, y) = (m.*x, m.*y).
+std::optional<PlotSeries> mark_series(const PanelMark& m, double PanelMark::*x, double PanelMark::*y) {
+  if (!std::isfinite(m.*x) || !std::isfinite(m.*y)) return std::nullopt;
+  PlotSeries s = make_series(m.label, m.colour, false, {{m.*x, m.*y}});
+  s.kind = PlotSeries::Kind::markers;
+  s.symbol = m.symbol;
+  s.tooltips = {m.label + ": " + m.detail};
+  return s;
+}
+
+std::string widths_text(const SimulationSummary& s) {
+  return "v " + readable(s.max_width_speed, 3) + " m/s, z " + readable(s.max_width_spacing, 3) + " m wide";
+}
+
 }  // namespace
 
-TraceData trace_data(const SimulationSetup& setup) {
-  // Boxes first; the QR method when they grow until the model is only
-  // possibly defined (a spiral into the stop).
-  for (Arithmetic arithmetic : {Arithmetic::interval, Arithmetic::qr}) {
+TraceData trace_data(const SimulationSetup& setup, const TraceOptions& options) {
+  // Boxes first; the QR method when they grow (a spiral into the stop) or
+  // the model becomes only possibly defined; exact rationals for short runs.
+  const Rational steps_q = setup.duration / setup.dt;
+  const double steps = d(steps_q);
+  std::optional<TraceData> fallback;  // the first narrow one that stopped early
+  std::string tried;
+  auto add = [&](const std::string& what) { tried += (tried.empty() ? "" : "; ") + what; };
+  SimulationSummary last;
+  for (Arithmetic arithmetic : {Arithmetic::interval, Arithmetic::qr, Arithmetic::exact}) {
+    if (arithmetic == Arithmetic::qr && !setup.dawdle_changes.empty()) {
+      add("QR not tried (it takes one dawdling value, the run has a sequence)");
+      continue;
+    }
+    if (arithmetic == Arithmetic::exact && steps > static_cast<double>(options.exact_steps)) {
+      add("exact rationals not tried (" + readable(steps, 9) + " steps, more than " +
+          std::to_string(options.exact_steps) + ")");
+      continue;
+    }
     TraceData out;
     std::ostringstream csv;
     CsvTraceWriter writer(csv, true);
@@ -81,29 +160,210 @@ TraceData trace_data(const SimulationSetup& setup) {
     };
     out.summary = simulate(setup, arithmetic, callbacks);
     out.csv = csv.str();
-    if (out.summary.completed || out.summary.undefined_certain || arithmetic == Arithmetic::qr) return out;
+    out.arithmetic = arithmetic;
+    last = out.summary;
+    const double width = std::max(out.summary.max_width_speed, out.summary.max_width_spacing);
+    const bool narrow = width <= options.max_width;  // false for NaN
+    const bool whole = out.summary.completed || out.summary.undefined_certain;
+    if (narrow && whole) return out;
+    const std::string name = arithmetic == Arithmetic::interval ? "intervals"
+                             : arithmetic == Arithmetic::qr     ? "QR"
+                                                                : "exact rationals";
+    if (!narrow)
+      add(name + ": enclosures " + widths_text(out.summary) +
+          (out.summary.wide_time ? " (wider than 1e-6 from t = " + readable(*out.summary.wide_time) + " s)" : ""));
+    else
+      add(name + ": possibly undefined at t = " + readable(out.summary.undefined_time) + " s");
+    if (narrow && !fallback) fallback = std::move(out);
   }
-  return {};
+  if (fallback) {
+    fallback->note = tried;
+    return *fallback;
+  }
+  TraceData none;
+  none.narrow = false;
+  none.summary = last;
+  none.note = "no arithmetic kept the enclosure within " + readable(options.max_width) + " (m/s and m): " + tried;
+  return none;
+}
+
+std::optional<PanelMark> collision_mark(const TraceData& trace) {
+  for (std::size_t i = 0; i < trace.points.size(); ++i) {
+    const TracePoint& q = trace.points[i];
+    if (q.z < 0) {
+      PanelMark m{"first z < 0", q.t, q.v, q.z, i + 1 == trace.points.size() ? NAN : q.a, "", black, "diamond"};
+      m.detail = "row " + std::to_string(i) + ", t = " + readable(q.t) + " s, v = " + readable(q.v) +
+                 " m/s, z = " + readable(q.z) + " m (midpoints of the enclosure)";
+      return m;
+    }
+  }
+  return std::nullopt;
 }
 
 namespace {
-std::vector<std::string> panel_svgs(const TraceData& trace, const ParameterSet& p);
+
+std::vector<std::string> panel_svgs(const TraceData& trace, const ParameterSet& p, std::vector<PanelMark> marks) {
+  constexpr int width = 480, height = 360;
+  const auto& pts = trace.points;
+  if (const auto c = collision_mark(trace))
+    if (std::none_of(marks.begin(), marks.end(), [&](const PanelMark& m) { return m.label == c->label; }))
+      marks.push_back(*c);
+  const double zeta = d(p[ParameterId::zeta]), zeta_min = d(p[ParameterId::zeta_min]), mu = d(p[ParameterId::mu]);
+  const double alpha = d(p[ParameterId::alpha]), beta = d(p[ParameterId::beta]);
+  const auto [t0, t1] = extent(pts, &TracePoint::t);
+  const auto [v0, v1] = extent(pts, &TracePoint::v);
+  const auto [z0, z1] = extent(pts, &TracePoint::z);
+  const auto [a0, a1] = extent(pts, &TracePoint::a, true);
+  // A near-constant axis spans at least 1e-4 of the trace's scale on it.
+  const double tspan = 1e-4 * std::max({std::fabs(t0), std::fabs(t1), 1e-3});
+  const double vspan = 1e-4 * std::max({std::fabs(v0), std::fabs(v1), mu});
+  const double zspan = 1e-4 * std::max({std::fabs(z0), std::fabs(z1), zeta});
+  const double aspan = 1e-4 * std::max({std::fabs(a0), std::fabs(a1), alpha, beta});
+  const double v_curve = std::max(v1, 0.0);
+  auto with_marks = [&](Plot& pl, double PanelMark::*x, double PanelMark::*y, bool tail_only, double from) {
+    for (const auto& m : marks) {
+      if (tail_only && m.t < from) continue;
+      if (auto s = mark_series(m, x, y)) pl.series.push_back(*s);
+    }
+  };
+  std::vector<Plot> plots;
+  {
+    Plot pl{"(a) speed vs time", "t (s)", "v (m/s)", {series_of(pts, &TracePoint::t, &TracePoint::v, "v(t)")}, {}, {}};
+    pl.series.push_back(horizontal_line("mu", mu, red));
+    pl.series.push_back(horizontal_line("v = 0", 0, grey));
+    pl.min_x_span = tspan, pl.min_y_span = vspan;
+    with_marks(pl, &PanelMark::t, &PanelMark::v, false, 0);
+    plots.push_back(pl);
+  }
+  {
+    Plot pl{
+        "(b) speed vs spacing", "z (m)", "v (m/s)", {series_of(pts, &TracePoint::z, &TracePoint::v, "v(z)")}, {}, {}};
+    pl.series.push_back(vertical_line("zeta", zeta, grey));
+    pl.series.push_back(vertical_line("zeta'", zeta_min, black));
+    pl.series.push_back(horizontal_line("mu", mu, red));
+    pl.series.push_back(braking_curve(p, v_curve, true));
+    pl.min_x_span = zspan, pl.min_y_span = vspan;
+    with_marks(pl, &PanelMark::z, &PanelMark::v, false, 0);
+    plots.push_back(pl);
+  }
+  {
+    Plot pl{"(c) acceleration vs time",
+            "t (s)",
+            "a (m/s^2)",
+            {series_of(pts, &TracePoint::t, &TracePoint::a, "a(t)", true)},
+            {},
+            {}};
+    pl.series.push_back(horizontal_line("-beta", -beta, red));
+    pl.series.push_back(horizontal_line("alpha", alpha, green));
+    pl.min_x_span = tspan, pl.min_y_span = aspan;
+    with_marks(pl, &PanelMark::t, &PanelMark::a, false, 0);
+    plots.push_back(pl);
+  }
+  {
+    Plot pl{"(d) acceleration vs spacing",
+            "z (m)",
+            "a (m/s^2)",
+            {series_of(pts, &TracePoint::z, &TracePoint::a, "a(z)", true)},
+            {},
+            {}};
+    pl.series.push_back(horizontal_line("-beta", -beta, red));
+    pl.series.push_back(horizontal_line("alpha", alpha, green));
+    pl.series.push_back(vertical_line("zeta", zeta, grey));
+    pl.min_x_span = zspan, pl.min_y_span = aspan;
+    with_marks(pl, &PanelMark::z, &PanelMark::a, false, 0);
+    plots.push_back(pl);
+  }
+  {
+    Plot pl{"(e) phase plane", "v (m/s)", "z (m)", {series_of(pts, &TracePoint::v, &TracePoint::z, "(v, z)")}, {}, {}};
+    pl.series.push_back(horizontal_line("zeta", zeta, grey));
+    pl.series.push_back(horizontal_line("zeta'", zeta_min, black));
+    pl.series.push_back(braking_curve(p, std::max(v_curve, mu), false));
+    if (!pts.empty()) {
+      PlotSeries start = make_series("start", green, false, {{pts.front().v, pts.front().z}});
+      start.kind = PlotSeries::Kind::markers;
+      start.tooltips = {"start: t = " + readable(pts.front().t) + " s, v = " + readable(pts.front().v) +
+                        " m/s, z = " + readable(pts.front().z) + " m"};
+      pl.series.push_back(start);
+    }
+    pl.min_x_span = vspan, pl.min_y_span = zspan;
+    with_marks(pl, &PanelMark::v, &PanelMark::z, false, 0);
+    plots.push_back(pl);
+  }
+  {
+    // The end: the last tenth of the time, where violations happen.
+    const double from = t1 - 0.1 * (t1 - t0);
+    std::vector<TracePoint> tail;
+    for (const auto& q : pts)
+      if (q.t >= from) tail.push_back(q);
+    Plot pl{"(f) the end, speed vs spacing",
+            "z (m)",
+            "v (m/s)",
+            {series_of(tail, &TracePoint::z, &TracePoint::v, "v(z), last tenth")},
+            {},
+            {}};
+    const auto [tz0, tz1] = extent(tail, &TracePoint::z);
+    const auto [tv0, tv1] = extent(tail, &TracePoint::v);
+    // Bounds near the data only, so that the zoom stays a zoom.
+    const double zs = std::max(tz1 - tz0, zspan), vs = std::max(tv1 - tv0, vspan);
+    if (zeta >= tz0 - zs && zeta <= tz1 + zs) pl.series.push_back(vertical_line("zeta", zeta, grey));
+    if (zeta_min >= tz0 - zs && zeta_min <= tz1 + zs) pl.series.push_back(vertical_line("zeta'", zeta_min, black));
+    if (0 >= tv0 - vs && 0 <= tv1 + vs) pl.series.push_back(horizontal_line("v = 0", 0, grey));
+    if (!tail.empty()) {
+      // The last state: visible even when the end is a standstill (a point).
+      PlotSeries end = make_series("end", blue, false, {{tail.back().z, tail.back().v}});
+      end.kind = PlotSeries::Kind::markers;
+      end.symbol = "cross";
+      end.tooltips = {"end: t = " + readable(tail.back().t) + " s, v = " + readable(tail.back().v) +
+                      " m/s, z = " + readable(tail.back().z) + " m"};
+      pl.series.push_back(end);
+    }
+    pl.min_x_span = zspan, pl.min_y_span = vspan;
+    with_marks(pl, &PanelMark::z, &PanelMark::v, true, from);
+    plots.push_back(pl);
+  }
+  // One legend height for all six, so that the frames line up.
+  int rows = 0;
+  for (const auto& pl : plots) rows = std::max(rows, legend_rows(pl, width));
+  std::vector<std::string> o;
+  for (auto& pl : plots) {
+    pl.legend_rows = rows;
+    o.push_back(svg_plot(pl, width, height));
+  }
+  return o;
+}
+
 }  // namespace
 
-std::string six_panels(const TraceData& trace, const ParameterSet& p, const std::string& title) {
-  std::string out = "<div class=\"panels\" title=\"" + xml_escape(title) + "\">\n";
-  for (const auto& svg : panel_svgs(trace, p)) out += svg;
+std::string six_panels(const TraceData& trace, const ParameterSet& p, const std::string& title,
+                       const std::vector<PanelMark>& marks) {
+  if (!trace.narrow)
+    return "<p class=\"no-plot\">The trace is not plotted: " + esc(trace.note) +
+           ". Its midpoints would not show the exact trajectory; the facts above come from the rigorous "
+           "computation, not from a plot.</p>\n";
+  std::string out = "<div class=\"panels\" title=\"" + esc(title) + "\">\n";
+  for (const auto& svg : panel_svgs(trace, p, marks)) out += svg;
   return out + "</div>\n";
 }
 
-std::string six_panel_figure_svg(const TraceData& trace, const ParameterSet& p, const std::string& title) {
-  const auto panels = panel_svgs(trace, p);
+std::string six_panel_figure_svg(const TraceData& trace, const ParameterSet& p, const std::string& title,
+                                 const std::vector<PanelMark>& marks) {
+  const int w = 480, h = 360;
+  const auto lines = wrap_text(valid_utf8(title), 100);
+  const int top = 16 + 20 * static_cast<int>(lines.size());
   std::ostringstream o;
-  const int w = 480, h = 320, top = 36;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"figure\" viewBox=\"0 0 " << 2 * w << " " << top + 3 * h
-    << "\" width=\"" << 2 * w << "\" height=\"" << top + 3 * h << "\" font-family=\"sans-serif\">\n<title>"
-    << xml_escape(title) << "</title>\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n<text x=\"" << w
-    << "\" y=\"24\" text-anchor=\"middle\" font-size=\"16\">" << xml_escape(title) << "</text>\n";
+  const int height = trace.narrow ? top + 3 * h : top + 40;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"figure\" viewBox=\"0 0 " << 2 * w << " " << height
+    << "\" width=\"" << 2 * w << "\" height=\"" << height << "\" font-family=\"sans-serif\">\n<title>" << esc(title)
+    << "</title>\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    o << "<text class=\"figure-title\" x=\"" << w << "\" y=\"" << 24 + 20 * static_cast<int>(i)
+      << "\" text-anchor=\"middle\" font-size=\"16\">" << xml_escape(lines[i]) << "</text>\n";
+  if (!trace.narrow) {
+    o << "<text class=\"no-plot\" x=\"" << w << "\" y=\"" << top + 20 << "\" text-anchor=\"middle\" font-size=\"13\">"
+      << esc("Not plotted: " + trace.note) << "</text>\n</svg>\n";
+    return o.str();
+  }
+  const auto panels = panel_svgs(trace, p, marks);
   for (std::size_t i = 0; i < panels.size(); ++i) {
     // Each panel is an <svg> of its own: placed by x and y on the grid.
     std::string svg = panels[i];
@@ -117,81 +377,11 @@ std::string six_panel_figure_svg(const TraceData& trace, const ParameterSet& p, 
 }
 
 namespace {
-std::vector<std::string> panel_svgs(const TraceData& trace, const ParameterSet& p) {
-  const auto& pts = trace.points;
-  const double zeta = d(p[ParameterId::zeta]), zeta_min = d(p[ParameterId::zeta_min]), mu = d(p[ParameterId::mu]);
-  const double alpha = d(p[ParameterId::alpha]), beta = d(p[ParameterId::beta]);
-  const auto [t0, t1] = extent(pts, &TracePoint::t);
-  const auto [v0, v1] = extent(pts, &TracePoint::v);
-  const auto [z0, z1] = extent(pts, &TracePoint::z);
-  const auto [a0, a1] = extent(pts, &TracePoint::a);
-  const double vtop = std::max(v1, mu) * 1.02, vbottom = std::min(v0, 0.0);
-  const double zlo = std::min(z0, zeta_min) - 1, zhi = z1;
-  std::vector<std::string> o;
-  {
-    Plot pl{"(a) speed vs time", "t (s)", "v (m/s)", {series_of(pts, &TracePoint::t, &TracePoint::v, "v(t)")}, {}, {}};
-    pl.series.push_back(reference_line("mu", mu, t0, t1, red));
-    pl.series.push_back(reference_line("v = 0", 0, t0, t1, grey));
-    o.push_back(svg_plot(pl));
-  }
-  {
-    Plot pl{"(b) speed vs spacing", "z (m)", "v (m/s)", {series_of(pts, &TracePoint::z, &TracePoint::v, "v(z)")}, {}, {}};
-    pl.series.push_back(vertical("zeta", zeta, vbottom, vtop, grey));
-    pl.series.push_back(vertical("zeta'", zeta_min, vbottom, vtop, black));
-    pl.series.push_back(reference_line("mu", mu, zlo, zhi, red));
-    PlotSeries b = braking_curve(p, std::max(v1, 0.0), true);
-    pl.series.push_back(b);
-    pl.x_range = {{zlo, zhi}};
-    o.push_back(svg_plot(pl));
-  }
-  {
-    Plot pl{"(c) acceleration vs time", "t (s)", "a (m/s^2)",
-            {series_of(pts, &TracePoint::t, &TracePoint::a, "a(t)", true)}, {}, {}};
-    pl.series.push_back(reference_line("-beta", -beta, t0, t1, red));
-    pl.series.push_back(reference_line("alpha", alpha, t0, t1, green));
-    o.push_back(svg_plot(pl));
-  }
-  {
-    Plot pl{"(d) acceleration vs spacing", "z (m)", "a (m/s^2)",
-            {series_of(pts, &TracePoint::z, &TracePoint::a, "a(z)", true)}, {}, {}};
-    pl.series.push_back(reference_line("-beta", -beta, zlo, zhi, red));
-    pl.series.push_back(reference_line("alpha", alpha, zlo, zhi, green));
-    pl.series.push_back(vertical("zeta", zeta, std::min(a0, -beta), std::max(a1, alpha), grey));
-    pl.x_range = {{zlo, zhi}};
-    o.push_back(svg_plot(pl));
-  }
-  {
-    Plot pl{"(e) phase plane", "v (m/s)", "z (m)", {series_of(pts, &TracePoint::v, &TracePoint::z, "(v, z)")}, {}, {}};
-    pl.series.push_back(reference_line("zeta", zeta, vbottom, vtop, grey));
-    pl.series.push_back(reference_line("zeta'", zeta_min, vbottom, vtop, black));
-    pl.series.push_back(braking_curve(p, std::max(v1, 0.0), false));
-    pl.x_range = {{vbottom, vtop}};
-    pl.y_range = {{zlo, zhi}};
-    o.push_back(svg_plot(pl));
-  }
-  {
-    // The end: the last tenth of the time, where violations happen.
-    std::vector<TracePoint> tail;
-    for (const auto& q : pts)
-      if (q.t >= t1 - 0.1 * (t1 - t0)) tail.push_back(q);
-    Plot pl{"(f) the end, speed vs spacing", "z (m)", "v (m/s)", {series_of(tail, &TracePoint::z, &TracePoint::v, "v(z), last tenth")}, {}, {}};
-    const auto [tz0, tz1] = extent(tail, &TracePoint::z);
-    const auto [tv0, tv1] = extent(tail, &TracePoint::v);
-    if (zeta >= tz0 - 1 && zeta <= tz1 + 1) pl.series.push_back(vertical("zeta", zeta, tv0, tv1, grey));
-    if (zeta_min >= tz0 - 1 && zeta_min <= tz1 + 1) pl.series.push_back(vertical("zeta'", zeta_min, tv0, tv1, black));
-    pl.series.push_back(reference_line("v = 0", 0, tz0, tz1, grey));
-    o.push_back(svg_plot(pl));
-  }
-  return o;
-}
-}  // namespace
-
-namespace {
 // The ticks, title and axis labels of a (v, z) picture, closing the <g
 // class="ticks"> the caller opened: range {v0, v1, z0, z1} drawn in the
 // plot area {left, top, width, height}.
 void plane_axes(std::ostream& o, std::array<double, 4> range, std::array<double, 4> area, double height,
-                const std::string& title) {
+                const std::vector<std::string>& title_lines, double width) {
   // Plain variables, not structured bindings: the lambdas below capture them.
   const double v0 = range[0], v1 = range[1], z0 = range[2], z1 = range[3];
   const double left = area[0], top = area[1], pw = area[2], ph = area[3];
@@ -202,18 +392,28 @@ void plane_axes(std::ostream& o, std::array<double, 4> range, std::array<double,
     std::snprintf(b, sizeof b, "%.2f", x);
     return std::string(b);
   };
-  for (double t : nice_ticks(v0, v1))
-    o << "<line x1=\"" << num(sx(t)) << "\" y1=\"" << num(top + ph) << "\" x2=\"" << num(sx(t)) << "\" y2=\""
-      << num(top + ph + 4) << "\" stroke=\"#333333\"/><text class=\"tick x\" x=\"" << num(sx(t)) << "\" y=\""
-      << num(top + ph + 16) << "\" text-anchor=\"middle\">" << (t == 0 ? 0.0 : t) << "</text>\n";
-  for (double t : nice_ticks(z0, z1))
-    o << "<line x1=\"" << num(left - 4) << "\" y1=\"" << num(sy(t)) << "\" x2=\"" << num(left) << "\" y2=\""
-      << num(sy(t)) << "\" stroke=\"#333333\"/><text class=\"tick y\" x=\"" << num(left - 6) << "\" y=\""
-      << num(sy(t) + 4) << "\" text-anchor=\"end\">" << (t == 0 ? 0.0 : t) << "</text>\n";
-  o << "</g>\n<text class=\"title\" x=\"" << num(left + pw / 2) << "\" y=\"20\" text-anchor=\"middle\" font-size=\"13\">"
-    << xml_escape(title) << "</text>\n<text class=\"label x\" x=\"" << num(left + pw / 2) << "\" y=\""
-    << num(height - 10.0) << "\" text-anchor=\"middle\">v (m/s)</text>\n<text class=\"label y\" transform=\"translate(16,"
+  const auto vt = nice_ticks(v0, v1), zt = nice_ticks(z0, z1);
+  const auto vl = tick_labels(vt), zl = tick_labels(zt);
+  for (std::size_t i = 0; i < vt.size(); ++i)
+    o << "<line x1=\"" << num(sx(vt[i])) << "\" y1=\"" << num(top + ph) << "\" x2=\"" << num(sx(vt[i])) << "\" y2=\""
+      << num(top + ph + 4) << "\" stroke=\"#333333\"/><text class=\"tick x\" x=\"" << num(sx(vt[i])) << "\" y=\""
+      << num(top + ph + 16) << "\" text-anchor=\"middle\">" << vl[i] << "</text>\n";
+  for (std::size_t i = 0; i < zt.size(); ++i)
+    o << "<line x1=\"" << num(left - 4) << "\" y1=\"" << num(sy(zt[i])) << "\" x2=\"" << num(left) << "\" y2=\""
+      << num(sy(zt[i])) << "\" stroke=\"#333333\"/><text class=\"tick y\" x=\"" << num(left - 6) << "\" y=\""
+      << num(sy(zt[i]) + 4) << "\" text-anchor=\"end\">" << zl[i] << "</text>\n";
+  o << "</g>\n";
+  for (std::size_t i = 0; i < title_lines.size(); ++i)
+    o << "<text class=\"title\" x=\"" << num(width / 2) << "\" y=\"" << num(20 + 16.0 * static_cast<double>(i))
+      << "\" text-anchor=\"middle\" font-size=\"13\">" << xml_escape(title_lines[i]) << "</text>\n";
+  o << "<text class=\"label x\" x=\"" << num(left + pw / 2) << "\" y=\"" << num(height - 10.0)
+    << "\" text-anchor=\"middle\">v (m/s)</text>\n<text class=\"label y\" transform=\"translate(16,"
     << num(top + ph / 2) << ") rotate(-90)\" text-anchor=\"middle\">z (m)</text>\n";
+}
+
+// A title in lines that fit a picture `width` pixels wide (13 px text).
+std::vector<std::string> title_lines(const std::string& title, int width) {
+  return wrap_text(valid_utf8(title), static_cast<std::size_t>(std::max(30, (width - 24) / 7)));
 }
 }  // namespace
 
@@ -221,8 +421,10 @@ std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const Phase
                               const std::string& title) {
   const Params<double> p = lift_params<double>(ps);
   const double e = d(opt.e), zeta = d(ps[ParameterId::zeta]), zeta_min = d(ps[ParameterId::zeta_min]);
-  const int width = 760, height = 560;
-  const double left = 64, right = 200, top = 34, bottom = 46;
+  const int width = 760;
+  const auto lines = title_lines(title, width);
+  const double left = 64, right = 200, top = 18 + 16.0 * static_cast<double>(lines.size()), bottom = 46;
+  const double height = top + 480 + bottom;
   const double pw = width - left - right, ph = height - top - bottom;
   auto sx = [&](double v) { return left + v / opt.v_max * pw; };
   auto sy = [&](double z) { return top + (opt.z_max - z) / opt.z_max * ph; };
@@ -240,24 +442,35 @@ std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const Phase
     if (z < zeta) return {"below comfort jam spacing", "#9e9e9e"};
     if (!certainly(u.defined)) return {"undefined", "#f4c2c2"};
     switch (u.phases.first()) {
-      case Phase::bounded_acceleration: return {"bounded acceleration", "#8fd18f"};
-      case Phase::equilibrium_cruising: return {"equilibrium cruising", "#4f7fdc"};
-      case Phase::equilibrium_acceleration: return {"equilibrium acceleration", "#8fe3e3"};
-      case Phase::equilibrium_deceleration: return {"equilibrium deceleration", "#d9a66b"};
-      case Phase::bounded_deceleration: return {"bounded deceleration", "#f2e25c"};
-      case Phase::accelerating: return {"accelerating", "#8fd18f"};
-      case Phase::cruising: return {"cruising", "#4f7fdc"};
-      case Phase::decelerating: return {"decelerating", "#d9a66b"};
-      case Phase::safe_stopping: return {"safe stopping", "#d9a66b"};
-      case Phase::speed_limit: return {"speed limit", "#4f7fdc"};
-      case Phase::safe_speed: return {"safe speed", "#d9a66b"};
+      case Phase::bounded_acceleration:
+        return {"bounded acceleration", "#8fd18f"};
+      case Phase::equilibrium_cruising:
+        return {"equilibrium cruising", "#4f7fdc"};
+      case Phase::equilibrium_acceleration:
+        return {"equilibrium acceleration", "#8fe3e3"};
+      case Phase::equilibrium_deceleration:
+        return {"equilibrium deceleration", "#d9a66b"};
+      case Phase::bounded_deceleration:
+        return {"bounded deceleration", "#f2e25c"};
+      case Phase::accelerating:
+        return {"accelerating", "#8fd18f"};
+      case Phase::cruising:
+        return {"cruising", "#4f7fdc"};
+      case Phase::decelerating:
+        return {"decelerating", "#d9a66b"};
+      case Phase::safe_stopping:
+        return {"safe stopping", "#d9a66b"};
+      case Phase::speed_limit:
+        return {"speed limit", "#4f7fdc"};
+      case Phase::safe_speed:
+        return {"safe speed", "#d9a66b"};
     }
     return {"?", "#ffffff"};
   };
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"phase-diagram\" viewBox=\"0 0 " << width << " " << height
     << "\" width=\"" << width << "\" height=\"" << height << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
-    << "<title>" << xml_escape(title) << "</title>\n<rect width=\"" << width << "\" height=\"" << height
+    << "<title>" << esc(title) << "</title>\n<rect width=\"" << width << "\" height=\"" << height
     << "\" fill=\"#ffffff\"/>\n"
     << "<defs><marker id=\"arrow\" viewBox=\"0 0 6 6\" refX=\"5\" refY=\"3\" markerWidth=\"5\" markerHeight=\"5\" "
        "orient=\"auto\"><path d=\"M0 0 L6 3 L0 6 z\" fill=\"#333333\"/></marker>\n<clipPath id=\"plot-area\"><rect x=\""
@@ -318,26 +531,39 @@ std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const Phase
       }
     o << "</g>\n";
   }
-  // Traces.
+  // Traces, clipped to the frame segment by segment (a trace that leaves
+  // and comes back is drawn as two pieces), each start marked.
   for (std::size_t k = 0; k < opt.traces.size(); ++k) {
     std::string dpath;
-    bool pen = false;
     const auto& pts = opt.traces[k].points;
     const std::size_t stride = std::max<std::size_t>(1, pts.size() / 1500);
-    for (std::size_t i = 0; i < pts.size(); i += stride) {
-      const auto& q = pts[i];
-      if (!std::isfinite(q.v) || !std::isfinite(q.z)) continue;
-      dpath += (pen ? "L" : "M") + num(sx(std::clamp(q.v, -0.05 * opt.v_max, opt.v_max))) + " " +
-               num(sy(std::clamp(q.z, -0.05 * opt.z_max, opt.z_max))) + " ";
-      pen = true;
+    std::vector<std::array<double, 2>> kept;
+    for (std::size_t i = 0; i < pts.size(); i += stride) kept.push_back({pts[i].v, pts[i].z});
+    if (!pts.empty() && (pts.size() - 1) % stride != 0) kept.push_back({pts.back().v, pts.back().z});
+    bool pen = false;
+    std::array<double, 2> last{0, 0};
+    for (std::size_t i = 1; i < kept.size(); ++i) {
+      std::array<double, 2> a = kept[i - 1], b = kept[i];
+      if (!std::isfinite(a[0]) || !std::isfinite(a[1]) || !std::isfinite(b[0]) || !std::isfinite(b[1]) ||
+          !clip_segment(a, b, 0, opt.v_max, 0, opt.z_max)) {
+        pen = false;
+        continue;
+      }
+      if (!pen || a != last) dpath += "M" + num(sx(a[0])) + " " + num(sy(a[1])) + " ";
+      dpath += "L" + num(sx(b[0])) + " " + num(sy(b[1])) + " ";
+      last = b;
+      pen = b == kept[i];
     }
-    o << "<path class=\"trace\" clip-path=\"url(#plot-area)\" fill=\"none\" stroke=\"#c2185b\" stroke-width=\"2\" d=\""
-      << dpath << "\"/>\n";
+    o << "<path class=\"trace\" fill=\"none\" stroke=\"#c2185b\" stroke-width=\"2\" d=\"" << dpath << "\"/>\n";
+    if (!pts.empty() && pts[0].v >= 0 && pts[0].v <= opt.v_max && pts[0].z >= 0 && pts[0].z <= opt.z_max)
+      o << "<circle class=\"trace-start\" cx=\"" << num(sx(pts[0].v)) << "\" cy=\"" << num(sy(pts[0].z))
+        << "\" r=\"5\" fill=\"#c2185b\" stroke=\"#ffffff\" stroke-width=\"1.5\"><title>start: v = "
+        << readable(pts[0].v) << " m/s, z = " << readable(pts[0].z) << " m</title></circle>\n";
   }
   // Axes.
   o << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw) << "\" height=\"" << num(ph)
     << "\" fill=\"none\" stroke=\"#333333\"/>\n<g class=\"ticks\">\n";
-  plane_axes(o, {0, opt.v_max, 0, opt.z_max}, {left, top, pw, ph}, height, title);
+  plane_axes(o, {0, opt.v_max, 0, opt.z_max}, {left, top, pw, ph}, height, lines, width);
   o << "<g class=\"legend\">\n";
   for (std::size_t k = 0; k < legend.size(); ++k) {
     const double y = top + 8 + 18 * static_cast<double>(k);
@@ -345,20 +571,27 @@ std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const Phase
       << legend[k].second << "\" stroke=\"#666666\"/><text x=\"" << num(left + pw + 34) << "\" y=\"" << num(y + 10)
       << "\">" << xml_escape(legend[k].first) << "</text>\n";
   }
-  if (!opt.traces.empty())
-    o << "<line x1=\"" << num(left + pw + 14) << "\" y1=\"" << num(top + 14 + 18 * static_cast<double>(legend.size()))
-      << "\" x2=\"" << num(left + pw + 28) << "\" y2=\"" << num(top + 14 + 18 * static_cast<double>(legend.size()))
-      << "\" stroke=\"#c2185b\" stroke-width=\"2\"/><text x=\"" << num(left + pw + 34) << "\" y=\""
-      << num(top + 18 + 18 * static_cast<double>(legend.size())) << "\">trace</text>\n";
+  if (!opt.traces.empty()) {
+    const double y = top + 14 + 18 * static_cast<double>(legend.size());
+    o << "<line x1=\"" << num(left + pw + 14) << "\" y1=\"" << num(y) << "\" x2=\"" << num(left + pw + 28) << "\" y2=\""
+      << num(y) << "\" stroke=\"#c2185b\" stroke-width=\"2\"/><text x=\"" << num(left + pw + 34) << "\" y=\""
+      << num(y + 4) << "\">trace</text>\n<circle cx=\"" << num(left + pw + 21) << "\" cy=\"" << num(y + 18)
+      << "\" r=\"5\" fill=\"#c2185b\" stroke=\"#ffffff\" stroke-width=\"1.5\"/><text x=\"" << num(left + pw + 34)
+      << "\" y=\"" << num(y + 22) << "\">trace start</text>\n";
+  }
   o << "</g>\n</svg>\n";
   return o.str();
 }
 
-std::string grid_invariant_svg(const GridResult& g, const std::string& title) {
-  const int width = 560, height = 440;
-  const double left = 64, right = 20, top = 34, bottom = 46;
+std::string grid_invariant_svg(const GridResult& g, const std::string& title, const GridPicture& extra) {
+  const int width = 780;
+  const auto lines = title_lines(title, width);
+  const double left = 64, right = 240, top = 18 + 16.0 * static_cast<double>(lines.size()), bottom = 46;
+  const double height = top + 400 + bottom;
   const double pw = width - left - right, ph = height - top - bottom;
   const double v0 = d(g.v.lo), v1 = d(g.v.hi), z0 = d(g.z.lo), z1 = d(g.z.hi);
+  auto sx = [&](double v) { return left + (v - v0) / (v1 - v0) * pw; };
+  auto sy = [&](double z) { return top + (z1 - z) / (z1 - z0) * ph; };
   auto num = [](double x) {
     char b[32];
     std::snprintf(b, sizeof b, "%.2f", x);
@@ -377,9 +610,12 @@ std::string grid_invariant_svg(const GridResult& g, const std::string& title) {
       for (int j = j0; j <= j1; ++j) in[j * columns + i] = 1;
   }
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"grid-invariant\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
-    << "<title>" << xml_escape(title) << "</title>\n<g class=\"cells\" fill=\"#7cb342\">\n";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"grid-invariant\" width=\"" << width << "\" height=\""
+    << height << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
+    << "<title>" << esc(title) << "</title>\n<rect width=\"" << width << "\" height=\"" << height
+    << "\" fill=\"#ffffff\"/>\n<defs><clipPath id=\"grid-area\"><rect x=\"" << num(left) << "\" y=\"" << num(top)
+    << "\" width=\"" << num(pw) << "\" height=\"" << num(ph)
+    << "\"/></clipPath></defs>\n<g class=\"cells\" fill=\"#9ccc65\" shape-rendering=\"crispEdges\">\n";
   const double cw = pw / columns, chh = ph / rows;
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < columns; ++i) {
@@ -390,10 +626,72 @@ std::string grid_invariant_svg(const GridResult& g, const std::string& title) {
         << num((k - i + 1) * cw) << "\" height=\"" << num(chh) << "\"/>\n";
       i = k;
     }
-  o << "</g>\n<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw) << "\" height=\"" << num(ph)
+  o << "</g>\n";
+  // The initial set over W: it must lie in W (a box outlined, an
+  // equilibrium line drawn), or the lead-in's last state must.
+  std::vector<std::string> legend;  // extra entries, as SVG symbol + text at a y offset
+  const char* initial_colour = "#1a237e";
+  std::string initial_legend;
+  if (extra.initial && extra.initial->kind == InitialKind::box) {
+    std::array<double, 2> a{d(extra.initial->v.lo), d(extra.initial->z.lo)},
+        b{d(extra.initial->v.hi), d(extra.initial->z.hi)};
+    o << "<rect class=\"initial-set\" data-v0=\"" << a[0] << "\" data-v1=\"" << b[0] << "\" data-z0=\"" << a[1]
+      << "\" data-z1=\"" << b[1] << "\" x=\"" << num(sx(a[0])) << "\" y=\"" << num(sy(b[1])) << "\" width=\""
+      << num(sx(b[0]) - sx(a[0])) << "\" height=\"" << num(sy(a[1]) - sy(b[1])) << "\" fill=\"" << initial_colour
+      << "\" fill-opacity=\"0.12\" stroke=\"" << initial_colour
+      << "\" stroke-width=\"2\" clip-path=\"url(#grid-area)\">"
+      << "<title>initial set: v in " << esc(readable(extra.initial->v.lo)) << " to "
+      << esc(readable(extra.initial->v.hi)) << " m/s, z in " << esc(readable(extra.initial->z.lo)) << " to "
+      << esc(readable(extra.initial->z.hi)) << " m</title></rect>\n";
+    initial_legend = "initial set (box)";
+  } else if (extra.initial && extra.initial->kind == InitialKind::equilibrium && extra.parameters) {
+    const double zeta = d((*extra.parameters)[ParameterId::zeta]), tau = d((*extra.parameters)[ParameterId::tau]);
+    std::array<double, 2> a{d(extra.initial->v.lo), 0}, b{d(extra.initial->v.hi), 0};
+    a[1] = zeta + tau * a[0], b[1] = zeta + tau * b[0];
+    if (clip_segment(a, b, v0, v1, z0, z1))
+      o << "<path class=\"initial-set\" d=\"M" << num(sx(a[0])) << " " << num(sy(a[1])) << " L" << num(sx(b[0])) << " "
+        << num(sy(b[1])) << "\" stroke=\"" << initial_colour
+        << "\" stroke-width=\"3\" fill=\"none\"><title>initial set: "
+        << "the equilibrium line z = zeta + tau v</title></path>\n";
+    initial_legend = "initial set (z = zeta + tau v)";
+  } else if (extra.initial) {
+    initial_legend = "initial set: the premises' states (not drawn)";
+  }
+  std::string lead_legend;
+  if (extra.lead_in) {
+    const LeadIn& l = *extra.lead_in;
+    const double vm = 0.5 * (l.v_end.lo + l.v_end.hi), zm = 0.5 * (l.z_end.lo + l.z_end.hi);
+    if (vm >= v0 && vm <= v1 && zm >= z0 && zm <= z1)
+      o << "<circle class=\"lead-in-end\" cx=\"" << num(sx(vm)) << "\" cy=\"" << num(sy(zm))
+        << "\" r=\"5\" fill=\"#c2185b\" stroke=\"#ffffff\" stroke-width=\"1.5\"><title>the lead-in's last state (step "
+        << l.steps << "): v in " << esc(readable(l.v_end)) << " m/s, z in " << esc(readable(l.z_end))
+        << " m</title></circle>\n";
+    lead_legend = "the lead-in's last state";
+  }
+  o << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw) << "\" height=\"" << num(ph)
     << "\" fill=\"none\" stroke=\"#333333\"/>\n<g class=\"ticks\">\n";
-  plane_axes(o, {v0, v1, z0, z1}, {left, top, pw, ph}, height, title);
-  o << "</svg>\n";
+  plane_axes(o, {v0, v1, z0, z1}, {left, top, pw, ph}, height, lines, width);
+  // Legend, right of the frame.
+  const double lx = left + pw + 14;
+  double ly = top + 8;
+  o << "<g class=\"legend\">\n<rect x=\"" << num(lx) << "\" y=\"" << num(ly)
+    << "\" width=\"14\" height=\"12\" fill=\"#9ccc65\" "
+    << "stroke=\"#666666\"/><text x=\"" << num(lx + 20) << "\" y=\"" << num(ly + 10)
+    << "\">W: " << esc(count_of(g.invariant.size(), "cell", "cells")) << " of " << g.leaves << "</text>\n";
+  ly += 18;
+  o << "<rect x=\"" << num(lx) << "\" y=\"" << num(ly) << "\" width=\"14\" height=\"12\" fill=\"#ffffff\" "
+    << "stroke=\"#666666\"/><text x=\"" << num(lx + 20) << "\" y=\"" << num(ly + 10) << "\">outside W</text>\n";
+  ly += 18;
+  if (!initial_legend.empty()) {
+    o << "<rect x=\"" << num(lx) << "\" y=\"" << num(ly) << "\" width=\"14\" height=\"12\" fill=\"" << initial_colour
+      << "\" fill-opacity=\"0.12\" stroke=\"" << initial_colour << "\" stroke-width=\"2\"/><text x=\"" << num(lx + 20)
+      << "\" y=\"" << num(ly + 10) << "\">" << esc(initial_legend) << "</text>\n";
+    ly += 18;
+  }
+  if (!lead_legend.empty())
+    o << "<circle cx=\"" << num(lx + 7) << "\" cy=\"" << num(ly + 6) << "\" r=\"5\" fill=\"#c2185b\"/><text x=\""
+      << num(lx + 20) << "\" y=\"" << num(ly + 10) << "\">" << esc(lead_legend) << "</text>\n";
+  o << "</g>\n</svg>\n";
   return o.str();
 }
 
@@ -416,11 +714,26 @@ std::string file_sha256(const std::string& path) {
 namespace {
 
 const char* style_sheet() {
-  return "body{font-family:sans-serif;max-width:1060px;margin:2em auto;padding:0 1em;color:#222}"
-         "table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #ccc;padding:3px 8px;"
-         "text-align:left;vertical-align:top}th{background:#f3f3f3}.certified{color:#1b7f1b;font-weight:bold}"
-         ".violated{color:#b71c1c;font-weight:bold}.inconclusive{color:#a66300;font-weight:bold}"
-         ".panels{display:grid;grid-template-columns:repeat(auto-fill,minmax(480px,1fr));gap:8px}"
+  return "body{font-family:sans-serif;max-width:1360px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.4}"
+         "h1{font-size:1.7em;margin-bottom:0.3em}"
+         "table{border-collapse:collapse;margin:0.5em 0 1.5em;max-width:100%}"
+         "table.facts,table.verdicts,table.marks{table-layout:fixed;width:100%}"
+         "table.facts th:first-child{width:17em}"
+         "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left;vertical-align:top;overflow-wrap:anywhere}"
+         "th{background:#f3f3f3}"
+         ".certified{color:#1b7f1b;font-weight:bold}.violated{color:#b71c1c;font-weight:bold}"
+         ".inconclusive{color:#a66300;font-weight:bold}"
+         ".headline{font-size:1.25em;margin:0.2em 0 0.6em}"
+         ".headline .certified,.headline .violated,.headline .inconclusive{text-transform:uppercase}"
+         "ul.summary li{margin:0.25em 0}"
+         "nav.contents{font-size:0.95em;margin:0.5em 0 1em}"
+         ".approx{border-bottom:1px dotted #888}"
+         "details{display:inline-block;margin-left:0.5em;max-width:100%}"
+         "details summary{cursor:pointer;color:#555;font-size:0.85em}"
+         "code.exact{display:block;overflow-wrap:anywhere;word-break:break-all;font-size:0.85em;white-space:normal}"
+         "pre{white-space:pre-wrap;overflow-wrap:anywhere;background:#f5f5f5;padding:6px 10px;border:1px solid #ddd}"
+         ".panels{display:grid;grid-template-columns:repeat(auto-fill,minmax(420px,1fr));gap:8px;margin-bottom:0.5em}"
+         ".no-plot{background:#fff3e0;border:1px solid #ffb74d;padding:6px 10px}"
          "svg{max-width:100%;height:auto}code{background:#f5f5f5;padding:0 3px}";
 }
 
@@ -428,15 +741,73 @@ std::string range_text(const Range& r) {
   return r.lo == r.hi ? to_exact_string(r.lo) : "[" + to_exact_string(r.lo) + ", " + to_exact_string(r.hi) + "]";
 }
 
-std::string verdict_cell(Verdict v, const std::string& link) {
+std::string verdict_span(Verdict v) {
   const std::string word = to_string(v);
-  const std::string text = "<span class=\"" + word + "\">" + word + "</span>";
+  return "<span class=\"" + word + "\">" + word + "</span>";
+}
+
+std::string verdict_cell(Verdict v, const std::string& link) {
+  const std::string text = verdict_span(v);
   return link.empty() ? text : "<a href=\"#" + link + "\">" + text + "</a>";
 }
 
-std::string value_text(const RationalInterval& x) {
-  if (x.is_point()) return to_exact_string(x.lower()) + " (~" + format_double(to_nearest_double(x.lower())) + ")";
-  return "[" + to_exact_string(x.lower()) + ", " + to_exact_string(x.upper()) + "] (~" + format_double(num::approx(x)) + ")";
+int exit_code_of(Verdict v) { return v == Verdict::certified ? 0 : v == Verdict::violated ? 1 : 3; }
+
+// A value for a person to read, with its exact form a tooltip and a
+// <details> away when the two differ.
+std::string value_cell(const std::string& shown, const std::string& exact, const std::string& unit = "") {
+  const std::string u = unit.empty() ? "" : " " + unit;
+  if (shown == exact) return "<span class=\"value\">" + esc(shown + u) + "</span>";
+  return "<span class=\"value approx\" title=\"" + esc(exact + u) + "\">" + esc(shown + u) +
+         "</span><details><summary>exact</summary><code class=\"exact\">" + esc(exact + u) + "</code></details>";
+}
+std::string exact_text(const RationalInterval& x) {
+  if (x.is_point()) return to_exact_string(x.lower());
+  return "[" + to_exact_string(x.lower()) + ", " + to_exact_string(x.upper()) + "]";
+}
+std::string exact_text(const Bounds& b) {
+  if (b.lo == b.hi) return format_double(b.lo);
+  return "[" + format_double(b.lo) + ", " + format_double(b.hi) + "]";
+}
+std::string value_cell(const RationalInterval& x, const std::string& unit = "") {
+  return value_cell(readable(x), exact_text(x), unit);
+}
+std::string value_cell(const Rational& q, const std::string& unit = "") {
+  return value_cell(readable(q), to_exact_string(q), unit);
+}
+std::string value_cell(const Bounds& b, const std::string& unit = "") {
+  return value_cell(readable(b), exact_text(b), unit);
+}
+
+// The formula's sides as written: "z(t+e) >= zeta" -> {"z(t+e)", "zeta"}.
+std::pair<std::string, std::string> formula_sides(const std::string& formula, const std::string& relation) {
+  const std::string sep = " " + relation + " ";
+  const auto at = formula.rfind(sep);
+  if (relation.empty() || at == std::string::npos) return {"", ""};
+  std::string left = formula.substr(0, at);
+  const auto implies = left.rfind("=>");  // a premise before the conclusion
+  if (implies != std::string::npos) left = left.substr(implies + 2);
+  while (!left.empty() && left.front() == ' ') left.erase(0, 1);
+  return {left, formula.substr(at + sep.size())};
+}
+
+// The rows of a failed inequality: the formula, its left side, the relation
+// it asks, its right side, the margin and the sentence that reads it.
+void inequality_rows(std::ostream& h, const std::string& obligation, const std::string& formula,
+                     const std::string& relation, const std::string& lhs_cell, const std::string& rhs_cell,
+                     const std::string& lhs_text, const std::string& rhs_text, const std::string& margin_cell,
+                     const std::string& margin_text) {
+  const auto [left, right] = formula_sides(formula, relation);
+  h << "<tr><th>formula violated</th><td><code>" << esc(formula) << "</code> (" << esc(obligation) << ")</td></tr>\n"
+    << "<tr><th>formula's left side" << (left.empty() ? "" : ", " + esc(left)) << "</th><td>" << lhs_cell
+    << "</td></tr>\n"
+    << "<tr><th>relation asked</th><td>left " << esc(relation) << " right</td></tr>\n"
+    << "<tr><th>formula's right side" << (right.empty() ? "" : ", " + esc(right)) << "</th><td>" << rhs_cell
+    << "</td></tr>\n";
+  if (!margin_cell.empty())
+    h << "<tr><th>margin (the slack; &lt; 0: violated)</th><td>" << margin_cell << "</td></tr>\n";
+  h << "<tr><th>what holds instead</th><td>" << esc(violated_sides(lhs_text, relation, rhs_text, margin_text))
+    << "</td></tr>\n";
 }
 
 SimulationSetup counterexample_setup(const CertifyProblem& p, const Counterexample& cx) {
@@ -467,6 +838,156 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw IoError(path.string() + ": cannot be written");
 }
 
+// A word for a shell: quoted unless it is plain.
+std::string shell_word(const std::string& s) {
+  const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::string("_./-=,:+@%").find(c) != std::string::npos;
+  });
+  if (plain) return s;
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// The command-line options that turn the spec file (or --model NAME) into
+// the spec certified: --set for each parameter and setting that differs,
+// --principle when the selection differs; `exact` when applying them to the
+// file again gives the same spec.
+struct Rerun {
+  std::string source;   // "SPEC" or "--model NAME", for a shell
+  std::string options;  // " --set beta=9.375 --principle forward-travel"
+  bool from_file = true;
+  bool exact = false;
+  bool selection_changed = false;
+  bool settings_changed = false;  // --set: `check --spec` would rebuild another statement
+};
+Rerun rerun_of(const Spec& spec, const std::vector<CertifyProblem>& problems) {
+  Rerun r;
+  const bool from_model = spec.source == "command line";
+  r.from_file = !from_model;
+  r.source = from_model ? std::string("--model ") + model_info(spec.model).name : shell_word(spec.source);
+  Spec base;
+  try {
+    base = from_model ? default_spec(model_info(spec.model).name) : read_spec_file(spec.source);
+  } catch (const std::exception&) {
+    return r;  // the file is gone or changed beyond reading: no command can be promised
+  }
+  std::vector<std::string> assignments;
+  for (const auto& info : parameter_table())
+    if (!(base.parameters[info.id] == spec.parameters[info.id]))
+      assignments.push_back(std::string(info.name) + "=" + to_exact_string(spec.parameters[info.id]));
+  auto setting = [&](const char* name, const std::optional<Rational>& was, const std::optional<Rational>& is) {
+    if (is && (!was || !(*was == *is))) assignments.push_back(std::string(name) + "=" + to_exact_string(*is));
+  };
+  if (spec.dt && spec.dt->is_value() && (!base.dt || !(base.dt->lo == spec.dt->lo) || !(base.dt->hi == spec.dt->hi)))
+    assignments.push_back("dt=" + to_exact_string(spec.dt->lo));
+  setting("T", base.duration, spec.duration);
+  setting("v0", base.v0, spec.v0);
+  setting("z0", base.z0, spec.z0);
+  setting("dawdle", base.dawdle, spec.dawdle);
+  setting("stop_speed", base.stop_speed, spec.stop_speed);
+  if (spec.leader.speed_given && (!base.leader.speed_given || !(base.leader.speed == spec.leader.speed)))
+    assignments.push_back("leader_speed=" + to_exact_string(spec.leader.speed));
+  if (!(base.leader.decel == spec.leader.decel))
+    assignments.push_back("leader_decel=" + to_exact_string(spec.leader.decel));
+  Spec rebuilt = base;
+  try {
+    for (const auto& a : assignments) apply_assignment(rebuilt, a);
+  } catch (const std::exception&) {
+    return r;
+  }
+  for (const auto& a : assignments) r.options += " --set " + shell_word(a);
+  r.settings_changed = !assignments.empty();
+  // The principles: --principle NAME, each with its default premises.
+  std::vector<PrincipleId> asked, base_ids;
+  for (const auto& p : problems) asked.push_back(p.principle);
+  for (const auto& s : selected_principles(base)) base_ids.push_back(s.id);
+  if (asked != base_ids) {
+    r.selection_changed = true;
+    rebuilt.principles.clear();
+    for (PrincipleId id : asked) {
+      rebuilt.principles.push_back({id, default_premises(id), {}});
+      r.options += std::string(" --principle ") + principle_info(id).name;
+    }
+  }
+  r.exact = spec_to_json(rebuilt).dump() == spec_to_json(spec).dump();
+  return r;
+}
+
+// The sentence of one principle's verdicts, for the headline.
+std::string one_step_phrase(const CertifyProblem& p, const CertifyResult& r) {
+  if (r.counterexample) {
+    const Counterexample& cx = *r.counterexample;
+    std::string at;
+    const auto free = free_variables(p);
+    for (int k = 0; k < var_count; ++k)
+      if (free[static_cast<std::size_t>(k)])
+        at += std::string(at.empty() ? "" : ", ") + var_name(static_cast<Var>(k)) + " = " + readable(cx.point[k]) +
+              " " + var_unit(static_cast<Var>(k));
+    std::string s = "violated one step ahead at " + at;
+    if (certainly(cx.check.defined))
+      s += " (" + violated_sides(readable(cx.check.lhs), cx.check.relation, readable(cx.check.rhs), "") + ")";
+    else
+      s += " (" + std::string(to_string(cx.check.issue)) + ")";
+    return s;
+  }
+  if (r.verdict == Verdict::inconclusive)
+    return "inconclusive one step ahead (" + count_of(r.unresolved_total, "box", "boxes") + " unresolved)";
+  if (r.vacuous) return "certified one step ahead, vacuously (the premises leave no state of the domain)";
+  return std::string("certified one step ahead on every state of the domain") +
+         (p.premises.empty() ? "" : " where its premises hold") + " (" + count_of(r.stats.boxes, "box", "boxes") +
+         (r.stats.undefined || r.stats.partly_undefined ? ", where the model is defined" : "") + ")";
+}
+
+std::string all_time_phrase(const AllTimeReport& report) {
+  const AllTimeResult& a = report.result;
+  if (a.violation) {
+    const TraceViolation& v = *a.violation;
+    return "violated for all time: the trace from v = " + readable(v.v0) + " m/s, z = " + readable(v.z0) +
+           " m fails it at t = " + readable(v.time) + " s (step " + std::to_string(v.step) + ")";
+  }
+  if (a.verdict == Verdict::certified) {
+    if (a.method == "defined everywhere") return "certified for all time (the update is defined at every state)";
+    if (a.grid)
+      return std::string("certified for all time by ") + (a.lead_in ? "a proved trace into " : "") +
+             "a grid invariant of " + count_of(a.grid->invariant.size(), "cell", "cells");
+    return "certified for all time by an inductive invariant";
+  }
+  return "inconclusive for all time" + (a.notes.empty() ? std::string() : " (" + a.notes.back() + ")");
+}
+
+Verdict combined(Verdict a, std::optional<Verdict> b) {
+  if (!b) return a;
+  if (a == Verdict::violated || *b == Verdict::violated) return Verdict::violated;
+  if (a == Verdict::inconclusive || *b == Verdict::inconclusive) return Verdict::inconclusive;
+  return Verdict::certified;
+}
+
+// The marked points beside the panels, with exact values on hover.
+struct MarkRow {
+  std::string label, step, t, v, z, a;  // cells (HTML)
+};
+std::string marks_table(const std::vector<MarkRow>& rows) {
+  if (rows.empty()) return "";
+  std::ostringstream h;
+  h << "<table class=\"marks\">\n<tr><th>marked on the panels</th><th>step</th><th>t (s)</th><th>v (m/s)</th>"
+       "<th>z (m)</th><th>a (m/s^2)</th></tr>\n";
+  for (const auto& r : rows)
+    h << "<tr><td>" << r.label << "</td><td>" << r.step << "</td><td>" << r.t << "</td><td>" << r.v << "</td><td>"
+      << r.z << "</td><td>" << r.a << "</td></tr>\n";
+  return h.str() + "</table>\n";
+}
+MarkRow collision_row(const PanelMark& m) {
+  auto cell = [](double x) { return std::isfinite(x) ? value_cell(readable(x), format_double(x)) : std::string("-"); };
+  const std::string step = m.detail.substr(4, m.detail.find(',') - 4);  // "row N, ..."
+  return {"<span class=\"collision\">first z &lt; 0</span> (midpoints of the enclosure)",
+          esc(step),
+          cell(m.t),
+          cell(m.v),
+          cell(m.z),
+          cell(m.a)};
+}
+
 }  // namespace
 
 void write_html_report(const std::string& dir, const Spec& spec, const std::vector<CertifyProblem>& problems,
@@ -478,10 +999,12 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   std::vector<std::pair<std::string, std::string>> files;  // name, contents
   std::ostringstream h, md;
   const std::string model = model_info(spec.model).name;
-  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>cfcert report: "
-    << xml_escape(model) << "</title>\n<style>" << style_sheet() << "</style>\n</head>\n<body>\n";
-  h << "<h1>cfcert report: " << xml_escape(model) << "</h1>\n";
-  // Header.
+  const bool has_all_time = !all_time.empty();
+  const Verdict overall = overall_verdict(results, all_time);
+  const int exit_code = exit_code_of(overall);
+  const std::string verdict_word = to_string(overall);
+
+  // What was asked.
   std::string params;
   for (const auto& info : parameter_table()) {
     const auto& m = model_info(spec.model).parameters;
@@ -495,100 +1018,291 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   if (first.leader.kind != LeaderClass::stationary) domain += ", v_L in " + range_text(box[2]) + " m/s";
   std::string leader = to_string(first.leader.kind);
   if (first.leader.kind == LeaderClass::braking) leader += " at " + to_exact_string(first.leader.decel) + " m/s^2";
-  if (first.leader.kind == LeaderClass::bounded) leader += ", v_L <= " + to_exact_string(first.leader.max_speed) + " m/s";
-  std::string initial = "none (one step only)";
+  if (first.leader.kind == LeaderClass::bounded)
+    leader += ", v_L <= " + to_exact_string(first.leader.max_speed) + " m/s";
+  std::string initial = "none: one step ahead only";
   if (spec.initial) {
     initial = to_string(spec.initial->kind);
     if (spec.initial->kind != InitialKind::premises) initial += ", v in " + range_text(spec.initial->v) + " m/s";
     if (spec.initial->kind == InitialKind::box) initial += ", z in " + range_text(spec.initial->z) + " m";
+    if (spec.initial->kind == InitialKind::equilibrium) initial += ", z = zeta + tau v";
+    if (spec.initial->kind == InitialKind::premises)
+      initial += ": every state of the domain where the principle's premises hold";
+    if (spec.initial->v_leader) initial += ", v_L in " + range_text(*spec.initial->v_leader) + " m/s";
+    initial += "; traces of at most " + to_exact_string(all_time_options(spec).horizon) + " s";
   }
   std::string hash = "(no file)";
   if (fs::is_regular_file(spec.source)) hash = file_sha256(spec.source);
+  const Rerun rerun = rerun_of(spec, problems);
+
+  // One sentence per principle.
+  std::vector<std::pair<Verdict, std::string>> sentences;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const PrincipleInfo& info = principle_info(problems[i].principle);
+    std::string s = one_step_phrase(problems[i], results[i]);
+    std::optional<Verdict> at;
+    if (i < all_time.size()) {
+      s += "; " + all_time_phrase(all_time[i]);
+      at = all_time[i].result.verdict;
+    }
+    sentences.push_back(
+        {combined(results[i].verdict, at), std::string(info.name) + " (" + info.formula + "): " + s + "."});
+  }
+
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>cfcert report: " << esc(model)
+    << ": " << verdict_word << " (exit code " << exit_code << ")</title>\n<style>" << style_sheet()
+    << "</style>\n</head>\n<body>\n";
+  h << "<h1>cfcert report: " << esc(model) << " is <span class=\"" << verdict_word << "\" id=\"overall\">"
+    << verdict_word << "</span></h1>\n<p class=\"headline\">Verdict <span class=\"" << verdict_word << "\">"
+    << verdict_word << "</span>: a CI gate sees exit code <b id=\"exit-code\">" << exit_code
+    << "</b> (0 certified, 1 violated, 3 inconclusive).</p>\n<ul class=\"summary\">\n";
+  md << "# cfcert report: " << valid_utf8(model) << " is " << verdict_word << " (exit code " << exit_code << ")\n\n";
+  for (std::size_t i = 0; i < sentences.size(); ++i) {
+    const std::string name = principle_info(problems[i].principle).name;
+    const std::string rest = sentences[i].second.substr(name.size());
+    h << "<li>" << verdict_span(sentences[i].first) << " <b>" << esc(name) << "</b>" << esc(rest) << "</li>\n";
+    md << "- **" << to_string(sentences[i].first) << "** " << name << rest << "\n";
+  }
+  h << "</ul>\n<nav class=\"contents\">Contents: <a href=\"#asked\">what was asked</a> | <a href=\"#answered\">what "
+       "was "
+       "answered</a> | <a href=\"#recheck\">how to re-check</a> | <a href=\"#evidence\">where the evidence "
+       "is</a></nav>\n";
+
+  // What was asked.
+  h << "<h2 id=\"asked\">What was asked</h2>\n<table class=\"facts\">\n";
   const std::vector<std::pair<std::string, std::string>> header = {
       {"model", model + " (" + model_info(spec.model).title + ")"},
       {"parameters", params},
       {"dt", range_text(box[static_cast<int>(Var::e)]) + " s"},
       {"domain", domain},
       {"leader", leader},
-      {"initial set", initial},
-      {"tool", std::string("cfcert ") + CFCERT_VERSION},
-      {"spec", spec.source + (spec.description.empty() ? "" : ": " + spec.description)},
-      {"spec SHA-256", hash}};
-  h << "<table class=\"header\">\n";
-  md << "# cfcert report: " << model << "\n\n";
+      {"initial set", initial}};
+  md << "## What was asked\n\n";
   for (const auto& [k, v] : header) {
-    h << "<tr><th>" << k << "</th><td>" << xml_escape(v) << "</td></tr>\n";
-    md << "- **" << k << "**: " << v << "\n";
+    h << "<tr><th>" << k << "</th><td>" << esc(v) << "</td></tr>\n";
+    md << "- **" << k << "**: " << valid_utf8(v) << "\n";
+  }
+  h << "<tr><th>principles</th><td><ul>\n";
+  md << "- **principles**:\n";
+  for (const auto& p : problems) {
+    const PrincipleInfo& info = principle_info(p.principle);
+    std::string premises;
+    for (PrincipleId id : p.premises)
+      premises += std::string(premises.empty() ? "" : ", ") + principle_info(id).premise_form;
+    const std::string line = std::string(info.name) + ": " + info.formula + ", " + info.equation + ", where " +
+                             (premises.empty() ? std::string("(no premise)") : premises) +
+                             (has_all_time ? "; one step ahead and for all time" : "; one step ahead");
+    h << "<li><b>" << esc(info.name) << "</b>: <code>" << esc(info.formula) << "</code>, " << esc(info.equation)
+      << ", where " << esc(premises.empty() ? "(no premise)" : premises)
+      << (has_all_time ? "; one step ahead and for all time" : "; one step ahead") << "</li>\n";
+    md << "  - " << line << "\n";
+  }
+  h << "</ul></td></tr>\n";
+  const std::vector<std::pair<std::string, std::string>> source = {
+      {"spec", spec.source + (spec.description.empty() ? "" : ": " + spec.description)},
+      {"spec SHA-256", hash},
+      {"command",
+       "cfcert certify " + rerun.source + rerun.options +
+           (rerun.exact ? "" : " (and options this report cannot name: the spec was changed on the command line)")},
+      {"tool", std::string("cfcert ") + CFCERT_VERSION}};
+  for (const auto& [k, v] : source) {
+    h << "<tr><th>" << k << "</th><td>" << esc(v) << "</td></tr>\n";
+    md << "- **" << k << "**: " << valid_utf8(v) << "\n";
   }
   h << "</table>\n";
-  // Verdicts.
-  h << "<h2>Verdicts</h2>\n<table class=\"verdicts\">\n<tr><th>principle</th><th>one step</th>"
-    << (all_time.empty() ? "" : "<th>for all time</th>") << "<th>detail</th></tr>\n";
-  md << "\n| principle | one step |" << (all_time.empty() ? "" : " for all time |") << " detail |\n|---|---|"
-     << (all_time.empty() ? "" : "---|") << "---|\n";
+
+  // What was answered.
+  h << "<h2 id=\"answered\">What was answered</h2>\n<table class=\"verdicts\">\n<colgroup><col style=\"width:13em\"/>"
+       "<col style=\"width:7.5em\"/>"
+    << (has_all_time ? "<col style=\"width:7.5em\"/>" : "")
+    << "<col style=\"width:17em\"/><col/></colgroup>\n<tr><th>principle</th><th>one step</th>"
+    << (has_all_time ? "<th>for all time</th>" : "") << "<th>method</th><th>detail</th></tr>\n";
+  md << "\n## What was answered\n\n| principle | one step |" << (has_all_time ? " for all time |" : "")
+     << " method | detail |\n|---|---|" << (has_all_time ? "---|" : "") << "---|---|\n";
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const std::string name = principle_info(problems[i].principle).name;
     const CertifyResult& r = results[i];
     std::string detail = one_step_detail(problems[i], r);
+    std::string method = r.counterexample ? "counterexample, confirmed in exact arithmetic"
+                         : r.verdict == Verdict::certified
+                             ? "branch and bound: " + count_of(r.stats.boxes, "box", "boxes") + " proved or discarded"
+                             : "branch and bound, the budget ran out";
     h << "<tr><td>" << name << "</td><td>"
-      << verdict_cell(r.verdict, r.counterexample ? "cx-" + name : (r.verdict == Verdict::certified ? "proof-" + name : ""))
+      << verdict_cell(r.verdict,
+                      r.counterexample ? "cx-" + name : (r.verdict == Verdict::certified ? "proof-" + name : ""))
       << "</td>";
     md << "| " << name << " | " << to_string(r.verdict) << " |";
-    if (!all_time.empty()) {
+    if (has_all_time) {
       const AllTimeResult& a = all_time[i].result;
-      h << "<td>" << verdict_cell(a.verdict, a.violation ? "trace-" + name : (a.verdict == Verdict::certified ? "proof-" + name : ""))
+      h << "<td>"
+        << verdict_cell(a.verdict,
+                        a.violation ? "trace-" + name : (a.verdict == Verdict::certified ? "proof-" + name : ""))
         << "</td>";
       md << " " << to_string(a.verdict) << " |";
+      method += "; for all time: " + (a.method.empty() ? std::string("none succeeded") : a.method);
       const std::string at = all_time_detail(all_time[i]);
       if (!at.empty()) detail += (detail.empty() ? "" : "; ") + std::string("for all time: ") + at;
     }
-    h << "<td>" << xml_escape(detail) << "</td></tr>\n";
-    md << " " << detail << " |\n";
+    h << "<td>" << esc(method) << "</td><td>" << esc(detail) << "</td></tr>\n";
+    md << " " << method << " | " << valid_utf8(detail) << " |\n";
   }
   h << "</table>\n";
+
+  // How to re-check.
+  std::vector<std::string> certified_names;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const bool proved =
+        has_all_time ? all_time[i].result.verdict == Verdict::certified : results[i].verdict == Verdict::certified;
+    if (proved) certified_names.push_back(principle_info(problems[i].principle).name);
+  }
+  bool any_violation = false;
+  for (std::size_t i = 0; i < problems.size(); ++i)
+    any_violation = any_violation || results[i].counterexample || (i < all_time.size() && all_time[i].result.violation);
+  h << "<h2 id=\"recheck\">How to re-check</h2>\n";
+  md << "\n## How to re-check\n\n";
+  const std::string certify_cmd = "cfcert certify " + rerun.source + rerun.options;
+  if (!rerun.exact)
+    h << "<p>This run changed the spec on the command line in a way this report cannot name as options: repeat the "
+         "run's own options after <code>cfcert certify SPEC</code> in the commands below.</p>\n";
+  if (!certified_names.empty()) {
+    std::string list;
+    for (const auto& n : certified_names) list += (list.empty() ? "" : ", ") + n;
+    const bool whole = certified_names.size() == problems.size() && !rerun.selection_changed;
+    const bool against_spec = rerun.exact && rerun.from_file && !rerun.settings_changed;
+    const std::string check_cmd =
+        "cfcert check proof.json" + (against_spec ? " --spec " + rerun.source + (whole ? "" : " --partial") : "");
+    h << "<p>The certificate is the proof of every certified verdict (here: " << esc(list)
+      << (has_all_time ? ", for all time" : ", one step ahead")
+      << "). This report does not hold it: write it with the same run, then check it with the checker alone, which "
+         "links no search code (exit 0 valid, 6 rejected) and prints the whole statement it proved:</p>\n<pre><code>"
+      << esc(certify_cmd) << " --certificate proof.json\n"
+      << esc(check_cmd) << "</code></pre>\n<p>"
+      << (against_spec
+              ? std::string("<code>--spec</code> rebuilds the statement from the spec file, so a certificate for other "
+                            "parameters or a weaker question is rejected") +
+                    (whole ? "."
+                           : "; <code>--partial</code> because the certificate proves part of what the spec asks.")
+              : std::string("Compare the statement it prints with <a href=\"#asked\">what was asked</a> (the spec was "
+                            "changed on the command line, so <code>--spec</code> would rebuild another statement)."))
+      << " See docs/certificate.md.</p>\n";
+    md << "The certificate (proof of " << list << "):\n\n```sh\n"
+       << valid_utf8(certify_cmd) << " --certificate proof.json\n"
+       << valid_utf8(check_cmd) << "\n```\n\n";
+  } else {
+    h << "<p>No principle is certified" << (has_all_time ? " for all time" : "")
+      << ", so there is no certificate to check.</p>\n";
+    md << "No principle is certified, so there is no certificate to check.\n\n";
+  }
+  if (any_violation) {
+    h << "<p>Each violation is re-checked from the JSON report: <code>cfcert replay</code> evaluates every "
+         "counterexample "
+         "again in exact arithmetic and encloses every violating trace again to its violating step:</p>\n<pre><code>"
+      << esc(certify_cmd) << " --json report.json\ncfcert replay report.json</code></pre>\n";
+    md << "The violations:\n\n```sh\n"
+       << valid_utf8(certify_cmd) << " --json report.json\ncfcert replay report.json\n```\n\n";
+  }
+  if (rerun.from_file)
+    h << "<p>The spec is the file read: compare <code>sha256sum " << esc(rerun.source) << "</code> with " << esc(hash)
+      << ".</p>\n";
+
+  // Where the evidence is.
+  h << "<h2 id=\"evidence\">Where the evidence is</h2>\n<ul class=\"evidence\">\n";
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const std::string name = principle_info(problems[i].principle).name;
+    std::vector<std::string> items;
+    if (results[i].counterexample)
+      items.push_back("<a href=\"#cx-" + name +
+                      "\">the one-step counterexample</a> and the trajectory from it (<a href=\"" + name +
+                      "-one-step.csv\">" + name + "-one-step.csv</a>)");
+    if (i < all_time.size() && all_time[i].result.violation)
+      items.push_back("<a href=\"#trace-" + name + "\">the violating trace</a> (<a href=\"" + name +
+                      "-all-time.csv\">" + name + "-all-time.csv</a>)");
+    const bool one = results[i].verdict == Verdict::certified;
+    const bool all = i < all_time.size() && all_time[i].result.verdict == Verdict::certified;
+    if (one || all) items.push_back("<a href=\"#proof-" + name + "\">what was proved</a>");
+    if (results[i].verdict == Verdict::inconclusive ||
+        (i < all_time.size() && all_time[i].result.verdict == Verdict::inconclusive))
+      items.push_back("what was left open: the detail column of <a href=\"#answered\">the verdicts</a>");
+    std::string joined;
+    for (const auto& it : items) joined += (joined.empty() ? "" : "; ") + it;
+    h << "<li><b>" << name << "</b>: " << joined << "</li>\n";
+  }
+  h << "<li><a href=\"report.md\">report.md</a>: this summary in Markdown, for a pull-request comment</li>\n</ul>\n"
+    << "<p>Plotted traces are enclosures drawn at their midpoints; the facts stated (counterexamples, violating steps, "
+       "both sides of an inequality) come from the exact or enclosed computations, not from the plots.</p>\n";
+
   // Counterexamples and traces.
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const CertifyProblem& p = problems[i];
     const std::string name = principle_info(p.principle).name;
     if (const auto& cx = results[i].counterexample) {
       const PointCheck& c = cx->check;
-      h << "<h2 id=\"cx-" << name << "\">Counterexample: " << name << " (one step)</h2>\n<table>\n";
+      h << "<h2 id=\"cx-" << name << "\">Counterexample: " << name << " (one step)</h2>\n<table class=\"facts\">\n";
       const auto free = free_variables(p);
       for (int k = 0; k < var_count; ++k)
         if (free[static_cast<std::size_t>(k)])
           h << "<tr><th>" << var_name(static_cast<Var>(k)) << " (" << var_unit(static_cast<Var>(k)) << ")</th><td>"
-            << to_exact_string(cx->point[k]) << "</td></tr>\n";
-      h << "<tr><th>violated</th><td>" << xml_escape(cx->obligation + ": " + cx->formula) << "</td></tr>\n";
-      if (certainly(c.defined))
-        h << "<tr><th>left side</th><td>" << value_text(c.lhs) << "</td></tr>\n<tr><th>right side</th><td>"
-          << value_text(c.rhs) << "</td></tr>\n<tr><th>margin</th><td>" << value_text(c.margin) << "</td></tr>\n";
-      else
-        h << "<tr><th>issue</th><td>" << to_string(c.issue) << "</td></tr>\n";
-      h << "</table>\n<p>Confirmed in exact arithmetic; <code>cfcert replay</code> re-checks it from the JSON report.</p>\n";
+            << value_cell(cx->point[k]) << "</td></tr>\n";
+      if (certainly(c.defined)) {
+        h << "<tr><th>next state</th><td>v(t+e) = " << value_cell(c.v_next, "m/s")
+          << ", z(t+e) = " << value_cell(c.z_next, "m") << "</td></tr>\n";
+        inequality_rows(h, cx->obligation, cx->formula, c.relation, value_cell(c.lhs), value_cell(c.rhs),
+                        readable(c.lhs), readable(c.rhs), value_cell(c.margin), readable(c.margin));
+      } else {
+        h << "<tr><th>formula violated</th><td><code>" << esc(cx->formula) << "</code> (" << esc(cx->obligation)
+          << ")</td></tr>\n<tr><th>issue</th><td>" << to_string(c.issue) << "</td></tr>\n";
+      }
+      h << "</table>\n<p>Confirmed in exact arithmetic; <code>cfcert replay</code> re-checks it from the JSON "
+           "report.</p>\n";
       md << "\n**" << name << "** (one step): " << counterexample_line(p, *cx) << "\n";
       const SimulationSetup setup = counterexample_setup(p, *cx);
       const TraceData t = trace_data(setup);
       const std::string csv = name + "-one-step.csv";
-      files.push_back({csv, t.csv});
-      h << "<p>The trajectory from this state (" << (p.leader.kind == LeaderClass::stationary ? "stationary leader" : "the leader held at its speed")
-        << ", e = " << to_exact_string(setup.dt) << " s, " << to_exact_string(setup.duration) << " s; <a href=\"" << csv
-        << "\">" << csv << "</a>):</p>\n"
-        << six_panels(t, p.parameters, name);
+      if (t.narrow) files.push_back({csv, t.csv});
+      std::vector<PanelMark> marks;
+      std::vector<MarkRow> rows;
+      if (!t.points.empty()) {
+        const TracePoint& q = t.points.front();
+        PanelMark m{"counterexample", q.t, q.v, q.z, t.points.size() > 1 ? q.a : NAN, "", red, "circle"};
+        m.detail = "the state whose next step violates " + cx->formula + ": v = " + to_exact_string(setup.v0) +
+                   " m/s, z = " + to_exact_string(setup.z0) + " m";
+        marks.push_back(m);
+        rows.push_back({"<span class=\"violated\">counterexample</span> (the step from it violates)", "0", "0",
+                        value_cell(setup.v0), value_cell(setup.z0),
+                        std::isfinite(m.a) ? value_cell(readable(q.a), format_double(q.a)) : "-"});
+      }
+      if (const auto col = collision_mark(t)) rows.push_back(collision_row(*col));
+      h << "<p>The trajectory from this state ("
+        << (p.leader.kind == LeaderClass::stationary ? "stationary leader" : "the leader held at its speed")
+        << ", e = " << to_exact_string(setup.dt) << " s, " << to_exact_string(setup.duration) << " s";
+      if (t.narrow)
+        h << ", enclosed in " << to_string(t.arithmetic) << " arithmetic; <a href=\"" << csv << "\">" << csv << "</a>";
+      h << "):</p>\n" << six_panels(t, p.parameters, name, marks) << (t.narrow ? marks_table(rows) : "");
     }
     if (i < all_time.size() && all_time[i].result.violation) {
       const TraceViolation& v = *all_time[i].result.violation;
-      h << "<h2 id=\"trace-" << name << "\">Violating trace: " << name << " (for all time)</h2>\n<table>\n"
-        << "<tr><th>initial state</th><td>v = " << to_exact_string(v.v0) << " m/s, z = " << to_exact_string(v.z0)
-        << " m" << (first.leader.kind != LeaderClass::stationary ? ", v_L = " + to_exact_string(v.v_leader0) + " m/s" : "")
-        << "</td></tr>\n<tr><th>first violation</th><td>step " << v.step << ", t = " << to_exact_string(v.time)
-        << " s</td></tr>\n<tr><th>violated</th><td>" << xml_escape(v.obligation + ": " + v.formula) << "</td></tr>\n"
-        << "<tr><th>state</th><td>v in [" << format_double(v.v.lo) << ", " << format_double(v.v.hi) << "] m/s, z in ["
-        << format_double(v.z.lo) << ", " << format_double(v.z.hi) << "] m</td></tr>\n";
+      h << "<h2 id=\"trace-" << name << "\">Violating trace: " << name
+        << " (for all time)</h2>\n<table class=\"facts\">\n"
+        << "<tr><th>initial state</th><td>v = " << value_cell(v.v0, "m/s") << ", z = " << value_cell(v.z0, "m")
+        << (first.leader.kind != LeaderClass::stationary ? ", v_L = " + value_cell(v.v_leader0, "m/s") : "")
+        << "</td></tr>\n";
+      if (!v.setup.dawdle_changes.empty())
+        h << "<tr><th>dawdling</th><td>" << esc(dawdle_sequence_text(v.setup)) << "</td></tr>\n";
+      h << "<tr><th>first violation</th><td>the step from step " << v.step << " to " << v.step + 1
+        << ", at t = " << value_cell(v.time, "s") << "</td></tr>\n"
+        << "<tr><th>state at step " << v.step << " (enclosed)</th><td>v in " << value_cell(v.v, "m/s") << ", z in "
+        << value_cell(v.z, "m")
+        << (first.leader.kind != LeaderClass::stationary ? ", v_L in " + value_cell(v.v_leader, "m/s") : "")
+        << "</td></tr>\n";
       if (v.obligation != "defined")
-        h << "<tr><th>left side</th><td>[" << format_double(v.lhs.lo) << ", " << format_double(v.lhs.hi)
-          << "]</td></tr>\n<tr><th>right side</th><td>[" << format_double(v.rhs.lo) << ", " << format_double(v.rhs.hi)
-          << "]</td></tr>\n";
-      h << "</table>\n";
+        inequality_rows(h, v.obligation, v.formula, v.relation, value_cell(v.lhs), value_cell(v.rhs), readable(v.lhs),
+                        readable(v.rhs), "", "");
+      else
+        h << "<tr><th>formula violated</th><td><code>" << esc(v.formula) << "</code> (" << esc(v.obligation)
+          << ")</td></tr>\n";
+      h << "</table>\n<p>Every step to the violation is enclosed rigorously; <code>cfcert replay</code> encloses the "
+           "run "
+           "again to this step from the JSON report.</p>\n";
       md << "\n**" << name << "** (for all time): " << all_time_detail(all_time[i]) << "\n";
       SimulationSetup setup = v.setup;
       // Past the violation by 20 s, within 60 000 steps unless the violation is later.
@@ -596,13 +1310,32 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       setup.duration = more < cap ? more : (setup.duration < cap ? cap : setup.duration);
       const TraceData t = trace_data(setup);
       const std::string csv = name + "-all-time.csv";
-      files.push_back({csv, t.csv});
-      h << "<p>The trace, enclosed in intervals (<a href=\"" << csv << "\">" << csv << "</a>):</p>\n"
-        << six_panels(t, p.parameters, name);
+      if (t.narrow) files.push_back({csv, t.csv});
+      std::vector<PanelMark> marks;
+      std::vector<MarkRow> rows;
+      {
+        const std::size_t k = static_cast<std::size_t>(v.step);
+        const double vm = 0.5 * (v.v.lo + v.v.hi), zm = 0.5 * (v.z.lo + v.z.hi);
+        const double a = k + 1 < t.points.size() ? t.points[k].a : NAN;
+        PanelMark m{"violation", d(v.time), vm, zm, a, "", red, "circle"};
+        m.detail = "step " + std::to_string(v.step) + ", t = " + to_exact_string(v.time) + " s: v in " +
+                   exact_text(v.v) + " m/s, z in " + exact_text(v.z) + " m; " + v.formula + " fails";
+        marks.push_back(m);
+        rows.push_back({"<span class=\"violated\">violation</span> (the step from it violates)", std::to_string(v.step),
+                        value_cell(v.time), value_cell(v.v), value_cell(v.z),
+                        std::isfinite(a) ? value_cell(readable(a), format_double(a)) : "-"});
+      }
+      if (const auto col = collision_mark(t)) rows.push_back(collision_row(*col));
+      h << "<p>The trace to " << to_exact_string(setup.duration)
+        << " s (20 s past the violation, at most 60 000 steps)";
+      if (t.narrow)
+        h << ", enclosed in " << to_string(t.arithmetic) << " arithmetic (<a href=\"" << csv << "\">" << csv << "</a>)";
+      h << ":</p>\n" << six_panels(t, p.parameters, name, marks) << (t.narrow ? marks_table(rows) : "");
     }
   }
   // What was proved.
   bool any = false;
+  std::map<std::string, std::string> grids_drawn;  // W's key -> the principle it is drawn under
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const CertifyProblem& p = problems[i];
     const std::string name = principle_info(p.principle).name;
@@ -612,17 +1345,19 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
     if (!any) h << "<h2>Certified</h2>\n", any = true;
     h << "<h3 id=\"proof-" << name << "\">" << name << "</h3>\n<ul>\n";
     std::string premises;
-    for (PrincipleId id : p.premises) premises += std::string(premises.empty() ? "" : ", ") + principle_info(id).premise_form;
+    for (PrincipleId id : p.premises)
+      premises += std::string(premises.empty() ? "" : ", ") + principle_info(id).premise_form;
     if (one)
-      h << "<li>One step ahead, for every state of " << xml_escape(domain) << " and every e in "
-        << range_text(box[static_cast<int>(Var::e)]) << " s where " << xml_escape(premises.empty() ? "(no premise)" : premises)
-        << ": " << results[i].stats.boxes << " boxes (" << results[i].stats.proved << " proved, "
+      h << "<li>One step ahead, for every state of " << esc(domain) << " and every e in "
+        << range_text(box[static_cast<int>(Var::e)]) << " s where " << esc(premises.empty() ? "(no premise)" : premises)
+        << ": " << count_of(results[i].stats.boxes, "box", "boxes") << " (" << results[i].stats.proved << " proved, "
         << results[i].stats.discarded << " outside the premises, " << results[i].stats.undefined
         << " where the model is undefined).</li>\n";
     // The set drawn over the (v, z) plane: the invariant for all time, else
     // the premises' states the one-step proof covers.
     const bool stationary = p.leader.kind == LeaderClass::stationary;
-    auto draw = [&](const std::vector<PrincipleId>& conds, const std::vector<Template>& templates, const std::string& label) {
+    auto draw = [&](const std::vector<PrincipleId>& conds, const std::vector<Template>& templates,
+                    const std::string& label) {
       PhaseDiagramOptions o;
       o.e = box[static_cast<int>(Var::e)].hi;
       o.v_max = d(box[0].hi) > 0 ? d(box[0].hi) : 1;
@@ -644,25 +1379,49 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       const GridResult& g = *a.grid;
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: ";
       if (a.lead_in)
-        h << "every one of the " << a.lead_in->steps << " steps of the trace from v = " << xml_escape(to_exact_string(a.lead_in->v0))
-          << " m/s, z = " << xml_escape(to_exact_string(a.lead_in->z0)) << " m is proved (its states enclosed in "
+        h << "every one of the " << a.lead_in->steps
+          << " steps of the trace from v = " << esc(to_exact_string(a.lead_in->v0))
+          << " m/s, z = " << esc(to_exact_string(a.lead_in->z0)) << " m is proved (its states enclosed in "
           << (a.lead_in->arithmetic == TraceArithmetic::qr      ? "intervals kept by Lohner's QR method"
               : a.lead_in->arithmetic == TraceArithmetic::exact ? "exact rational intervals"
                                                                 : "boxes of intervals")
           << "), and its last state lies in ";
-      h << "a grid invariant of " << g.invariant.size() << " of " << g.leaves << " cells over v in ["
-        << xml_escape(to_exact_string(g.v.lo)) << ", " << xml_escape(to_exact_string(g.v.hi)) << "] m/s, z in ["
-        << xml_escape(to_exact_string(g.z.lo)) << ", " << xml_escape(to_exact_string(g.z.hi)) << "] m";
+      h << "a grid invariant of " << g.invariant.size() << " of " << count_of(g.leaves, "cell", "cells")
+        << " over v in [" << esc(to_exact_string(g.v.lo)) << ", " << esc(to_exact_string(g.v.hi)) << "] m/s, z in ["
+        << esc(to_exact_string(g.z.lo)) << ", " << esc(to_exact_string(g.z.hi)) << "] m";
       if (g.leader_axis)
-        h << " and the leader's speed v_L in [" << xml_escape(to_exact_string(g.leader->lo)) << ", "
-          << xml_escape(to_exact_string(g.leader->hi)) << "] m/s as a third dimension, all it can reach from the initial set";
+        h << " and the leader's speed v_L in [" << esc(to_exact_string(g.leader->lo)) << ", "
+          << esc(to_exact_string(g.leader->hi)) << "] m/s as a third dimension, all it can reach from the initial set";
       else if (g.leader)
-        h << ", the leader's speed held in [" << xml_escape(to_exact_string(g.leader->lo)) << ", "
-          << xml_escape(to_exact_string(g.leader->hi)) << "] m/s, all it can reach from the initial set";
+        h << ", the leader's speed held in [" << esc(to_exact_string(g.leader->lo)) << ", "
+          << esc(to_exact_string(g.leader->hi)) << "] m/s, all it can reach from the initial set";
       h << " (docs/grid.md).</li>\n</ul>\n";
-      h << grid_invariant_svg(g, g.leader_axis ? name + ": the grid invariant W projected onto the (v, z) plane (a point is "
-                                                        "drawn when W holds it for some leader speed)"
-                                               : name + ": the grid invariant W in the (v, z) plane");
+      // One picture per distinct W: principles that share a grid share it.
+      std::string key =
+          g.tree + "|" + to_exact_string(g.v.lo) + "|" + to_exact_string(g.v.hi) + "|" + to_exact_string(g.z.lo) + "|" +
+          to_exact_string(g.z.hi) + "|" + (g.leader_axis ? "axis" : "") +
+          (g.leader ? to_exact_string(g.leader->lo) + "|" + to_exact_string(g.leader->hi) : std::string());
+      if (a.lead_in) key += "|lead-in " + to_exact_string(a.lead_in->v0) + "," + to_exact_string(a.lead_in->z0);
+      const auto drawn = grids_drawn.find(key);
+      if (drawn != grids_drawn.end()) {
+        h << "<p class=\"same-grid\">W is the same grid invariant as drawn under <a href=\"#grid-" << drawn->second
+          << "\">" << drawn->second << "</a>.</p>\n";
+      } else {
+        grids_drawn[key] = name;
+        GridPicture extra;
+        extra.initial = spec.initial;
+        extra.parameters = &p.parameters;
+        extra.lead_in = a.lead_in;
+        h << "<div id=\"grid-" << name << "\">\n"
+          << grid_invariant_svg(g,
+                                g.leader_axis
+                                    ? name +
+                                          ": the grid invariant W projected onto the (v, z) plane (a point is "
+                                          "drawn when W holds it for some leader speed), with the initial set"
+                                    : name + ": the grid invariant W in the (v, z) plane, with the initial set",
+                                extra)
+          << "</div>\n";
+      }
     } else if (all && all_time[i].result.method == "defined everywhere") {
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: the update is defined at "
         << "every state (no domain condition, no square root, no division but by constants), wherever the "
@@ -673,7 +1432,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       for (PrincipleId id : a.invariant_premises) inv += std::string(" and ") + principle_info(id).premise_form;
       for (const auto& t : a.templates) inv += " and " + to_string(t);
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: by the inductive invariant "
-        << xml_escape(inv) << " (" << a.boxes << " boxes).</li>\n</ul>\n";
+        << esc(inv) << " (" << count_of(a.boxes, "box", "boxes") << ").</li>\n</ul>\n";
       if (stationary) h << draw(a.invariant_premises, a.templates, "the invariant set");
     } else {
       h << "</ul>\n";
@@ -699,7 +1458,8 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       if (p == p.parent_path()) break;
     }
     if (!fs::is_empty(target) && !fs::exists(target / report_marker))
-      throw IoError(dir + ": exists and is not a cfcert report (no " + std::string(report_marker) + "); not replacing it");
+      throw IoError(dir + ": exists and is not a cfcert report (no " + std::string(report_marker) +
+                    "); not replacing it");
   }
   std::string pattern = dir + ".partial-XXXXXX";
   if (!::mkdtemp(pattern.data())) throw IoError(dir + ": a temporary folder beside it cannot be created");

@@ -20,7 +20,9 @@ std::string num(double x) {
 // Legend geometry: rows of entries, each a symbol and its label.
 constexpr double legend_row = 15, legend_symbol = 24, char_width = 6.2;
 
-double entry_width(const PlotSeries& s) { return legend_symbol + 6 + char_width * static_cast<double>(s.label.size()) + 14; }
+double entry_width(const PlotSeries& s) {
+  return legend_symbol + 6 + char_width * static_cast<double>(s.label.size()) + 14;
+}
 
 // Each entry's row and x offset (from the legend's left edge), and the rows.
 struct LegendLayout {
@@ -90,13 +92,13 @@ std::string symbol_svg(const std::string& symbol, double x, double y, double r, 
                        const std::string& inner) {
   std::ostringstream o;
   if (symbol == "diamond")
-    o << "<path class=\"marker\" d=\"M" << num(x) << " " << num(y - r * 1.3) << " L" << num(x + r * 1.3) << " " << num(y)
-      << " L" << num(x) << " " << num(y + r * 1.3) << " L" << num(x - r * 1.3) << " " << num(y) << " Z\" fill=\"" << colour
-      << "\" stroke=\"#ffffff\" stroke-width=\"1\">";
+    o << "<path class=\"marker\" d=\"M" << num(x) << " " << num(y - r * 1.3) << " L" << num(x + r * 1.3) << " "
+      << num(y) << " L" << num(x) << " " << num(y + r * 1.3) << " L" << num(x - r * 1.3) << " " << num(y)
+      << " Z\" fill=\"" << colour << "\" stroke=\"#ffffff\" stroke-width=\"1\">";
   else if (symbol == "cross")
     o << "<path class=\"marker\" d=\"M" << num(x - r) << " " << num(y - r) << " L" << num(x + r) << " " << num(y + r)
-      << " M" << num(x - r) << " " << num(y + r) << " L" << num(x + r) << " " << num(y - r) << "\" fill=\"none\" stroke=\""
-      << colour << "\" stroke-width=\"2.5\">";
+      << " M" << num(x - r) << " " << num(y + r) << " L" << num(x + r) << " " << num(y - r)
+      << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2.5\">";
   else
     o << "<circle class=\"marker\" cx=\"" << num(x) << "\" cy=\"" << num(y) << "\" r=\"" << num(r) << "\" fill=\""
       << colour << "\" stroke=\"#ffffff\" stroke-width=\"1\">";
@@ -199,8 +201,10 @@ bool clip_segment(std::array<double, 2>& a, std::array<double, 2>& b, double x0,
       continue;
     }
     const double r = q[i] / p[i];
-    if (p[i] < 0) t0 = std::max(t0, r);
-    else t1 = std::min(t1, r);
+    if (p[i] < 0)
+      t0 = std::max(t0, r);
+    else
+      t1 = std::min(t1, r);
     if (t0 > t1) return false;
   }
   const std::array<double, 2> start = a;
@@ -221,9 +225,7 @@ std::vector<std::string> wrap_text(const std::string& text, std::size_t width) {
   return lines;
 }
 
-int legend_rows(const Plot& plot, int width) {
-  return layout_legend(plot, width - 68.0 - 14.0).rows;
-}
+int legend_rows(const Plot& plot, int width) { return layout_legend(plot, width - 68.0 - 14.0).rows; }
 
 std::string svg_plot(const Plot& plot, int width, int height) {
   static std::atomic<int> counter{0};
@@ -247,8 +249,10 @@ std::string svg_plot(const Plot& plot, int width, int height) {
   };
   for (const auto& s : plot.series) {
     if (!s.sets_range) continue;
-    if (s.kind == PlotSeries::Kind::horizontal) take_y(s.at);
-    else if (s.kind == PlotSeries::Kind::vertical) take_x(s.at);
+    if (s.kind == PlotSeries::Kind::horizontal)
+      take_y(s.at);
+    else if (s.kind == PlotSeries::Kind::vertical)
+      take_x(s.at);
     else
       for (const auto& p : s.points) {
         if (!std::isfinite(p[0]) || !std::isfinite(p[1])) continue;
@@ -263,7 +267,8 @@ std::string svg_plot(const Plot& plot, int width, int height) {
   auto sy = [&](double y) { return top + (y1 - y) / (y1 - y0) * ph; };
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" viewBox=\"0 0 " << width << " " << num(total_height)
-    << "\" width=\"" << width << "\" height=\"" << num(total_height) << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+    << "\" width=\"" << width << "\" height=\"" << num(total_height)
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
   o << "<title>" << xml_escape(plot.title) << "</title>\n";
   o << "<rect width=\"" << width << "\" height=\"" << num(total_height) << "\" fill=\"#ffffff\"/>\n";
   o << "<defs><clipPath id=\"clip" << id << "\"><rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\""
@@ -292,8 +297,8 @@ std::string svg_plot(const Plot& plot, int width, int height) {
       << "\" text-anchor=\"middle\" font-size=\"13\">" << xml_escape(title_lines[i]) << "</text>\n";
   o << "<text class=\"label x\" x=\"" << num(left + pw / 2) << "\" y=\"" << num(frame_bottom + 31)
     << "\" text-anchor=\"middle\">" << xml_escape(plot.x_label) << "</text>\n";
-  o << "<text class=\"label y\" transform=\"translate(14," << num(top + ph / 2) << ") rotate(-90)\" text-anchor=\"middle\">"
-    << xml_escape(plot.y_label) << "</text>\n";
+  o << "<text class=\"label y\" transform=\"translate(14," << num(top + ph / 2)
+    << ") rotate(-90)\" text-anchor=\"middle\">" << xml_escape(plot.y_label) << "</text>\n";
   // Series: reference lines, dashed curves, solid curves, then markers.
   auto rank = [](const PlotSeries& s) {
     if (s.kind == PlotSeries::Kind::horizontal || s.kind == PlotSeries::Kind::vertical) return 0;
@@ -312,10 +317,12 @@ std::string svg_plot(const Plot& plot, int width, int height) {
     const char* kind = "line";
     if (s.kind == PlotSeries::Kind::horizontal) {
       kind = "reference";
-      if (s.at >= y0 && s.at <= y1) d = "M" + num(left) + " " + num(sy(s.at)) + " L" + num(left + pw) + " " + num(sy(s.at));
+      if (s.at >= y0 && s.at <= y1)
+        d = "M" + num(left) + " " + num(sy(s.at)) + " L" + num(left + pw) + " " + num(sy(s.at));
     } else if (s.kind == PlotSeries::Kind::vertical) {
       kind = "reference";
-      if (s.at >= x0 && s.at <= x1) d = "M" + num(sx(s.at)) + " " + num(top) + " L" + num(sx(s.at)) + " " + num(top + ph);
+      if (s.at >= x0 && s.at <= x1)
+        d = "M" + num(sx(s.at)) + " " + num(top) + " L" + num(sx(s.at)) + " " + num(top + ph);
     } else {
       const std::size_t group =
           s.points.size() > static_cast<std::size_t>(4 * pw) ? s.points.size() / static_cast<std::size_t>(2 * pw) : 1;
@@ -373,8 +380,9 @@ std::string svg_plot(const Plot& plot, int width, int height) {
     if (s.kind == PlotSeries::Kind::markers)
       o << symbol_svg(s.symbol, x + legend_symbol / 2, y, 4, s.colour, "");
     else
-      o << "<line x1=\"" << num(x) << "\" y1=\"" << num(y) << "\" x2=\"" << num(x + legend_symbol) << "\" y2=\"" << num(y)
-        << "\" stroke=\"" << s.colour << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>";
+      o << "<line x1=\"" << num(x) << "\" y1=\"" << num(y) << "\" x2=\"" << num(x + legend_symbol) << "\" y2=\""
+        << num(y) << "\" stroke=\"" << s.colour << "\" stroke-width=\"2\""
+        << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>";
     o << "<text x=\"" << num(x + legend_symbol + 6) << "\" y=\"" << num(y + 4) << "\">" << xml_escape(s.label)
       << "</text>\n";
   }

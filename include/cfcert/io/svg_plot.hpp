@@ -42,8 +42,8 @@ struct PlotSeries {
   std::string colour = "#1f77b4";
   bool dashed = false;  // reference lines and curves: bounds such as zeta or mu
   Kind kind = Kind::line;
-  double at = 0;           // horizontal, vertical: the line's value
-  bool sets_range = true;  // false: drawn where the axes reach (clipped), not widening them
+  double at = 0;                      // horizontal, vertical: the line's value
+  bool sets_range = true;             // false: drawn where the axes reach (clipped), not widening them
   std::vector<std::string> tooltips;  // markers: one <title> per point (optional)
   std::string symbol = "circle";      // markers: "circle", "diamond" or "cross"
 };
