@@ -1205,32 +1205,9 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
     h << "<p>The spec is the file read: compare <code>sha256sum " << esc(rerun.source) << "</code> with " << esc(hash)
       << ".</p>\n";
 
-  // Where the evidence is.
-  h << "<h2 id=\"evidence\">Where the evidence is</h2>\n<ul class=\"evidence\">\n";
-  for (std::size_t i = 0; i < problems.size(); ++i) {
-    const std::string name = principle_info(problems[i].principle).name;
-    std::vector<std::string> items;
-    if (results[i].counterexample)
-      items.push_back("<a href=\"#cx-" + name +
-                      "\">the one-step counterexample</a> and the trajectory from it (<a href=\"" + name +
-                      "-one-step.csv\">" + name + "-one-step.csv</a>)");
-    if (i < all_time.size() && all_time[i].result.violation)
-      items.push_back("<a href=\"#trace-" + name + "\">the violating trace</a> (<a href=\"" + name +
-                      "-all-time.csv\">" + name + "-all-time.csv</a>)");
-    const bool one = results[i].verdict == Verdict::certified;
-    const bool all = i < all_time.size() && all_time[i].result.verdict == Verdict::certified;
-    if (one || all) items.push_back("<a href=\"#proof-" + name + "\">what was proved</a>");
-    if (results[i].verdict == Verdict::inconclusive ||
-        (i < all_time.size() && all_time[i].result.verdict == Verdict::inconclusive))
-      items.push_back("what was left open: the detail column of <a href=\"#answered\">the verdicts</a>");
-    std::string joined;
-    for (const auto& it : items) joined += (joined.empty() ? "" : "; ") + it;
-    h << "<li><b>" << name << "</b>: " << joined << "</li>\n";
-  }
-  h << "<li><a href=\"report.md\">report.md</a>: this summary in Markdown, for a pull-request comment</li>\n</ul>\n"
-    << "<p>Plotted traces are enclosures drawn at their midpoints; the facts stated (counterexamples, violating steps, "
-       "both sides of an inequality) come from the exact or enclosed computations, not from the plots.</p>\n";
-
+  // The sections come first, so that the evidence lists only the CSVs written.
+  const std::string opening = h.str();
+  h.str("");
   // Counterexamples and traces.
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const CertifyProblem& p = problems[i];
@@ -1439,6 +1416,40 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       if (stationary) h << draw(p.premises, {}, "the premises' states");
     }
   }
+  // Where the evidence is.
+  std::ostringstream ev;
+  auto written = [&](const std::string& f) {
+    return std::any_of(files.begin(), files.end(), [&](const auto& x) { return x.first == f; });
+  };
+  auto csv_link = [&](const std::string& f) {
+    return written(f) ? " (<a href=\"" + f + "\">" + f + "</a>)" : std::string(" (not plotted: no CSV)");
+  };
+  ev << "<h2 id=\"evidence\">Where the evidence is</h2>\n<ul class=\"evidence\">\n";
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const std::string name = principle_info(problems[i].principle).name;
+    std::vector<std::string> items;
+    if (results[i].counterexample)
+      items.push_back("<a href=\"#cx-" + name + "\">the one-step counterexample</a> and the trajectory from it" +
+                      csv_link(name + "-one-step.csv"));
+    if (i < all_time.size() && all_time[i].result.violation)
+      items.push_back("<a href=\"#trace-" + name + "\">the violating trace</a>" + csv_link(name + "-all-time.csv"));
+    const bool one = results[i].verdict == Verdict::certified;
+    const bool all = i < all_time.size() && all_time[i].result.verdict == Verdict::certified;
+    if (one || all) items.push_back("<a href=\"#proof-" + name + "\">what was proved</a>");
+    if (results[i].verdict == Verdict::inconclusive ||
+        (i < all_time.size() && all_time[i].result.verdict == Verdict::inconclusive))
+      items.push_back("what was left open: the detail column of <a href=\"#answered\">the verdicts</a>");
+    std::string joined;
+    for (const auto& it : items) joined += (joined.empty() ? "" : "; ") + it;
+    ev << "<li><b>" << name << "</b>: " << joined << "</li>\n";
+  }
+  ev << "<li><a href=\"report.md\">report.md</a>: this summary in Markdown, for a pull-request comment</li>\n</ul>\n"
+     << "<p>Plotted traces are enclosures drawn at their midpoints; the facts stated (counterexamples, violating "
+        "steps, both sides of an inequality) come from the exact or enclosed computations, not from the plots.</p>\n";
+
+  const std::string sections = h.str();
+  h.str("");
+  h << opening << ev.str() << sections;
   h << "</body>\n</html>\n";
   files.push_back({"report.md", md.str()});
   files.push_back({"index.html", h.str()});
