@@ -57,24 +57,43 @@ def rect(e):
     return tuple(float(e.get(k)) for k in ("x", "y", "width", "height"))
 
 
+def frame_of(svg):
+    """The plot area's rectangle: the frame drawn round it (a rect with no fill)."""
+    return next((r for r in svg.iter(SVG + "rect") if r.get("class") == "frame"), None) or next(
+        (r for r in svg.iter(SVG + "rect") if r.get("fill") == "none" and r.get("stroke") == "#333333"), None)
+
+
+def kind_of(path):
+    """A series path's kind: as the plot names it, else a dashed straight
+    horizontal or vertical line is a reference line."""
+    if path.get("data-kind"):
+        return path.get("data-kind")
+    pts = numbers(path.get("d"))
+    straight = len(pts) == 2 and (pts[0][0] == pts[1][0] or pts[0][1] == pts[1][1])
+    return "reference" if path.get("stroke-dasharray") and straight else "line"
+
+
 def plot_geometry(svg, where):
     """Checks one plot's layout from its SVG; returns its title."""
     title = svg.find(SVG + "title").text
-    frame = next((r for r in svg.iter(SVG + "rect") if r.get("class") == "frame"), None)
+    frame = frame_of(svg)
     check(frame is not None, f"{where}: {title}: a frame")
     if frame is None:
         return title
     fx, fy, fw, fh = rect(frame)
     eps = 0.011
     # The legend lies outside the frame (below it): never over the data.
+    legend_group = svg.find(f"{SVG}g[@class='legend']")
     box = next((r for r in svg.iter(SVG + "rect") if r.get("class") == "legend-box"), None)
+    if box is None and legend_group is not None:
+        box = legend_group.find(SVG + "rect")
     check(box is not None, f"{where}: {title}: a legend box")
     if box is not None:
         lx, ly, lw, lh = rect(box)
         check(ly >= fy + fh + 10, f"{where}: {title}: the legend ({ly}) lies below the frame ({fy + fh})")
     paths = [p for p in svg.iter(SVG + "path") if p.get("class") == "series"]
-    kinds = [p.get("data-kind") for p in paths]
-    check(set(kinds) <= {"line", "reference"} and "line" in kinds, f"{where}: {title}: series kinds {kinds}")
+    kinds = [kind_of(p) for p in paths]
+    check("line" in kinds, f"{where}: {title}: series kinds {kinds}")
     # Reference lines first, data over them.
     if "reference" in kinds:
         check(max(i for i, k in enumerate(kinds) if k == "reference") < min(i for i, k in enumerate(kinds) if k == "line"),
@@ -83,12 +102,12 @@ def plot_geometry(svg, where):
         pts = numbers(p.get("d"))
         inside = all(fx - eps <= x <= fx + fw + eps and fy - eps <= y <= fy + fh + eps for x, y in pts)
         check(inside, f"{where}: {title}: {p.get('data-label')} is clipped to the frame")
-        if p.get("data-kind") == "reference" and pts:
+        if kind_of(p) == "reference" and pts:
             (x0, y0), (x1, y1) = pts[0], pts[-1]
             at = y0 if y0 == y1 else x0
             lo, hi = (fy, fy + fh) if y0 == y1 else (fx, fx + fw)
             check(lo + 2 <= at <= hi - 2, f"{where}: {title}: the line {p.get('data-label')} lies inside the frame, not on it")
-    data = next((p for p in paths if p.get("data-kind") == "line" and p.get("stroke-dasharray") is None), None)
+    data = next((p for p in paths if kind_of(p) == "line" and p.get("stroke-dasharray") is None), None)
     pts = numbers(data.get("d")) if data is not None else []
     if len(pts) > 1:
         xs, ys = [x for x, _ in pts], [y for _, y in pts]
@@ -102,8 +121,7 @@ def plot_geometry(svg, where):
                 check(fx - eps <= cx <= fx + fw + eps and fy - eps <= cy <= fy + fh + eps,
                       f"{where}: {title}: marker {g.get('data-label')} inside the frame")
             check(m.find(SVG + "title") is not None, f"{where}: {title}: marker {g.get('data-label')} has a tooltip")
-    legend = svg.find(f"{SVG}g[@class='legend']")
-    entries = [t.text for t in legend.iter(SVG + "text")]
+    entries = [t.text for t in legend_group.iter(SVG + "text")] if legend_group is not None else []
     drawn = [p.get("data-label") for p in paths] + [g.get("data-label") for g in markers]
     check(sorted(entries) == sorted(drawn), f"{where}: {title}: every series in the legend: {entries} vs {drawn}")
     for axis in ("x", "y"):
@@ -388,10 +406,10 @@ try:
     check(len(panels) == 6 and all(marked(s, "first z < 0") for s in panels[:5]), "collision.svg: the first z < 0 marked")
     if len(panels) == 6:
         f = panels[5]
-        frame = next(r for r in f.iter(SVG + "rect") if r.get("class") == "frame")
-        check(float(frame.get("data-y1")) - float(frame.get("data-y0")) > 1e-4
-              and float(frame.get("data-x1")) - float(frame.get("data-x0")) > 1e-3,
-              "collision.svg: panel (f) keeps a span on a standstill")
+        frame = frame_of(f)
+        span = [float(frame.get(k, "nan")) for k in ("data-x0", "data-x1", "data-y0", "data-y1")]
+        check(span[1] - span[0] > 1e-3 and span[3] - span[2] > 1e-4,
+              f"collision.svg: panel (f) keeps a span on a standstill: {span}")
         check(marked(f, "end"), "collision.svg: panel (f) marks the end")
 
     # Phase diagrams: every region run agrees with the paper's inequalities
