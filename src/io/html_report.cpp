@@ -921,9 +921,11 @@ std::string one_step_phrase(const CertifyProblem& p, const CertifyResult& r) {
     std::string at;
     const auto free = free_variables(p);
     for (int k = 0; k < var_count; ++k)
-      if (free[static_cast<std::size_t>(k)])
+      if (free[static_cast<std::size_t>(k)]) {
+        const std::string unit = var_unit(static_cast<Var>(k));  // "1": a pure number, no unit written
         at += std::string(at.empty() ? "" : ", ") + var_name(static_cast<Var>(k)) + " = " + readable(cx.point[k]) +
-              " " + var_unit(static_cast<Var>(k));
+              (unit == "1" ? "" : " " + unit);
+      }
     std::string s = "violated one step ahead at " + at;
     if (certainly(cx.check.defined))
       s += " (" + violated_sides(readable(cx.check.lhs), cx.check.relation, readable(cx.check.rhs), "") + ")";
