@@ -632,7 +632,12 @@ std::string grid_invariant_svg(const GridResult& g, const std::string& title, co
   std::vector<std::string> legend;  // extra entries, as SVG symbol + text at a y offset
   const char* initial_colour = "#1a237e";
   std::string initial_legend;
-  if (extra.initial && extra.initial->kind == InitialKind::box) {
+  const bool box_outside = extra.initial && extra.initial->kind == InitialKind::box &&
+                           (d(extra.initial->v.hi) < v0 || d(extra.initial->v.lo) > v1 || d(extra.initial->z.hi) < z0 ||
+                            d(extra.initial->z.lo) > z1);
+  if (box_outside) {
+    initial_legend = "initial set: outside this region";
+  } else if (extra.initial && extra.initial->kind == InitialKind::box) {
     std::array<double, 2> a{d(extra.initial->v.lo), d(extra.initial->z.lo)},
         b{d(extra.initial->v.hi), d(extra.initial->z.hi)};
     o << "<rect class=\"initial-set\" data-v0=\"" << a[0] << "\" data-v1=\"" << b[0] << "\" data-z0=\"" << a[1]
@@ -683,9 +688,10 @@ std::string grid_invariant_svg(const GridResult& g, const std::string& title, co
     << "stroke=\"#666666\"/><text x=\"" << num(lx + 20) << "\" y=\"" << num(ly + 10) << "\">outside W</text>\n";
   ly += 18;
   if (!initial_legend.empty()) {
-    o << "<rect x=\"" << num(lx) << "\" y=\"" << num(ly) << "\" width=\"14\" height=\"12\" fill=\"" << initial_colour
-      << "\" fill-opacity=\"0.12\" stroke=\"" << initial_colour << "\" stroke-width=\"2\"/><text x=\"" << num(lx + 20)
-      << "\" y=\"" << num(ly + 10) << "\">" << esc(initial_legend) << "</text>\n";
+    if (initial_legend.find(':') == std::string::npos)  // drawn: its symbol
+      o << "<rect x=\"" << num(lx) << "\" y=\"" << num(ly) << "\" width=\"14\" height=\"12\" fill=\"" << initial_colour
+        << "\" fill-opacity=\"0.12\" stroke=\"" << initial_colour << "\" stroke-width=\"2\"/>";
+    o << "<text x=\"" << num(lx + 20) << "\" y=\"" << num(ly + 10) << "\">" << esc(initial_legend) << "</text>\n";
     ly += 18;
   }
   if (!lead_legend.empty())
@@ -836,6 +842,13 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   out << text;
   out.close();
   if (!out) throw IoError(path.string() + ": cannot be written");
+}
+
+// Text for a Markdown table cell: valid UTF-8, its bars escaped.
+std::string md_cell(const std::string& s) {
+  std::string out;
+  for (char c : valid_utf8(s)) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
 }
 
 // A word for a shell: quoted unless it is plain.
@@ -1079,7 +1092,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       {"domain", domain},
       {"leader", leader},
       {"initial set", initial}};
-  md << "## What was asked\n\n";
+  md << "\n## What was asked\n\n";
   for (const auto& [k, v] : header) {
     h << "<tr><th>" << k << "</th><td>" << esc(v) << "</td></tr>\n";
     md << "- **" << k << "**: " << valid_utf8(v) << "\n";
@@ -1146,7 +1159,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       if (!at.empty()) detail += (detail.empty() ? "" : "; ") + std::string("for all time: ") + at;
     }
     h << "<td>" << esc(method) << "</td><td>" << esc(detail) << "</td></tr>\n";
-    md << " " << method << " | " << valid_utf8(detail) << " |\n";
+    md << " " << method << " | " << md_cell(detail) << " |\n";
   }
   h << "</table>\n";
 
@@ -1193,7 +1206,8 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   } else {
     h << "<p>No principle is certified" << (has_all_time ? " for all time" : "")
       << ", so there is no certificate to check.</p>\n";
-    md << "No principle is certified, so there is no certificate to check.\n\n";
+    md << "No principle is certified" << (has_all_time ? " for all time" : "")
+       << ", so there is no certificate to check.\n\n";
   }
   if (any_violation) {
     h << "<p>Each violation is re-checked from the JSON report: <code>cfcert replay</code> evaluates every "
@@ -1208,6 +1222,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       << ".</p>\n";
 
   // The sections come first, so that the evidence lists only the CSVs written.
+  if (any_violation) md << "## Counterexamples and violating traces\n";
   const std::string opening = h.str();
   h.str("");
   // Counterexamples and traces.
@@ -1391,15 +1406,13 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         extra.initial = spec.initial;
         extra.parameters = &p.parameters;
         extra.lead_in = a.lead_in;
-        h << "<div id=\"grid-" << name << "\">\n"
-          << grid_invariant_svg(g,
-                                g.leader_axis
-                                    ? name +
-                                          ": the grid invariant W projected onto the (v, z) plane (a point is "
-                                          "drawn when W holds it for some leader speed), with the initial set"
-                                    : name + ": the grid invariant W in the (v, z) plane, with the initial set",
-                                extra)
-          << "</div>\n";
+        const std::string with = a.lead_in ? ", with the lead-in trace's last state" : ", with the initial set";
+        const std::string title = g.leader_axis ? name +
+                                                      ": the grid invariant W projected onto the (v, z) plane (a point "
+                                                      "is drawn when W holds it for some leader speed)" +
+                                                      with
+                                                : name + ": the grid invariant W in the (v, z) plane" + with;
+        h << "<div id=\"grid-" << name << "\">\n" << grid_invariant_svg(g, title, extra) << "</div>\n";
       }
     } else if (all && all_time[i].result.method == "defined everywhere") {
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: the update is defined at "
