@@ -1268,7 +1268,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       if (const auto col = collision_mark(t)) rows.push_back(collision_row(*col));
       h << "<p>The trajectory from this state ("
         << (p.leader.kind == LeaderClass::stationary ? "stationary leader" : "the leader held at its speed")
-        << ", e = " << to_exact_string(setup.dt) << " s, " << to_exact_string(setup.duration) << " s";
+        << ", e = " << to_exact_string(setup.dt) << " s, for " << to_exact_string(setup.duration) << " s";
       if (t.narrow)
         h << ", enclosed in " << to_string(t.arithmetic) << " arithmetic; <a href=\"" << csv << "\">" << csv << "</a>";
       h << "):</p>\n" << six_panels(t, p.parameters, name, marks) << (t.narrow ? marks_table(rows) : "");
