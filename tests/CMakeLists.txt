@@ -22,6 +22,7 @@ set(CFCERT_TEST_UNITS
   soundness_test
   output_test
   formula_test
+  html_report_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})
