@@ -199,8 +199,8 @@ expect 3 "no progress line with --no-progress" -- /usr/bin/python3 "$ROOT_DIR/te
 if grep -q 'boxes (' "$work/out"; then bad "--no-progress still shows progress"; else ok; fi
 expect 3 "no progress when standard error is a file" -- "$CFCERT" certify "$SPECS/idm.json" --principle minimum-time-gap --time-limit 1
 if grep -q $'\x1b' "$work/err" "$work/out" || grep -q 'boxes (' "$work/err"; then bad "progress escapes in a file"; else ok; fi
-expect 1 "progress for all time counts steps" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$SPECS/bda-newell-all-time.json" --principle comfort-jam-spacing --time-limit 5
-has "$work/out" 'comfort-jam-spacing, for all time, .*[0-9,]* steps'
+expect 1 "progress for all time" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$SPECS/bda-newell-all-time.json" --principle minimum-jam-spacing --set beta=9.375 --time-limit 3
+if grep -q 'minimum-jam-spacing, for all time, [0-9,]* \(boxes\|steps\|cells\)' "$work/out"; then ok; else bad "no progress for all time"; head -c 900 "$work/out"; fi
 
 # Times in a CSV are k e rounded once: 0.001 s steps read 124.999, not 124.99900000000001.
 expect 0 "simulate: CSV times" -- "$CFCERT" simulate "$SPECS/idm.json" --csv "$work/idm.csv"

@@ -162,8 +162,7 @@ int simulate_command(const SimulateOptions& o) {
   if (csv_file) csv_file->commit();
   if (!o.figure.empty()) {
     const std::string title = spec.description.empty() ? std::string(model_info(setup.model).name) : spec.description;
-    write_file_atomically(o.figure, six_panel_figure_svg(figure, setup.parameters,
-                                                         title.size() > 110 ? title.substr(0, 107) + "..." : title));
+    write_file_atomically(o.figure, six_panel_figure_svg(figure, setup.parameters, title));  // long titles wrap
   }
   (o.json == "-" ? std::cerr : std::cout) << model_info(setup.model).name << ": " << summary_line(summary) << "\n";
   return code(summary.completed ? ExitCode::ok : ExitCode::undefined);

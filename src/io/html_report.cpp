@@ -41,44 +41,8 @@ PlotSeries make_series(const std::string& label, const std::string& colour, bool
   return s;
 }
 
-// Text as valid UTF-8: each byte that does not start a well-formed sequence
-// (a file name in another encoding) becomes U+FFFD, so that index.html
-// stays well-formed whatever the spec's path.
-std::string valid_utf8(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
-  const std::size_t n = s.size();
-  for (std::size_t i = 0; i < n;) {
-    const unsigned char c = b[i];
-    std::size_t len = 0;
-    unsigned lo = 0x80, hi = 0xBF;  // the second byte's range
-    if (c < 0x80)
-      len = 1;
-    else if (c >= 0xC2 && c <= 0xDF)
-      len = 2;
-    else if (c >= 0xE0 && c <= 0xEF)
-      len = 3, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
-    else if (c >= 0xF0 && c <= 0xF4)
-      len = 4, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
-    bool ok = len > 0 && i + len <= n;
-    for (std::size_t k = 1; ok && k < len; ++k) {
-      const unsigned char x = b[i + k];
-      ok = k == 1 ? (x >= lo && x <= hi) : (x >= 0x80 && x <= 0xBF);
-    }
-    if (ok) {
-      out.append(s, i, len);
-      i += len;
-    } else {
-      out += "\xEF\xBF\xBD";
-      ++i;
-    }
-  }
-  return out;
-}
-
-// Text for the page: valid UTF-8, escaped.
-std::string esc(const std::string& s) { return xml_escape(valid_utf8(s)); }
+// Text for the page: valid UTF-8 (xml_escape makes it so), escaped.
+std::string esc(const std::string& s) { return xml_escape(s); }
 
 std::pair<double, double> extent(const std::vector<TracePoint>& pts, double TracePoint::*field,
                                  bool drop_last = false) {
