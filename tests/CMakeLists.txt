@@ -61,3 +61,5 @@ add_test(NAME checker_trusted_base COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/tr
 # docs/figures/ is what the tool draws now (as docs/verdicts.md is what it decides).
 add_test(NAME figures_current COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
          bash ${PROJECT_SOURCE_DIR}/scripts/figures.sh --check)
+# docs/benchmarks.md names the date, machine and commit of its figures, and every bench.
+add_test(NAME benchmarks_doc COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/bench.sh --check)

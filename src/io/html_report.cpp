@@ -1034,7 +1034,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   h << "<h1>cfcert report: " << esc(model) << " is <span class=\"" << verdict_word << "\" id=\"overall\">"
     << verdict_word << "</span></h1>\n<p class=\"headline\">Verdict <span class=\"" << verdict_word << "\">"
     << verdict_word << "</span>: a CI gate sees exit code <b id=\"exit-code\">" << exit_code
-    << "</b> (0 certified, 1 violated, 3 inconclusive).</p>\n<ul class=\"summary\">\n";
+    << "</b> (the codes: 0 all certified, 1 a principle violated, 3 some inconclusive).</p>\n<ul class=\"summary\">\n";
   md << "# cfcert report: " << valid_utf8(model) << " is " << verdict_word << " (exit code " << exit_code << ")\n\n";
   for (std::size_t i = 0; i < sentences.size(); ++i) {
     const std::string name = principle_info(problems[i].principle).name;
