@@ -10,4 +10,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/sanitized-build.sh" cfcert cfcert_tests checker_standalone
 cd "$root/build-sanitize"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --output-on-failure -j"$(nproc)" -E '^(grid_test|all_time_test|cli_test|report_test)$'
+# figures_current and benchmarks_doc check documents, not memory: they run
+# in the release build (a clang build may print a figure's last digit
+# otherwise).
+ctest --output-on-failure -j"$(nproc)" -E '^(grid_test|all_time_test|cli_test|report_test|figures_current|benchmarks_doc)$'
