@@ -244,7 +244,7 @@ expect 1 "all time: BDA-Newell" -- "$CFCERT" certify "$SPECS/bda-newell-all-time
 has "$work/out" "^comfort-jam-spacing  *violated  *trace .*from v = 30 m/s, z = 55 m"
 has "$work/traces/bda-newell-all-time-comfort-jam-spacing.csv" "^t,v_lo,v_hi,z_lo,z_hi"
 has "$work/bda-at.json" '"all_time"'
-has "$work/bda-at.json" '"min_spacing": -214.'
+has "$work/bda-at.json" '"min_spacing": -181.'  # the collision, 10 s past the violation
 expect 0 "all-time report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/bda-at.json"
 printf '{"model": "newell", "initial": {"type": "box", "v": 0, "z": 5000}}' >"$work/farinit.json"
 expect 2 "initial set outside the domain" -- "$CFCERT" certify "$work/farinit.json" --principle speed-limit

@@ -375,7 +375,7 @@ try:
     blocker = os.path.join(work, "file")
     open(blocker, "w").close()
     before = sorted(os.listdir(work))
-    run("certify", spec, "--principle", "speed-limit", "--report", os.path.join(blocker, "sub"), expect=4)
+    run("certify", spec, "--principle", "speed-limit", "--report", os.path.join(blocker, "sub"), expect=2)
     check(sorted(os.listdir(work)) == before, f"nothing half-written: {os.listdir(work)}")
 
     # An existing directory that is not a report is never replaced.
@@ -501,6 +501,22 @@ try:
             console = [l for l in p.stderr.splitlines() if "CONSOLE" in l or "Uncaught" in l]
             check(not console, f"{where}: no console errors, got {console}")
             print("screenshot:", shot)
+
+        # The command a report names repeats the run: every option that
+        # changes what is computed, budgets and --set included, as given.
+        rerun_dir = os.path.join(work, "rerun")
+        bda = os.path.join(SPECS, "bda-newell.json")
+        run("certify", bda, "--set", "leader=braking", "--set", "leader_speed=10", "--set", "leader_decel=2",
+            "--principle", "comfort-jam-spacing", "--time-limit", "2", "--max-boxes", "5000", "--report", rerun_dir,
+            expect=1)
+        asked = facts(section(ET.parse(os.path.join(rerun_dir, "index.html")).getroot(), "asked"))
+        command = text_of(asked.get("command", ET.Element("x")))
+        check(command == f"cfcert certify {bda} --set leader=braking --set leader_speed=10 --set leader_decel=2 "
+              "--principle comfort-jam-spacing --time-limit 2 --max-boxes 5000", f"the command as given: {command}")
+        # Doubles the report computed are not called exact.
+        rerun_html = open(os.path.join(rerun_dir, "index.html"), encoding="utf-8").read()
+        check("<summary>all digits</summary>" in rerun_html, "midpoints and plotted values fold out as 'all digits'")
+        check("the leader braking at 2 m/s^2" in rerun_html, "the counterexample's trajectory brakes the leader as its class does")
 
         screenshot(report, "report-violated.png", "violated report")
         screenshot(follow, "report-certified.png", "certified report")

@@ -184,7 +184,41 @@ struct CertifyOptions {
   std::optional<double> time_limit;
   unsigned threads = 0;
   bool progress = true;  // on a terminal
+  std::vector<std::string> computing_options;  // as given, outputs and specs left out (for the report)
 };
+
+// The options of `cfcert certify ...` that change what is computed, as
+// given: every word after the command but the spec paths, --model NAME and
+// the output options with their values.
+std::vector<std::string> computing_options(int argc, char** argv, const std::vector<std::string>& spec_paths) {
+  static const std::vector<std::string> outputs = {"--json", "--report", "--certificate", "--junit", "--traces", "--model"};
+  static const std::vector<std::string> valued = {"--set", "--principle", "--max-boxes", "--max-depth", "--time-limit",
+                                                  "--threads"};
+  std::vector<std::string> out;
+  for (int i = 2; i < argc; ++i) {
+    const std::string w = argv[i];
+    const auto is = [&](const std::vector<std::string>& names) {
+      return std::find(names.begin(), names.end(), w) != names.end();
+    };
+    const auto assigned = [&](const std::vector<std::string>& names) {
+      return std::any_of(names.begin(), names.end(), [&](const std::string& n) { return w.rfind(n + "=", 0) == 0; });
+    };
+    if (is(outputs)) {
+      ++i;  // and its value
+    } else if (assigned(outputs)) {
+    } else if (is(valued)) {
+      out.push_back(w);
+      if (i + 1 < argc) out.push_back(argv[++i]);
+    } else if (w.rfind("--", 0) == 0) {
+      out.push_back(w);  // --no-progress, --opt=value
+    } else if (std::find(spec_paths.begin(), spec_paths.end(), w) == spec_paths.end()) {
+      out.push_back(w);
+    }
+  }
+  // --no-progress changes nothing computed.
+  out.erase(std::remove(out.begin(), out.end(), std::string("--no-progress")), out.end());
+  return out;
+}
 
 // One spec (or --model); its JUnit test cases go to *suite.
 int certify_one(const CertifyOptions& o, JunitSuite* suite) {
@@ -248,9 +282,10 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
       if (a.result.violation) {
         // The figures of the lead-vehicle problem, from the same start, past the violation.
         SimulationSetup run = a.result.violation->setup;
-        const Rational more = run.duration + Rational(60);
-        run.duration = options.horizon < more ? options.horizon : more;
-        if (run.duration < a.result.violation->setup.duration) run.duration = a.result.violation->setup.duration;
+        // 20 s past the violation, at most 100 000 steps past it (the cost
+        // of the figures stays small beside the search's).
+        const Rational more = run.duration + Rational(20), cap = run.duration + run.dt * Rational(100000);
+        run.duration = more < cap ? more : cap;
         if (!o.traces.empty()) {
           const std::string stem = o.spec_path.empty() ? o.model : std::filesystem::path(o.spec_path).stem().string();
           a.trace_csv = (std::filesystem::path(o.traces) / (stem + "-" + principle_info(p.principle).name + ".csv")).string();
@@ -298,7 +333,9 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
     write_file_atomically(o.certificate,
                           certificate_to_json(name, problems, results, spec.initial, all_time).dump(1) + "\n");
   }
-  if (!o.report.empty()) write_html_report(o.report, spec, problems, results, all_time);
+  if (!o.report.empty())
+    write_html_report(o.report, spec, problems, results, all_time,
+                      ReportInvocation{true, o.spec_path.empty() ? "--model " + o.model : o.spec_path, o.computing_options});
   if (suite) {
     const std::string spec_name = o.spec_path.empty() ? "--model " + o.model : o.spec_path;
     suite->name = spec_name;
@@ -382,6 +419,11 @@ int severity(int rc) {
 int certify_command(const CertifyOptions& options) {
   if (!options.report.empty() && std::filesystem::exists(options.report) && !std::filesystem::is_directory(options.report))
     throw InputError("command line", "--report", "a folder for the report", options.report + ", a file");
+  if (!options.report.empty()) {
+    const auto parent = std::filesystem::path(options.report).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent))
+      throw InputError("command line", "--report", "a folder in an existing folder", options.report);
+  }
   if (options.spec_paths.size() <= 1)
     guard_outputs(options.spec_paths, {{"--json", options.json}, {"--certificate", options.certificate}, {"--junit", options.junit}});
   else
@@ -566,8 +608,10 @@ std::vector<std::string> point_mismatches(const ReplayClaims& claims, const Coun
     out.push_back("the relation is " + c.relation + ", not " + *claims.relation);
   const std::vector<std::pair<std::string, const RationalInterval*>> found = {
       {"lhs", &c.lhs}, {"rhs", &c.rhs}, {"margin", &c.margin}, {"v_next", &c.v_next}, {"z_next", &c.z_next}};
-  for (const auto& [key, claimed] : claims.values) {
-    const auto it = std::find_if(found.begin(), found.end(), [&](const auto& f) { return f.first == key; });
+  for (const auto& entry : claims.values) {
+    const std::string& key = entry.first;
+    const RationalInterval& claimed = entry.second;
+    const auto it = std::find_if(found.begin(), found.end(), [&key](const auto& f) { return f.first == key; });
     if (it == found.end()) {
       out.push_back("values/" + key + " is no value of a counterexample");
       continue;
@@ -1184,6 +1228,7 @@ int run(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+    if (certify->parsed()) cert.computing_options = computing_options(argc, argv, cert.spec_paths);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e) == 0 ? code(ExitCode::ok) : code(ExitCode::usage);  // --help, --version
     std::cerr << "cfcert: error: command line: " << e.what() << "\n" << "Run with --help for more information.\n";

@@ -725,11 +725,18 @@ int exit_code_of(Verdict v) { return v == Verdict::certified ? 0 : v == Verdict:
 
 // A value for a person to read, with its exact form a tooltip and a
 // <details> away when the two differ.
-std::string value_cell(const std::string& shown, const std::string& exact, const std::string& unit = "") {
+// `label` says what the long form is: "exact" for an exact value, "all
+// digits" for a double (an enclosure's ends or midpoint, a plotted value).
+std::string value_cell(const std::string& shown, const std::string& exact, const std::string& unit = "",
+                       const char* label = "exact") {
   const std::string u = unit.empty() ? "" : " " + unit;
   if (shown == exact) return "<span class=\"value\">" + esc(shown + u) + "</span>";
-  return "<span class=\"value approx\" title=\"" + esc(exact + u) + "\">" + esc(shown + u) +
-         "</span><details><summary>exact</summary><code class=\"exact\">" + esc(exact + u) + "</code></details>";
+  return "<span class=\"value approx\" title=\"" + esc(exact + u) + "\">" + esc(shown + u) + "</span><details><summary>" +
+         label + "</summary><code class=\"exact\">" + esc(exact + u) + "</code></details>";
+}
+// A double the report computed for display (a midpoint, a plotted value).
+std::string double_cell(double x, const std::string& unit = "") {
+  return value_cell(readable(x), format_double(x), unit, "all digits");
 }
 std::string exact_text(const RationalInterval& x) {
   if (x.is_point()) return to_exact_string(x.lower());
@@ -746,7 +753,7 @@ std::string value_cell(const Rational& q, const std::string& unit = "") {
   return value_cell(readable(q), to_exact_string(q), unit);
 }
 std::string value_cell(const Bounds& b, const std::string& unit = "") {
-  return value_cell(readable(b), exact_text(b), unit);
+  return value_cell(readable(b), exact_text(b), unit, "all digits");
 }
 
 // The formula's sides as written: "z(t+e) >= zeta" -> {"z(t+e)", "zeta"}.
@@ -790,9 +797,12 @@ SimulationSetup counterexample_setup(const CertifyProblem& p, const Counterexamp
   s.duration = cap < Rational(30) ? cap : Rational(30);
   s.v0 = cx.point[static_cast<int>(Var::v)];
   s.z0 = cx.point[static_cast<int>(Var::z)];
+  // The leader as its class moves it: a braking leader brakes (a bounded
+  // one, whose next speeds range, is held at its speed, as the text says).
   if (p.leader.kind != LeaderClass::stationary) {
-    s.leader.kind = LeaderKind::constant;
+    s.leader.kind = p.leader.kind == LeaderClass::braking ? LeaderKind::braking : LeaderKind::constant;
     s.leader.speed = cx.point[static_cast<int>(Var::v_leader)];
+    if (p.leader.kind == LeaderClass::braking) s.leader.decel = p.leader.decel;
   }
   s.dawdle = cx.point[static_cast<int>(Var::dawdle)];
   return s;
@@ -957,7 +967,7 @@ std::string marks_table(const std::vector<MarkRow>& rows) {
   return h.str() + "</table>\n";
 }
 MarkRow collision_row(const PanelMark& m) {
-  auto cell = [](double x) { return std::isfinite(x) ? value_cell(readable(x), format_double(x)) : std::string("-"); };
+  auto cell = [](double x) { return std::isfinite(x) ? double_cell(x) : std::string("-"); };
   const std::string step = m.detail.substr(4, m.detail.find(',') - 4);  // "row N, ..."
   return {"<span class=\"collision\">first z &lt; 0</span> (midpoints of the enclosure)",
           esc(step),
@@ -970,7 +980,8 @@ MarkRow collision_row(const PanelMark& m) {
 }  // namespace
 
 void write_html_report(const std::string& dir, const Spec& spec, const std::vector<CertifyProblem>& problems,
-                       const std::vector<CertifyResult>& results, const std::vector<AllTimeReport>& all_time) {
+                       const std::vector<CertifyResult>& results, const std::vector<AllTimeReport>& all_time,
+                       const ReportInvocation& invocation) {
   namespace fs = std::filesystem;
   if (problems.empty()) throw IoError(dir + ": nothing to report");
   const CertifyProblem& first = problems.front();
@@ -991,7 +1002,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
     if (std::find(m.begin(), m.end(), info.id) == m.end() && std::find(pp.begin(), pp.end(), info.id) == pp.end())
       continue;
     params += std::string(params.empty() ? "" : ", ") + info.name + " = " + to_exact_string(spec.parameters[info.id]) +
-              " " + info.unit;
+              unit_suffix(info.unit);
   }
   std::string domain = "v in " + range_text(box[0]) + " m/s, z in " + range_text(box[1]) + " m";
   if (first.leader.kind != LeaderClass::stationary) domain += ", v_L in " + range_text(box[2]) + " m/s";
@@ -1012,7 +1023,20 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   }
   std::string hash = "(no file)";
   if (fs::is_regular_file(spec.source)) hash = file_sha256(spec.source);
-  const Rerun rerun = rerun_of(spec, problems);
+  Rerun rerun = rerun_of(spec, problems);
+  if (invocation.given) {
+    // The options as given: budgets and all, so the command repeats the run.
+    rerun.source = invocation.source.rfind("--model ", 0) == 0 ? invocation.source : shell_word(invocation.source);
+    rerun.options.clear();
+    rerun.exact = true;
+    rerun.settings_changed = rerun.selection_changed = false;
+    for (std::size_t k = 0; k < invocation.options.size(); ++k) {
+      const std::string& w = invocation.options[k];
+      rerun.options += " " + shell_word(w);
+      if (w == "--set" || w.rfind("--set=", 0) == 0) rerun.settings_changed = true;
+      if (w == "--principle" || w.rfind("--principle=", 0) == 0) rerun.selection_changed = true;
+    }
+  }
 
   // One sentence per principle.
   std::vector<std::pair<Verdict, std::string>> sentences;
@@ -1128,11 +1152,18 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   h << "</table>\n";
 
   // How to re-check.
+  // Every certified verdict is in the certificate: for all time where
+  // proved so, else one step ahead where that is.
   std::vector<std::string> certified_names;
+  std::size_t fully_proved = 0;
   for (std::size_t i = 0; i < problems.size(); ++i) {
-    const bool proved =
-        has_all_time ? all_time[i].result.verdict == Verdict::certified : results[i].verdict == Verdict::certified;
-    if (proved) certified_names.push_back(principle_info(problems[i].principle).name);
+    const bool one = results[i].verdict == Verdict::certified;
+    const bool all = has_all_time && all_time[i].result.verdict == Verdict::certified;
+    if (one && (all || !has_all_time)) ++fully_proved;
+    if (has_all_time ? all : one)
+      certified_names.push_back(principle_info(problems[i].principle).name);
+    else if (has_all_time && one)
+      certified_names.push_back(std::string(principle_info(problems[i].principle).name) + " (one step only)");
   }
   bool any_violation = false;
   for (std::size_t i = 0; i < problems.size(); ++i)
@@ -1146,12 +1177,12 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   if (!certified_names.empty()) {
     std::string list;
     for (const auto& n : certified_names) list += (list.empty() ? "" : ", ") + n;
-    const bool whole = certified_names.size() == problems.size() && !rerun.selection_changed;
+    const bool whole = fully_proved == problems.size() && !rerun.selection_changed;
     const bool against_spec = rerun.exact && rerun.from_file && !rerun.settings_changed;
     const std::string check_cmd =
         "cfcert check proof.json" + (against_spec ? " --spec " + rerun.source + (whole ? "" : " --partial") : "");
     h << "<p>The certificate is the proof of every certified verdict (here: " << esc(list)
-      << (has_all_time ? ", for all time" : ", one step ahead")
+      << (has_all_time ? ", for all time unless marked" : ", one step ahead")
       << "). This report does not hold it: write it with the same run, then check it with the checker alone, which "
          "links no search code (exit 0 valid, 6 rejected) and prints the whole statement it proved:</p>\n<pre><code>"
       << esc(certify_cmd) << " --certificate proof.json\n"
@@ -1168,9 +1199,9 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
        << valid_utf8(certify_cmd) << " --certificate proof.json\n"
        << valid_utf8(check_cmd) << "\n```\n\n";
   } else {
-    h << "<p>No principle is certified" << (has_all_time ? " for all time" : "")
+    h << "<p>No principle is certified"
       << ", so there is no certificate to check.</p>\n";
-    md << "No principle is certified" << (has_all_time ? " for all time" : "")
+    md << "No principle is certified"
        << ", so there is no certificate to check.\n\n";
   }
   if (any_violation) {
@@ -1227,11 +1258,13 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         marks.push_back(m);
         rows.push_back({"<span class=\"violated\">counterexample</span> (the step from it violates)", "0", "0",
                         value_cell(setup.v0), value_cell(setup.z0),
-                        std::isfinite(m.a) ? value_cell(readable(q.a), format_double(q.a)) : "-"});
+                        std::isfinite(m.a) ? double_cell(q.a) : "-"});
       }
       if (const auto col = collision_mark(t)) rows.push_back(collision_row(*col));
       h << "<p>The trajectory from this state ("
-        << (p.leader.kind == LeaderClass::stationary ? "stationary leader" : "the leader held at its speed")
+        << (p.leader.kind == LeaderClass::stationary ? "stationary leader"
+            : p.leader.kind == LeaderClass::braking  ? "the leader braking at " + readable(p.leader.decel) + " m/s^2"
+                                                     : std::string("the leader held at its speed"))
         << ", e = " << to_exact_string(setup.dt) << " s, for " << to_exact_string(setup.duration) << " s";
       if (t.narrow)
         h << ", enclosed in " << to_string(t.arithmetic) << " arithmetic; <a href=\"" << csv << "\">" << csv << "</a>";
@@ -1281,11 +1314,12 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         marks.push_back(m);
         rows.push_back({"<span class=\"violated\">violation</span> (the step from it violates)", std::to_string(v.step),
                         value_cell(v.time), value_cell(v.v), value_cell(v.z),
-                        std::isfinite(a) ? value_cell(readable(a), format_double(a)) : "-"});
+                        std::isfinite(a) ? double_cell(a) : "-"});
       }
       if (const auto col = collision_mark(t)) rows.push_back(collision_row(*col));
-      h << "<p>The trace to " << to_exact_string(setup.duration)
-        << " s (20 s past the violation, at most 60 000 steps)";
+      const Rational past = setup.duration - v.time;
+      h << "<p>The trace to " << readable(setup.duration) << " s, " << readable(past)
+        << " s past the violation (a trace is drawn at most 20 s and 60 000 steps past it)";
       if (t.narrow)
         h << ", enclosed in " << to_string(t.arithmetic) << " arithmetic (<a href=\"" << csv << "\">" << csv << "</a>)";
       h << ":</p>\n" << six_panels(t, p.parameters, name, marks) << (t.narrow ? marks_table(rows) : "");
@@ -1310,7 +1344,11 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         << range_text(box[static_cast<int>(Var::e)]) << " s where " << esc(premises.empty() ? "(no premise)" : premises)
         << ": " << count_of(results[i].stats.boxes, "box", "boxes") << " (" << results[i].stats.proved << " proved, "
         << results[i].stats.discarded << " outside the premises, " << results[i].stats.undefined
-        << " where the model is undefined).</li>\n";
+        << " where the model is undefined"
+        << (results[i].stats.partly_undefined
+                ? ", " + std::to_string(results[i].stats.partly_undefined) + " partly undefined: proved where the model is defined"
+                : std::string())
+        << ").</li>\n";
     // The set drawn over the (v, z) plane: the invariant for all time, else
     // the premises' states the one-step proof covers.
     const bool stationary = p.leader.kind == LeaderClass::stationary;

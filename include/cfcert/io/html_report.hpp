@@ -96,8 +96,18 @@ std::string grid_invariant_svg(const GridResult& grid, const std::string& title,
 // certify run. Everything is written into a fresh directory beside DIR and
 // renamed into place, so a failure never leaves half a report. Throws
 // IoError.
+// How the run was asked for: the spec (or "--model NAME") and every option
+// that changes what is computed, as given (--set, --principle, budgets);
+// output options left out. Without it the report infers the options from
+// how the spec differs from its file.
+struct ReportInvocation {
+  bool given = false;
+  std::string source;                // the spec path, or "--model NAME"
+  std::vector<std::string> options;  // shell words
+};
 void write_html_report(const std::string& dir, const Spec& spec, const std::vector<CertifyProblem>& problems,
-                       const std::vector<CertifyResult>& results, const std::vector<AllTimeReport>& all_time);
+                       const std::vector<CertifyResult>& results, const std::vector<AllTimeReport>& all_time,
+                       const ReportInvocation& invocation = {});
 
 // SHA-256 of a file's bytes, in hex (OpenSSL). Throws IoError.
 std::string file_sha256(const std::string& path);
