@@ -249,7 +249,7 @@ try:
     trace = facts(section(root, "trace-comfort-jam-spacing"))
     check("v = 30 m/s, z = 55 m" in text_of(trace.get("initial state", ET.Element("x"))), "the trace's initial state")
     check("step 16784" in text_of(trace.get("first violation", ET.Element("x"))), "the trace's first violation")
-    check(text_of(trace.get("what holds instead", ET.Element("x"))) == "left ~6.997357 < right 7", "the trace's sides")
+    check(text_of(trace.get("what holds instead", ET.Element("x"))) == "left ~6.997357 < right 7 (margin ~-0.002642676)", "the trace's sides")
     plots = plots_are_readable(root, "index.html")
     check(len(plots) == 12, f"index.html: six panels per counterexample and trace, got {len(plots)}")
     # The violation and the first z < 0 are marked on the trace's panels (a)-(e), with exact values on hover.

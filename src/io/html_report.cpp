@@ -1006,6 +1006,8 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   }
   std::string domain = "v in " + range_text(box[0]) + " m/s, z in " + range_text(box[1]) + " m";
   if (first.leader.kind != LeaderClass::stationary) domain += ", v_L in " + range_text(box[2]) + " m/s";
+  if (model_info(spec.model).has_disturbance)
+    domain += ", dawdling in " + range_text(box[static_cast<int>(Var::dawdle)]);
   std::string leader = to_string(first.leader.kind);
   if (first.leader.kind == LeaderClass::braking) leader += " at " + to_exact_string(first.leader.decel) + " m/s^2";
   if (first.leader.kind == LeaderClass::bounded)
@@ -1285,9 +1287,14 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         << value_cell(v.z, "m")
         << (first.leader.kind != LeaderClass::stationary ? ", v_L in " + value_cell(v.v_leader, "m/s") : "")
         << "</td></tr>\n";
-      if (v.obligation != "defined")
-        inequality_rows(h, v.obligation, v.formula, v.relation, value_cell(v.lhs), value_cell(v.rhs), readable(v.lhs),
-                        readable(v.rhs), "", "");
+      if (model_info(v.setup.model).has_disturbance)
+        h << "<tr><th>dawdling</th><td>" << esc(dawdle_sequence_text(v.setup)) << "</td></tr>\n";
+      if (v.obligation != "defined") {
+        const auto [left, right] = readable_apart(v.lhs, v.rhs);
+        const Bounds margin = trace_margin(v.lhs, v.relation, v.rhs);
+        inequality_rows(h, v.obligation, v.formula, v.relation, value_cell(v.lhs), value_cell(v.rhs), left, right,
+                        value_cell(margin), readable(margin));
+      }
       else
         h << "<tr><th>formula violated</th><td><code>" << esc(v.formula) << "</code> (" << esc(v.obligation)
           << ")</td></tr>\n";
