@@ -1,5 +1,6 @@
 #include "commands.hpp"
 #include "progress.hpp"
+#include "cfcert/util/edit_distance.hpp"
 
 #include <unistd.h>
 
@@ -1194,20 +1195,7 @@ int run(int argc, char** argv) {
     const bool known = std::find(names.begin(), names.end(), first) != names.end();
     const bool flag = first == "--help" || first == "-h" || first == "--version";
     if (!known && !flag) {
-      auto distance = [](const std::string& a, const std::string& b) {  // Levenshtein
-        std::vector<std::size_t> row(b.size() + 1);
-        for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-        for (std::size_t i = 1; i <= a.size(); ++i) {
-          std::size_t diagonal = row[0];
-          row[0] = i;
-          for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-            diagonal = up;
-          }
-        }
-        return row[b.size()];
-      };
+      const auto distance = [](const std::string& a, const std::string& b) { return edit_distance(a, b); };
       std::string listed;  // from the command table, so it cannot go stale
       for (std::size_t i = 0; i < names.size(); ++i)
         listed += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];

@@ -1,5 +1,7 @@
 #include "cfcert/formula/formula.hpp"
 
+#include "cfcert/util/edit_distance.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <map>
@@ -18,21 +20,6 @@ std::string caret_lines(const std::string& text, std::size_t column) {
     if (c == '\n' || c == '\t' || c == '\r') c = ' ';
   const std::size_t at = std::min(column == 0 ? 0 : column - 1, shown.size());
   return "\n  " + shown + "\n  " + std::string(at, ' ') + "^";
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
 }
 
 struct FunctionInfo {
