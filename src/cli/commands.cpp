@@ -672,10 +672,10 @@ int replay_command(const std::string& path) {
       if (!t.setup.dawdle_changes.empty() || model_info(t.setup.model).has_disturbance)
         std::cout << ", dawdle " << dawdle_sequence_text(t.setup);
       if (r.confirmed) {
-        std::cout << (t.obligation == "defined" ? std::string(": the update is undefined")
-                                                : ": " + violated_sides(readable_apart(r.lhs, r.rhs).first, r.relation,
-                                                                        readable_apart(r.lhs, r.rhs).second,
-                                                                        readable(trace_margin(r.lhs, r.relation, r.rhs))))
+        const auto [left, right] = readable_apart(r.lhs, r.rhs);
+        std::cout << (t.obligation == "defined"
+                          ? std::string(": the update is undefined")
+                          : ": " + violated_sides(left, r.relation, right, readable(trace_margin(r.lhs, r.relation, r.rhs))))
                   << " (" << r.arithmetic << ")";
       } else {
         std::cout << ": " << r.why;
