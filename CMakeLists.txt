@@ -62,13 +62,15 @@ add_library(cfcert_core
   src/number/expr.cpp
   src/model/parameters.cpp
   src/model/models.cpp
+  src/model/custom.cpp
+  src/model/builtin_formulas.cpp
   src/principle/principles.cpp
   src/formula/formula.cpp
-  src/formula/evaluate.cpp
+  src/number/transcendental.cpp
 )
 target_include_directories(cfcert_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(cfcert_core PUBLIC ${CFCERT_FP_FLAGS} PRIVATE ${CFCERT_WARNINGS})
-target_link_libraries(cfcert_core PUBLIC CGAL::CGAL Eigen3::Eigen)
+target_link_libraries(cfcert_core PUBLIC CGAL::CGAL Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 add_library(cfcert_checker
   src/statement/question.cpp

@@ -146,7 +146,7 @@ class GridCheck {
     // the wider ones.
     const Range& e = pr_.domain[vi(Var::e)];
     const Range& d = pr_.domain[vi(Var::dawdle)];
-    const bool dawdles = model_info(pr_.model).has_disturbance;
+    const bool dawdles = model_info(pr_.model, pr_.parameters).has_disturbance;
     if (e.lo == e.hi && (!dawdles || d.lo == d.hi))
       stepper_ = std::make_unique<MeanValueStep>(pr_.model, pr_.parameters, e.lo, dawdles ? d.lo : Rational(0));
     if (pr_.leader.kind == LeaderClass::bounded) {
@@ -543,7 +543,7 @@ class GridCheck {
   // mean-value set, and every step from the box proved.
   std::string qr_trace(const LeadIn& l, Box& end) const {
     const Range& d = pr_.domain[vi(Var::dawdle)];
-    const MeanValueStep stepper(pr_.model, pr_.parameters, l.e, model_info(pr_.model).has_disturbance ? d.lo : Rational(0));
+    const MeanValueStep stepper(pr_.model, pr_.parameters, l.e, model_info(pr_.model, pr_.parameters).has_disturbance ? d.lo : Rational(0));
     std::vector<Interval> x(var_count, Interval(0));
     x[vi(Var::v)] = num::lift<Interval>(l.v0);
     x[vi(Var::z)] = num::lift<Interval>(l.z0);
@@ -590,7 +590,7 @@ class GridCheck {
       return "the lead-in trace has " + std::to_string(l.steps) + " steps, more than the " + std::to_string(max_trace_steps) +
              " a trace may have";
     const Range& d = pr_.domain[vi(Var::dawdle)];
-    if (model_info(pr_.model).has_disturbance && d.lo != d.hi && l.arithmetic == TraceArithmetic::qr)
+    if (model_info(pr_.model, pr_.parameters).has_disturbance && d.lo != d.hi && l.arithmetic == TraceArithmetic::qr)
       return "a lead-in trace under a range of dawdling must enclose every sequence (interval or exact arithmetic)";
     const std::string why = l.arithmetic == TraceArithmetic::exact ? trace<RationalInterval>(l, end)
                             : l.arithmetic == TraceArithmetic::qr  ? qr_trace(l, end)

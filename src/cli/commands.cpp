@@ -32,6 +32,7 @@
 #include "cfcert/io/html_report.hpp"
 #include "cfcert/io/junit.hpp"
 #include "cfcert/io/simulation_report.hpp"
+#include "cfcert/model/builtin_formulas.hpp"
 #include "cfcert/io/spec.hpp"
 #include "cfcert/model/models.hpp"
 
@@ -98,7 +99,17 @@ std::string simulate_footer() {
   return out.str();
 }
 
-int models_command() {
+int models_command(const std::string& formula_of) {
+  if (!formula_of.empty()) {
+    const ModelInfo* m = find_model(formula_of);
+    if (!m) {
+      std::string names;
+      for (const auto& row : model_table()) names += std::string(names.empty() ? "" : ", ") + row.name;
+      throw InputError("command line", "--formula", "a built-in model name (" + names + ")", "\"" + formula_of + "\"");
+    }
+    std::cout << builtin_formula(m->id);
+    return code(ExitCode::ok);
+  }
   for (const auto& m : model_table()) {
     std::cout << m.name << ": " << m.title << "\n  " << m.equation << "\n";
     std::cout << parameter_lines(m.parameters, "    ");
@@ -162,10 +173,10 @@ int simulate_command(const SimulateOptions& o) {
     write_file_atomically(o.json, simulation_report(spec, setup, arithmetic, summary).dump(2) + "\n");
   if (csv_file) csv_file->commit();
   if (!o.figure.empty()) {
-    const std::string title = spec.description.empty() ? std::string(model_info(setup.model).name) : spec.description;
+    const std::string title = spec.description.empty() ? std::string(model_info(setup.model, setup.parameters).name) : spec.description;
     write_file_atomically(o.figure, six_panel_figure_svg(figure, setup.parameters, title));  // long titles wrap
   }
-  (o.json == "-" ? std::cerr : std::cout) << model_info(setup.model).name << ": " << summary_line(summary) << "\n";
+  (o.json == "-" ? std::cerr : std::cout) << model_info(setup.model, setup.parameters).name << ": " << summary_line(summary) << "\n";
   return code(summary.completed ? ExitCode::ok : ExitCode::undefined);
 }
 
@@ -249,7 +260,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   const Box& d = problems.front().domain;
   auto range = [](const Range& r) { return r.lo == r.hi ? readable(r.lo) : "[" + readable(r.lo) + ", " + readable(r.hi) + "]"; };
   text << "certify " << (o.spec_path.empty() ? "--model " + o.model : o.spec_path) << ": model "
-       << model_info(spec.model).name << ", e = " << range(d[static_cast<int>(Var::e)]) << " s, leader "
+       << model_info(spec.model, spec.parameters).name << ", e = " << range(d[static_cast<int>(Var::e)]) << " s, leader "
        << to_string(problems.front().leader.kind) << ", v in " << range(d[static_cast<int>(Var::v)])
        << " m/s, z in " << range(d[static_cast<int>(Var::z)]) << " m\n";
   ProgressLine progress(o.progress);
@@ -551,7 +562,7 @@ int matrix_command(const MatrixOptions& o) {
       for (std::size_t i = 0; i < principles.size(); ++i)
         if (principles[i].id == p.principle) cells[i] = cell;
     }
-    md << "| " << std::filesystem::path(path).stem().string() << " | " << model_info(spec.model).name << " |";
+    md << "| " << std::filesystem::path(path).stem().string() << " | " << model_info(spec.model, spec.parameters).name << " |";
     for (const auto& c : cells) md << " " << c << " |";
     md << "\n";
   }
@@ -669,7 +680,7 @@ int replay_command(const std::string& path) {
                 << t.obligation << " (" << c.where << "): for all time, from v = " << readable(t.setup.v0)
                 << " m/s, z = " << readable(t.setup.z0) << " m, at step " << t.step << " (t = "
                 << readable(Rational(static_cast<long>(t.step)) * t.setup.dt) << " s)";
-      if (!t.setup.dawdle_changes.empty() || model_info(t.setup.model).has_disturbance)
+      if (!t.setup.dawdle_changes.empty() || model_info(t.setup.model, t.setup.parameters).has_disturbance)
         std::cout << ", dawdle " << dawdle_sequence_text(t.setup);
       if (r.confirmed) {
         const auto [left, right] = readable_apart(r.lhs, r.rhs);
@@ -728,8 +739,8 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
   const CertifyProblem& p = claim.problem;
   std::ostringstream out;
   out << "  " << principle_info(p.principle).name << ": " << principle_info(p.principle).formula << "\n";
-  out << "    model " << model_info(p.model).name << ",";
-  const auto& read = model_info(p.model).parameters;
+  out << "    model " << model_info(p.model, p.parameters).name << ",";
+  const auto& read = model_info(p.model, p.parameters).parameters;
   const auto& by_principles = principle_parameters();
   bool first_parameter = true;
   for (const auto& info : parameter_table())
@@ -803,7 +814,7 @@ int check_command(const std::string& path, const std::string& spec_path, bool pa
     // The gist of what is claimed; the whole statement follows a valid check.
     const Box& d = claim.problem.domain;
     auto range = [&](Var x) { return range_or_value(d[static_cast<int>(x)]); };
-    std::cout << "  claims on model " << model_info(claim.problem.model).name << ", leader "
+    std::cout << "  claims on model " << model_info(claim.problem.model, claim.problem.parameters).name << ", leader "
               << to_string(claim.problem.leader.kind) << ", e in " << range(Var::e) << " s, v in " << range(Var::v)
               << " m/s, z in " << range(Var::z) << " m\n";
     break;
@@ -838,7 +849,7 @@ int check_command(const std::string& path, const std::string& spec_path, bool pa
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     char line[200];
     std::snprintf(line, sizeof line, "  fundamental diagram of %s, e = %s s, z in [%s, %s] m: one steady speed per spacing, valid  %llu boxes %.1f ms\n",
-                  model_info(d->model).name, to_exact_string(d->e).c_str(), to_exact_string(d->z.lo).c_str(),
+                  model_info(d->model, d->parameters).name, to_exact_string(d->e).c_str(), to_exact_string(d->z.lo).c_str(),
                   to_exact_string(d->z.hi).c_str(), static_cast<unsigned long long>(c.leaves), ms);
     std::cout << line;
   }
@@ -861,7 +872,7 @@ int check_command(const std::string& path, const std::string& spec_path, bool pa
   std::cout << "what is proved:\n";
   for (const auto& claim : certificate.claims) std::cout << claim_statement(claim);
   if (const auto& d = certificate.diagram)
-    std::cout << "  the fundamental diagram of " << model_info(d->model).name << " at e = " << to_exact_string(d->e)
+    std::cout << "  the fundamental diagram of " << model_info(d->model, d->parameters).name << " at e = " << to_exact_string(d->e)
               << " s: one steady speed in [0, mu] for every z in " << range_or_value(d->z) << " m\n";
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   char line[120];
@@ -932,10 +943,10 @@ int phases_command(const PhasesOptions& o) {
     setup.v0 = *v0, setup.z0 = *z0;
     opt.traces.push_back(trace_data(setup));
   }
-  const std::string title = std::string(model_info(spec.model).name) + ": phases behind a stationary leader, e = " +
+  const std::string title = std::string(model_info(spec.model, spec.parameters).name) + ": phases behind a stationary leader, e = " +
                             to_exact_string(opt.e) + " s";
   write_file_atomically(o.out, phase_diagram_svg(spec.model, ps, opt, title));
-  std::cout << "phases of " << model_info(spec.model).name << " written to " << o.out << "\n";
+  std::cout << "phases of " << model_info(spec.model, spec.parameters).name << " written to " << o.out << "\n";
   return code(ExitCode::ok);
 }
 
@@ -961,10 +972,10 @@ int diagram_command(const ModelOptions& o, const std::string& z_max_text, unsign
   }
   std::ostream& text = o.json == "-" ? std::cerr : std::cout;
   const DiagramShape& sh = r.shape;
-  text << "fundamental diagram of " << model_info(spec.model).name << " (e = " << to_exact_string(e)
+  text << "fundamental diagram of " << model_info(spec.model, spec.parameters).name << " (e = " << to_exact_string(e)
        << " s), spacings [" << to_exact_string(r.z_range.lo) << ", " << to_exact_string(r.z_range.hi) << "] m: "
        << to_string(r.verdict) << (r.reason.empty() ? "" : " (" + r.reason + ")") << "\n"
-       << (model_info(spec.model).has_disturbance
+       << (model_info(spec.model, spec.parameters).has_disturbance
                ? "  the noise-free steady state: dawdling 0 at every step, whatever the spec's dawdle range\n"
                : "")
        << "  free-flow speed " << g6(sh.free_flow_speed) << " m/s, critical density "
@@ -1009,7 +1020,7 @@ int equilibria_command(const ModelOptions& o) {
     s = stop_equilibrium(spec.model, spec.parameters, e);
   } catch (const std::domain_error& err) {
     std::ostream& text = o.json == "-" ? std::cerr : std::cout;
-    text << model_info(spec.model).name << ": " << err.what() << "\n";
+    text << model_info(spec.model, spec.parameters).name << ": " << err.what() << "\n";
     if (!o.json.empty()) {
       nlohmann::json report = format_header(equilibria_report_format);
       report.update(nlohmann::json{{"spec", spec_to_json(spec)}, {"stop", nullptr}, {"reason", err.what()}});
@@ -1023,7 +1034,7 @@ int equilibria_command(const ModelOptions& o) {
     return t;
   };
   std::ostream& text = o.json == "-" ? std::cerr : std::cout;
-  text << model_info(spec.model).name << ": stop behind a stationary leader at v = 0, z = "
+  text << model_info(spec.model, spec.parameters).name << ": stop behind a stationary leader at v = 0, z = "
        << readable(s.z) << " m (e = " << readable(e) << " s)\n"
        << "  Jacobian of (a, -v): [[" << g6(s.a_v.mid()) << ", " << g6(s.a_z.mid())
        << "], [-1, 0]]  (da/dv in " << readable(s.a_v, 11) << ", da/dz in " << readable(s.a_z, 11) << ")\n"
@@ -1074,7 +1085,10 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("cfcert ") + CFCERT_VERSION);
   app.require_subcommand(1);
 
-  app.add_subcommand("models", "List every model with its parameters (unit, default, valid range)");
+  std::string models_formula;
+  auto* models_app = app.add_subcommand("models", "List every model with its parameters (unit, default, valid range)");
+  models_app->add_option("--formula", models_formula,
+                         "Print the built-in model NAME written as a custom model (docs/custom-models.md)");
 
   SimulateOptions sim;
   CLI::App* simulate = app.add_subcommand("simulate", "Simulate a lead-vehicle problem and summarise the trace");
@@ -1224,7 +1238,7 @@ int run(int argc, char** argv) {
   }
 
   try {
-    if (app.got_subcommand("models")) return models_command();
+    if (app.got_subcommand("models")) return models_command(models_formula);
     if (simulate->parsed()) return simulate_command(sim);
     if (certify->parsed()) return certify_command(cert);
     if (replay->parsed()) return replay_command(replay_path);

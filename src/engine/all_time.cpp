@@ -161,7 +161,7 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
                           : TraceArithmetic::exact;
   const Params<N> p = lift_params<N>(pr.parameters);
   const N e = num::lift<N>(e_exact), eta = hull_of<N>(inputs.dawdle);
-  const bool disturbed = model_info(pr.model).has_disturbance;
+  const bool disturbed = model_info(pr.model, pr.parameters).has_disturbance;
   const Range& leader_range = pr.domain[vi(Var::v_leader)];
   const Range& leader_next_range = pr.domain[vi(Var::v_leader_next)];
   State<N> s{num::lift<N>(start.v), num::lift<N>(start.z),
@@ -308,7 +308,7 @@ std::optional<Range> initial_leader(const InitialSet& initial) {
 
 std::string trace_key(const CertifyProblem& pr, const Start& st, const Rational& e, const LeaderScript& l,
                       std::uint64_t limit) {
-  std::string key = std::string(model_info(pr.model).name);
+  std::string key = std::string(model_info(pr.model, pr.parameters).name);
   for (const auto& info : parameter_table()) key += " " + to_exact_string(pr.parameters[info.id]);
   key += " | " + to_exact_string(st.v) + " " + to_exact_string(st.z) + " " + to_exact_string(st.v_leader) + " " +
          to_exact_string(e) + " " + to_string(l.kind) + " " + to_exact_string(l.speed) + " " + to_exact_string(l.decel) +
@@ -364,7 +364,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   if (Rational(0) < e.hi) steps.push_back(e.hi);
   if (Rational(0) < e.lo && e.lo != e.hi) steps.push_back(e.lo);
   const Range dawdling = problem.domain[vi(Var::dawdle)];
-  const bool disturbed = model_info(problem.model).has_disturbance;
+  const bool disturbed = model_info(problem.model, problem.parameters).has_disturbance;
   struct Run {
     Rational step, dawdle;
     TraceInputs inputs;

@@ -114,7 +114,7 @@ class Grid {
     {
       const Range& e = pr.domain[vi(Var::e)];
       const Range& d = pr.domain[vi(Var::dawdle)];
-      const bool dawdles = model_info(pr.model).has_disturbance;
+      const bool dawdles = model_info(pr.model, pr.parameters).has_disturbance;
       if (o.mean_value && e.lo == e.hi && Rational(0) < e.lo && (!dawdles || d.lo == d.hi))
         stepper_ = std::make_unique<QrStepper>(pr.model, pr.parameters, e.lo, dawdles ? d.lo : Rational(0));
     }

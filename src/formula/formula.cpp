@@ -372,6 +372,10 @@ FormulaError::FormulaError(const std::string& text, std::size_t column, const st
 
 Formula parse(const std::string& text, const std::vector<std::string>& names) { return Parser(text, names).run(false); }
 
+Formula parse_condition(const std::string& text, const std::vector<std::string>& names) {
+  return Parser(text, names).run(true);
+}
+
 ParsedDefinitions parse_definitions(const std::vector<Definition>& definitions, const std::vector<std::string>& names) {
   if (definitions.size() > max_let_definitions)
     throw FormulaError("", 0, "at most " + std::to_string(max_let_definitions) + " definitions",

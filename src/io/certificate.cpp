@@ -23,17 +23,30 @@ json names_json(const std::vector<PrincipleId>& ids) {
 
 json range_json(const Range& r) { return {{"min", to_exact_string(r.lo)}, {"max", to_exact_string(r.hi)}}; }
 
+// A custom model's definition, its hash and its own parameters' values.
+void add_custom_model(json& out, const ParameterSet& ps) {
+  const CustomModel* m = ps.custom();
+  if (!m) return;
+  out["model_definition"] = custom_model_json(*m);
+  out["model_sha256"] = m->hash;
+  json own = json::object();
+  for (std::size_t i = 0; i < m->source.parameters.size(); ++i)
+    own[m->source.parameters[i].name] = to_exact_string(ps.own()[i]);
+  out["model_parameters"] = own;
+}
+
 json problem_json(const CertifyProblem& p) {
   json params = json::object();
   for (const auto& info : parameter_table()) params[info.name] = to_exact_string(p.parameters[info.id]);
   json domain = json::object();
   for (int i = 0; i < var_count; ++i) domain[var_name(static_cast<Var>(i))] = range_json(p.domain[i]);
-  json out = {{"model", model_info(p.model).name},
+  json out = {{"model", model_info(p.model, p.parameters).name},
               {"parameters", params},
               {"leader", leader_to_json(p.leader)},
               {"premises", names_json(p.premises)},
               {"domain", domain}};
   if (p.principle == PrincipleId::maximum_speed) out["constraints"] = names_json(p.options.maximum_speed_constraints);
+  add_custom_model(out, p.parameters);
   return out;
 }
 
@@ -123,8 +136,35 @@ struct Reader {
   ModelId model(const json& node, const std::string& path) const {
     const std::string name = text(node, path, "a model name");
     const ModelInfo* m = find_model(name);
-    if (!m) throw InputError(doc.source, path, "a model name", "\"" + name + "\"");
+    if (!m) return ModelId::custom;  // its definition is read by custom_model
     return m->id;
+  }
+
+  // A custom model's definition, re-read and hashed again: the recorded
+  // hash must be the definition's own.
+  void custom_model(const json& parent, const std::string& path, ParameterSet& ps) const {
+    const std::string name = text(member(parent, path, "model", "a model name"), path + "/model");
+    if (!parent.contains("model_definition"))
+      throw InputError(doc.source, path + "/model", "a built-in model name (or a model_definition for a custom model)",
+                       "\"" + name + "\"");
+    auto m = read_custom_model(doc, parent["model_definition"], path + "/model_definition");
+    if (m->source.name != name)
+      throw InputError(doc.source, path + "/model", "the name of the model_definition, \"" + m->source.name + "\"",
+                       "\"" + name + "\"");
+    const std::string hash = text(member(parent, path, "model_sha256", "the definition's SHA-256"), path + "/model_sha256");
+    if (hash != m->hash)
+      throw InputError(doc.source, path + "/model_sha256", "the SHA-256 of the model_definition, " + m->hash, hash);
+    const json& own = member(parent, path, "model_parameters", "an object of the model's own parameters");
+    if (!own.is_object()) fail(path + "/model_parameters", "an object", own);
+    std::vector<Rational> values;
+    for (const auto& p : m->source.parameters) {
+      const std::string ip = child_pointer(path + "/model_parameters", p.name);
+      values.push_back(number(member(own, path + "/model_parameters", p.name.c_str(), "an exact number"), ip));
+    }
+    if (own.size() != values.size())
+      throw InputError(doc.source, path + "/model_parameters", "exactly the model's own parameters",
+                       std::to_string(own.size()) + " entries");
+    ps.set_custom(std::move(m), std::move(values));
   }
 
   CertifyProblem problem(const json& node, const std::string& path, PrincipleId principle) const {
@@ -132,6 +172,7 @@ struct Reader {
     p.principle = principle;
     p.model = model(member(node, path, "model", "a model name"), path + "/model");
     p.parameters = parameters(member(node, path, "parameters", "an object of every parameter"), path + "/parameters");
+    if (p.model == ModelId::custom) custom_model(node, path, p.parameters);
     p.leader = leader_from_json(doc, member(node, path, "leader", "a leader object"), path + "/leader");
     p.premises = principles(member(node, path, "premises", "an array of principle names"), path + "/premises", true);
     if (principle == PrincipleId::maximum_speed) {
@@ -292,19 +333,21 @@ std::string range_text(const Range& r) { return "[" + to_exact_string(r.lo) + ",
 json diagram_certificate_to_json(const std::string& spec_name, const check::DiagramClaim& claim) {
   json params = json::object();
   for (const auto& info : parameter_table()) params[info.name] = to_exact_string(claim.parameters[info.id]);
-  return {{"format", format_name},
-          {"version", format_version},
-          {"tool", std::string("cfcert ") + CFCERT_VERSION},
-          {"spec", spec_name},
-          {"principles", json::array()},
-          {"diagram",
-           {{"model", model_info(claim.model).name},
-            {"parameters", params},
-            {"e", to_exact_string(claim.e)},
-            {"z", range_json(claim.z)},
-            {"at_zero", cover_to_text(claim.cover.at_zero)},
-            {"at_mu", cover_to_text(claim.cover.at_mu)},
-            {"unique", cover_to_text(claim.cover.unique)}}}};
+  json out = {{"format", format_name},
+              {"version", format_version},
+              {"tool", std::string("cfcert ") + CFCERT_VERSION},
+              {"spec", spec_name},
+              {"principles", json::array()},
+              {"diagram",
+               {{"model", model_info(claim.model, claim.parameters).name},
+                {"parameters", params},
+                {"e", to_exact_string(claim.e)},
+                {"z", range_json(claim.z)},
+                {"at_zero", cover_to_text(claim.cover.at_zero)},
+                {"at_mu", cover_to_text(claim.cover.at_mu)},
+                {"unique", cover_to_text(claim.cover.unique)}}}};
+  add_custom_model(out["diagram"], claim.parameters);
+  return out;
 }
 
 std::string cover_to_text(const Cover& cover) {
@@ -462,6 +505,7 @@ CertificateFile parse_certificate(const ExactJson& doc) {
     check::DiagramClaim c;
     c.model = r.model(r.member(d, dp, "model", "a model name"), dp + "/model");
     c.parameters = r.parameters(r.member(d, dp, "parameters", "an object of every parameter"), dp + "/parameters");
+    if (c.model == ModelId::custom) r.custom_model(d, dp, c.parameters);
     c.e = r.number(r.member(d, dp, "e", "the step, s"), dp + "/e");
     c.z = r.range(r.member(d, dp, "z", "the spacings {min, max}, m"), dp + "/z");
     c.cover.at_zero = r.cover(r.member(d, dp, "at_zero", "a cover"), dp + "/at_zero");
@@ -494,11 +538,29 @@ std::string certificate_missing(const CertificateFile& certificate, const Spec& 
   return {};
 }
 
+namespace {
+// A custom model that is not the spec's (another formula, other values of
+// its own parameters).
+std::optional<std::string> custom_drift(const ParameterSet& a, const ParameterSet& s, const std::string& at) {
+  const CustomModel *x = a.custom(), *y = s.custom();
+  if (!x && !y) return std::nullopt;
+  if (!x || !y || x->canonical != y->canonical)
+    return at + "/model_definition: the certificate's model (SHA-256 " + (x ? x->hash : "none") +
+           ") is not the spec's (SHA-256 " + (y ? y->hash : "none") + ")";
+  for (std::size_t i = 0; i < x->source.parameters.size(); ++i)
+    if (a.own()[i] != s.own()[i])
+      return at + "/model_parameters/" + x->source.parameters[i].name + ": the certificate has " +
+             to_exact_string(a.own()[i]) + ", the spec " + to_exact_string(s.own()[i]);
+  return std::nullopt;
+}
+}  // namespace
+
 std::string certificate_drift(const CertificateFile& certificate, const Spec& spec) {
   if (const auto& d = certificate.diagram) {
     if (d->model != spec.model)
-      return "/diagram/model: the certificate has " + std::string(model_info(d->model).name) + ", the spec " +
-             model_info(spec.model).name;
+      return "/diagram/model: the certificate has " + std::string(model_info(d->model, d->parameters).name) + ", the spec " +
+             model_info(spec.model, spec.parameters).name;
+    if (auto drift = custom_drift(d->parameters, spec.parameters, "/diagram")) return *drift;
     for (const auto& info : parameter_table())
       if (d->parameters[info.id] != spec.parameters[info.id])
         return std::string("/diagram/parameters/") + info.name + ": the certificate has " +
@@ -519,7 +581,8 @@ std::string certificate_drift(const CertificateFile& certificate, const Spec& sp
     const std::string pp = ip + "/problem";
     const CertifyProblem& a = c.problem;
     if (a.model != s->model)
-      return pp + "/model: the certificate has " + model_info(a.model).name + ", the spec " + model_info(s->model).name;
+      return pp + "/model: the certificate has " + model_info(a.model, a.parameters).name + ", the spec " + model_info(s->model, s->parameters).name;
+    if (auto d = custom_drift(a.parameters, s->parameters, pp)) return *d;
     for (const auto& info : parameter_table())
       if (a.parameters[info.id] != s->parameters[info.id])
         return pp + "/parameters/" + info.name + ": the certificate has " + to_exact_string(a.parameters[info.id]) +

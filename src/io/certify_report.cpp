@@ -21,7 +21,7 @@ namespace {
 std::string decimal(const Rational& q) { return decimal_text(q); }
 
 bool reads_parameter(const CertifyProblem& p, ParameterId id) {
-  const auto& m = model_info(p.model).parameters;
+  const auto& m = model_info(p.model, p.parameters).parameters;
   const auto& pp = principle_parameters();
   return std::find(m.begin(), m.end(), id) != m.end() || std::find(pp.begin(), pp.end(), id) != pp.end();
 }
@@ -120,7 +120,7 @@ json counterexample_to_json(const CertifyProblem& p, const Counterexample& cx) {
   json out = {{"principle", principle_info(p.principle).name},
               {"obligation", cx.obligation},
               {"formula", cx.formula},
-              {"model", model_info(p.model).name},
+              {"model", model_info(p.model, p.parameters).name},
               {"parameters", params},
               {"leader", leader_to_json(p.leader)},
               {"premises", names(p.premises)},
@@ -217,7 +217,7 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
     // What `cfcert replay` needs besides: the model and its parameters,
     // the principle, and the dawdling of every step.
     json& replay = violation["replay"];
-    replay["model"] = model_info(v.setup.model).name;
+    replay["model"] = model_info(v.setup.model, v.setup.parameters).name;
     json params = json::object();
     for (const auto& info : parameter_table())
       if (reads_parameter(p, info.id)) params[info.name] = to_exact_string(v.setup.parameters[info.id]);
@@ -226,7 +226,7 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
     replay["obligation"] = v.obligation;
     replay["step"] = v.step;
     if (p.principle == PrincipleId::maximum_speed) replay["constraints"] = names(p.options.maximum_speed_constraints);
-    if (model_info(v.setup.model).has_disturbance) {
+    if (model_info(v.setup.model, v.setup.parameters).has_disturbance) {
       replay["dawdle"] = to_exact_string(v.setup.dawdle);
       json changes = json::array();
       for (const auto& c : v.setup.dawdle_changes) changes.push_back({{"step", c.step}, {"dawdle", to_exact_string(c.dawdle)}});
@@ -673,9 +673,9 @@ ReplayCase read_trace_case(const ExactJson& doc, const json& r, const std::strin
     if (d < Rational(0) || Rational(1) < d) throw InputError(doc.source, where, "a dawdling in [0, 1]", to_exact_string(d));
     return d;
   };
-  if (!model_info(s.model).has_disturbance && (r.contains("dawdle") || r.contains("dawdle_changes")))
+  if (!model_info(s.model, s.parameters).has_disturbance && (r.contains("dawdle") || r.contains("dawdle_changes")))
     throw InputError(doc.source, path + (r.contains("dawdle") ? "/dawdle" : "/dawdle_changes"),
-                     std::string("no dawdling for ") + model_info(s.model).name + ", which has no disturbance", "some");
+                     std::string("no dawdling for ") + model_info(s.model, s.parameters).name + ", which has no disturbance", "some");
   if (r.contains("dawdle")) s.dawdle = dawdling(r["dawdle"], path + "/dawdle");
   if (r.contains("dawdle_changes")) {
     const json& cs = r["dawdle_changes"];

@@ -19,8 +19,9 @@ std::string compose(const std::string& source, const std::string& path, const st
 }
 }  // namespace
 
-InputError::InputError(std::string source, std::string path, std::string expected, std::string got)
-    : std::runtime_error(compose(source, path, expected, got)),
+InputError::InputError(std::string source, std::string path, std::string expected, std::string got,
+                       const std::string& after)
+    : std::runtime_error(compose(source, path, expected, got) + (after.empty() ? "" : "\n" + cut(after, 9000))),
       source_(std::move(source)),
       path_(std::move(path)),
       expected_(std::move(expected)) {}

@@ -665,6 +665,15 @@ std::string grid_invariant_svg(const GridResult& g, const std::string& title, co
   return o.str();
 }
 
+std::string text_sha256(const std::string& text) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  EVP_Digest(text.data(), text.size(), md, &n, EVP_sha256(), nullptr);
+  std::ostringstream hex;
+  for (unsigned i = 0; i < n; ++i) hex << std::hex << std::setw(2) << std::setfill('0') << static_cast<int>(md[i]);
+  return hex.str();
+}
+
 std::string file_sha256(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path + ": cannot be read");
@@ -852,10 +861,10 @@ Rerun rerun_of(const Spec& spec, const std::vector<CertifyProblem>& problems) {
   Rerun r;
   const bool from_model = spec.source == "command line";
   r.from_file = !from_model;
-  r.source = from_model ? std::string("--model ") + model_info(spec.model).name : shell_word(spec.source);
+  r.source = from_model ? std::string("--model ") + model_info(spec.model, spec.parameters).name : shell_word(spec.source);
   Spec base;
   try {
-    base = from_model ? default_spec(model_info(spec.model).name) : read_spec_file(spec.source);
+    base = from_model ? default_spec(model_info(spec.model, spec.parameters).name) : read_spec_file(spec.source);
   } catch (const std::exception&) {
     return r;  // the file is gone or changed beyond reading: no command can be promised
   }
@@ -988,7 +997,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   const Box& box = first.domain;
   std::vector<std::pair<std::string, std::string>> files;  // name, contents
   std::ostringstream h, md;
-  const std::string model = model_info(spec.model).name;
+  const std::string model = model_info(spec.model, spec.parameters).name;
   const bool has_all_time = !all_time.empty();
   const Verdict overall = overall_verdict(results, all_time);
   const int exit_code = exit_code_of(overall);
@@ -997,7 +1006,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   // What was asked.
   std::string params;
   for (const auto& info : parameter_table()) {
-    const auto& m = model_info(spec.model).parameters;
+    const auto& m = model_info(spec.model, spec.parameters).parameters;
     const auto& pp = principle_parameters();
     if (std::find(m.begin(), m.end(), info.id) == m.end() && std::find(pp.begin(), pp.end(), info.id) == pp.end())
       continue;
@@ -1006,7 +1015,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   }
   std::string domain = "v in " + range_text(box[0]) + " m/s, z in " + range_text(box[1]) + " m";
   if (first.leader.kind != LeaderClass::stationary) domain += ", v_L in " + range_text(box[2]) + " m/s";
-  if (model_info(spec.model).has_disturbance)
+  if (model_info(spec.model, spec.parameters).has_disturbance)
     domain += ", dawdling in " + range_text(box[static_cast<int>(Var::dawdle)]);
   std::string leader = to_string(first.leader.kind);
   if (first.leader.kind == LeaderClass::braking) leader += " at " + to_exact_string(first.leader.decel) + " m/s^2";
@@ -1076,7 +1085,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   // What was asked.
   h << "<h2 id=\"asked\">What was asked</h2>\n<table class=\"facts\">\n";
   const std::vector<std::pair<std::string, std::string>> header = {
-      {"model", model + " (" + model_info(spec.model).title + ")"},
+      {"model", model + " (" + model_info(spec.model, spec.parameters).title + ")"},
       {"parameters", params},
       {"dt", range_text(box[static_cast<int>(Var::e)]) + " s"},
       {"domain", domain},
@@ -1287,7 +1296,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
         << value_cell(v.z, "m")
         << (first.leader.kind != LeaderClass::stationary ? ", v_L in " + value_cell(v.v_leader, "m/s") : "")
         << "</td></tr>\n";
-      if (model_info(v.setup.model).has_disturbance)
+      if (model_info(v.setup.model, v.setup.parameters).has_disturbance)
         h << "<tr><th>dawdling</th><td>" << esc(dawdle_sequence_text(v.setup)) << "</td></tr>\n";
       if (v.obligation != "defined") {
         const auto [left, right] = readable_apart(v.lhs, v.rhs);

@@ -76,8 +76,9 @@ std::vector<std::string> number_literals(std::string& text) {
 // JSON pointer of each value, to record the literal text of numbers.
 class ExactSax {
  public:
-  ExactSax(json& root, std::map<std::string, std::string>& numbers, std::vector<std::string> literals)
-      : dom_(root, false), numbers_(numbers), literals_(std::move(literals)) {}
+  ExactSax(json& root, std::map<std::string, std::string>& numbers, std::vector<std::string> literals,
+           std::map<std::string, std::vector<std::string>>& key_order)
+      : dom_(root, false), numbers_(numbers), literals_(std::move(literals)), key_order_(key_order) {}
 
   bool null() { return leaf() && dom_.null(); }
   bool boolean(bool b) { return leaf() && dom_.boolean(b); }
@@ -101,6 +102,8 @@ class ExactSax {
       return false;
     }
     f.key = k;
+    if (frames_.size() >= 2 && !frames_[frames_.size() - 2].array && frames_[frames_.size() - 2].key == "phases")
+      key_order_[pointer_of(frames_.size() - 1)].push_back(k);
     return dom_.key(k);
   }
   bool end_object() { return close() && dom_.end_object(); }
@@ -162,6 +165,7 @@ class ExactSax {
   nlohmann::detail::json_sax_dom_parser<json> dom_;
   std::map<std::string, std::string>& numbers_;
   std::vector<std::string> literals_;
+  std::map<std::string, std::vector<std::string>>& key_order_;
   std::size_t next_literal_ = 0;
   std::vector<Frame> frames_;
   std::string error_;
@@ -187,7 +191,7 @@ ExactJson parse_exact_json(const std::string& original, const std::string& sourc
   ExactJson doc;
   doc.source = source;
   std::string text = original;
-  ExactSax sax(doc.value, doc.number_text, number_literals(text));
+  ExactSax sax(doc.value, doc.number_text, number_literals(text), doc.key_order);
   const bool ok = json::sax_parse(text, &sax);
   if (!ok) {
     if (sax.error_position() > 0)

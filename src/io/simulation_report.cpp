@@ -106,7 +106,7 @@ json simulation_report(const Spec& spec, const SimulationSetup& setup, Arithmeti
   used["dt"] = to_exact_string(setup.dt);
   json sim = {{"v0", to_exact_string(setup.v0)}, {"z0", to_exact_string(setup.z0)},
               {"T", to_exact_string(setup.duration)}, {"stop_speed", to_exact_string(setup.stop_speed)}};
-  if (model_info(setup.model).has_disturbance) sim["dawdle"] = to_exact_string(setup.dawdle);
+  if (model_info(setup.model, setup.parameters).has_disturbance) sim["dawdle"] = to_exact_string(setup.dawdle);
   used["simulation"] = sim;
   json out = format_header(simulation_report_format);
   out.update(json{{"command", "simulate"},

@@ -2,8 +2,10 @@
 #include "cfcert/io/simulation_report.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "cfcert/io/errors.hpp"
+#include "cfcert/io/html_report.hpp"
 
 namespace cfcert {
 
@@ -71,7 +73,7 @@ bool spec_reads(const ModelInfo& m, ParameterId id) {
 }
 
 void set_parameter(Spec& spec, const ParameterInfo& info, const Rational& value, const std::string& path) {
-  const ModelInfo& m = model_info(spec.model);
+  const ModelInfo& m = model_info(spec.model, spec.parameters);
   if (!spec_reads(m, info.id)) {
     std::string used;
     for (const auto& p : parameter_table())
@@ -84,6 +86,27 @@ void set_parameter(Spec& spec, const ParameterInfo& info, const Rational& value,
     throw InputError(spec.source, path, *expected, to_exact_string(value));
   spec.parameters.set(info.id, value);
   spec.given.insert(info.id);
+}
+
+// A custom model's own parameter: false if `name` is none of them.
+template <class Value>
+bool set_own_parameter(Spec& spec, const std::string& name, Value value_of, const std::string& path) {
+  const CustomModel* m = spec.parameters.custom();
+  if (!m) return false;
+  for (std::size_t i = 0; i < m->source.parameters.size(); ++i) {
+    const CustomParameter& p = m->source.parameters[i];
+    if (p.name != name) continue;
+    const Rational q = value_of();
+    if ((p.min && q < *p.min) || (p.max && *p.max < q))
+      throw InputError(spec.source, path,
+                       "a number in [" + (p.min ? to_exact_string(*p.min) : std::string("-inf")) + ", " +
+                           (p.max ? to_exact_string(*p.max) : std::string("inf")) + "]" + (p.unit.empty() ? "" : " " + p.unit),
+                       to_exact_string(q));
+    spec.parameters.set_own(i, q);
+    spec.given_own.insert(name);
+    return true;
+  }
+  return false;
 }
 
 // Applies a numeric setting after checking it against its table row.
@@ -149,6 +172,128 @@ RationalRange parse_range(const ExactJson& doc, const json& node, const std::str
   }
   const Rational q = exact_number(doc, node, path);
   return {q, q};
+}
+
+// A custom model's object (docs/custom-models.md) at `pointer` of doc.
+std::shared_ptr<CustomModel> parse_custom_model(const ExactJson& doc, const json& node, const std::string& pointer) {
+  require_object(doc, node, pointer);
+  reject_unknown_keys(doc, node, pointer, {"name", "description", "parameters", "let", "update", "defined_when", "inputs", "phases"});
+  auto need = [&](const char* key, const char* what) -> const json& {
+    if (!node.contains(key)) throw InputError(doc.source, pointer + "/" + key, what, "nothing (the key is missing)");
+    return node[key];
+  };
+  CustomModelSource src;
+  src.name = require_string(doc, need("name", "a model name"), pointer + "/name");
+  if (find_model(src.name))
+    throw InputError(doc.source, pointer + "/name", "a name other than a built-in model's", "\"" + src.name + "\"");
+  if (node.contains("description")) src.description = require_string(doc, node["description"], pointer + "/description");
+  if (node.contains("parameters")) {
+    const std::string pp = pointer + "/parameters";
+    for (const auto& item : require_object(doc, node["parameters"], pp).items()) {
+      const std::string at = child_pointer(pp, item.key());
+      require_object(doc, item.value(), at);
+      reject_unknown_keys(doc, item.value(), at, {"default", "unit", "description", "range"});
+      CustomParameter cp;
+      cp.name = item.key();
+      if (!item.value().contains("default"))
+        throw InputError(doc.source, at + "/default", "the parameter's default value", "nothing (the key is missing)");
+      cp.default_value = exact_number(doc, item.value()["default"], at + "/default");
+      if (item.value().contains("unit")) cp.unit = require_string(doc, item.value()["unit"], at + "/unit");
+      if (item.value().contains("description"))
+        cp.description = require_string(doc, item.value()["description"], at + "/description");
+      if (item.value().contains("range")) {
+        const json& r = require_object(doc, item.value()["range"], at + "/range");
+        reject_unknown_keys(doc, r, at + "/range", {"min", "max"});
+        if (r.contains("min")) cp.min = exact_number(doc, r["min"], at + "/range/min");
+        if (r.contains("max")) cp.max = exact_number(doc, r["max"], at + "/range/max");
+      }
+      src.parameters.push_back(std::move(cp));
+    }
+  }
+  if (node.contains("let"))
+    for (const auto& item : require_object(doc, node["let"], pointer + "/let").items())
+      src.lets.push_back({item.key(), require_string(doc, item.value(), child_pointer(pointer + "/let", item.key()))});
+  src.update = require_string(doc, need("update", "the update v(t+e) as a formula"), pointer + "/update");
+  if (node.contains("defined_when")) src.defined_when = require_string(doc, node["defined_when"], pointer + "/defined_when");
+  if (node.contains("inputs")) {
+    const json& in = require_object(doc, node["inputs"], pointer + "/inputs");
+    if (in.size() > 1)
+      throw InputError(doc.source, pointer + "/inputs", "at most one bounded input (the engines range over one disturbance)",
+                       std::to_string(in.size()) + " inputs");
+    for (const auto& item : in.items()) {
+      const RationalRange r = parse_range(doc, item.value(), child_pointer(pointer + "/inputs", item.key()));
+      src.input = CustomInput{item.key(), r.lo, r.hi};
+    }
+  }
+  if (node.contains("phases") && node["phases"].is_array()) {
+    // [[name, condition], ...]: the order kept by any JSON writer.
+    const std::string pp = pointer + "/phases";
+    const json& ph = node["phases"];
+    for (std::size_t i = 0; i < ph.size(); ++i) {
+      const std::string ip = pp + "/" + std::to_string(i);
+      if (!ph[i].is_array() || ph[i].size() != 2)
+        throw InputError(doc.source, ip, "a pair [name, condition]", describe_json(ph[i]));
+      src.phases.push_back({require_string(doc, ph[i][0], ip + "/0"), require_string(doc, ph[i][1], ip + "/1")});
+    }
+  } else if (node.contains("phases")) {
+    const std::string pp = pointer + "/phases";
+    const json& ph = require_object(doc, node["phases"], pp);
+    const auto order = doc.key_order.find(pp);
+    std::vector<std::string> keys;
+    if (order != doc.key_order.end()) keys = order->second;
+    else for (const auto& item : ph.items()) keys.push_back(item.key());
+    for (const auto& k : keys) src.phases.push_back({k, require_string(doc, ph[k], child_pointer(pp, k))});
+  }
+  try {
+    auto m = compile_custom_model(std::move(src));
+    m->hash = text_sha256(m->canonical);
+    return m;
+  } catch (const CustomModelError& e) {
+    std::string path = pointer + e.pointer();
+    if (e.column() > 0) path += ", column " + std::to_string(e.column());
+    throw InputError(doc.source, path, e.expected(), e.found(), e.caret());
+  }
+}
+
+// "model": a built-in's name, a custom model's object, or the path of a
+// JSON file holding one (relative to the spec's folder).
+}  // namespace
+
+std::shared_ptr<const CustomModel> read_custom_model(const ExactJson& doc, const nlohmann::json& node,
+                                                     const std::string& pointer) {
+  return parse_custom_model(doc, node, pointer);
+}
+
+namespace {
+
+void parse_model(const ExactJson& doc, const json& node, Spec& spec) {
+  if (node.is_object()) {
+    auto m = parse_custom_model(doc, node, "/model");
+    spec.model = ModelId::custom;
+    std::vector<Rational> defaults;
+    for (const auto& p : m->source.parameters) defaults.push_back(p.default_value);
+    spec.parameters.set_custom(std::move(m), std::move(defaults));
+    return;
+  }
+  const std::string name = require_string(doc, node, "/model");
+  if (const ModelInfo* m = find_model(name)) {
+    spec.model = m->id;
+    return;
+  }
+  if (name.size() < 5 || name.substr(name.size() - 5) != ".json") parse_model_name(doc.source, "/model", name);
+  namespace fs = std::filesystem;
+  fs::path file(name);
+  if (file.is_relative() && doc.source != "command line") file = fs::path(doc.source).parent_path() / file;
+  if (!fs::is_regular_file(file))
+    throw InputError(doc.source, "/model", "a model name or the path of a model file (relative to the spec's folder)",
+                     "\"" + name + "\" (no file " + file.string() + ")");
+  const ExactJson model_doc = read_exact_json_file(file.string());
+  auto m = parse_custom_model(model_doc, model_doc.value, "");
+  spec.model = ModelId::custom;
+  std::vector<Rational> defaults;
+  for (const auto& p : m->source.parameters) defaults.push_back(p.default_value);
+  spec.parameters.set_custom(std::move(m), std::move(defaults));
+  spec.model_file = name;
 }
 
 struct DomainKey {
@@ -407,7 +552,7 @@ Spec parse_spec(const ExactJson& doc) {
   reject_unknown_keys(doc, root, "", {"description", "model", "parameters", "dt", "leader", "simulation",
                                       "domain", "principles", "budget", "initial", "horizon", "grid", "diagram"});
   if (!root.contains("model")) throw InputError(doc.source, "/model", "a model name", "nothing (the key is missing)");
-  spec.model = parse_model_name(doc.source, "/model", require_string(doc, root["model"], "/model")).id;
+  parse_model(doc, root["model"], spec);
   if (root.contains("description"))
     spec.description = require_string(doc, root["description"], "/description");
 
@@ -415,10 +560,13 @@ Spec parse_spec(const ExactJson& doc) {
     const json& params = require_object(doc, root["parameters"], "/parameters");
     for (const auto& item : params.items()) {
       const std::string path = child_pointer("/parameters", item.key());
+      if (set_own_parameter(spec, item.key(), [&] { return exact_number(doc, item.value(), path); }, path)) continue;
       const ParameterInfo* info = find_parameter(item.key());
       if (!info) {
         std::string names;
         for (const auto& p : parameter_table()) names += std::string(names.empty() ? "" : ", ") + p.name;
+        if (const CustomModel* cm = spec.parameters.custom())
+          for (const auto& p : cm->source.parameters) names += ", " + p.name;
         throw InputError(doc.source, path, "a parameter name (" + names + ")", "\"" + item.key() + "\"");
       }
       set_parameter(spec, *info, exact_number(doc, item.value(), path), path);
@@ -542,10 +690,23 @@ void apply_assignment(Spec& spec, const std::string& assignment) {
     const bool is_setting = std::any_of(settings.begin(), settings.end(),
                                         [&](const SettingInfo& s) { return name == s.name; });
     const ParameterInfo* info = find_parameter(name);
+    const auto exact = [&] {
+      const auto q = parse_rational(text);
+      if (!q)
+        throw InputError("command line", where, "a decimal number such as 0.73 or a fraction such as 100/3",
+                         "\"" + text + "\"");
+      return *q;
+    };
+    if (!is_setting && !info && set_own_parameter(spec, name, exact, where)) {
+      spec.source = saved_source;
+      return;
+    }
     if (!is_setting && !info) {
       std::string names;
       for (const auto& p : parameter_table()) names += std::string(names.empty() ? "" : ", ") + p.name;
       for (const auto& s : settings) names += std::string(", ") + s.name;
+      if (const CustomModel* cm = spec.parameters.custom())
+        for (const auto& p : cm->source.parameters) names += ", " + p.name;
       throw InputError("command line", where, "a parameter or setting name (" + names + ")", "\"" + name + "\"");
     }
     const auto q = parse_rational(text);
@@ -559,7 +720,7 @@ void apply_assignment(Spec& spec, const std::string& assignment) {
 }
 
 void validate_spec(const Spec& spec) {
-  const ModelInfo& m = model_info(spec.model);
+  const ModelInfo& m = model_info(spec.model, spec.parameters);
   if (model_uses(m, ParameterId::zeta) && model_uses(m, ParameterId::zeta_min) &&
       spec.parameters[ParameterId::zeta] < spec.parameters[ParameterId::zeta_min])
     throw InputError(spec.source, "/parameters/zeta_min", "zeta_min <= zeta (" +
@@ -651,15 +812,54 @@ SimulationSetup simulation_setup(const Spec& spec) {
   return s;
 }
 
+json custom_model_json(const CustomModel& m) {
+  const CustomModelSource& s = m.source;
+  json out = {{"name", s.name}, {"update", s.update}};
+  if (!s.defined_when.empty()) out["defined_when"] = s.defined_when;
+  if (!s.description.empty()) out["description"] = s.description;
+  if (!s.parameters.empty()) {
+    json params = json::object();
+    for (const auto& p : s.parameters) {
+      json q = {{"default", to_exact_string(p.default_value)}};
+      if (!p.unit.empty()) q["unit"] = p.unit;
+      if (!p.description.empty()) q["description"] = p.description;
+      if (p.min || p.max) {
+        q["range"] = json::object();
+        if (p.min) q["range"]["min"] = to_exact_string(*p.min);
+        if (p.max) q["range"]["max"] = to_exact_string(*p.max);
+      }
+      params[p.name] = q;
+    }
+    out["parameters"] = params;
+  }
+  if (!s.lets.empty()) {
+    json lets = json::object();
+    for (const auto& d : s.lets) lets[d.name] = d.text;
+    out["let"] = lets;
+  }
+  if (s.input)
+    out["inputs"] = {{s.input->name, {{"min", to_exact_string(s.input->min)}, {"max", to_exact_string(s.input->max)}}}};
+  if (!s.phases.empty()) {
+    json phases = json::array();  // pairs: JSON objects do not keep their order
+    for (const auto& [name, text] : s.phases) phases.push_back({name, text});
+    out["phases"] = phases;
+  }
+  return out;
+}
+
 json spec_to_json(const Spec& spec) {
-  const ModelInfo& m = model_info(spec.model);
+  const ModelInfo& m = model_info(spec.model, spec.parameters);
   json out;
   out["model"] = m.name;
+  if (const CustomModel* cm = spec.parameters.custom()) out["model"] = custom_model_json(*cm);
   if (!spec.description.empty()) out["description"] = spec.description;
   json params = json::object();
   for (const auto& info : parameter_table())
     if (model_uses(m, info.id) || spec.given.count(info.id))
       params[info.name] = to_exact_string(spec.parameters[info.id]);
+  if (const CustomModel* cm = spec.parameters.custom())
+    for (std::size_t i = 0; i < cm->source.parameters.size(); ++i)
+      params[cm->source.parameters[i].name] = to_exact_string(spec.parameters.own()[i]);
   out["parameters"] = params;
   if (spec.dt) {
     if (spec.dt->is_value()) out["dt"] = to_exact_string(spec.dt->lo);

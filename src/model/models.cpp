@@ -43,7 +43,21 @@ const std::vector<ModelInfo>& model_table() { return table; }
 
 const ModelInfo& model_info(ModelId id) { return row_by_id(table, id, "model_info"); }
 
+const ModelInfo& model_info(ModelId id, const ParameterSet& parameters) {
+  if (id != ModelId::custom) return model_info(id);
+  if (!parameters.custom()) throw std::logic_error("model_info: a custom model without its definition");
+  return parameters.custom()->info;
+}
+
 const ModelInfo* find_model(std::string_view name) { return find_row_by_name(table, name); }
+
+std::string phase_name(unsigned bit, const ParameterSet& parameters) {
+  if (bit < phase_count) return to_string(static_cast<Phase>(bit));
+  const CustomModel* m = parameters.custom();
+  const std::size_t k = bit - first_custom_phase_bit;
+  if (!m || k >= m->phase_names.size()) return "?";
+  return m->phase_names[k];
+}
 
 const char* to_string(Phase p) {
   switch (p) {
@@ -67,6 +81,8 @@ const char* to_string(DomainIssue d) {
     case DomainIssue::none: return "none";
     case DomainIssue::spacing_not_above_minimum: return "spacing at or below zeta_min (division by z - zeta_min)";
     case DomainIssue::negative_root_argument: return "negative argument of a square root";
+    case DomainIssue::formula_undefined:
+      return "the model's formula is undefined (a division by 0, a square root of a negative or a log of a number <= 0)";
   }
   return "?";
 }

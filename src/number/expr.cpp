@@ -25,6 +25,15 @@ const char* op_key(Op op) {
     case Op::sqrt: return "sqrt";
     case Op::square: return "sq";
     case Op::pow_int: return "pow";
+    case Op::exp: return "exp";
+    case Op::log: return "log";
+    case Op::tanh: return "tanh";
+    case Op::less: return "<";
+    case Op::less_equal: return "<=";
+    case Op::logical_and: return "and";
+    case Op::logical_or: return "or";
+    case Op::logical_not: return "not";
+    case Op::select: return "if";
   }
   return "?";
 }
@@ -309,6 +318,29 @@ int Program::pow_int(int a, unsigned n) {
   return intern(Node{Op::pow_int, {a}, static_cast<int>(n), Rational(0)});
 }
 
+int Program::unary(Op op, int a) {
+  if (op != Op::exp && op != Op::log && op != Op::tanh) throw std::logic_error("Program::unary: not exp, log or tanh");
+  return intern(Node{op, {a}, 0, Rational(0)});
+}
+
+int Program::less(int a, int b, bool strict) {
+  has_conditions_ = true;
+  return intern(Node{strict ? Op::less : Op::less_equal, {a, b}, 0, Rational(0)});
+}
+
+int Program::logical(Op op, std::vector<int> args) {
+  if (!is_condition(op) || op == Op::less || op == Op::less_equal)
+    throw std::logic_error("Program::logical: not and, or or not");
+  has_conditions_ = true;
+  return intern(Node{op, std::move(args), 0, Rational(0)});
+}
+
+int Program::select(int condition, int a, int b) {
+  if (a == b) return a;
+  has_conditions_ = true;
+  return intern(Node{Op::select, {condition, a, b}, 0, Rational(0)});
+}
+
 std::string Program::to_string(int id, const std::vector<std::string>& names) const {
   const Node& n = node(id);
   auto arg = [&](std::size_t i) { return to_string(n.args[i], names); };
@@ -332,6 +364,15 @@ std::string Program::to_string(int id, const std::vector<std::string>& names) co
     case Op::sqrt: return "sqrt(" + arg(0) + ")";
     case Op::square: return arg(0) + "^2";
     case Op::pow_int: return arg(0) + "^" + std::to_string(n.index);
+    case Op::exp: return "exp(" + arg(0) + ")";
+    case Op::log: return "log(" + arg(0) + ")";
+    case Op::tanh: return "tanh(" + arg(0) + ")";
+    case Op::less: return "(" + arg(0) + " < " + arg(1) + ")";
+    case Op::less_equal: return "(" + arg(0) + " <= " + arg(1) + ")";
+    case Op::logical_and: return "(" + arg(0) + " and " + arg(1) + ")";
+    case Op::logical_or: return "(" + arg(0) + " or " + arg(1) + ")";
+    case Op::logical_not: return "not " + arg(0);
+    case Op::select: return "if(" + list() + ")";
   }
   return "?";
 }

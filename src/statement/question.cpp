@@ -58,8 +58,8 @@ std::array<bool, var_count> free_variables(const CertifyProblem& p) {
   f[static_cast<int>(Var::v_leader)] = moving;
   f[static_cast<int>(Var::v_leader_next)] = p.leader.kind == LeaderClass::bounded;
   f[static_cast<int>(Var::v_leader_next2)] = two && p.leader.kind == LeaderClass::bounded;
-  f[static_cast<int>(Var::dawdle)] = model_info(p.model).has_disturbance;
-  f[static_cast<int>(Var::dawdle2)] = two && model_info(p.model).has_disturbance;
+  f[static_cast<int>(Var::dawdle)] = model_info(p.model, p.parameters).has_disturbance;
+  f[static_cast<int>(Var::dawdle2)] = two && model_info(p.model, p.parameters).has_disturbance;
   if (p.equilibrium_line) f[static_cast<int>(Var::z)] = false;
   if (p.question == Question::initial) {  // no step is taken
     f[static_cast<int>(Var::e)] = f[static_cast<int>(Var::v_leader_next)] = f[static_cast<int>(Var::dawdle)] = false;

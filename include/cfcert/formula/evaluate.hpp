@@ -1,6 +1,8 @@
 #pragma once
 // A parsed formula evaluated on any of the models' number types: double,
-// Interval, FastInterval and RationalInterval. Enclosures stay rigorous:
+// Interval, FastInterval, RationalInterval, and sym::Expr (which records it
+// as an expression DAG, conditions and if() included, for the engines that
+// run a model symbolically). Enclosures stay rigorous:
 // exp, log and tanh are computed by MPFR rounding down at the lower end and
 // up at the upper end (they are increasing), and exact rationals get the
 // same two-sided enclosure at 128 bits.
@@ -17,88 +19,95 @@
 
 #include "cfcert/formula/formula.hpp"
 #include "cfcert/number/ops.hpp"
+#include "cfcert/number/transcendental.hpp"
 
 namespace cfcert::formula {
-
-// Rigorous enclosures of the increasing functions exp, log (argument > 0)
-// and tanh on [lo, hi], as [down(lo), up(hi)].
-enum class Increasing { exp, log, tanh };
-std::pair<double, double> enclose_increasing(Increasing f, double lo, double hi);
-std::pair<Rational, Rational> enclose_increasing(Increasing f, const Rational& lo, const Rational& hi);
-
-namespace detail {
-template <class N> N hull(const N& a, const N& b);
-template <> inline double hull<double>(const double& a, const double&) { return a; }  // doubles always decide
-template <> inline Interval hull<Interval>(const Interval& a, const Interval& b) {
-  return Interval(std::min(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
-}
-template <> inline FastInterval hull<FastInterval>(const FastInterval& a, const FastInterval& b) {
-  return FastInterval(std::min(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
-}
-template <> inline RationalInterval hull<RationalInterval>(const RationalInterval& a, const RationalInterval& b) {
-  return RationalInterval(a.lower() < b.lower() ? a.lower() : b.lower(), a.upper() < b.upper() ? b.upper() : a.upper());
-}
-
-template <class N> N increasing(Increasing f, const N& x);
-template <> inline double increasing<double>(Increasing f, const double& x) {
-  switch (f) {
-    case Increasing::exp: return std::exp(x);
-    case Increasing::log: return std::log(x);
-    case Increasing::tanh: return std::tanh(x);
-  }
-  return x;
-}
-template <> inline Interval increasing<Interval>(Increasing f, const Interval& x) {
-  const auto [lo, hi] = enclose_increasing(f, x.inf(), x.sup());
-  return Interval(lo, hi);
-}
-template <> inline FastInterval increasing<FastInterval>(Increasing f, const FastInterval& x) {
-  const auto [lo, hi] = enclose_increasing(f, x.inf(), x.sup());
-  return FastInterval(lo, hi);
-}
-template <> inline RationalInterval increasing<RationalInterval>(Increasing f, const RationalInterval& x) {
-  const auto [lo, hi] = enclose_increasing(f, x.lower(), x.upper());
-  return RationalInterval(lo, hi);
-}
-
-inline double abs(double x) { return std::fabs(x); }
-inline Interval abs(const Interval& x) { return CGAL::abs(x); }
-inline FastInterval abs(const FastInterval& x) { return CGAL::abs(x); }
-inline RationalInterval abs(const RationalInterval& x) {
-  const Rational zero(0), lo = x.lower(), hi = x.upper();
-  if (!(lo < zero)) return x;
-  if (!(zero < hi)) return RationalInterval(zero - hi, zero - lo);
-  return RationalInterval(zero, zero - lo < hi ? hi : zero - lo);
-}
-
-// log on an enclosure that reaches 0 or below, where the formula is defined
-// only on its positive part: unbounded below.
-template <class N> N log_of_positive_part(const N& x) {
-  if constexpr (std::is_same_v<N, RationalInterval>) {
-    (void)x;
-    throw std::domain_error("log of an enclosure reaching 0 (no rational lower bound)");
-  } else {
-    return N(-INFINITY, increasing(Increasing::log, N(num::upper(x))).sup());
-  }
-}
-}  // namespace detail
 
 template <class N> struct Evaluation {
   N value{};
   Tri defined{true};
 };
 
+// Every node's value (numbers) or truth (conditions), and whether the
+// formula is defined. For sym::Expr a condition's truth is unknown and its
+// DAG node is in `condition`.
+template <class N> struct NodeValues {
+  std::vector<N> value;
+  std::vector<Tri> truth;
+  std::vector<int> condition;  // sym::Expr only
+  Tri defined{true};
+};
+
+namespace detail {
+template <class N> inline constexpr bool is_symbolic = std::is_same_v<N, sym::Expr>;
+
+// Is x certainly 0, certainly not, or unknown? A symbolic value is decided
+// only when it is a constant node.
+template <class N> Tri is_zero(const N& x) {
+  if constexpr (is_symbolic<N>) {
+    const sym::Node& n = sym::current_program().node(x.id);
+    if (n.op != sym::Op::constant) return tri_unknown();
+    return Tri(n.value == Rational(0));
+  } else {
+    const N zero(0);
+    return Tri(x >= zero) & Tri(x <= zero);
+  }
+}
+// Is x > 0 (log) or >= 0 (sqrt)?
+template <class N> Tri is_positive(const N& x, bool strict) {
+  if constexpr (is_symbolic<N>) {
+    const sym::Node& n = sym::current_program().node(x.id);
+    if (n.op != sym::Op::constant) return tri_unknown();
+    return Tri(strict ? Rational(0) < n.value : !(n.value < Rational(0)));
+  } else {
+    const N zero(0);
+    return strict ? Tri(x > zero) : Tri(x >= zero);
+  }
+}
+template <class N> N increasing(num::Increasing f, const N& x) {
+  if constexpr (is_symbolic<N>) {
+    const sym::Op op = f == num::Increasing::exp ? sym::Op::exp : f == num::Increasing::log ? sym::Op::log : sym::Op::tanh;
+    return sym::Expr::of(sym::current_program().unary(op, x.id));
+  } else {
+    return num::increasing(f, x);
+  }
+}
+}  // namespace detail
+
 // slots: the value of every name the formula was parsed against (and of
 // the let definitions after them).
-template <class N> Evaluation<N> evaluate(const Formula& f, const std::vector<N>& slots) {
-  std::vector<N> value(f.nodes.size(), N(0));
-  std::vector<Tri> truth(f.nodes.size(), Tri(true));
-  Tri defined(true);
+template <class N> NodeValues<N> evaluate_nodes(const Formula& f, const std::vector<N>& slots) {
+  NodeValues<N> out;
+  out.value.assign(f.nodes.size(), N(0));
+  out.truth.assign(f.nodes.size(), Tri(true));
+  if constexpr (detail::is_symbolic<N>) out.condition.assign(f.nodes.size(), -1);
+  auto& value = out.value;
+  auto& truth = out.truth;
+  Tri& defined = out.defined;
   const N zero(0);
   for (std::size_t i = 0; i < f.nodes.size(); ++i) {
     const Node& n = f.nodes[i];
     auto v = [&](std::size_t k) -> const N& { return value[static_cast<std::size_t>(n.args[k])]; };
     auto t = [&](std::size_t k) { return truth[static_cast<std::size_t>(n.args[k])]; };
+    [[maybe_unused]] auto c = [&](std::size_t k) { return out.condition[static_cast<std::size_t>(n.args[k])]; };
+    // A comparison: a < b (strict) or a <= b, arguments possibly swapped.
+    auto compare = [&](const N& a, const N& b, bool strict) {
+      if constexpr (detail::is_symbolic<N>) {
+        out.condition[i] = sym::current_program().less(a.id, b.id, strict);
+        truth[i] = tri_unknown();
+      } else {
+        truth[i] = strict ? Tri(a < b) : Tri(a <= b);
+      }
+    };
+    auto logical = [&](sym::Op op, Tri result) {
+      truth[i] = result;
+      if constexpr (detail::is_symbolic<N>) {
+        std::vector<int> args;
+        for (std::size_t k = 0; k < n.args.size(); ++k) args.push_back(c(k));
+        out.condition[i] = sym::current_program().logical(op, std::move(args));
+        truth[i] = tri_unknown();
+      }
+    };
     switch (n.op) {
       case Op::number: value[i] = num::lift<N>(n.value); break;
       case Op::name: value[i] = slots.at(static_cast<std::size_t>(n.slot)); break;
@@ -110,9 +119,9 @@ template <class N> Evaluation<N> evaluate(const Formula& f, const std::vector<N>
         // Undefined where the divisor is 0: certainly when it is 0, possibly
         // when an enclosure reaches it (whose quotient is then unbounded:
         // the whole line for intervals, an error for exact rationals).
-        const Tri is_zero = Tri(v(1) >= zero) & Tri(v(1) <= zero);
-        defined = defined & !is_zero;
-        value[i] = certainly(is_zero) ? zero : v(0) / v(1);
+        const Tri z = detail::is_zero(v(1));
+        defined = defined & !z;
+        value[i] = certainly(z) ? zero : v(0) / v(1);
         break;
       }
       case Op::pow_int: {
@@ -121,30 +130,32 @@ template <class N> Evaluation<N> evaluate(const Formula& f, const std::vector<N>
         if (n.exponent >= 0) {
           value[i] = p;
         } else {
-          const Tri is_zero = Tri(p >= zero) & Tri(p <= zero);
-          defined = defined & !is_zero;
-          value[i] = certainly(is_zero) ? zero : N(1) / p;
+          const Tri z = detail::is_zero(p);
+          defined = defined & !z;
+          value[i] = certainly(z) ? zero : N(1) / p;
         }
         break;
       }
       case Op::sqrt: {
         const auto r = num::sqrt_checked(v(0));
-        defined = defined & r.defined;
+        defined = defined & (detail::is_symbolic<N> ? detail::is_positive(v(0), false) : r.defined);
         value[i] = r.root;
         break;
       }
-      case Op::abs: value[i] = detail::abs(v(0)); break;
-      case Op::exp: value[i] = detail::increasing(Increasing::exp, v(0)); break;
-      case Op::tanh: value[i] = detail::increasing(Increasing::tanh, v(0)); break;
+      case Op::abs: value[i] = num::abs(v(0)); break;
+      case Op::exp: value[i] = detail::increasing(num::Increasing::exp, v(0)); break;
+      case Op::tanh: value[i] = detail::increasing(num::Increasing::tanh, v(0)); break;
       case Op::log: {
-        const Tri positive(v(0) > zero);
+        const Tri positive = detail::is_positive(v(0), true);
         defined = defined & positive;
-        if (certainly(positive)) {
-          value[i] = detail::increasing(Increasing::log, v(0));
+        if constexpr (detail::is_symbolic<N>) {
+          value[i] = detail::increasing(num::Increasing::log, v(0));
+        } else if (certainly(positive)) {
+          value[i] = detail::increasing(num::Increasing::log, v(0));
         } else if (certainly_not(positive)) {
           value[i] = zero;
-        } else if constexpr (num::is_enclosure<N>) {
-          value[i] = detail::log_of_positive_part(v(0));
+        } else {
+          value[i] = num::log_of_positive_part(v(0));
         }
         break;
       }
@@ -161,18 +172,27 @@ template <class N> Evaluation<N> evaluate(const Formula& f, const std::vector<N>
         break;
       }
       case Op::if_then_else:
-        value[i] = certainly(t(0)) ? v(1) : certainly_not(t(0)) ? v(2) : detail::hull(v(1), v(2));
+        if constexpr (detail::is_symbolic<N>) {
+          value[i] = sym::Expr::of(sym::current_program().select(c(0), v(1).id, v(2).id));
+        } else {
+          value[i] = certainly(t(0)) ? v(1) : certainly_not(t(0)) ? v(2) : num::hull(v(1), v(2));
+        }
         break;
-      case Op::less: truth[i] = Tri(v(0) < v(1)); break;
-      case Op::less_equal: truth[i] = Tri(v(0) <= v(1)); break;
-      case Op::greater: truth[i] = Tri(v(0) > v(1)); break;
-      case Op::greater_equal: truth[i] = Tri(v(0) >= v(1)); break;
-      case Op::logical_and: truth[i] = t(0) & t(1); break;
-      case Op::logical_or: truth[i] = t(0) | t(1); break;
-      case Op::logical_not: truth[i] = !t(0); break;
+      case Op::less: compare(v(0), v(1), true); break;
+      case Op::less_equal: compare(v(0), v(1), false); break;
+      case Op::greater: compare(v(1), v(0), true); break;
+      case Op::greater_equal: compare(v(1), v(0), false); break;
+      case Op::logical_and: logical(sym::Op::logical_and, t(0) & t(1)); break;
+      case Op::logical_or: logical(sym::Op::logical_or, t(0) | t(1)); break;
+      case Op::logical_not: logical(sym::Op::logical_not, !t(0)); break;
     }
   }
-  return {value.empty() ? zero : value.back(), defined};
+  return out;
+}
+
+template <class N> Evaluation<N> evaluate(const Formula& f, const std::vector<N>& slots) {
+  NodeValues<N> all = evaluate_nodes(f, slots);
+  return {all.value.empty() ? N(0) : all.value.back(), all.defined};
 }
 
 }  // namespace cfcert::formula

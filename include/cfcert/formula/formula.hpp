@@ -71,6 +71,8 @@ class FormulaError : public std::runtime_error {
 // Parses a numeric formula whose names are `names` (slot = index). An
 // unknown name is an error that suggests the nearest known one.
 Formula parse(const std::string& text, const std::vector<std::string>& names);
+// The same for a condition (a comparison, and, or, not at the root).
+Formula parse_condition(const std::string& text, const std::vector<std::string>& names);
 
 // `let` definitions: each may use `names` and the definitions before or
 // after it, but not itself through any chain. Returns them in an order

@@ -21,7 +21,9 @@ enum class ExitCode : int {
 // option, and what was expected.
 class InputError : public std::runtime_error {
  public:
-  InputError(std::string source, std::string path, std::string expected, std::string got = {});
+  // after: more lines for the message (a formula with a caret under the column).
+  InputError(std::string source, std::string path, std::string expected, std::string got = {},
+             const std::string& after = {});
   const std::string& source() const { return source_; }
   const std::string& path() const { return path_; }
   const std::string& expected() const { return expected_; }

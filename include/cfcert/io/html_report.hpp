@@ -111,5 +111,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
 
 // SHA-256 of a file's bytes, in hex (OpenSSL). Throws IoError.
 std::string file_sha256(const std::string& path);
+// SHA-256 of a string's bytes, in hex.
+std::string text_sha256(const std::string& text);
 
 }  // namespace cfcert

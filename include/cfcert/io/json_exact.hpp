@@ -3,6 +3,7 @@
 // as 0.73 becomes 73/100 and never passes through a binary double.
 #include <map>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +15,9 @@ struct ExactJson {
   std::string source;   // file name for messages
   nlohmann::json value;
   std::map<std::string, std::string> number_text;  // JSON pointer -> literal
+  // The keys of every object named "phases", in the order written (a
+  // custom model's phases are tried in that order).
+  std::map<std::string, std::vector<std::string>> key_order;
 };
 
 // Parses text; throws InputError naming source, line and column on a syntax

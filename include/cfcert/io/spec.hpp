@@ -34,6 +34,8 @@ struct Spec {
   ModelId model = ModelId::newell;
   ParameterSet parameters;
   std::set<ParameterId> given;      // parameters the spec set
+  std::set<std::string> given_own;  // a custom model's own parameters the spec set
+  std::string model_file;           // "model" named a model file (as written), else empty
   std::optional<RationalRange> dt;  // s
   LeaderScript leader;
   // Simulation settings (defaults from the settings table when absent).
@@ -128,6 +130,12 @@ PrincipleId parse_principle_name(const std::string& source, const std::string& p
 
 // The spec as read, with every number as exact text.
 nlohmann::json spec_to_json(const Spec& spec);
+// A custom model's object (docs/custom-models.md) at `pointer` of doc, its
+// formulas compiled and its hash set; throws InputError.
+std::shared_ptr<const CustomModel> read_custom_model(const ExactJson& doc, const nlohmann::json& node,
+                                                     const std::string& pointer);
+// A custom model's object as a spec writes it (numbers as exact strings).
+nlohmann::json custom_model_json(const CustomModel& model);
 
 inline constexpr std::uint64_t max_simulation_steps = 1'000'000'000;
 

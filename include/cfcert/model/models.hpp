@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cfcert/model/custom.hpp"
 #include "cfcert/model/gipps.hpp"
 #include "cfcert/model/idm.hpp"
 #include "cfcert/model/krauss.hpp"
@@ -15,21 +16,17 @@
 
 namespace cfcert {
 
-enum class ModelId { newell, ba_newell, bda_newell, idm, idm_2013, gipps_simplified, gipps, krauss };
-
-struct ModelInfo {
-  ModelId id;
-  const char* name;       // the spec's "model" value
-  const char* title;
-  const char* equation;   // where the paper states it
-  std::vector<ParameterId> parameters;  // those the update reads
-  std::vector<Phase> phases;            // the branches it can report
-  bool has_disturbance;   // reads the dawdling input eta in [0, 1]
-};
-
+// The built-in models (model_table) and custom ones (ModelId::custom, their
+// formula in the parameter set).
 const std::vector<ModelInfo>& model_table();
+// A built-in model's row; for ModelId::custom, throws std::logic_error:
+// its row is the parameter set's (the overload below).
 const ModelInfo& model_info(ModelId id);
+// The model's row: a built-in's, or the custom model's of `parameters`.
+const ModelInfo& model_info(ModelId id, const ParameterSet& parameters);
 const ModelInfo* find_model(std::string_view name);
+// A phase's name: a built-in Phase's, or the custom model's branch.
+std::string phase_name(unsigned bit, const ParameterSet& parameters);
 
 // Other inputs of a transition: the step e (s) and the Krauss dawdling eta.
 template <class N> Update<N> evaluate(ModelId model, const Params<N>& p, const State<N>& s,
@@ -43,6 +40,7 @@ template <class N> Update<N> evaluate(ModelId model, const Params<N>& p, const S
     case ModelId::gipps_simplified: return models::gipps_simplified(p, s, e);
     case ModelId::gipps: return models::gipps(p, s, e);
     case ModelId::krauss: return models::krauss(p, s, e, dawdle);
+    case ModelId::custom: return custom_update(p, s, e, dawdle);
   }
   return Update<N>{};
 }

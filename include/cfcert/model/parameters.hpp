@@ -2,7 +2,10 @@
 // The one table of model parameters: name (the paper's symbol), unit,
 // default and valid range. It feeds validation, --help and `cfcert models`.
 #include <array>
+#include <memory>
 #include <optional>
+#include <utility>
+#include <vector>
 #include <string>
 #include <string_view>
 
@@ -50,16 +53,34 @@ std::string range_text(const ParameterInfo& info);
 // nullopt if value is valid, else what was expected ("a value in (0, 20]").
 std::optional<std::string> check_parameter(const ParameterInfo& info, const Rational& value);
 
-// A full parameter set as exact rationals.
+struct CustomModel;  // model/custom.hpp
+// A custom model's bounded input range [min, max] (the dawdle variable in
+// [0, 1] maps onto it).
+std::pair<Rational, Rational> custom_input_range(const CustomModel& model);
+
+// A full parameter set as exact rationals; with a custom model (a formula
+// in the spec), also the model and the values of its own parameters.
 class ParameterSet {
  public:
   ParameterSet();  // the defaults of the table
   const Rational& operator[](ParameterId id) const { return values_[index(id)]; }
   void set(ParameterId id, const Rational& value) { values_[index(id)] = value; }
 
+  const CustomModel* custom() const { return custom_.get(); }
+  const std::shared_ptr<const CustomModel>& custom_shared() const { return custom_; }
+  // Sets the model and its own parameters to their defaults.
+  void set_custom(std::shared_ptr<const CustomModel> model, std::vector<Rational> defaults) {
+    custom_ = std::move(model);
+    own_ = std::move(defaults);
+  }
+  const std::vector<Rational>& own() const { return own_; }
+  void set_own(std::size_t i, const Rational& value) { own_.at(i) = value; }
+
  private:
   static std::size_t index(ParameterId id) { return static_cast<std::size_t>(id); }
   std::array<Rational, parameter_count> values_;
+  std::shared_ptr<const CustomModel> custom_;
+  std::vector<Rational> own_;
 };
 
 // The parameters lifted into a number type, with derived constants.
@@ -67,6 +88,10 @@ template <class N> struct Params {
   N zeta, zeta_min, tau, tau_reaction, mu, alpha, beta, tau_1, alpha_prime, sigma, jerk_max;
   unsigned delta = 4;
   N sqrt_alpha_beta;  // sqrt(alpha beta), m/s^2 (IDM)
+  // A custom model: its definition, its own parameters, its input's range.
+  const CustomModel* custom = nullptr;
+  std::vector<N> own;
+  N input_lo{}, input_width{};
 };
 
 template <class N> Params<N> lift_params(const ParameterSet& set) {
@@ -86,6 +111,13 @@ template <class N> Params<N> lift_params(const ParameterSet& set) {
   p.delta = static_cast<unsigned>(floor_to_long(set[P::delta]));
   // alpha, beta > 0 by validation, so the root is defined.
   p.sqrt_alpha_beta = num::sqrt_checked(num::lift<N>(set[P::alpha] * set[P::beta])).root;
+  if (const CustomModel* m = set.custom()) {
+    p.custom = m;
+    for (const Rational& q : set.own()) p.own.push_back(num::lift<N>(q));
+    const auto [lo, hi] = custom_input_range(*m);
+    p.input_lo = num::lift<N>(lo);
+    p.input_width = num::lift<N>(hi - lo);
+  }
   return p;
 }
 

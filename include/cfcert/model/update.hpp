@@ -52,6 +52,7 @@ enum class DomainIssue : std::uint8_t {
   none,
   spacing_not_above_minimum,  // IDM: z <= zeta' (division by z - zeta')
   negative_root_argument,     // Gipps/Krauss: negative term under a square root
+  formula_undefined,          // a custom model: division by 0, sqrt of a negative, log of a number <= 0
 };
 const char* to_string(DomainIssue d);
 

@@ -28,7 +28,14 @@
 
 namespace cfcert::sym {
 
-enum class Op : std::uint8_t { constant, variable, add, sub, mul, div, neg, min, max, sqrt, square, pow_int };
+enum class Op : std::uint8_t {
+  constant, variable, add, sub, mul, div, neg, min, max, sqrt, square, pow_int,
+  exp, log, tanh,                            // rigorous enclosures (number/transcendental.hpp)
+  less, less_equal, logical_and, logical_or, logical_not,  // conditions: truth values, not numbers
+  select,                                    // args {condition, then, else}
+};
+// Does the node hold a truth value (a condition) rather than a number?
+inline bool is_condition(Op op) { return op >= Op::less && op <= Op::logical_not; }
 
 struct Node {
   Op op;
@@ -53,6 +60,13 @@ class Program {
   int sqrt(int a);
   int square(int a);
   int pow_int(int a, unsigned n);
+  int unary(Op op, int a);  // exp, log, tanh
+  // Conditions: a < b (strict) or a <= b; and, or, not of conditions.
+  int less(int a, int b, bool strict);
+  int logical(Op op, std::vector<int> args);
+  // if(condition, a, b); a itself when both branches are one node.
+  int select(int condition, int a, int b);
+  bool has_conditions() const { return has_conditions_; }
 
   const Node& node(int id) const { return nodes_[static_cast<std::size_t>(id)]; }
   std::size_t size() const { return nodes_.size(); }
@@ -74,6 +88,7 @@ class Program {
   int lattice(Op op, std::vector<int> args);
   std::vector<Node> nodes_;
   std::map<std::string, int> index_;  // structural key -> id
+  bool has_conditions_ = false;
 };
 
 // Makes a Program the one Expr operations build into, for a scope.
@@ -128,6 +143,10 @@ inline sym::Expr max(const sym::Expr& a, const sym::Expr& b) {
 inline sym::Expr square(const sym::Expr& x) { return sym::Expr::of(sym::current_program().square(x.id)); }
 template <> inline sym::Expr pow_int<sym::Expr>(const sym::Expr& x, unsigned n) {
   return sym::Expr::of(sym::current_program().pow_int(x.id, n));
+}
+// |x| = max(x, -x): a lattice node, so that its slopes stay sound.
+inline sym::Expr abs(const sym::Expr& x) {
+  return sym::Expr::of(sym::current_program().max({x.id, sym::current_program().neg(x.id)}));
 }
 inline CheckedRoot<sym::Expr> sqrt_checked(const sym::Expr& x) {
   return {sym::Expr::of(sym::current_program().sqrt(x.id)), tri_unknown()};

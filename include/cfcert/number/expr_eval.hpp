@@ -8,15 +8,20 @@
 
 #include "cfcert/number/expr.hpp"
 #include "cfcert/number/gradient.hpp"
+#include "cfcert/number/transcendental.hpp"
 
 namespace cfcert::sym {
 
 enum class EvalStatus {
   ok,       // every node is an enclosure of its value over the inputs
-  partial,  // a sqrt argument straddled 0: values enclose the defined part
-  failed,   // a sqrt argument was certainly negative, or a division (or a
-            // derivative) was not bounded: no values
+  partial,  // a sqrt (log) argument straddled 0: values enclose the defined part
+  failed,   // a sqrt argument was certainly negative (a log's not positive),
+            // or a division (or a derivative) was not bounded: no values
 };
+
+// The value a condition compares: the enclosure itself, or a gradient's value.
+template <class N> const N& compared(const N& x) { return x; }
+template <class C> const C& compared(const Grad<C>& x) { return x.v; }
 
 // Lifts an exact constant into N (constants carry no derivative).
 template <class N> struct ConstantLifter {
@@ -51,6 +56,13 @@ template <> inline FastInterval divide_where_defined<FastInterval>(const FastInt
   return divide_interval_where_defined(a, b);
 }
 
+// log over the positive part of an enclosure reaching 0 (a gradient there
+// has no bound: failed).
+template <class N> N log_where_positive(const N& x) { return num::log_of_positive_part(x); }
+template <class C> Grad<C> log_where_positive(const Grad<C>&) {
+  throw std::domain_error("gradient: log of an enclosure that may be <= 0");
+}
+
 template <class N> class Evaluator {
  public:
   explicit Evaluator(const Program& p) : program_(p), constants_(p.size()) {
@@ -64,6 +76,8 @@ template <class N> class Evaluator {
   EvalStatus run(const std::vector<N>& variables, std::vector<N>& values) const {
     if (values.size() != program_.size()) values.resize(program_.size());
     EvalStatus status = EvalStatus::ok;
+    // Truth values of condition nodes (only programs with if() have any).
+    std::vector<Tri> truth(program_.has_conditions() ? program_.size() : 0, Tri(true));
     try {
       for (std::size_t i = 0; i < program_.size(); ++i) {
         const Node& n = program_.node(static_cast<int>(i));
@@ -93,6 +107,29 @@ template <class N> class Evaluator {
           }
           case Op::square: values[i] = num::square(at(0)); break;
           case Op::pow_int: values[i] = num::pow_int(at(0), static_cast<unsigned>(n.index)); break;
+          case Op::exp: values[i] = num::increasing(num::Increasing::exp, at(0)); break;
+          case Op::tanh: values[i] = num::increasing(num::Increasing::tanh, at(0)); break;
+          case Op::log: {
+            const Tri positive(compared(at(0)) > compared(N(0)));
+            if (certainly_not(positive)) return EvalStatus::failed;
+            if (certainly(positive)) {
+              values[i] = num::increasing(num::Increasing::log, at(0));
+            } else {
+              status = EvalStatus::partial;
+              values[i] = log_where_positive(at(0));
+            }
+            break;
+          }
+          case Op::less: truth[i] = Tri(compared(at(0)) < compared(at(1))); break;
+          case Op::less_equal: truth[i] = Tri(compared(at(0)) <= compared(at(1))); break;
+          case Op::logical_and: truth[i] = truth[static_cast<std::size_t>(n.args[0])] & truth[static_cast<std::size_t>(n.args[1])]; break;
+          case Op::logical_or: truth[i] = truth[static_cast<std::size_t>(n.args[0])] | truth[static_cast<std::size_t>(n.args[1])]; break;
+          case Op::logical_not: truth[i] = !truth[static_cast<std::size_t>(n.args[0])]; break;
+          case Op::select: {
+            const Tri c = truth[static_cast<std::size_t>(n.args[0])];
+            values[i] = certainly(c) ? at(1) : certainly_not(c) ? at(2) : num::hull(at(1), at(2));
+            break;
+          }
         }
       }
     } catch (const std::domain_error&) {

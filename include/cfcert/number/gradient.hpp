@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cfcert/number/ops.hpp"
+#include "cfcert/number/transcendental.hpp"
 
 namespace cfcert {
 
@@ -104,6 +105,22 @@ template <class C> CheckedRoot<Grad<C>> sqrt_checked(const Grad<C>& a) {
   Grad<C> r{root.root, {}};
   for (const C& x : a.d) r.d.push_back(x / (C(2) * root.root));
   return {r, Tri(true)};
+}
+// exp, log, tanh with their derivatives exp(x), 1/x and 1 - tanh(x)^2,
+// each enclosed over the box.
+template <class C> Grad<C> increasing(Increasing f, const Grad<C>& a) {
+  if (f == Increasing::log && !certainly(a.v > C(0)))
+    throw std::domain_error("gradient: log of an enclosure that may be <= 0");
+  const C fv = num::increasing(f, a.v);
+  const C slope = f == Increasing::exp ? fv : f == Increasing::log ? C(1) / a.v : C(1) - num::square(fv);
+  Grad<C> r{fv, {}};
+  for (const C& x : a.d) r.d.push_back(slope * x);
+  return r;
+}
+// An undecided if(): the branches may disagree at the boundary, so no
+// derivative bound holds across it.
+template <class C> Grad<C> hull(const Grad<C>&, const Grad<C>&) {
+  throw std::domain_error("gradient: an if() whose condition is undecided on the box");
 }
 }  // namespace num
 

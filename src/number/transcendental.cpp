@@ -1,8 +1,8 @@
-#include "cfcert/formula/evaluate.hpp"
+#include "cfcert/number/transcendental.hpp"
 
 #include <mpfr.h>
 
-namespace cfcert::formula {
+namespace cfcert::num {
 
 namespace {
 
@@ -58,4 +58,4 @@ std::pair<Rational, Rational> enclose_increasing(Increasing f, const Rational& l
   return {one_end(f, lo, MPFR_RNDD), one_end(f, hi, MPFR_RNDU)};
 }
 
-}  // namespace cfcert::formula
+}  // namespace cfcert::num

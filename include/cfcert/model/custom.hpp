@@ -1,0 +1,208 @@
+#pragma once
+// A custom model: a car-following update written as a formula in the spec
+// (docs/custom-models.md). Compiled once into formula trees, it runs on
+// every number type the built-in models do, sym::Expr included, so every
+// engine takes it unchanged.
+//
+// Formula names (slots, in this order): the state v, z, v_L, the step e;
+// every parameter of the table (zeta, tau, mu, ...); the model's own
+// parameters; its bounded input, if it declares one; its `let`
+// definitions. Phase conditions may also read v_next, the update's value.
+//
+// Edge cases:
+//  - the input ranges over [min, max]; the engines' dawdle variable d in
+//    [0, 1] stands for the input min + d (max - min);
+//  - a branch not named is numbered: the leaves of the update's outermost
+//    min/max/if nest are branch-1, branch-2, ... (past max_custom_phases
+//    they share the last number);
+//  - named phases are tried in the order written; a state none of them
+//    holds at is in "otherwise".
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cfcert/formula/evaluate.hpp"
+#include "cfcert/formula/formula.hpp"
+#include "cfcert/model/model_info.hpp"
+
+namespace cfcert {
+
+inline constexpr std::size_t max_custom_parameters = 32;
+inline constexpr std::size_t max_custom_phases = 20;  // PhaseSet bits past the built-ins'
+inline constexpr unsigned first_custom_phase_bit = phase_count;
+static_assert(phase_count + max_custom_phases <= 32, "PhaseSet holds 32 bits");
+
+struct CustomParameter {
+  std::string name, unit, description;
+  Rational default_value;
+  std::optional<Rational> min, max;  // the valid range, both ends included
+};
+
+struct CustomInput {
+  std::string name;
+  Rational min, max;
+};
+
+// The definition as written.
+struct CustomModelSource {
+  std::string name, description;
+  std::vector<CustomParameter> parameters;
+  std::vector<formula::Definition> lets;
+  std::string update;
+  std::string defined_when;  // a condition on state and parameters; empty: everywhere
+  std::optional<CustomInput> input;
+  std::vector<std::pair<std::string, std::string>> phases;  // name, condition; in the order written
+};
+
+// A definition that cannot be compiled: where in the model's object (a
+// JSON pointer relative to it, such as "/update" or "/let/a") and why;
+// column > 0 when a formula's text is at fault (what() then has its caret).
+class CustomModelError : public std::runtime_error {
+ public:
+  CustomModelError(std::string pointer, std::string expected, std::string found, std::size_t column = 0,
+                   std::string caret = {})
+      : std::runtime_error(expected), pointer_(std::move(pointer)), expected_(std::move(expected)),
+        found_(std::move(found)), column_(column), caret_(std::move(caret)) {}
+  const std::string& pointer() const { return pointer_; }
+  const std::string& expected() const { return expected_; }
+  const std::string& found() const { return found_; }
+  std::size_t column() const { return column_; }
+  const std::string& caret() const { return caret_; }  // the text and a caret under the column
+
+ private:
+  std::string pointer_, expected_, found_;
+  std::size_t column_;
+  std::string caret_;
+};
+
+struct CustomModel {
+  CustomModel() = default;
+  CustomModel(const CustomModel&) = delete;  // info points into it
+  CustomModel& operator=(const CustomModel&) = delete;
+  CustomModelSource source;
+  std::vector<std::string> names;       // slots before the lets
+  formula::ParsedDefinitions lets;      // dependencies first
+  formula::Formula update;
+  std::optional<formula::Formula> defined_when;
+  std::vector<formula::Formula> phase_conditions;  // named phases, in order
+  std::vector<std::string> phase_names;            // every phase bit's name, from first_custom_phase_bit
+  std::vector<int> leaves;              // numbered branches: the update's leaf nodes
+  // When the update's outer nest is min/max only (continuous): each leaf
+  // and the conditions value[first] >= value[second] under which it is the
+  // update's value (Update::cases).
+  struct Case {
+    int leaf;
+    std::vector<std::pair<int, int>> when;
+  };
+  std::vector<Case> cases;
+  std::string canonical;                // the definition as canonical JSON text (certificates)
+  std::string hash;                     // SHA-256 of canonical, hex (set by the reader)
+  ModelInfo info;                       // its row (name, title and equation point into source)
+  std::string title;
+};
+
+// Parses every formula; throws CustomModelError.
+std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source);
+
+namespace custom_detail {
+inline constexpr std::size_t state_slots = 4;  // v, z, v_L, e
+
+// The leaves of the update's outermost min/max/if nest that may give its
+// value at these node values, as phase bits.
+template <class N>
+void active_leaves(const CustomModel& m, const formula::NodeValues<N>& nv, int node, PhaseSet& out) {
+  const formula::Node& n = m.update.nodes[static_cast<std::size_t>(node)];
+  const auto value = [&](int k) -> const N& { return nv.value[static_cast<std::size_t>(n.args[static_cast<std::size_t>(k)])]; };
+  if (n.op == formula::Op::if_then_else) {
+    const Tri c = nv.truth[static_cast<std::size_t>(n.args[0])];
+    if (!certainly_not(c)) active_leaves(m, nv, n.args[1], out);
+    if (!certainly(c)) active_leaves(m, nv, n.args[2], out);
+    return;
+  }
+  if (n.op == formula::Op::min || n.op == formula::Op::max) {
+    const bool is_min = n.op == formula::Op::min;
+    const int count = static_cast<int>(n.args.size());
+    for (int i = 0; i < count; ++i) {
+      // Argument i gives the value unless another certainly beats it (an
+      // earlier one winning ties).
+      bool beaten = false;
+      for (int j = 0; j < count && !beaten; ++j) {
+        if (j == i) continue;
+        const Tri better = is_min ? (j < i ? Tri(value(j) <= value(i)) : Tri(value(j) < value(i)))
+                                  : (j < i ? Tri(value(j) >= value(i)) : Tri(value(j) > value(i)));
+        beaten = certainly(better);
+      }
+      if (!beaten) active_leaves(m, nv, n.args[static_cast<std::size_t>(i)], out);
+    }
+    return;
+  }
+  const auto it = std::find(m.leaves.begin(), m.leaves.end(), node);
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(it - m.leaves.begin()), max_custom_phases - 1);
+  out.add(static_cast<Phase>(first_custom_phase_bit + k));
+}
+}  // namespace custom_detail
+
+// The custom model's update: dawdle in [0, 1] is its input's position in
+// its range.
+template <class N> Update<N> custom_update(const Params<N>& p, const State<N>& s, const N& e, const N& dawdle) {
+  const CustomModel& m = *p.custom;
+  std::vector<N> slots;
+  slots.reserve(m.names.size() + m.lets.formulas.size() + 1);
+  for (const N* x : {&s.v, &s.z, &s.v_leader, &e}) slots.push_back(*x);
+  for (const N* x : {&p.zeta, &p.zeta_min, &p.tau, &p.tau_reaction, &p.mu, &p.alpha, &p.beta}) slots.push_back(*x);
+  slots.push_back(num::from_count<N>(static_cast<long>(p.delta)));
+  for (const N* x : {&p.tau_1, &p.alpha_prime, &p.sigma, &p.jerk_max}) slots.push_back(*x);
+  for (const N& x : p.own) slots.push_back(x);
+  if (m.source.input) {
+    const bool unit = m.source.input->min == Rational(0) && m.source.input->max == Rational(1);
+    slots.push_back(unit ? dawdle : p.input_lo + p.input_width * dawdle);
+  }
+  Update<N> u;
+  if (m.defined_when) {
+    u.defined = formula::evaluate_nodes(*m.defined_when, slots).truth.back();
+    if (!certainly(u.defined)) u.issue = DomainIssue::formula_undefined;
+    // Exact enclosures cannot hold the unbounded values past the domain's edge.
+    if (certainly_not(u.defined) || (std::is_same_v<N, RationalInterval> && !certainly(u.defined))) return u;
+  }
+  formula::NodeValues<N> nv;
+  try {
+    for (const formula::Formula& f : m.lets.formulas) {
+      const formula::Evaluation<N> r = formula::evaluate(f, slots);
+      u.defined = u.defined & r.defined;
+      slots.push_back(r.value);
+    }
+    nv = formula::evaluate_nodes(m.update, slots);
+  } catch (const std::domain_error&) {
+    // An exact enclosure across a division by 0 or a log's 0: possibly
+    // undefined, and no value.
+    u.defined = u.defined & tri_unknown();
+    u.issue = DomainIssue::formula_undefined;
+    return u;
+  }
+  u.defined = u.defined & nv.defined;
+  u.v_next = nv.value.back();
+  if (!certainly(u.defined)) u.issue = DomainIssue::formula_undefined;
+  for (const auto& c : m.cases) {
+    UpdateCase<N> uc{nv.value[static_cast<std::size_t>(c.leaf)], {}};
+    for (const auto& [a, b] : c.when) uc.when.push_back({nv.value[static_cast<std::size_t>(a)], nv.value[static_cast<std::size_t>(b)]});
+    u.cases.push_back(std::move(uc));
+  }
+  if constexpr (!std::is_same_v<N, sym::Expr>) {
+    if (m.phase_conditions.empty()) {
+      custom_detail::active_leaves(m, nv, m.update.root(), u.phases);
+    } else {
+      slots.push_back(u.v_next);
+      PhaseClassifier c;
+      for (std::size_t k = 0; k < m.phase_conditions.size(); ++k)
+        c.when(static_cast<Phase>(first_custom_phase_bit + k), formula::evaluate_nodes(m.phase_conditions[k], slots).truth.back());
+      c.when(static_cast<Phase>(first_custom_phase_bit + m.phase_conditions.size()), Tri(true));
+      u.phases = c.result();
+    }
+  }
+  return u;
+}
+
+}  // namespace cfcert
