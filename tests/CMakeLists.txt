@@ -22,6 +22,7 @@ set(CFCERT_TEST_UNITS
   soundness_test
   output_test
   formula_test
+  custom_model_test
   html_report_test
 )
 set(sources main.cpp)
@@ -46,6 +47,9 @@ add_test(NAME hostile_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:
 # proofs/: the certificates of the paper's results check against their specs.
 add_test(NAME proofs_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
          ROOT=${PROJECT_SOURCE_DIR} bash ${CMAKE_CURRENT_SOURCE_DIR}/proofs_test.sh)
+# Each built-in model's formula version gives the built-in's figures and verdicts.
+add_test(NAME formula_models_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
+         SPECS=${PROJECT_SOURCE_DIR}/specs /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/formula_models_test.py)
 # Reports and figures: XML content, phase regions against the paper, and a
 # headless Chromium render (its screenshot kept in build/artifacts/).
 add_test(NAME report_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>

@@ -400,5 +400,63 @@ start=$(date +%s)
 took=$(( $(date +%s) - start ))
 [ "$took" -le 8 ] && ok || bad "--time-limit 1 with three principles took $took s"
 
+# Custom models (docs/custom-models.md): the built-ins' formulas are the
+# bundled model files; a bad formula is exit 2 with the file, the pointer
+# and the column under a caret; certificates carry the definition.
+for m in newell ba-newell bda-newell idm idm-2013 gipps-simplified gipps krauss; do
+  "$CFCERT" models --formula "$m" >"$work/formula-$m.json"
+  cmp -s "$work/formula-$m.json" "$SPECS/models/$m.json" && ok || bad "cfcert models --formula $m is not specs/models/$m.json"
+done
+expect 2 "models --formula of no model" -- "$CFCERT" models --formula nowell
+has "$work/err" "--formula: expected a built-in model name"
+bad_formula() {  # name, model object, expected message pattern
+  printf '{"model": %s, "dt": 0.1}\n' "$2" >"$work/bad-$1.json"
+  expect 2 "bad formula: $1" -- "$CFCERT" certify "$work/bad-$1.json"
+  has "$work/err" "$3"
+}
+bad_formula syntax '{"name": "m", "update": "v + * z"}' "bad-syntax.json: /model/update, column 5: expected a number, a name or '('"
+has "$work/err" '^      \^$'
+bad_formula unknown '{"name": "m", "update": "v + e * alpah"}' "/model/update, column 9: expected a known name; did you mean alpha?"
+bad_formula arity '{"name": "m", "update": "tanh(v, z)"}' "/model/update, column 1: expected tanh with 1 argument"
+bad_formula power '{"name": "m", "update": "v ^ 1.5"}' "/model/update, column 5: expected an integer exponent"
+bad_formula recursion '{"name": "m", "let": {"a": "b", "b": "a + v"}, "update": "a"}' "/model/let/a: expected definitions that do not use themselves, got the cycle a -> b -> a"
+bad_formula let '{"name": "m", "let": {"a": "sqrt(v"}, "update": "a"}' "/model/let/a, column 7: expected"
+bad_formula phase '{"name": "m", "update": "v", "phases": {"x": "v + 1"}}' "/model/phases/x, column 1: expected a condition"
+bad_formula param '{"name": "m", "parameters": {"k": {"default": 2, "range": {"max": 1}}}, "update": "k"}' "/model/parameters/k/default: expected a default inside the parameter's range"
+bad_formula inputs '{"name": "m", "update": "v", "inputs": {"a": {"min": 0, "max": 1}, "b": {"min": 0, "max": 1}}}' "/model/inputs: expected at most one bounded input"
+bad_formula builtin '{"name": "idm", "update": "v"}' "/model/name: expected a name other than a built-in model's"
+mkdir -p "$work/models"
+printf '{"name": "m", "update": "v +"}\n' >"$work/models/broken.json"
+printf '{"model": "models/broken.json"}\n' >"$work/uses-broken.json"
+expect 2 "a broken model file is named" -- "$CFCERT" simulate "$work/uses-broken.json"
+has "$work/err" "models/broken.json: /update, column 4: expected"
+printf '{"model": "models/none.json"}\n' >"$work/missing-model.json"
+expect 2 "a missing model file" -- "$CFCERT" simulate "$work/missing-model.json"
+has "$work/err" "/model: expected a model name or the path of a model file"
+expect 2 "an own parameter out of its range" -- "$CFCERT" simulate "$SPECS/acc-ctg.json" --set k1=11
+has "$work/err" "command line: --set k1: expected a number in \[0, 10\] 1/s^2, got 11"
+expect 0 "an own parameter by --set" -- "$CFCERT" simulate "$SPECS/acc-ctg.json" --set k1=0.5 --json "$work/acc.json"
+has "$work/acc.json" '"k1": "0.5"'
+expect 0 "a custom model's phases in the CSV" -- "$CFCERT" simulate "$SPECS/projected-braking.json" --csv "$work/pb.csv"
+has "$work/pb.csv" "projected-braking"
+has "$work/pb.csv" "bounded-acceleration"
+printf '{"model": "%s", "dt": 0.1, "leader": {"type": "braking", "speed": 25, "decel": 3}, "principles": ["forward-travel", "well-defined"]}\n' \
+  "$SPECS/models/acc-ctg.json" >"$work/acc-ft.json"
+expect 0 "certify a custom model" -- "$CFCERT" certify --no-progress "$work/acc-ft.json" --certificate "$work/acc.cert.json"
+expect 0 "its certificate checks against the spec" -- "$CFCERT" check --spec "$work/acc-ft.json" "$work/acc.cert.json"
+expect 0 "the certificate matches the schema" -- validate "$SPECS/certificate.schema.json" "$work/acc.cert.json"
+python3 -c "
+import json, sys
+c = json.load(open(sys.argv[1]))
+c['principles'][0]['problem']['model_definition']['update'] += ' + 0'
+json.dump(c, open(sys.argv[2], 'w'))
+" "$work/acc.cert.json" "$work/acc-tampered.cert.json"
+expect 2 "a definition that is not its hash's is refused" -- "$CFCERT" check "$work/acc-tampered.cert.json"
+has "$work/err" "model_sha256: expected the SHA-256 of the model_definition"
+sed 's/"default": 0.23/"default": 0.24/' "$SPECS/models/acc-ctg.json" >"$work/acc-other.json"
+sed "s#$SPECS/models/acc-ctg.json#$work/acc-other.json#" "$work/acc-ft.json" >"$work/acc-ft-other.json"
+expect 6 "a certificate of another formula is drift" -- "$CFCERT" check --spec "$work/acc-ft-other.json" "$work/acc.cert.json"
+has "$work/out" "model_definition: the certificate's model"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -61,8 +61,10 @@ for file in sorted(os.listdir(SPECS)):
         json.dump(twin, open(twin_path, "w"))
         if "simulation" in spec:
             for arithmetic in ["double", "exact"]:
-                a = run(["simulate", "--arithmetic", arithmetic, os.path.join(SPECS, file)])
-                b = run(["simulate", "--arithmetic", arithmetic, twin_path])
+                # Exact runs stop at 3 s: rationals grow with every step.
+                limit = ["--set", "T=3"] if arithmetic == "exact" else []
+                a = run(["simulate", "--arithmetic", arithmetic] + limit + [os.path.join(SPECS, file)])
+                b = run(["simulate", "--arithmetic", arithmetic] + limit + [twin_path])
                 if a[0] != b[0] or figures(a[1] + a[2], model) != figures(b[1] + b[2], model):
                     failures.append(f"{file} simulate {arithmetic}: built-in {figures(a[1] + a[2], model)!r} (exit {a[0]}), "
                                     f"formula {figures(b[1] + b[2], model)!r} (exit {b[0]})")

@@ -23,18 +23,6 @@ json names_json(const std::vector<PrincipleId>& ids) {
 
 json range_json(const Range& r) { return {{"min", to_exact_string(r.lo)}, {"max", to_exact_string(r.hi)}}; }
 
-// A custom model's definition, its hash and its own parameters' values.
-void add_custom_model(json& out, const ParameterSet& ps) {
-  const CustomModel* m = ps.custom();
-  if (!m) return;
-  out["model_definition"] = custom_model_json(*m);
-  out["model_sha256"] = m->hash;
-  json own = json::object();
-  for (std::size_t i = 0; i < m->source.parameters.size(); ++i)
-    own[m->source.parameters[i].name] = to_exact_string(ps.own()[i]);
-  out["model_parameters"] = own;
-}
-
 json problem_json(const CertifyProblem& p) {
   json params = json::object();
   for (const auto& info : parameter_table()) params[info.name] = to_exact_string(p.parameters[info.id]);
@@ -46,7 +34,7 @@ json problem_json(const CertifyProblem& p) {
               {"premises", names_json(p.premises)},
               {"domain", domain}};
   if (p.principle == PrincipleId::maximum_speed) out["constraints"] = names_json(p.options.maximum_speed_constraints);
-  add_custom_model(out, p.parameters);
+  add_custom_model_fields(out, p.parameters);
   return out;
 }
 
@@ -140,31 +128,9 @@ struct Reader {
     return m->id;
   }
 
-  // A custom model's definition, re-read and hashed again: the recorded
-  // hash must be the definition's own.
+  // A custom model's definition, re-read and hashed again (spec.hpp).
   void custom_model(const json& parent, const std::string& path, ParameterSet& ps) const {
-    const std::string name = text(member(parent, path, "model", "a model name"), path + "/model");
-    if (!parent.contains("model_definition"))
-      throw InputError(doc.source, path + "/model", "a built-in model name (or a model_definition for a custom model)",
-                       "\"" + name + "\"");
-    auto m = read_custom_model(doc, parent["model_definition"], path + "/model_definition");
-    if (m->source.name != name)
-      throw InputError(doc.source, path + "/model", "the name of the model_definition, \"" + m->source.name + "\"",
-                       "\"" + name + "\"");
-    const std::string hash = text(member(parent, path, "model_sha256", "the definition's SHA-256"), path + "/model_sha256");
-    if (hash != m->hash)
-      throw InputError(doc.source, path + "/model_sha256", "the SHA-256 of the model_definition, " + m->hash, hash);
-    const json& own = member(parent, path, "model_parameters", "an object of the model's own parameters");
-    if (!own.is_object()) fail(path + "/model_parameters", "an object", own);
-    std::vector<Rational> values;
-    for (const auto& p : m->source.parameters) {
-      const std::string ip = child_pointer(path + "/model_parameters", p.name);
-      values.push_back(number(member(own, path + "/model_parameters", p.name.c_str(), "an exact number"), ip));
-    }
-    if (own.size() != values.size())
-      throw InputError(doc.source, path + "/model_parameters", "exactly the model's own parameters",
-                       std::to_string(own.size()) + " entries");
-    ps.set_custom(std::move(m), std::move(values));
+    read_custom_model_fields(doc, parent, path, ps);
   }
 
   CertifyProblem problem(const json& node, const std::string& path, PrincipleId principle) const {
@@ -346,7 +312,7 @@ json diagram_certificate_to_json(const std::string& spec_name, const check::Diag
                 {"at_zero", cover_to_text(claim.cover.at_zero)},
                 {"at_mu", cover_to_text(claim.cover.at_mu)},
                 {"unique", cover_to_text(claim.cover.unique)}}}};
-  add_custom_model(out["diagram"], claim.parameters);
+  add_custom_model_fields(out["diagram"], claim.parameters);
   return out;
 }
 

@@ -127,6 +127,7 @@ json counterexample_to_json(const CertifyProblem& p, const Counterexample& cx) {
               {"point", point},
               {"defined", certainly(cx.check.defined)}};
   if (p.principle == PrincipleId::maximum_speed) out["constraints"] = names(p.options.maximum_speed_constraints);
+  add_custom_model_fields(out, p.parameters);
   if (certainly(cx.check.defined)) {
     out["relation"] = cx.check.relation;  // lhs relation rhs is what the formula asks
     out["values"] = {{"v_next", value_to_json(cx.check.v_next)},
@@ -222,6 +223,7 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
     for (const auto& info : parameter_table())
       if (reads_parameter(p, info.id)) params[info.name] = to_exact_string(v.setup.parameters[info.id]);
     replay["parameters"] = params;
+    add_custom_model_fields(replay, v.setup.parameters);
     replay["principle"] = principle_info(p.principle).name;
     replay["obligation"] = v.obligation;
     replay["step"] = v.step;
@@ -486,8 +488,7 @@ namespace {
 ModelId model_at(const ExactJson& doc, const json& node, const std::string& path) {
   const std::string model = string_at(doc, member(doc, node, path, "model", "a model name"), path + "/model");
   const ModelInfo* m = find_model(model);
-  if (!m) throw InputError(doc.source, path + "/model", "a model name", "\"" + model + "\"");
-  return m->id;
+  return m ? m->id : ModelId::custom;  // parameters_at reads its definition
 }
 
 ParameterSet parameters_at(const ExactJson& doc, const json& node, const std::string& path) {
@@ -502,6 +503,8 @@ ParameterSet parameters_at(const ExactJson& doc, const json& node, const std::st
     if (auto expected = check_parameter(*info, q)) throw InputError(doc.source, ppath, *expected, to_exact_string(q));
     out.set(info->id, q);
   }
+  if (!find_model(string_at(doc, member(doc, node, path, "model", "a model name"), path + "/model")))
+    read_custom_model_fields(doc, node, path, out);
   if (out[ParameterId::zeta] < out[ParameterId::zeta_min])
     throw InputError(doc.source, path + "/parameters/zeta_min", "zeta_min <= zeta (" + to_exact_string(out[ParameterId::zeta]) + " m)",
                      to_exact_string(out[ParameterId::zeta_min]));

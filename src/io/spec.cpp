@@ -812,6 +812,50 @@ SimulationSetup simulation_setup(const Spec& spec) {
   return s;
 }
 
+void add_custom_model_fields(json& out, const ParameterSet& ps) {
+  const CustomModel* m = ps.custom();
+  if (!m) return;
+  out["model_definition"] = custom_model_json(*m);
+  out["model_sha256"] = m->hash;
+  json own = json::object();
+  for (std::size_t i = 0; i < m->source.parameters.size(); ++i)
+    own[m->source.parameters[i].name] = to_exact_string(ps.own()[i]);
+  out["model_parameters"] = own;
+}
+
+void read_custom_model_fields(const ExactJson& doc, const json& parent, const std::string& path, ParameterSet& ps) {
+  const std::string mp = path + "/model";
+  if (!parent.contains("model") || !parent["model"].is_string())
+    throw InputError(doc.source, mp, "a model name", "nothing or not a string");
+  const std::string name = parent["model"].get<std::string>();
+  if (!parent.contains("model_definition"))
+    throw InputError(doc.source, mp, "a built-in model name (or a model_definition for a custom model)", "\"" + name + "\"");
+  auto m = read_custom_model(doc, parent["model_definition"], path + "/model_definition");
+  if (m->source.name != name)
+    throw InputError(doc.source, mp, "the name of the model_definition, \"" + m->source.name + "\"", "\"" + name + "\"");
+  if (!parent.contains("model_sha256") || !parent["model_sha256"].is_string())
+    throw InputError(doc.source, path + "/model_sha256", "the definition's SHA-256", "nothing or not a string");
+  const std::string hash = parent["model_sha256"].get<std::string>();
+  if (hash != m->hash)
+    throw InputError(doc.source, path + "/model_sha256", "the SHA-256 of the model_definition, " + m->hash, hash);
+  const std::string op = path + "/model_parameters";
+  if (!parent.contains("model_parameters") || !parent["model_parameters"].is_object())
+    throw InputError(doc.source, op, "an object of the model's own parameters", "nothing or not an object");
+  const json& own = parent["model_parameters"];
+  std::vector<Rational> values;
+  for (const auto& p : m->source.parameters) {
+    const std::string ip = child_pointer(op, p.name);
+    if (!own.contains(p.name)) throw InputError(doc.source, ip, "an exact number", "nothing (the key is missing)");
+    const Rational q = exact_number(doc, own[p.name], ip);
+    if ((p.min && q < *p.min) || (p.max && *p.max < q))
+      throw InputError(doc.source, ip, "a value inside the parameter's range", to_exact_string(q));
+    values.push_back(q);
+  }
+  if (own.size() != values.size())
+    throw InputError(doc.source, op, "exactly the model's own parameters", std::to_string(own.size()) + " entries");
+  ps.set_custom(std::move(m), std::move(values));
+}
+
 json custom_model_json(const CustomModel& m) {
   const CustomModelSource& s = m.source;
   json out = {{"name", s.name}, {"update", s.update}};

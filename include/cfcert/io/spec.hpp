@@ -134,6 +134,13 @@ nlohmann::json spec_to_json(const Spec& spec);
 // formulas compiled and its hash set; throws InputError.
 std::shared_ptr<const CustomModel> read_custom_model(const ExactJson& doc, const nlohmann::json& node,
                                                      const std::string& pointer);
+// A custom model in a certificate or a replay: model_definition,
+// model_sha256 and model_parameters beside "model" (nothing for a
+// built-in). Reading re-compiles the definition, checks its hash and the
+// parameters' ranges, and sets them in ps; throws InputError.
+void add_custom_model_fields(nlohmann::json& out, const ParameterSet& ps);
+void read_custom_model_fields(const ExactJson& doc, const nlohmann::json& parent, const std::string& path,
+                              ParameterSet& ps);
 // A custom model's object as a spec writes it (numbers as exact strings).
 nlohmann::json custom_model_json(const CustomModel& model);
 

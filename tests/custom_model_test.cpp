@@ -1,0 +1,222 @@
+// Custom models (formulas in the spec): compiled errors point at the
+// definition and column; the update agrees with the built-in it restates on
+// every number type; the symbolic DAG (exp, log, tanh, if) evaluates as the
+// direct evaluation does; undefinedness and phases.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+
+#include "cfcert/model/builtin_formulas.hpp"
+#include "cfcert/model/models.hpp"
+#include "cfcert/io/json_exact.hpp"
+#include "cfcert/io/spec.hpp"
+#include "cfcert/io/errors.hpp"
+#include "cfcert/number/expr_eval.hpp"
+
+using namespace cfcert;
+
+namespace {
+
+ParameterSet with_model(const std::string& json_text) {
+  const ExactJson doc = parse_exact_json(json_text, "test");
+  auto m = read_custom_model(doc, doc.value, "");
+  ParameterSet ps;
+  std::vector<Rational> defaults;
+  for (const auto& p : m->source.parameters) defaults.push_back(p.default_value);
+  ps.set_custom(m, defaults);
+  return ps;
+}
+
+CustomModelError compile_error(CustomModelSource s) {
+  try {
+    compile_custom_model(std::move(s));
+  } catch (const CustomModelError& e) {
+    return e;
+  }
+  FAIL("no error");
+  return CustomModelError("", "", "");
+}
+
+template <class N> N range(int lo, int hi) {
+  if constexpr (std::is_same_v<N, RationalInterval>) return RationalInterval(Rational(lo), Rational(hi));
+  else return N(lo, hi);
+}
+
+template <class N> State<N> lift_state(double v, double z, double vl) {
+  return {num::lift<N>(rational_from_double(v)), num::lift<N>(rational_from_double(z)), num::lift<N>(rational_from_double(vl))};
+}
+
+}  // namespace
+
+TEST_CASE("a bad definition names its place and, in a formula, its column") {
+  CustomModelSource s;
+  s.name = "m";
+  s.update = "v + e * alpah";
+  auto e = compile_error(s);
+  CHECK(e.pointer() == "/update");
+  CHECK(e.column() == 9);
+  CHECK(e.expected().find("did you mean") != std::string::npos);
+  CHECK(e.caret().find('^') != std::string::npos);
+
+  s.update = "v ^ 0.5";
+  CHECK(compile_error(s).expected().find("integer exponent") != std::string::npos);
+  s.update = "min(v)";
+  CHECK(compile_error(s).expected() == "min with at least 2 arguments");
+
+  s.update = "a";
+  s.lets = {{"a", "b + 1"}, {"b", "a * 2"}};
+  e = compile_error(s);
+  CHECK(e.pointer() == "/let/a");
+  CHECK(e.found().find("the cycle a -> b -> a") != std::string::npos);
+
+  s.lets = {{"a", "sqrt(z, v)"}};
+  e = compile_error(s);
+  CHECK(e.pointer() == "/let/a");
+  CHECK(e.column() > 0);
+
+  s.lets = {{"tau", "1"}};
+  CHECK(compile_error(s).pointer() == "/let/tau");  // a table parameter's name
+  s.lets = {};
+  s.parameters = {{"k", "1", "", Rational(5), Rational(0), Rational(1)}};
+  CHECK(compile_error(s).pointer() == "/parameters/k/default");
+  s.parameters = {};
+  s.update = "v";
+  s.phases = {{"braking", "v_next + 1"}};
+  CHECK(compile_error(s).pointer() == "/phases/braking");
+}
+
+TEST_CASE_TEMPLATE("each built-in's formula gives its update (enclosures to the last bit)", N, double, Interval, RationalInterval) {
+  std::mt19937 rng(20261215);
+  std::uniform_real_distribution<double> speed(0, 35), spacing(-5, 200);
+  for (const auto& info : model_table()) {
+    ParameterSet custom = with_model(builtin_formula(info.id));
+    const ParameterSet built;
+    const Params<N> pc = lift_params<N>(custom), pb = lift_params<N>(built);
+    const N e = num::lift<N>(Rational(1, 10));
+    for (int i = 0; i < 200; ++i) {
+      const State<N> s = lift_state<N>(speed(rng), spacing(rng), speed(rng));
+      const N eta = num::lift<N>(Rational(i % 3, 2));
+      const Update<N> a = evaluate(info.id, pb, s, e, eta), b = evaluate(ModelId::custom, pc, s, e, eta);
+      CAPTURE(info.name);
+      CHECK(certainly(a.defined) == certainly(b.defined));
+      CHECK(certainly_not(a.defined) == certainly_not(b.defined));
+      if (!certainly(a.defined)) continue;
+      if constexpr (std::is_same_v<N, double>) {
+        // Doubles round sqrt(alpha beta) from the exact product in the
+        // built-in IDM, from the rounded one in the formula: an ulp or so.
+        CHECK(std::fabs(a.v_next - b.v_next) <= 1e-12 * std::max(1.0, std::fabs(a.v_next)));
+      } else {
+        CHECK(num::lower(a.v_next) == num::lower(b.v_next));
+        CHECK(num::upper(a.v_next) == num::upper(b.v_next));
+      }
+    }
+  }
+}
+
+TEST_CASE("the symbolic form of a formula with exp, log, tanh and if evaluates as the formula does") {
+  const ParameterSet ps = with_model(R"j({"name": "t", "parameters": {"k": {"default": 0.4}},
+    "let": {"V": "6.75 + 7.91 * tanh(0.13 * (z - 5) - 1.57)", "w": "if(v < 10 and not z > 100, exp(-v / 10), log(z))"},
+    "update": "v + e * k * (V - v) + e * w"})j");
+  sym::Program program;
+  sym::ScopedProgram scope(program);
+  const Params<sym::Expr> pe = lift_params<sym::Expr>(ps);
+  const Update<sym::Expr> u =
+      evaluate(ModelId::custom, pe, State<sym::Expr>{sym::Expr::variable(0), sym::Expr::variable(1), sym::Expr::variable(2)},
+               sym::Expr::variable(3), sym::Expr(0));
+  const sym::Evaluator<Interval> iv(program);
+  const sym::Evaluator<Grad<Interval>> gv(program);
+  const Params<Interval> pi = lift_params<Interval>(ps);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> speed(0, 30), spacing(1, 200);
+  for (int i = 0; i < 300; ++i) {
+    const double v = speed(rng), z = spacing(rng);
+    const std::vector<Interval> x = {Interval(v), Interval(z), Interval(0), Interval(0.1)};
+    std::vector<Interval> values;
+    REQUIRE(iv.run(x, values) == sym::EvalStatus::ok);
+    const Interval direct = evaluate(ModelId::custom, pi, State<Interval>{Interval(v), Interval(z), Interval(0)}, Interval(0.1), Interval(0)).v_next;
+    const Interval dag = values[static_cast<std::size_t>(u.v_next.id)];
+    CHECK(dag.inf() <= direct.sup());
+    CHECK(direct.inf() <= dag.sup());
+    // A slope away from the if's boundary: close to a central difference.
+    if (std::fabs(v - 10) > 0.5 && std::fabs(z - 100) > 0.5) {
+      std::vector<Grad<Interval>> gx = {Grad<Interval>::variable(Interval(v), 0, 4), Grad<Interval>::variable(Interval(z), 1, 4),
+                                        Grad<Interval>::constant(Interval(0)), Grad<Interval>::constant(Interval(0.1))};
+      std::vector<Grad<Interval>> g;
+      REQUIRE(gv.run(gx, g) == sym::EvalStatus::ok);
+      const double h = 1e-6;
+      auto at = [&](double vv, double zz) {
+        return num::approx(evaluate(ModelId::custom, pi, State<Interval>{Interval(vv), Interval(zz), Interval(0)}, Interval(0.1), Interval(0)).v_next);
+      };
+      const Grad<Interval>& d = g[static_cast<std::size_t>(u.v_next.id)];
+      CHECK(std::fabs(num::approx(d.partial(0)) - (at(v + h, z) - at(v - h, z)) / (2 * h)) < 1e-5);
+      CHECK(std::fabs(num::approx(d.partial(1)) - (at(v, z + h) - at(v, z - h)) / (2 * h)) < 1e-5);
+    }
+  }
+  // Across the if's boundary no slope is claimed.
+  std::vector<Grad<Interval>> gx = {Grad<Interval>::variable(Interval(9, 11), 0, 4), Grad<Interval>::variable(Interval(50), 1, 4),
+                                    Grad<Interval>::constant(Interval(0)), Grad<Interval>::constant(Interval(0.1))};
+  std::vector<Grad<Interval>> g;
+  CHECK(gv.run(gx, g) == sym::EvalStatus::failed);
+  std::vector<Interval> values;
+  REQUIRE(iv.run({Interval(9, 11), Interval(50), Interval(0), Interval(0.1)}, values) == sym::EvalStatus::ok);
+  const Interval hull = values[static_cast<std::size_t>(u.v_next.id)];
+  for (double v : {9.0, 9.99, 10.0, 10.5, 11.0}) {
+    const Interval p = evaluate(ModelId::custom, pi, State<Interval>{Interval(v), Interval(50), Interval(0)}, Interval(0.1), Interval(0)).v_next;
+    CHECK(hull.inf() <= p.inf());
+    CHECK(p.sup() <= hull.sup());
+  }
+}
+
+TEST_CASE_TEMPLATE("a formula is undefined where it divides by 0 or takes log of a number <= 0", N, Interval, RationalInterval) {
+  const ParameterSet ps = with_model(R"j({"name": "t", "update": "v + e * log(z - zeta) / (z - 20)"})j");
+  const Params<N> p = lift_params<N>(ps);
+  const N e = num::lift<N>(Rational(1, 10)), zero(0);
+  auto at = [&](const N& z) { return evaluate(ModelId::custom, p, State<N>{N(5), z, zero}, e, zero); };
+  CHECK(certainly_not(at(N(6)).defined));   // log of -1
+  CHECK(certainly_not(at(N(20)).defined));  // division by 0
+  CHECK(certainly(at(N(30)).defined));
+  const Update<N> straddle = at(range<N>(6, 8));    // log's argument in [-1, 1]
+  CHECK(!certainly(straddle.defined));
+  CHECK(!certainly_not(straddle.defined));
+  CHECK(straddle.issue == DomainIssue::formula_undefined);
+  CHECK(!certainly(at(range<N>(19, 21)).defined));
+}
+
+TEST_CASE("phases: named in the order written, else the update's branches numbered") {
+  const ParameterSet named = with_model(R"j({"name": "t", "update": "max(0, v - e * 3)",
+    "phases": {"stopped": "v_next <= 0", "braking": "v_next < v"}})j");
+  const Params<double> p = lift_params<double>(named);
+  auto phase = [&](const Params<double>& q, const ParameterSet& ps, double v) {
+    return phase_name(static_cast<unsigned>(evaluate(ModelId::custom, q, State<double>{v, 50, 0}, 0.1, 0.0).phases.first()), ps);
+  };
+  CHECK(phase(p, named, 0.1) == "stopped");
+  CHECK(phase(p, named, 10) == "braking");
+  const ParameterSet numbered = with_model(R"j({"name": "t", "update": "max(0, min(v + e * 2, (z - v) / 10))"})j");
+  const Params<double> q = lift_params<double>(numbered);
+  CHECK(phase(q, numbered, 0) == "branch-2");    // min(0.2, 5): v + e 2
+  CHECK(phase(q, numbered, 45) == "branch-3");   // (50 - 45) / 10
+  const auto m = numbered.custom();
+  CHECK(m->phase_names == std::vector<std::string>{"branch-1", "branch-2", "branch-3"});
+  // A min/max nest gives cases; each holds its own value where its conditions hold.
+  CHECK(m->cases.size() == 3);
+  const ParameterSet shape = with_model(R"j({"name": "t", "update": "v + e"})j");
+  CHECK(shape.custom()->phase_names == std::vector<std::string>{"update"});
+}
+
+TEST_CASE("a model file is read relative to the spec and its errors name the file") {
+  const std::string dir = std::string(CFCERT_SPECS_DIR);
+  const Spec spec = read_spec_file(dir + "/acc-ctg.json");
+  REQUIRE(spec.model == ModelId::custom);
+  CHECK(std::string(model_info(spec.model, spec.parameters).name) == "acc-ctg");
+  CHECK(spec.parameters.custom()->hash.size() == 64);
+  CHECK_THROWS_AS(parse_spec(parse_exact_json(R"j({"model": "models/none.json"})j", dir + "/x.json")), InputError);
+  try {
+    parse_spec(parse_exact_json(R"j({"model": {"name": "m", "update": "v +"}})j", "s.json"));
+    FAIL("no error");
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("s.json: /model/update, column 4: expected") == 0);
+    CHECK(what.find("\n  v +\n     ^") != std::string::npos);
+  }
+}
