@@ -421,7 +421,7 @@ bad_formula arity '{"name": "m", "update": "tanh(v, z)"}' "/model/update, column
 bad_formula power '{"name": "m", "update": "v ^ 1.5"}' "/model/update, column 5: expected an integer exponent"
 bad_formula recursion '{"name": "m", "let": {"a": "b", "b": "a + v"}, "update": "a"}' "/model/let/a: expected definitions that do not use themselves, got the cycle a -> b -> a"
 bad_formula let '{"name": "m", "let": {"a": "sqrt(v"}, "update": "a"}' "/model/let/a, column 7: expected"
-bad_formula phase '{"name": "m", "update": "v", "phases": {"x": "v + 1"}}' "/model/phases/x, column 1: expected a condition"
+bad_formula phase '{"name": "m", "update": "v", "phases": {"x": "v + 1"}}' "/model/phases/x, column 3: expected a condition"
 bad_formula param '{"name": "m", "parameters": {"k": {"default": 2, "range": {"max": 1}}}, "update": "k"}' "/model/parameters/k/default: expected a default inside the parameter's range"
 bad_formula inputs '{"name": "m", "update": "v", "inputs": {"a": {"min": 0, "max": 1}, "b": {"min": 0, "max": 1}}}' "/model/inputs: expected at most one bounded input"
 bad_formula builtin '{"name": "idm", "update": "v"}' "/model/name: expected a name other than a built-in model's"

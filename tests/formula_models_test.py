@@ -10,6 +10,12 @@ ONLY = sys.argv[1:]  # spec stems, for a quicker run by hand
 FORMULA = {m: os.path.join(SPECS, "models", m + ".json") for m in
            ["newell", "ba-newell", "bda-newell", "idm", "idm-2013", "gipps-simplified", "gipps", "krauss"]}
 failures = []
+# Where the built-in proves more: the engine adds the simplified Gipps
+# model's solved form of the safe-stopping premise (its safe speed) only
+# for the built-in. Listed so that a change either way is seen; the formula
+# may only be inconclusive there, never contradict.
+KNOWN_GAPS = {("gipps-simplified.json", "/principles/7/one_step/obligations/0"),
+              ("gipps-simplified.json", "/principles/7/one_step")}
 
 
 def verdicts(report):
@@ -75,6 +81,10 @@ for file in sorted(os.listdir(SPECS)):
         except json.JSONDecodeError:
             failures.append(f"{file} certify: no JSON (exit {a[0]} / {b[0]}): {a[2][-300:]} {b[2][-300:]}")
             continue
+        gaps = [(x, y) for x, y in zip(va, vb) if x != y and (file, x[0]) in KNOWN_GAPS
+                 and x[1] == "certified" and y[1] == "inconclusive"]
+        va = [x for x in va if all(x != g[0] for g in gaps)]
+        vb = [y for y in vb if all(y != g[1] for g in gaps)]
         if a[0] != b[0] or va != vb:
             diff = [f"{x} vs {y}" for x, y in zip(va, vb) if x != y] or [f"{len(va)} vs {len(vb)} verdicts"]
             failures.append(f"{file} certify: exit {a[0]} vs {b[0]}; " + "; ".join(diff[:6]))

@@ -146,7 +146,7 @@ int simulate_command(const SimulateOptions& o) {
   SimulationCallbacks callbacks;
   if (!o.csv.empty()) {
     csv_file = std::make_unique<AtomicFile>(o.csv);
-    csv = std::make_unique<CsvTraceWriter>(csv_file->stream(), arithmetic != Arithmetic::double_precision);
+    csv = std::make_unique<CsvTraceWriter>(csv_file->stream(), arithmetic != Arithmetic::double_precision, &spec.parameters);
   }
   TraceData figure;
   if (csv || !o.figure.empty())
@@ -314,7 +314,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
           SimulationCallbacks callbacks;
           if (!a.trace_csv.empty()) {
             csv_file = std::make_unique<AtomicFile>(a.trace_csv);
-            csv = std::make_unique<CsvTraceWriter>(csv_file->stream(), true);
+            csv = std::make_unique<CsvTraceWriter>(csv_file->stream(), true, &run.parameters);
             callbacks.row = [&](const TraceRow& r) { csv->write(r); };
           }
           const SimulationSummary m = simulate(run, arithmetic, callbacks);

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <deque>
 #include <sstream>
 
 #include "cfcert/io/atomic_file.hpp"
@@ -116,7 +117,7 @@ TraceData trace_data(const SimulationSetup& setup, const TraceOptions& options) 
     }
     TraceData out;
     std::ostringstream csv;
-    CsvTraceWriter writer(csv, true);
+    CsvTraceWriter writer(csv, true, &setup.parameters);
     SimulationCallbacks callbacks;
     callbacks.row = [&](const TraceRow& r) {
       writer.write(r);
@@ -401,10 +402,18 @@ std::string phase_diagram_svg(ModelId model, const ParameterSet& ps, const Phase
     const char* name;
     const char* colour;
   };
+  std::deque<std::string> custom_names;  // storage for the Style names of custom phases
   auto style_of = [&](const Update<double>& u, double z) -> Style {
     if (z < zeta_min) return {"below minimum jam spacing", "#000000"};
     if (z < zeta) return {"below comfort jam spacing", "#9e9e9e"};
     if (!certainly(u.defined)) return {"undefined", "#f4c2c2"};
+    const unsigned bit = static_cast<unsigned>(u.phases.first());
+    if (bit >= phase_count) {  // a custom model's branch: its own name, a colour of a fixed palette
+      static const char* palette[] = {"#8fd18f", "#4f7fdc", "#d9a66b", "#f2e25c", "#8fe3e3", "#c58fd1", "#e38f8f",
+                                      "#a6a6a6", "#5cb85c", "#f0ad4e"};
+      custom_names.push_back(phase_name(bit, ps));
+      return {custom_names.back().c_str(), palette[(bit - phase_count) % 10]};
+    }
     switch (u.phases.first()) {
       case Phase::bounded_acceleration:
         return {"bounded acceleration", "#8fd18f"};

@@ -21,7 +21,8 @@ std::string format_double(double x) {
   return std::string(buffer, r.ptr);
 }
 
-CsvTraceWriter::CsvTraceWriter(std::ostream& out, bool enclosures) : out_(out), enclosures_(enclosures) {
+CsvTraceWriter::CsvTraceWriter(std::ostream& out, bool enclosures, const ParameterSet* parameters)
+    : out_(out), enclosures_(enclosures), parameters_(parameters) {
   if (enclosures_)
     out_ << "t,v_lo,v_hi,z_lo,z_hi,v_leader_lo,v_leader_hi,a_lo,a_hi,phase\n";
   else
@@ -46,9 +47,9 @@ void CsvTraceWriter::write(const TraceRow& row) {
   if (row.undefined) out_ << "undefined";
   if (!row.final_row) {
     bool first = true;
-    for (unsigned i = 0; i < phase_count; ++i) {
+    for (unsigned i = 0; i < 32; ++i) {
       if (!row.phases.contains(static_cast<Phase>(i))) continue;
-      out_ << (first ? "" : "|") << to_string(static_cast<Phase>(i));
+      out_ << (first ? "" : "|") << (parameters_ ? phase_name(i, *parameters_) : to_string(static_cast<Phase>(i)));
       first = false;
     }
   }

@@ -17,12 +17,14 @@ namespace cfcert {
 // the model is undefined has phase "undefined".
 class CsvTraceWriter {
  public:
-  CsvTraceWriter(std::ostream& out, bool enclosures);
+  // parameters: where a custom model's phase names come from.
+  CsvTraceWriter(std::ostream& out, bool enclosures, const ParameterSet* parameters = nullptr);
   void write(const TraceRow& row);
 
  private:
   std::ostream& out_;
   bool enclosures_;
+  const ParameterSet* parameters_;
 };
 
 // {"tool", "command", "arithmetic", "spec", "status", "summary"}.
