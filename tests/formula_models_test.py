@@ -10,12 +10,9 @@ ONLY = sys.argv[1:]  # spec stems, for a quicker run by hand
 FORMULA = {m: os.path.join(SPECS, "models", m + ".json") for m in
            ["newell", "ba-newell", "bda-newell", "idm", "idm-2013", "gipps-simplified", "gipps", "krauss"]}
 failures = []
-# Where the built-in proves more: the engine adds the simplified Gipps
-# model's solved form of the safe-stopping premise (its safe speed) only
-# for the built-in. Listed so that a change either way is seen; the formula
-# may only be inconclusive there, never contradict.
-KNOWN_GAPS = {("gipps-simplified.json", "/principles/7/one_step/obligations/0"),
-              ("gipps-simplified.json", "/principles/7/one_step")}
+# Verdicts the formula may leave inconclusive where the built-in decides
+# (none now; listed so that a change either way is seen, never a contradiction).
+KNOWN_GAPS = set()
 
 
 def verdicts(report):

@@ -64,10 +64,12 @@ const std::pair<ModelId, const char*> formulas[] = {
     {ModelId::gipps_simplified, R"json({
   "name": "gipps-simplified-formula",
   "description": "The simplified Gipps model as a formula: the TWOPAS bound and the safe-stopping speed (tau_1 = tau')",
-  "update": "min(v + e * alpha * (1 - v / mu), sqrt((beta * tau_reaction)^2 + 2 * beta * (z - zeta) + 2 * beta * (tau_reaction - tau_reaction) * v + v_L^2) - beta * tau_reaction)",
-  "phases": {
-    "bounded-acceleration": "v + e * alpha * (1 - v / mu) <= sqrt((beta * tau_reaction)^2 + 2 * beta * (z - zeta) + 2 * beta * (tau_reaction - tau_reaction) * v + v_L^2) - beta * tau_reaction"
-  }
+  "let": {
+    "accel": "v + e * alpha * (1 - v / mu)",
+    "safe": "sqrt((beta * tau_reaction)^2 + 2 * beta * (z - zeta) + 2 * beta * (tau_reaction - tau_reaction) * v + v_L^2) - beta * tau_reaction"
+  },
+  "update": "min(accel, safe)",
+  "phases": {"bounded-acceleration": "accel <= safe"}
 }
 )json"},
     {ModelId::gipps, R"json({

@@ -1,6 +1,7 @@
 #include "cfcert/model/custom.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <nlohmann/json.hpp>
 
@@ -191,10 +192,37 @@ std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source) {
     }
   }
   m->phase_names = phase_names;
+  // The one node array: defined_when, the lets, the update, the phases.
+  std::vector<int> let_roots;
+  auto append = [&](const formula::Formula& f) {
+    const int offset = static_cast<int>(m->program.nodes.size());
+    for (formula::Node n : f.nodes) {
+      for (int& a : n.args) a += offset;
+      if (n.op == formula::Op::name && n.slot >= static_cast<int>(names.size())) {
+        const std::size_t k = static_cast<std::size_t>(n.slot) - names.size();
+        n.slot = -1 - (k < let_roots.size() ? let_roots[k] : m->update_root);  // a let, or v_next
+      }
+      m->program.nodes.push_back(std::move(n));
+    }
+    return static_cast<int>(m->program.nodes.size()) - 1;
+  };
+  if (m->defined_when) m->domain_root = append(*m->defined_when);
+  m->domain_end = m->program.nodes.size();
+  for (const auto& f : m->lets.formulas) let_roots.push_back(append(f));
+  const int update_offset = static_cast<int>(m->program.nodes.size());
+  m->update_root = append(m->update);
+  m->update_end = m->program.nodes.size();
+  for (const auto& f : m->phase_conditions) m->phase_roots.push_back(append(f));
   const formula::Op root_op = m->update.nodes.back().op;
   if ((root_op == formula::Op::min || root_op == formula::Op::max) &&
       !collect_cases(m->update, m->update.root(), {}, m->cases))
     m->cases.clear();
+  // Leaves and cases as nodes of the one array.
+  for (int& leaf : m->leaves) leaf += update_offset;
+  for (auto& c : m->cases) {
+    c.leaf += update_offset;
+    for (auto& [a, b] : c.when) a += update_offset, b += update_offset;
+  }
   m->names = names;
   // The row: principle parameters read, phases, disturbance.
   std::vector<bool> reads(parameter_count, false);
@@ -220,6 +248,9 @@ std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source) {
   for (std::size_t k = 0; k < m->phase_names.size(); ++k)
     m->info.phases.push_back(static_cast<Phase>(first_custom_phase_bit + k));
   m->info.has_disturbance = m->source.input.has_value();
+  m->unit_input = m->source.input && m->source.input->min == Rational(0) && m->source.input->max == Rational(1);
+  static std::atomic<std::uint64_t> serials{0};
+  m->serial = ++serials;
   return m;
 }
 

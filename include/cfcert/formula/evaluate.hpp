@@ -76,16 +76,29 @@ template <class N> N increasing(num::Increasing f, const N& x) {
 
 // slots: the value of every name the formula was parsed against (and of
 // the let definitions after them).
-template <class N> NodeValues<N> evaluate_nodes(const Formula& f, const std::vector<N>& slots) {
-  NodeValues<N> out;
-  out.value.assign(f.nodes.size(), N(0));
-  out.truth.assign(f.nodes.size(), Tri(true));
-  if constexpr (detail::is_symbolic<N>) out.condition.assign(f.nodes.size(), -1);
+//
+// evaluate_into does the same for the first `end` nodes into a buffer the
+// caller keeps (no allocation once it is large enough). A name node whose
+// slot is negative, -1 - k, takes the value of node k (a definition
+// evaluated earlier in the same node array).
+// Nodes [begin, end): a later call may go on where an earlier one stopped
+// (`defined` accumulates; begin = 0 starts afresh).
+// constants, when given, holds every number node's value lifted into N
+// already (a cache: lifting an exact rational costs more than the node).
+template <class N>
+void evaluate_into(const Formula& f, const std::vector<N>& slots, NodeValues<N>& out, std::size_t begin,
+                   std::size_t end, const std::vector<N>* constants = nullptr) {
+  if (out.value.size() < end) out.value.resize(end, N(0));
+  if (out.truth.size() < end) out.truth.resize(end, Tri(true));
+  if constexpr (detail::is_symbolic<N>) {
+    if (out.condition.size() < end) out.condition.resize(end, -1);
+  }
+  if (begin == 0) out.defined = Tri(true);
   auto& value = out.value;
   auto& truth = out.truth;
   Tri& defined = out.defined;
   const N zero(0);
-  for (std::size_t i = 0; i < f.nodes.size(); ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     const Node& n = f.nodes[i];
     auto v = [&](std::size_t k) -> const N& { return value[static_cast<std::size_t>(n.args[k])]; };
     auto t = [&](std::size_t k) { return truth[static_cast<std::size_t>(n.args[k])]; };
@@ -109,8 +122,10 @@ template <class N> NodeValues<N> evaluate_nodes(const Formula& f, const std::vec
       }
     };
     switch (n.op) {
-      case Op::number: value[i] = num::lift<N>(n.value); break;
-      case Op::name: value[i] = slots.at(static_cast<std::size_t>(n.slot)); break;
+      case Op::number: value[i] = constants ? (*constants)[i] : num::lift<N>(n.value); break;
+      case Op::name:
+        value[i] = n.slot >= 0 ? slots[static_cast<std::size_t>(n.slot)] : value[static_cast<std::size_t>(-1 - n.slot)];
+        break;
       case Op::neg: value[i] = zero - v(0); break;
       case Op::add: value[i] = v(0) + v(1); break;
       case Op::sub: value[i] = v(0) - v(1); break;
@@ -187,6 +202,14 @@ template <class N> NodeValues<N> evaluate_nodes(const Formula& f, const std::vec
       case Op::logical_not: logical(sym::Op::logical_not, !t(0)); break;
     }
   }
+}
+
+template <class N> NodeValues<N> evaluate_nodes(const Formula& f, const std::vector<N>& slots) {
+  for (const Node& n : f.nodes)
+    if (n.op == Op::name && (n.slot < 0 || static_cast<std::size_t>(n.slot) >= slots.size()))
+      throw std::out_of_range("formula::evaluate: a name without a slot");
+  NodeValues<N> out;
+  evaluate_into(f, slots, out, 0, f.nodes.size());
   return out;
 }
 

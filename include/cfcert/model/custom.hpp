@@ -17,6 +17,7 @@
 //    they share the last number);
 //  - named phases are tried in the order written; a state none of them
 //    holds at is in "otherwise".
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -89,15 +90,25 @@ struct CustomModel {
   std::optional<formula::Formula> defined_when;
   std::vector<formula::Formula> phase_conditions;  // named phases, in order
   std::vector<std::string> phase_names;            // every phase bit's name, from first_custom_phase_bit
-  std::vector<int> leaves;              // numbered branches: the update's leaf nodes
+  // Everything in one node array, evaluated in one pass: defined_when's
+  // nodes [0, domain_end), the lets' and the update's [domain_end,
+  // update_end), the phase conditions' after. Names of lets (and v_next)
+  // refer to their nodes (slot -1 - node).
+  formula::Formula program;
+  std::size_t domain_end = 0, update_end = 0;
+  int domain_root = -1, update_root = -1;
+  std::vector<int> phase_roots;
+  std::vector<int> leaves;              // numbered branches: the update's leaf nodes (in program)
   // When the update's outer nest is min/max only (continuous): each leaf
   // and the conditions value[first] >= value[second] under which it is the
-  // update's value (Update::cases).
+  // update's value (Update::cases); nodes of program.
   struct Case {
     int leaf;
     std::vector<std::pair<int, int>> when;
   };
   std::vector<Case> cases;
+  bool unit_input = false;              // the input's range is [0, 1]: it is the dawdle variable itself
+  std::uint64_t serial = 0;             // unique per compiled model (caches of lifted constants)
   std::string canonical;                // the definition as canonical JSON text (certificates)
   std::string hash;                     // SHA-256 of canonical, hex (set by the reader)
   ModelInfo info;                       // its row (name, title and equation point into source)
@@ -114,7 +125,7 @@ inline constexpr std::size_t state_slots = 4;  // v, z, v_L, e
 // value at these node values, as phase bits.
 template <class N>
 void active_leaves(const CustomModel& m, const formula::NodeValues<N>& nv, int node, PhaseSet& out) {
-  const formula::Node& n = m.update.nodes[static_cast<std::size_t>(node)];
+  const formula::Node& n = m.program.nodes[static_cast<std::size_t>(node)];
   const auto value = [&](int k) -> const N& { return nv.value[static_cast<std::size_t>(n.args[static_cast<std::size_t>(k)])]; };
   if (n.op == formula::Op::if_then_else) {
     const Tri c = nv.truth[static_cast<std::size_t>(n.args[0])];
@@ -146,35 +157,45 @@ void active_leaves(const CustomModel& m, const formula::NodeValues<N>& nv, int n
 }  // namespace custom_detail
 
 // The custom model's update: dawdle in [0, 1] is its input's position in
-// its range.
+// its range. Buffers are kept per thread and number type: a step allocates
+// nothing once they are large enough.
 template <class N> Update<N> custom_update(const Params<N>& p, const State<N>& s, const N& e, const N& dawdle) {
   const CustomModel& m = *p.custom;
-  std::vector<N> slots;
-  slots.reserve(m.names.size() + m.lets.formulas.size() + 1);
+  thread_local std::vector<N> slots;
+  thread_local formula::NodeValues<N> nv;
+  // The program's number nodes lifted into N once per model and thread
+  // (not for sym::Expr, whose constants belong to the current Program).
+  thread_local std::uint64_t lifted_for = 0;
+  thread_local std::vector<N> constants;
+  const std::vector<N>* lifted = nullptr;
+  if constexpr (!std::is_same_v<N, sym::Expr>) {
+    if (lifted_for != m.serial) {
+      constants.assign(m.program.nodes.size(), N(0));
+      for (std::size_t i = 0; i < m.program.nodes.size(); ++i)
+        if (m.program.nodes[i].op == formula::Op::number) constants[i] = num::lift<N>(m.program.nodes[i].value);
+      lifted_for = m.serial;
+    }
+    lifted = &constants;
+  }
+  slots.clear();
   for (const N* x : {&s.v, &s.z, &s.v_leader, &e}) slots.push_back(*x);
   for (const N* x : {&p.zeta, &p.zeta_min, &p.tau, &p.tau_reaction, &p.mu, &p.alpha, &p.beta}) slots.push_back(*x);
   slots.push_back(num::from_count<N>(static_cast<long>(p.delta)));
   for (const N* x : {&p.tau_1, &p.alpha_prime, &p.sigma, &p.jerk_max}) slots.push_back(*x);
   for (const N& x : p.own) slots.push_back(x);
   if (m.source.input) {
-    const bool unit = m.source.input->min == Rational(0) && m.source.input->max == Rational(1);
-    slots.push_back(unit ? dawdle : p.input_lo + p.input_width * dawdle);
+    slots.push_back(m.unit_input ? dawdle : p.input_lo + p.input_width * dawdle);
   }
   Update<N> u;
-  if (m.defined_when) {
-    u.defined = formula::evaluate_nodes(*m.defined_when, slots).truth.back();
-    if (!certainly(u.defined)) u.issue = DomainIssue::formula_undefined;
-    // Exact enclosures cannot hold the unbounded values past the domain's edge.
-    if (certainly_not(u.defined) || (std::is_same_v<N, RationalInterval> && !certainly(u.defined))) return u;
-  }
-  formula::NodeValues<N> nv;
   try {
-    for (const formula::Formula& f : m.lets.formulas) {
-      const formula::Evaluation<N> r = formula::evaluate(f, slots);
-      u.defined = u.defined & r.defined;
-      slots.push_back(r.value);
+    if (m.domain_root >= 0) {
+      formula::evaluate_into(m.program, slots, nv, 0, m.domain_end, lifted);
+      u.defined = nv.truth[static_cast<std::size_t>(m.domain_root)];
+      if (!certainly(u.defined)) u.issue = DomainIssue::formula_undefined;
+      // Exact enclosures cannot hold the unbounded values past the domain's edge.
+      if (certainly_not(u.defined) || (std::is_same_v<N, RationalInterval> && !certainly(u.defined))) return u;
     }
-    nv = formula::evaluate_nodes(m.update, slots);
+    formula::evaluate_into(m.program, slots, nv, m.domain_end, m.update_end, lifted);
   } catch (const std::domain_error&) {
     // An exact enclosure across a division by 0 or a log's 0: possibly
     // undefined, and no value.
@@ -183,23 +204,31 @@ template <class N> Update<N> custom_update(const Params<N>& p, const State<N>& s
     return u;
   }
   u.defined = u.defined & nv.defined;
-  u.v_next = nv.value.back();
+  u.v_next = nv.value[static_cast<std::size_t>(m.update_root)];
   if (!certainly(u.defined)) u.issue = DomainIssue::formula_undefined;
-  for (const auto& c : m.cases) {
-    UpdateCase<N> uc{nv.value[static_cast<std::size_t>(c.leaf)], {}};
-    for (const auto& [a, b] : c.when) uc.when.push_back({nv.value[static_cast<std::size_t>(a)], nv.value[static_cast<std::size_t>(b)]});
-    u.cases.push_back(std::move(uc));
+  // Cases serve the certify engine (symbolic and enclosures), not simulation.
+  if constexpr (!std::is_same_v<N, double> && !std::is_same_v<N, FastInterval>) {
+    for (const auto& c : m.cases) {
+      UpdateCase<N> uc{nv.value[static_cast<std::size_t>(c.leaf)], {}};
+      for (const auto& [a, b] : c.when) uc.when.push_back({nv.value[static_cast<std::size_t>(a)], nv.value[static_cast<std::size_t>(b)]});
+      u.cases.push_back(std::move(uc));
+    }
   }
   if constexpr (!std::is_same_v<N, sym::Expr>) {
-    if (m.phase_conditions.empty()) {
-      custom_detail::active_leaves(m, nv, m.update.root(), u.phases);
+    if (m.phase_roots.empty()) {
+      custom_detail::active_leaves(m, nv, m.update_root, u.phases);
     } else {
-      slots.push_back(u.v_next);
-      PhaseClassifier c;
-      for (std::size_t k = 0; k < m.phase_conditions.size(); ++k)
-        c.when(static_cast<Phase>(first_custom_phase_bit + k), formula::evaluate_nodes(m.phase_conditions[k], slots).truth.back());
-      c.when(static_cast<Phase>(first_custom_phase_bit + m.phase_conditions.size()), Tri(true));
-      u.phases = c.result();
+      try {
+        formula::evaluate_into(m.program, slots, nv, m.update_end, m.program.nodes.size(), lifted);
+        PhaseClassifier c;
+        for (std::size_t k = 0; k < m.phase_roots.size(); ++k)
+          c.when(static_cast<Phase>(first_custom_phase_bit + k), nv.truth[static_cast<std::size_t>(m.phase_roots[k])]);
+        c.when(static_cast<Phase>(first_custom_phase_bit + m.phase_roots.size()), Tri(true));
+        u.phases = c.result();
+      } catch (const std::domain_error&) {
+        for (std::size_t k = 0; k <= m.phase_roots.size(); ++k) u.phases.add(static_cast<Phase>(first_custom_phase_bit + k));
+      }
+      u.defined = u.defined & Tri(true);
     }
   }
   return u;

@@ -341,7 +341,12 @@ template <class N> std::vector<Condition<N>> premise_conditions(const CertifyPro
                                                                 const Built<N>& b, const Obligation<N>& o) {
   std::vector<Condition<N>> out;
   if (pr.question == Question::initial) return o.premises;  // the premises are what is checked
-  const bool solved_form = pr.model == ModelId::gipps_simplified;
+  // The safe-stopping premise solved for v, v <= sqrt((beta tau')^2 + 2 beta
+  // (z - zeta) + v_L^2) - beta tau', is implied by the premise for every
+  // model (its root's argument is then >= (v + beta tau')^2): added where it
+  // cancels against the model's own branch, the simplified Gipps model's and
+  // any custom model's (which may write that branch).
+  const bool solved_form = pr.model == ModelId::gipps_simplified || pr.model == ModelId::custom;
   for (PrincipleId id : pr.premises)
     if (auto c = premise_condition(id, p, b.t.now)) {
       out.push_back(*c);
