@@ -8,7 +8,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
-"$root/scripts/sanitized-build.sh" fuzz_spec fuzz_certificate fuzz_number
+"$root/scripts/sanitized-build.sh" fuzz_spec fuzz_certificate fuzz_number fuzz_formula
 build="$root/build-sanitize"
 mkdir -p "$build/artifacts"
 seed() {  # target, then its seed files
@@ -24,6 +24,12 @@ mkdir -p "$number_corpus"
 for n in 0 7 -1.5 0.73 100/3 1e400 1e-400 9e9999 12345678901234567890123 "\"1/3\""; do
   printf '%s' "$n" >"$number_corpus/$(printf '%s' "$n" | md5sum | cut -c1-8)"
 done
+formula_corpus="$build/corpus/fuzz_formula"
+mkdir -p "$formula_corpus"
+for f in "min(mu, (z - zeta) / tau)" "max(0, v + e * min(k, max(-3, g)))" "v + e * k * (6.75 + 7.91 * tanh(0.13 * g - 1.57) - v)" \
+         "if(v < 10 and not z >= 3, log(z) / (z - 30), sqrt(g) - eta ^ -2)" "exp(v) ^ 64 - abs(v_L - v)"; do
+  printf '%s' "$f" >"$formula_corpus/$(printf '%s' "$f" | md5sum | cut -c1-8)"
+done
 run() {  # target corpus
   "$build/fuzz/$1" "$2" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -artifact_prefix="$build/artifacts/$1-" -print_final_stats=1 >"$build/$1.log" 2>&1
@@ -33,8 +39,11 @@ run fuzz_spec "$spec_corpus" & a=$!
 run fuzz_certificate "$cert_corpus" & b=$!
 wait $a || status=1
 wait $b || status=1
-run fuzz_number "$number_corpus" || status=1
-for t in fuzz_spec fuzz_certificate fuzz_number; do
+run fuzz_number "$number_corpus" & a=$!
+run fuzz_formula "$formula_corpus" & b=$!
+wait $a || status=1
+wait $b || status=1
+for t in fuzz_spec fuzz_certificate fuzz_number fuzz_formula; do
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$build/$t.log" | grep -o '[0-9]*$' || echo "?")
   if grep -qE 'ERROR: (AddressSanitizer|libFuzzer)|runtime error|SUMMARY: UndefinedBehaviorSanitizer' "$build/$t.log"; then
     echo "fuzz: $t FAILED after $runs runs:"; tail -30 "$build/$t.log"; status=1
@@ -42,5 +51,5 @@ for t in fuzz_spec fuzz_certificate fuzz_number; do
     echo "fuzz: $t clean, $runs runs in $seconds s"
   fi
 done
-[ $status -eq 0 ] && echo "3 passed, 0 failed" || echo "fuzz: failures (see above)"
+[ $status -eq 0 ] && echo "4 passed, 0 failed" || echo "fuzz: failures (see above)"
 exit $status

@@ -220,3 +220,16 @@ TEST_CASE("a model file is read relative to the spec and its errors name the fil
     CHECK(what.find("\n  v +\n     ^") != std::string::npos);
   }
 }
+
+TEST_CASE("exact enclosures of exp stay small: tiny values widen to 2^-4096, huge ones are refused") {
+  const auto tiny = num::increasing(num::Increasing::exp, RationalInterval(*parse_rational("-1e60")));
+  CHECK(tiny.lower() == Rational(0));
+  Rational bound(1);
+  mpq_div_2exp(bound.mpq(), bound.mpq(), 4096);
+  CHECK(tiny.upper() == bound);
+  CHECK(Rational(0) < tiny.upper());
+  CHECK_THROWS_AS(num::increasing(num::Increasing::exp, RationalInterval(*parse_rational("1e60"))), std::domain_error);
+  const auto t = num::increasing(num::Increasing::tanh, RationalInterval(*parse_rational("-1e-2000")));
+  CHECK(!(Rational(0) < t.lower() - *parse_rational("-1e-2000")));  // lower end <= the value (tanh x < x < 0 here)
+  CHECK(!(t.upper() < *parse_rational("-1e-2000")));
+}

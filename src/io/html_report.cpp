@@ -1022,6 +1022,19 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
     params += std::string(params.empty() ? "" : ", ") + info.name + " = " + to_exact_string(spec.parameters[info.id]) +
               unit_suffix(info.unit);
   }
+  // A custom model: its own parameters, and its formulas as written.
+  std::string formula;
+  if (const CustomModel* cm = spec.parameters.custom()) {
+    for (std::size_t i = 0; i < cm->source.parameters.size(); ++i)
+      params += std::string(params.empty() ? "" : ", ") + cm->source.parameters[i].name + " = " +
+                to_exact_string(spec.parameters.own()[i]) + (cm->source.parameters[i].unit.empty() ? "" : " " + cm->source.parameters[i].unit);
+    for (const auto& d : cm->source.lets) formula += "let " + d.name + " = " + d.text + "; ";
+    if (!cm->source.defined_when.empty()) formula += "defined when " + cm->source.defined_when + "; ";
+    if (cm->source.input)
+      formula += "input " + cm->source.input->name + " in [" + to_exact_string(cm->source.input->min) + ", " +
+                 to_exact_string(cm->source.input->max) + "] (dawdling d stands for " + cm->source.input->name + " = min + d (max - min)); ";
+    formula += "v(t+e) = " + cm->source.update + " (SHA-256 " + cm->hash + ")";
+  }
   std::string domain = "v in " + range_text(box[0]) + " m/s, z in " + range_text(box[1]) + " m";
   if (first.leader.kind != LeaderClass::stationary) domain += ", v_L in " + range_text(box[2]) + " m/s";
   if (model_info(spec.model, spec.parameters).has_disturbance)
@@ -1093,13 +1106,14 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
 
   // What was asked.
   h << "<h2 id=\"asked\">What was asked</h2>\n<table class=\"facts\">\n";
-  const std::vector<std::pair<std::string, std::string>> header = {
+  std::vector<std::pair<std::string, std::string>> header = {
       {"model", model + " (" + model_info(spec.model, spec.parameters).title + ")"},
       {"parameters", params},
       {"dt", range_text(box[static_cast<int>(Var::e)]) + " s"},
       {"domain", domain},
       {"leader", leader},
       {"initial set", initial}};
+  if (!formula.empty()) header.insert(header.begin() + 1, {"formula", formula});
   md << "\n## What was asked\n\n";
   for (const auto& [k, v] : header) {
     h << "<tr><th>" << k << "</th><td>" << esc(v) << "</td></tr>\n";

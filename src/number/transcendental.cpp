@@ -43,6 +43,24 @@ Rational one_end(Increasing f, const Rational& q, mpfr_rnd_t rounding) {
   mpfr_set_q(in.get(), q.mpq(), rounding);
   apply(f, out.get(), in.get(), rounding);
   if (!mpfr_number_p(out.get())) throw std::domain_error("exp, log or tanh outside the range of exact enclosures");
+  // Exact rationals of huge or tiny magnitude cost time and memory without
+  // end (exp(-1e60) is 2^-(about 1e60)): past 2^max_exponent the value is
+  // refused, below 2^-max_exponent it is widened to 0 or to +-2^-max_exponent,
+  // whichever bounds it in the rounding direction.
+  constexpr long max_exponent = 4096;
+  if (!mpfr_zero_p(out.get())) {
+    const long exponent = mpfr_get_exp(out.get());
+    if (exponent > max_exponent) throw std::domain_error("exp, log or tanh beyond 2^4096 in exact arithmetic");
+    if (exponent < -max_exponent) {
+      const bool positive = mpfr_sgn(out.get()) > 0;
+      const bool up = rounding == MPFR_RNDU;
+      if (positive != up) return Rational(0);  // a lower bound of a tiny positive, an upper of a tiny negative
+      Rational r;
+      mpq_set_ui(r.mpq(), 1, 1);
+      mpq_div_2exp(r.mpq(), r.mpq(), static_cast<mp_bitcnt_t>(max_exponent));
+      return positive ? r : Rational(0) - r;
+    }
+  }
   Rational r;
   mpfr_get_q(r.mpq(), out.get());
   return r;
