@@ -425,6 +425,7 @@ bad_formula phase '{"name": "m", "update": "v", "phases": {"x": "v + 1"}}' "/mod
 bad_formula param '{"name": "m", "parameters": {"k": {"default": 2, "range": {"max": 1}}}, "update": "k"}' "/model/parameters/k/default: expected a default inside the parameter's range"
 bad_formula inputs '{"name": "m", "update": "v", "inputs": {"a": {"min": 0, "max": 1}, "b": {"min": 0, "max": 1}}}' "/model/inputs: expected at most one bounded input"
 bad_formula builtin '{"name": "idm", "update": "v"}' "/model/name: expected a name other than a built-in model's"
+bad_formula setting '{"name": "m", "parameters": {"v0": {"default": 1}}, "update": "v0"}' "/model/parameters/v0: expected a parameter name that is not a setting's"
 mkdir -p "$work/models"
 printf '{"name": "m", "update": "v +"}\n' >"$work/models/broken.json"
 printf '{"model": "models/broken.json"}\n' >"$work/uses-broken.json"

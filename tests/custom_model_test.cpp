@@ -233,3 +233,35 @@ TEST_CASE("exact enclosures of exp stay small: tiny values widen to 2^-4096, hug
   CHECK(!(Rational(0) < t.lower() - *parse_rational("-1e-2000")));  // lower end <= the value (tanh x < x < 0 here)
   CHECK(!(t.upper() < *parse_rational("-1e-2000")));
 }
+
+TEST_CASE_TEMPLATE("definedness is lazy: the branch not taken does not count", N, double, Interval, RationalInterval) {
+  const ParameterSet ps = with_model(R"j({"name": "t", "update": "if(z > 7, v / (z - 7), 0) + if(z >= 7 or log(7 - z) > 0, 0, 1)"})j");
+  const Params<N> p = lift_params<N>(ps);
+  const N e = num::lift<N>(Rational(1, 10)), zero(0);
+  auto at = [&](const N& z) { return evaluate(ModelId::custom, p, State<N>{N(5), z, zero}, e, zero); };
+  CHECK(certainly(at(N(7)).defined));   // else branch; `or` decided by its first operand
+  CHECK(certainly(at(N(8)).defined));
+  CHECK(certainly(at(N(3)).defined));   // log(4) > 0
+  if constexpr (!std::is_same_v<N, double>) {
+    // z in [6, 8]: the condition is undecided and a branch may divide by 0.
+    const Update<N> u = at(range<N>(6, 8));
+    CHECK(!certainly(u.defined));
+    CHECK(!certainly_not(u.defined));
+  }
+  const ParameterSet guard = with_model(R"j({"name": "t", "update": "if(z >= 7, v + 0 * sqrt(z - 7), -1)"})j");
+  const Params<N> q = lift_params<N>(guard);
+  const Update<N> u = evaluate(ModelId::custom, q, State<N>{N(5), N(2), zero}, e, zero);
+  CHECK(certainly(u.defined));
+  CHECK(num::upper(u.v_next) == -1);
+}
+
+TEST_CASE("nesting counts parentheses, calls and unary operators, not grammar levels") {
+  CustomModelSource s;
+  s.name = "m";
+  s.update = std::string(90, '(') + "v" + std::string(90, ')');
+  CHECK_NOTHROW(compile_custom_model(s));
+  s.update = "max(0, max(0, max(0, max(0, max(0, max(0, max(0, max(0, max(0, max(0, max(0, max(0, max(0, v)))))))))))))";
+  CHECK_NOTHROW(compile_custom_model(s));
+  s.update = std::string(120, '(') + "v" + std::string(120, ')');
+  CHECK(compile_error(s).expected().find("nested at most 100") != std::string::npos);
+}

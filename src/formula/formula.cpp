@@ -152,20 +152,20 @@ class Parser {
 
   int expression(int depth) {
     deeper(depth, peek());
-    int left = conjunction(depth + 1);
+    int left = conjunction(depth);
     while (at_word("or")) {
       const Token& t = take();
-      const int right = conjunction(depth + 1);
+      const int right = conjunction(depth);
       want_condition(left), want_condition(right);
       left = add({Op::logical_or, {left, right}, {}, 0, -1, t.column});
     }
     return left;
   }
   int conjunction(int depth) {
-    int left = negation(depth + 1);
+    int left = negation(depth);
     while (at_word("and")) {
       const Token& t = take();
-      const int right = negation(depth + 1);
+      const int right = negation(depth);
       want_condition(left), want_condition(right);
       left = add({Op::logical_and, {left, right}, {}, 0, -1, t.column});
     }
@@ -179,12 +179,12 @@ class Parser {
       want_condition(a);
       return add({Op::logical_not, {a}, {}, 0, -1, t.column});
     }
-    const int left = sum(depth + 1);
+    const int left = sum(depth);
     static const std::map<std::string, Op> comparisons = {
         {"<", Op::less}, {"<=", Op::less_equal}, {">", Op::greater}, {">=", Op::greater_equal}};
     if (peek().kind == Tok::op && comparisons.count(peek().text)) {
       const Token& t = take();
-      const int right = sum(depth + 1);
+      const int right = sum(depth);
       want_number(left), want_number(right);
       if (peek().kind == Tok::op && comparisons.count(peek().text))
         fail(peek(), "and/or between comparisons (a < b and b < c)");
@@ -194,10 +194,10 @@ class Parser {
   }
   int sum(int depth) {
     deeper(depth, peek());
-    int left = product(depth + 1);
+    int left = product(depth);
     while (at("+") || at("-")) {
       const Token& t = take();
-      const int right = product(depth + 1);
+      const int right = product(depth);
       want_number(left), want_number(right);
       left = add({t.text == "+" ? Op::add : Op::sub, {left, right}, {}, 0, -1, t.column});
     }
@@ -205,10 +205,10 @@ class Parser {
   }
   int product(int depth) {
     deeper(depth, peek());
-    int left = unary(depth + 1);
+    int left = unary(depth);
     while (at("*") || at("/")) {
       const Token& t = take();
-      const int right = unary(depth + 1);
+      const int right = unary(depth);
       want_number(left), want_number(right);
       left = add({t.text == "*" ? Op::mul : Op::div, {left, right}, {}, 0, -1, t.column});
     }
@@ -222,10 +222,10 @@ class Parser {
       want_number(a);
       return add({Op::neg, {a}, {}, 0, -1, t.column});
     }
-    return power(depth + 1);
+    return power(depth);
   }
   int power(int depth) {
-    const int base = primary(depth + 1);
+    const int base = primary(depth);
     if (!at("^")) return base;
     const Token& t = take();
     want_number(base);

@@ -352,6 +352,11 @@ std::string counterexample_line(const CertifyProblem& p, const Counterexample& c
     if (!free[static_cast<std::size_t>(i)]) continue;
     out << (first ? "" : ", ") << var_name(static_cast<Var>(i)) << " = " << short_text(cx.point[i])
         << unit_suffix(var_unit(static_cast<Var>(i)));
+    // A custom model's input: the value the dawdle variable stands for.
+    const CustomModel* m = p.parameters.custom();
+    if (m && m->source.input && !m->unit_input && (i == static_cast<int>(Var::dawdle) || i == static_cast<int>(Var::dawdle2)))
+      out << " (" << m->source.input->name << " = "
+          << short_text(m->source.input->min + (m->source.input->max - m->source.input->min) * cx.point[i]) << ")";
     first = false;
   }
   const PointCheck& c = cx.check;

@@ -193,6 +193,11 @@ std::shared_ptr<CustomModel> parse_custom_model(const ExactJson& doc, const json
       const std::string at = child_pointer(pp, item.key());
       require_object(doc, item.value(), at);
       reject_unknown_keys(doc, item.value(), at, {"default", "unit", "description", "range"});
+      // --set NAME=... must mean one thing: a setting's name is not a parameter's.
+      for (const auto& setting : settings)
+        if (item.key() == setting.name)
+          throw InputError(doc.source, at, "a parameter name that is not a setting's (--set " + item.key() + " sets the setting)",
+                           "\"" + item.key() + "\"");
       CustomParameter cp;
       cp.name = item.key();
       if (!item.value().contains("default"))

@@ -31,11 +31,17 @@ template <class N> struct Evaluation {
 // Every node's value (numbers) or truth (conditions), and whether the
 // formula is defined. For sym::Expr a condition's truth is unknown and its
 // DAG node is in `condition`.
+//
+// Definedness is per node and lazy: an if() is undefined only where the
+// branch it takes is (and its condition), `a and b` only where b is
+// evaluated (a true), `a or b` where a is false; an enclosure on which the
+// condition is undecided joins both ways (unknown unless they agree).
 template <class N> struct NodeValues {
   std::vector<N> value;
   std::vector<Tri> truth;
+  std::vector<Tri> def;        // is the node defined?
   std::vector<int> condition;  // sym::Expr only
-  Tri defined{true};
+  Tri defined{true};           // the last node's def
 };
 
 namespace detail {
@@ -81,8 +87,7 @@ template <class N> N increasing(num::Increasing f, const N& x) {
 // caller keeps (no allocation once it is large enough). A name node whose
 // slot is negative, -1 - k, takes the value of node k (a definition
 // evaluated earlier in the same node array).
-// Nodes [begin, end): a later call may go on where an earlier one stopped
-// (`defined` accumulates; begin = 0 starts afresh).
+// Nodes [begin, end): a later call may go on where an earlier one stopped.
 // constants, when given, holds every number node's value lifted into N
 // already (a cache: lifting an exact rational costs more than the node).
 template <class N>
@@ -90,16 +95,35 @@ void evaluate_into(const Formula& f, const std::vector<N>& slots, NodeValues<N>&
                    std::size_t end, const std::vector<N>* constants = nullptr) {
   if (out.value.size() < end) out.value.resize(end, N(0));
   if (out.truth.size() < end) out.truth.resize(end, Tri(true));
+  if (out.def.size() < end) out.def.resize(end, Tri(true));
   if constexpr (detail::is_symbolic<N>) {
     if (out.condition.size() < end) out.condition.resize(end, -1);
   }
-  if (begin == 0) out.defined = Tri(true);
   auto& value = out.value;
   auto& truth = out.truth;
-  Tri& defined = out.defined;
+  auto& def = out.def;
   const N zero(0);
+  // Defined either way: certain only where both ways agree.
+  const auto join = [](Tri x, Tri y) {
+    if (certainly(x) && certainly(y)) return Tri(true);
+    if (certainly_not(x) && certainly_not(y)) return Tri(false);
+    return tri_unknown();
+  };
   for (std::size_t i = begin; i < end; ++i) {
     const Node& n = f.nodes[i];
+    auto df = [&](std::size_t k) { return def[static_cast<std::size_t>(n.args[k])]; };
+    Tri defined(true);
+    if (n.op == Op::if_then_else) {
+      const Tri c = truth[static_cast<std::size_t>(n.args[0])];
+      defined = df(0) & (certainly(c) ? df(1) : certainly_not(c) ? df(2) : join(df(1), df(2)));
+    } else if (n.op == Op::logical_and || n.op == Op::logical_or) {
+      const Tri a = truth[static_cast<std::size_t>(n.args[0])];
+      const bool decides = n.op == Op::logical_and ? certainly_not(a) : certainly(a);
+      const bool evaluates = n.op == Op::logical_and ? certainly(a) : certainly_not(a);
+      defined = df(0) & (decides ? Tri(true) : evaluates ? df(1) : join(Tri(true), df(1)));
+    } else {
+      for (std::size_t k = 0; k < n.args.size(); ++k) defined = defined & df(k);
+    }
     auto v = [&](std::size_t k) -> const N& { return value[static_cast<std::size_t>(n.args[k])]; };
     auto t = [&](std::size_t k) { return truth[static_cast<std::size_t>(n.args[k])]; };
     [[maybe_unused]] auto c = [&](std::size_t k) { return out.condition[static_cast<std::size_t>(n.args[k])]; };
@@ -125,6 +149,7 @@ void evaluate_into(const Formula& f, const std::vector<N>& slots, NodeValues<N>&
       case Op::number: value[i] = constants ? (*constants)[i] : num::lift<N>(n.value); break;
       case Op::name:
         value[i] = n.slot >= 0 ? slots[static_cast<std::size_t>(n.slot)] : value[static_cast<std::size_t>(-1 - n.slot)];
+        if (n.slot < 0) defined = def[static_cast<std::size_t>(-1 - n.slot)];
         break;
       case Op::neg: value[i] = zero - v(0); break;
       case Op::add: value[i] = v(0) + v(1); break;
@@ -201,7 +226,9 @@ void evaluate_into(const Formula& f, const std::vector<N>& slots, NodeValues<N>&
       case Op::logical_or: logical(sym::Op::logical_or, t(0) | t(1)); break;
       case Op::logical_not: logical(sym::Op::logical_not, !t(0)); break;
     }
+    def[i] = defined;
   }
+  if (end > 0) out.defined = def[end - 1];
 }
 
 template <class N> NodeValues<N> evaluate_nodes(const Formula& f, const std::vector<N>& slots) {

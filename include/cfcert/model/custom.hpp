@@ -190,7 +190,7 @@ template <class N> Update<N> custom_update(const Params<N>& p, const State<N>& s
   try {
     if (m.domain_root >= 0) {
       formula::evaluate_into(m.program, slots, nv, 0, m.domain_end, lifted);
-      u.defined = nv.truth[static_cast<std::size_t>(m.domain_root)];
+      u.defined = nv.truth[static_cast<std::size_t>(m.domain_root)] & nv.def[static_cast<std::size_t>(m.domain_root)];
       if (!certainly(u.defined)) u.issue = DomainIssue::formula_undefined;
       // Exact enclosures cannot hold the unbounded values past the domain's edge.
       if (certainly_not(u.defined) || (std::is_same_v<N, RationalInterval> && !certainly(u.defined))) return u;
@@ -203,7 +203,7 @@ template <class N> Update<N> custom_update(const Params<N>& p, const State<N>& s
     u.issue = DomainIssue::formula_undefined;
     return u;
   }
-  u.defined = u.defined & nv.defined;
+  u.defined = u.defined & nv.def[static_cast<std::size_t>(m.update_root)];
   u.v_next = nv.value[static_cast<std::size_t>(m.update_root)];
   if (!certainly(u.defined)) u.issue = DomainIssue::formula_undefined;
   // Cases serve the certify engine (symbolic and enclosures), not simulation.

@@ -69,6 +69,11 @@ template <class N> class Evaluator {
     for (std::size_t i = 0; i < p.size(); ++i)
       if (p.node(static_cast<int>(i)).op == Op::constant)
         constants_[i] = ConstantLifter<N>::lift(p.node(static_cast<int>(i)).value);
+    if (p.has_conditions()) {
+      consumed_.assign(p.size(), 0);
+      for (std::size_t i = 0; i < p.size(); ++i)
+        for (int a : p.node(static_cast<int>(i)).args) consumed_[static_cast<std::size_t>(a)] = 1;
+    }
   }
 
   // variables[slot] is the value of variable `slot`; values gets one entry
@@ -78,10 +83,33 @@ template <class N> class Evaluator {
     EvalStatus status = EvalStatus::ok;
     // Truth values of condition nodes (only programs with if() have any).
     std::vector<Tri> truth(program_.has_conditions() ? program_.size() : 0, Tri(true));
+    // With if(): a sqrt or log certainly outside its domain leaves its node
+    // (and what uses it) without a value, which matters only if it reaches
+    // a node nothing uses (a result) other than through a decided if().
+    const bool lazy = program_.has_conditions();
+    std::vector<char> invalid(lazy ? program_.size() : 0, 0);
     try {
       for (std::size_t i = 0; i < program_.size(); ++i) {
         const Node& n = program_.node(static_cast<int>(i));
         auto at = [&](std::size_t k) -> const N& { return values[static_cast<std::size_t>(n.args[k])]; };
+        if (lazy) {
+          auto bad = [&](std::size_t k) { return invalid[static_cast<std::size_t>(n.args[k])] != 0; };
+          if (n.op == Op::select) {
+            const Tri c = truth[static_cast<std::size_t>(n.args[0])];
+            const bool none = bad(0) || (certainly(c) ? bad(1) : certainly_not(c) ? bad(2) : bad(1) || bad(2));
+            if (none) {
+              invalid[i] = 1;
+              continue;
+            }
+          } else {
+            bool none = false;
+            for (std::size_t k = 0; k < n.args.size(); ++k) none = none || bad(k);
+            if (none) {
+              invalid[i] = 1;
+              continue;
+            }
+          }
+        }
         switch (n.op) {
           case Op::constant: values[i] = constants_[i]; break;
           case Op::variable: values[i] = variables.at(static_cast<std::size_t>(n.index)); break;
@@ -100,7 +128,11 @@ template <class N> class Evaluator {
           }
           case Op::sqrt: {
             const auto r = num::sqrt_checked(at(0));
-            if (certainly_not(r.defined)) return EvalStatus::failed;
+            if (certainly_not(r.defined)) {
+              if (!lazy) return EvalStatus::failed;
+              invalid[i] = 1;
+              break;
+            }
             if (!certainly(r.defined)) status = EvalStatus::partial;
             values[i] = r.root;
             break;
@@ -111,7 +143,11 @@ template <class N> class Evaluator {
           case Op::tanh: values[i] = num::increasing(num::Increasing::tanh, at(0)); break;
           case Op::log: {
             const Tri positive(compared(at(0)) > compared(N(0)));
-            if (certainly_not(positive)) return EvalStatus::failed;
+            if (certainly_not(positive)) {
+              if (!lazy) return EvalStatus::failed;
+              invalid[i] = 1;
+              break;
+            }
             if (certainly(positive)) {
               values[i] = num::increasing(num::Increasing::log, at(0));
             } else {
@@ -135,12 +171,15 @@ template <class N> class Evaluator {
     } catch (const std::domain_error&) {
       return EvalStatus::failed;
     }
+    for (std::size_t i = 0; i < invalid.size(); ++i)
+      if (invalid[i] && !consumed_[i]) return EvalStatus::failed;
     return status;
   }
 
  private:
   const Program& program_;
   std::vector<N> constants_;
+  std::vector<char> consumed_;  // with if(): is the node an argument of another?
 };
 
 }  // namespace cfcert::sym
