@@ -22,6 +22,7 @@ proofs=(
   "gipps-simplified-deceleration|certify"
   "bda-newell-beta-threshold|certify"
   "idm-minimum-jam-spacing|certify"
+  "projected-braking-all-time|certify"
 )
 status=0
 for entry in "${proofs[@]}"; do

@@ -75,6 +75,9 @@ TEST_CASE("a bad definition names its place and, in a formula, its column") {
   CHECK(e.pointer() == "/let/a");
   CHECK(e.column() > 0);
 
+  s.lets.clear();
+  for (int i = 0; i < 65; ++i) s.lets.push_back({"d" + std::to_string(i), "1"});
+  CHECK(compile_error(s).pointer() == "/let");
   s.lets = {{"tau", "1"}};
   CHECK(compile_error(s).pointer() == "/let/tau");  // a table parameter's name
   s.lets = {};

@@ -127,6 +127,9 @@ std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source) {
       throw CustomModelError(at, "min <= max", to_exact_string(source.input->min) + " > " + to_exact_string(source.input->max));
     names.push_back(source.input->name);
   }
+  if (source.lets.size() > formula::max_let_definitions)
+    throw CustomModelError("/let", "at most " + std::to_string(formula::max_let_definitions) + " definitions",
+                           std::to_string(source.lets.size()));
   // Each definition parsed alone first, so an error names its definition.
   std::vector<std::string> with_lets = names;
   for (const auto& d : source.lets) {
