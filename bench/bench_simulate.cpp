@@ -24,9 +24,7 @@ double seconds_of(const SimulationSetup& s, Arithmetic a, int repeats) {
 ParameterSet with_formula(ModelId id, ParameterSet ps) {
   const ExactJson doc = parse_exact_json(builtin_formula(id), "cfcert models --formula");
   auto m = read_custom_model(doc, doc.value, "");
-  std::vector<Rational> defaults;
-  for (const auto& p : m->source.parameters) defaults.push_back(p.default_value);
-  ps.set_custom(m, defaults);
+  use_custom_model(ps, m);
   return ps;
 }
 }  // namespace

@@ -22,9 +22,7 @@ ParameterSet with_model(const std::string& json_text) {
   const ExactJson doc = parse_exact_json(json_text, "test");
   auto m = read_custom_model(doc, doc.value, "");
   ParameterSet ps;
-  std::vector<Rational> defaults;
-  for (const auto& p : m->source.parameters) defaults.push_back(p.default_value);
-  ps.set_custom(m, defaults);
+  use_custom_model(ps, m);
   return ps;
 }
 

@@ -275,9 +275,7 @@ void parse_model(const ExactJson& doc, const json& node, Spec& spec) {
   if (node.is_object()) {
     auto m = parse_custom_model(doc, node, "/model");
     spec.model = ModelId::custom;
-    std::vector<Rational> defaults;
-    for (const auto& p : m->source.parameters) defaults.push_back(p.default_value);
-    spec.parameters.set_custom(std::move(m), std::move(defaults));
+    use_custom_model(spec.parameters, std::move(m));
     return;
   }
   const std::string name = require_string(doc, node, "/model");
@@ -295,9 +293,7 @@ void parse_model(const ExactJson& doc, const json& node, Spec& spec) {
   const ExactJson model_doc = read_exact_json_file(file.string());
   auto m = parse_custom_model(model_doc, model_doc.value, "");
   spec.model = ModelId::custom;
-  std::vector<Rational> defaults;
-  for (const auto& p : m->source.parameters) defaults.push_back(p.default_value);
-  spec.parameters.set_custom(std::move(m), std::move(defaults));
+  use_custom_model(spec.parameters, std::move(m));
   spec.model_file = name;
 }
 

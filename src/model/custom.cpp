@@ -101,6 +101,12 @@ std::pair<Rational, Rational> custom_input_range(const CustomModel& m) {
   return {m.source.input->min, m.source.input->max};
 }
 
+void use_custom_model(ParameterSet& parameters, std::shared_ptr<const CustomModel> model) {
+  std::vector<Rational> defaults;
+  for (const auto& p : model->source.parameters) defaults.push_back(p.default_value);
+  parameters.set_custom(std::move(model), std::move(defaults));
+}
+
 std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source) {
   auto m = std::make_shared<CustomModel>();
   if (source.name.empty() || source.name.size() > 64 ||

@@ -118,6 +118,9 @@ struct CustomModel {
 // Parses every formula; throws CustomModelError.
 std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source);
 
+// Makes `model` the parameter set's, its own parameters at their defaults.
+void use_custom_model(ParameterSet& parameters, std::shared_ptr<const CustomModel> model);
+
 namespace custom_detail {
 inline constexpr std::size_t state_slots = 4;  // v, z, v_L, e
 
