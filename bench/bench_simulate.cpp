@@ -2,8 +2,12 @@
 // precision, and of shorter runs in interval and exact arithmetic; then
 // the same runs of each model written as a formula (cfcert models
 // --formula), and the formula's time over the built-in's (goal: at most 2).
+// Arguments, when given, restrict the rows to those models and number
+// types ("cfcert_bench idm double").
 #include <chrono>
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
 
 #include "cfcert/engine/simulate.hpp"
 #include "cfcert/io/json_exact.hpp"
@@ -13,11 +17,16 @@
 using namespace cfcert;
 
 namespace {
+// The fastest of `repeats` runs (the others met a busy machine).
 double seconds_of(const SimulationSetup& s, Arithmetic a, int repeats) {
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < repeats; ++i) simulate(s, a);
-  const auto t1 = std::chrono::steady_clock::now();
-  return std::chrono::duration<double>(t1 - t0).count() / repeats;
+  double best = 0;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    simulate(s, a);
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = i == 0 ? t : std::min(best, t);
+  }
+  return best;
 }
 
 // The parameter set with the model's formula as a custom model.
@@ -29,11 +38,21 @@ ParameterSet with_formula(ModelId id, ParameterSet ps) {
 }
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const auto wanted = [&](const char* name) {
+    bool any = false;
+    for (int i = 1; i < argc; ++i) any = any || std::strcmp(argv[i], name) == 0;
+    return any;
+  };
+  bool filter_models = false, filter_numbers = false;
+  for (const auto& m : model_table()) filter_models = filter_models || wanted(m.name);
+  for (const Arithmetic a : {Arithmetic::double_precision, Arithmetic::interval, Arithmetic::qr, Arithmetic::exact})
+    filter_numbers = filter_numbers || wanted(to_string(a));
   std::printf("%-18s %-9s %10s %12s %14s %16s %8s\n", "model", "numbers", "steps", "seconds", "steps/second",
               "formula steps/s", "ratio");
   double worst = 0;
   for (const auto& m : model_table()) {
+    if (filter_models && !wanted(m.name)) continue;
     SimulationSetup s;
     s.model = m.id;
     s.parameters.set(ParameterId::mu, Rational(100, 3));
@@ -45,10 +64,11 @@ int main() {
     f.model = ModelId::custom;
     f.parameters = with_formula(m.id, s.parameters);
     struct Row { Arithmetic a; Rational duration; int repeats; };
-    for (const Row& r : {Row{Arithmetic::double_precision, Rational(100), 10},
+    for (const Row& r : {Row{Arithmetic::double_precision, Rational(100), 20},
                          Row{Arithmetic::interval, Rational(100), 3},
                          Row{Arithmetic::qr, Rational(100), 3},
                          Row{Arithmetic::exact, Rational(2), 1}}) {
+      if (filter_numbers && !wanted(to_string(r.a))) continue;
       s.duration = f.duration = r.duration;
       const double steps = to_nearest_double(r.duration / s.dt);
       const double t = seconds_of(s, r.a, r.repeats), tf = seconds_of(f, r.a, r.repeats);

@@ -266,3 +266,49 @@ TEST_CASE("nesting counts parentheses, calls and unary operators, not grammar le
   s.update = std::string(120, '(') + "v" + std::string(120, ')');
   CHECK(compile_error(s).expected().find("nested at most 100") != std::string::npos);
 }
+
+TEST_CASE("on doubles the tape gives the evaluator's update bit for bit: value, definedness and phases") {
+  std::vector<std::string> models;
+  for (const auto& m : model_table()) models.push_back(builtin_formula(m.id));
+  const char* extra[] = {
+      // if, and, or, v_next in phases, a let the update does not use (lazy stretch)
+      R"j({"name": "t1", "let": {"gap": "z - zeta", "unused": "1 / (z - 10)", "c": "sqrt(max(0, gap)) / tau"},
+           "update": "max(0, if(gap > 0 and v < mu, min(v + e * alpha, c, mu), v - e * beta))",
+           "phases": {"stopped": "v_next <= 0", "free": "gap > 0 and v < mu or not (v_next > c)"}})j",
+      // exp, log, tanh, abs, a negative power, min of three, an input with its own range
+      R"j({"name": "t2", "parameters": {"k": {"default": 0.5}}, "inputs": {"w": {"min": -1, "max": 3}},
+           "let": {"r": "log(z - zeta_min) + exp(-abs(v - v_L) / mu) + tanh(k * (z - zeta))"},
+           "update": "min(v + e * r, v + (z - 3)^-2, mu) - w * e * sigma"})j",
+      // a domain of parameters alone, and one of state
+      R"j({"name": "t3", "defined_when": "mu > 0", "update": "v + e * alpha * (1 - v / mu)"})j",
+      R"j({"name": "t4", "defined_when": "z > zeta_min and v >= 0", "let": {"s": "(z - zeta_min) / (v + 1)"},
+           "update": "if(s > tau, v + e, v - e * s)"})j",
+      // a division by the state and a sqrt of a parameter's expression
+      R"j({"name": "t5", "update": "v + e * sqrt(alpha * beta - 1) * (v_L - v) / (z - zeta)"})j",
+  };
+  for (const char* t : extra) models.push_back(t);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> speed(-2, 35), gap(-5, 60), unit(0, 1);
+  for (const auto& text : models) {
+    ParameterSet ps = with_model(text);
+    const Params<double> p = lift_params<double>(ps);
+    Params<double> other = p;  // alternating: the tape's cache of parameter results must follow
+    other.alpha *= 1.5, other.tau *= 0.5;
+    CAPTURE(ps.custom()->source.name);
+    for (int i = 0; i < 2000; ++i) {
+      const Params<double>& q = i % 3 == 0 ? other : p;
+      // Some points on the edges: z at zeta, zeta_min, 3, 10; v at 0.
+      double z = gap(rng), v = speed(rng);
+      if (i % 7 == 0) z = std::vector<double>{7, 5, 3, 10}[static_cast<std::size_t>(i / 7) % 4];
+      if (i % 11 == 0) v = 0;
+      const State<double> s{v, z, speed(rng)};
+      const double e = 0.1, d = unit(rng);
+      const Update<double> tape = custom_update(q, s, e, d);
+      const Update<double> evaluated = custom_update_evaluated(q, s, e, d);
+      REQUIRE(certainly(tape.defined) == certainly(evaluated.defined));
+      if (!certainly(tape.defined)) continue;
+      REQUIRE(tape.v_next == evaluated.v_next);
+      REQUIRE(tape.phases.bits() == evaluated.phases.bits());
+    }
+  }
+}

@@ -94,6 +94,132 @@ std::string canonical_text(const CustomModelSource& s) {
   return j.dump();
 }
 
+// The program as a tape for doubles (CustomModel::tape): operations only.
+// Values live in one array: the slots, then the constants, then each
+// operation's result; a name or a number node is its place there.
+void build_tape(CustomModel& m) {
+  using Op = CustomModel::TapeOp;
+  const auto& nodes = m.program.nodes;
+  m.tape.clear();
+  m.tape_args.clear();
+  m.tape_constants.clear();
+  m.tape_place.assign(nodes.size(), 0);
+  const int slots = static_cast<int>(m.names.size());  // the input's included
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].op == formula::Op::number) {
+      m.tape_place[i] = slots + static_cast<int>(m.tape_constants.size());
+      m.tape_constants.push_back(num::lift<double>(nodes[i].value));
+    }
+  m.tape_base = slots + static_cast<int>(m.tape_constants.size());
+  // Operations of parameters and constants alone come first: a run with
+  // the parameters of the last one skips them.
+  std::vector<bool> invariant(nodes.size(), false);
+  const int parameter_slots_end = static_cast<int>(m.names.size()) - (m.source.input ? 1 : 0);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const formula::Node& n = nodes[i];
+    if (n.op == formula::Op::number) invariant[i] = true;
+    else if (n.op == formula::Op::name)
+      invariant[i] = n.slot >= 0 ? n.slot >= static_cast<int>(custom_detail::state_slots) && n.slot < parameter_slots_end
+                                 : invariant[static_cast<std::size_t>(-1 - n.slot)];
+    else
+      invariant[i] = std::all_of(n.args.begin(), n.args.end(), [&](int a) { return invariant[static_cast<std::size_t>(a)]; });
+  }
+  std::vector<std::size_t> order;
+  for (const bool first : {true, false})
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i].op != formula::Op::number && nodes[i].op != formula::Op::name && invariant[i] == first) order.push_back(i);
+  // Names take their places in node order, after the operations they name.
+  for (std::size_t k = 0; k < order.size(); ++k) m.tape_place[order[k]] = m.tape_base + static_cast<int>(k);
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].op == formula::Op::name)
+      m.tape_place[i] = nodes[i].slot >= 0 ? nodes[i].slot : m.tape_place[static_cast<std::size_t>(-1 - nodes[i].slot)];
+  for (const std::size_t i : order) {
+    const formula::Node& n = nodes[i];
+    CustomModel::TapeNode t;
+    const auto arg = [&](std::size_t k) { return k < n.args.size() ? m.tape_place[static_cast<std::size_t>(n.args[k])] : 0; };
+    t.a = arg(0), t.b = arg(1), t.c = arg(2);
+    switch (n.op) {
+      case formula::Op::number:
+      case formula::Op::name: break;
+      case formula::Op::neg: t.op = Op::neg; break;
+      case formula::Op::add: t.op = Op::add; break;
+      case formula::Op::sub: t.op = Op::sub; break;
+      case formula::Op::mul: t.op = Op::mul; break;
+      case formula::Op::div: t.op = Op::div; break;
+      case formula::Op::pow_int: t.op = n.exponent == 2 ? Op::square : Op::pow_int, t.exponent = n.exponent; break;
+      case formula::Op::sqrt: t.op = Op::sqrt; break;
+      case formula::Op::abs: t.op = Op::abs; break;
+      case formula::Op::exp: t.op = Op::exp; break;
+      case formula::Op::log: t.op = Op::log; break;
+      case formula::Op::tanh: t.op = Op::tanh; break;
+      case formula::Op::min:
+      case formula::Op::max:
+        t.op = n.op == formula::Op::min ? Op::min : Op::max;
+        t.extra_begin = static_cast<int>(m.tape_args.size());
+        for (std::size_t k = 2; k < n.args.size(); ++k) m.tape_args.push_back(arg(k));
+        t.extra_end = static_cast<int>(m.tape_args.size());
+        break;
+      case formula::Op::if_then_else: t.op = Op::if_then_else; break;
+      case formula::Op::less: t.op = Op::less; break;
+      case formula::Op::less_equal: t.op = Op::less_equal; break;
+      case formula::Op::greater: t.op = Op::less, t.a = arg(1), t.b = arg(0); break;
+      case formula::Op::greater_equal: t.op = Op::less_equal, t.a = arg(1), t.b = arg(0); break;
+      case formula::Op::logical_and: t.op = Op::logical_and; break;
+      case formula::Op::logical_or: t.op = Op::logical_or; break;
+      case formula::Op::logical_not: t.op = Op::logical_not; break;
+    }
+    m.tape.push_back(t);
+  }
+  m.tape_invariant_end = 0;
+  for (const std::size_t i : order) m.tape_invariant_end += invariant[i];
+  // The rest in three stretches: the domain's, the update's, the phases'.
+  const auto tape_end = [&](std::size_t program_end) {
+    std::size_t k = m.tape_invariant_end;
+    for (std::size_t i = 0; i < program_end; ++i)
+      k += nodes[i].op != formula::Op::number && nodes[i].op != formula::Op::name && !invariant[i];
+    return k;
+  };
+  m.tape_domain_end = tape_end(m.domain_end);
+  m.tape_update_end = tape_end(m.update_end);
+  // Which stretches can run eagerly, and the invariant results they read.
+  const auto stretch = [&](std::size_t lo, std::size_t hi, int root) {
+    CustomModel::Stretch out;
+    if (root < 0) return out;
+    std::vector<bool> reached(nodes.size(), false);
+    std::vector<int> todo{root};
+    while (!todo.empty()) {
+      const auto k = static_cast<std::size_t>(todo.back());
+      todo.pop_back();
+      if (reached[k]) continue;
+      reached[k] = true;
+      for (const int a : nodes[k].args) todo.push_back(a);
+      if (nodes[k].op == formula::Op::name && nodes[k].slot < 0) todo.push_back(-1 - nodes[k].slot);
+    }
+    const int invariant_lo = m.tape_base, invariant_hi = m.tape_base + static_cast<int>(m.tape_invariant_end);
+    const auto read = [&](int place) {
+      if (place >= invariant_lo && place < invariant_hi && std::find(out.reads.begin(), out.reads.end(), place) == out.reads.end())
+        out.reads.push_back(place);
+    };
+    out.eager = true;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const formula::Node& n = nodes[i];
+      if (n.op == formula::Op::number || n.op == formula::Op::name || invariant[i]) continue;
+      if (!reached[i] || n.op == formula::Op::if_then_else || n.op == formula::Op::logical_and ||
+          n.op == formula::Op::logical_or)
+        out.eager = false;
+      for (const int a : n.args) read(m.tape_place[static_cast<std::size_t>(a)]);
+    }
+    read(m.tape_place[static_cast<std::size_t>(root)]);
+    return out;
+  };
+  m.tape_domain = stretch(0, m.domain_end, m.domain_root);
+  m.tape_update = stretch(m.domain_end, m.update_end, m.update_root);
+  m.leaf_index.assign(nodes.size(), -1);
+  for (std::size_t k = m.leaves.size(); k-- > 0;)  // the first occurrence wins
+    m.leaf_index[static_cast<std::size_t>(m.leaves[k])] =
+        static_cast<int>(std::min<std::size_t>(k, max_custom_phases - 1));
+}
+
 }  // namespace
 
 std::pair<Rational, Rational> custom_input_range(const CustomModel& m) {
@@ -258,9 +384,202 @@ std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source) {
     m->info.phases.push_back(static_cast<Phase>(first_custom_phase_bit + k));
   m->info.has_disturbance = m->source.input.has_value();
   m->unit_input = m->source.input && m->source.input->min == Rational(0) && m->source.input->max == Rational(1);
+  build_tape(*m);
   static std::atomic<std::uint64_t> serials{0};
   m->serial = ++serials;
   return m;
 }
+
+namespace custom_detail {
+
+namespace {
+constexpr std::uint8_t truth_flag = 1, defined_flag = 2;
+
+// The phase bits of the leaves that give the update's value (doubles
+// decide every comparison: one leaf).
+void active_leaf_double(const CustomModel& m, const double* value, const std::uint8_t* flags, int node, PhaseSet& out) {
+  const auto place = [&](int k) { return m.tape_place[static_cast<std::size_t>(k)]; };
+  for (;;) {
+    const formula::Node& n = m.program.nodes[static_cast<std::size_t>(node)];
+    if (n.op == formula::Op::if_then_else) {
+      node = (flags[place(n.args[0])] & truth_flag) ? n.args[1] : n.args[2];
+      continue;
+    }
+    if (n.op == formula::Op::min || n.op == formula::Op::max) {
+      // The first argument attaining the extremum (as in active_leaves).
+      int best = n.args[0];
+      for (std::size_t k = 1; k < n.args.size(); ++k) {
+        const double x = value[place(n.args[k])], y = value[place(best)];
+        if (n.op == formula::Op::min ? x < y : x > y) best = n.args[k];
+      }
+      node = best;
+      continue;
+    }
+    const int k = m.leaf_index[static_cast<std::size_t>(node)];
+    out.add(static_cast<Phase>(first_custom_phase_bit + static_cast<unsigned>(k < 0 ? 0 : k)));
+    return;
+  }
+}
+
+// Operations [begin, end) of the tape. Lazy: a result is defined where
+// its arguments are, as evaluate_into has it (an if only through the
+// branch it takes, and/or only where the right operand is evaluated).
+// Eager (a stretch without if/and/or whose every operation the root
+// uses): no definedness per node; returns whether every partial
+// operation was defined.
+template <bool lazy>
+bool run_tape(const CustomModel& m, double* value, std::uint8_t* flags, std::size_t begin, std::size_t end) {
+  using Op = CustomModel::TapeOp;
+  const CustomModel::TapeNode* tape = m.tape.data();
+  double* out = value + m.tape_base;
+  std::uint8_t* out_flags = flags + m.tape_base;
+  bool all_defined = true;
+  for (std::size_t i = begin; i < end; ++i) {
+    const CustomModel::TapeNode& n = tape[i];
+    const double a = value[n.a], b = value[n.b];
+    const bool ta = flags[n.a] & truth_flag, tb = flags[n.b] & truth_flag;
+    bool da = true, db = true;
+    if constexpr (lazy) da = flags[n.a] & defined_flag, db = flags[n.b] & defined_flag;
+    double x = 0;
+    bool defined = da, truth = true, partial = true;
+    switch (n.op) {
+      case Op::neg: x = 0.0 - a; break;
+      case Op::add: x = a + b; defined = da && db; break;
+      case Op::sub: x = a - b; defined = da && db; break;
+      case Op::mul: x = a * b; defined = da && db; break;
+      case Op::div: partial = b != 0; defined = da && db; x = b == 0 ? 0.0 : a / b; break;
+      case Op::square: x = a * a; break;
+      case Op::pow_int: {
+        const double p = num::pow_int(a, static_cast<unsigned>(n.exponent < 0 ? -n.exponent : n.exponent));
+        if (n.exponent >= 0) {
+          x = p;
+        } else {
+          partial = p != 0;
+          x = p == 0 ? 0.0 : 1.0 / p;
+        }
+        break;
+      }
+      case Op::sqrt: {
+        const auto r = num::sqrt_checked(a);
+        x = r.root;
+        partial = certainly(r.defined);
+        break;
+      }
+      case Op::abs: x = num::abs(a); break;
+      case Op::exp: x = num::increasing(num::Increasing::exp, a); break;
+      case Op::tanh: x = num::increasing(num::Increasing::tanh, a); break;
+      case Op::log:
+        partial = a > 0;
+        x = a > 0 ? num::increasing(num::Increasing::log, a) : 0.0;
+        break;
+      case Op::min:
+      case Op::max: {
+        x = n.op == Op::min ? num::min(a, b) : num::max(a, b);
+        defined = da && db;
+        for (int k = n.extra_begin; k < n.extra_end; ++k) {
+          const int arg = m.tape_args[static_cast<std::size_t>(k)];
+          x = n.op == Op::min ? num::min(x, value[arg]) : num::max(x, value[arg]);
+          if constexpr (lazy) defined = defined && (flags[arg] & defined_flag);
+        }
+        break;
+      }
+      case Op::if_then_else:
+        x = ta ? b : value[n.c];
+        if constexpr (lazy) defined = da && (ta ? db : (flags[n.c] & defined_flag) != 0);
+        break;
+      case Op::less: truth = a < b; defined = da && db; break;
+      case Op::less_equal: truth = a <= b; defined = da && db; break;
+      case Op::logical_and: truth = ta && tb; defined = da && (!ta || db); break;
+      case Op::logical_or: truth = ta || tb; defined = da && (ta || db); break;
+      case Op::logical_not: truth = !ta; break;
+    }
+    out[i] = x;
+    if constexpr (lazy) {
+      out_flags[i] = static_cast<std::uint8_t>((truth ? truth_flag : 0) | (defined && partial ? defined_flag : 0));
+    } else {
+      out_flags[i] = static_cast<std::uint8_t>((truth ? truth_flag : 0) | defined_flag);
+      all_defined = all_defined && partial;
+    }
+  }
+  return all_defined;
+}
+
+// Is a stretch, evaluated eagerly, defined? Its own partial operations
+// and the invariant results it reads.
+bool eager_defined(bool partials, const std::vector<int>& reads, const std::uint8_t* flags) {
+  for (const int place : reads) partials = partials && (flags[place] & defined_flag);
+  return partials;
+}
+}  // namespace
+
+Update<double> update_double(const Params<double>& p, const State<double>& s, double e, double dawdle) {
+  const CustomModel& m = *p.custom;
+  thread_local std::vector<double> values, parameters;
+  thread_local std::vector<std::uint8_t> flag_values;
+  thread_local std::uint64_t last_serial = 0;
+  const std::size_t size = static_cast<std::size_t>(m.tape_base) + m.tape.size();
+  if (values.size() < size) values.resize(size), flag_values.resize(size);
+  double* const value = values.data();
+  std::uint8_t* const flags = flag_values.data();
+  value[0] = s.v, value[1] = s.z, value[2] = s.v_leader, value[3] = e;
+  if (m.source.input) value[m.names.size() - 1] = m.unit_input ? dawdle : p.input_lo + p.input_width * dawdle;
+  // The parameters' slots, and what depends on them alone, only when they
+  // or the model differ from the last call's on this thread.
+  double* slot = value + state_slots;
+  *slot++ = p.zeta, *slot++ = p.zeta_min, *slot++ = p.tau, *slot++ = p.tau_reaction, *slot++ = p.mu;
+  *slot++ = p.alpha, *slot++ = p.beta, *slot++ = static_cast<double>(p.delta);
+  *slot++ = p.tau_1, *slot++ = p.alpha_prime, *slot++ = p.sigma, *slot++ = p.jerk_max;
+  for (const double x : p.own) *slot++ = x;
+  const std::size_t parameter_count = static_cast<std::size_t>(slot - (value + state_slots));
+  bool same = last_serial == m.serial && parameters.size() == parameter_count;
+  for (std::size_t k = 0; same && k < parameter_count; ++k) same = parameters[k] == value[state_slots + k];
+  if (!same) {
+    parameters.assign(value + state_slots, slot);
+    std::copy(m.tape_constants.begin(), m.tape_constants.end(), value + m.tape_base - m.tape_constants.size());
+    std::fill(flags, flags + m.tape_base, static_cast<std::uint8_t>(truth_flag | defined_flag));
+    run_tape<true>(m, value, flags, 0, m.tape_invariant_end);
+    last_serial = m.serial;
+  }
+  const auto at = [&](int node) { return static_cast<std::size_t>(m.tape_place[static_cast<std::size_t>(node)]); };
+  Update<double> u;
+  if (m.domain_root >= 0) {
+    const CustomModel::Stretch& d = m.tape_domain;
+    bool defined = false;
+    if (d.eager) {
+      defined = eager_defined(run_tape<false>(m, value, flags, m.tape_invariant_end, m.tape_domain_end), d.reads, flags);
+    } else {
+      run_tape<true>(m, value, flags, m.tape_invariant_end, m.tape_domain_end);
+      defined = flags[at(m.domain_root)] & defined_flag;
+    }
+    u.defined = Tri(defined && (flags[at(m.domain_root)] & truth_flag));
+    if (!certainly(u.defined)) {
+      u.issue = DomainIssue::formula_undefined;
+      return u;
+    }
+  }
+  // The update's stretch, then the phases' (whose definedness no one reads).
+  if (m.tape_update.eager) {
+    u.defined = Tri(eager_defined(run_tape<false>(m, value, flags, m.tape_domain_end, m.tape_update_end),
+                                  m.tape_update.reads, flags));
+  } else {
+    run_tape<true>(m, value, flags, m.tape_domain_end, m.tape_update_end);
+    u.defined = Tri(static_cast<bool>(flags[at(m.update_root)] & defined_flag));
+  }
+  run_tape<false>(m, value, flags, m.tape_update_end, m.tape.size());
+  u.v_next = value[at(m.update_root)];
+  if (!certainly(u.defined)) u.issue = DomainIssue::formula_undefined;
+  if (m.phase_roots.empty()) {
+    active_leaf_double(m, value, flags, m.update_root, u.phases);
+  } else {
+    PhaseClassifier c;
+    for (std::size_t k = 0; k < m.phase_roots.size(); ++k)
+      c.when(static_cast<Phase>(first_custom_phase_bit + k), Tri(static_cast<bool>(flags[at(m.phase_roots[k])] & truth_flag)));
+    c.when(static_cast<Phase>(first_custom_phase_bit + m.phase_roots.size()), Tri(true));
+    u.phases = c.result();
+  }
+  return u;
+}
+
+}  // namespace custom_detail
 
 }  // namespace cfcert

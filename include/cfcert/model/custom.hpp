@@ -107,6 +107,36 @@ struct CustomModel {
     std::vector<std::pair<int, int>> when;
   };
   std::vector<Case> cases;
+  // The same program for double precision (simulation's hot loop): its
+  // operations only, arguments inline (places in one value array: slots,
+  // constants, then results), definedness and truth as flags.
+  enum class TapeOp : std::uint8_t {
+    neg, add, sub, mul, div, square, pow_int, sqrt, abs, exp, log, tanh, min, max,
+    if_then_else, less, less_equal, logical_and, logical_or, logical_not,
+  };
+  struct TapeNode {
+    TapeOp op = TapeOp::neg;
+    int a = 0, b = 0, c = 0;             // argument places
+    int extra_begin = 0, extra_end = 0;  // min/max arguments past the second, in tape_args
+    long exponent = 0;
+  };
+  std::vector<TapeNode> tape;
+  std::vector<int> tape_args;
+  std::vector<double> tape_constants;   // the number nodes, nearest doubles
+  std::vector<int> tape_place;          // per program node: its place
+  int tape_base = 0;                    // the first result's place
+  // Operations [0, tape_invariant_end) read parameters and constants only;
+  // then come the domain's, the update's and the phases' others.
+  std::size_t tape_invariant_end = 0, tape_domain_end = 0, tape_update_end = 0;
+  // A stretch without if/and/or whose root uses every operation is defined
+  // where all its partial operations are and the invariant results it
+  // reads (eager: no definedness per node).
+  struct Stretch {
+    bool eager = false;
+    std::vector<int> reads;  // places of invariant operations read
+  };
+  Stretch tape_domain, tape_update;
+  std::vector<int> leaf_index;          // per program node: its branch number, or -1
   bool unit_input = false;              // the input's range is [0, 1]: it is the dawdle variable itself
   std::uint64_t serial = 0;             // unique per compiled model (caches of lifted constants)
   std::string canonical;                // the definition as canonical JSON text (certificates)
@@ -123,6 +153,9 @@ void use_custom_model(ParameterSet& parameters, std::shared_ptr<const CustomMode
 
 namespace custom_detail {
 inline constexpr std::size_t state_slots = 4;  // v, z, v_L, e
+
+// custom_update on doubles, through the model's tape.
+Update<double> update_double(const Params<double>& p, const State<double>& s, double e, double dawdle);
 
 // The leaves of the update's outermost min/max/if nest that may give its
 // value at these node values, as phase bits.
@@ -159,10 +192,10 @@ void active_leaves(const CustomModel& m, const formula::NodeValues<N>& nv, int n
 }
 }  // namespace custom_detail
 
-// The custom model's update: dawdle in [0, 1] is its input's position in
-// its range. Buffers are kept per thread and number type: a step allocates
+// The custom model's update through the formula evaluator, on any number
+// type. Buffers are kept per thread and number type: a step allocates
 // nothing once they are large enough.
-template <class N> Update<N> custom_update(const Params<N>& p, const State<N>& s, const N& e, const N& dawdle) {
+template <class N> Update<N> custom_update_evaluated(const Params<N>& p, const State<N>& s, const N& e, const N& dawdle) {
   const CustomModel& m = *p.custom;
   thread_local std::vector<N> slots;
   thread_local formula::NodeValues<N> nv;
@@ -235,6 +268,17 @@ template <class N> Update<N> custom_update(const Params<N>& p, const State<N>& s
     }
   }
   return u;
+}
+
+// The custom model's update: dawdle in [0, 1] is its input's position in
+// its range. Doubles run the model's tape (the same operations in the same
+// order, so the same result bit for bit).
+template <class N> Update<N> custom_update(const Params<N>& p, const State<N>& s, const N& e, const N& dawdle) {
+  if constexpr (std::is_same_v<N, double>) {
+    return custom_detail::update_double(p, s, e, dawdle);
+  } else {
+    return custom_update_evaluated(p, s, e, dawdle);
+  }
 }
 
 }  // namespace cfcert
