@@ -17,16 +17,22 @@
 using namespace cfcert;
 
 namespace {
-// The fastest of `repeats` runs (the others met a busy machine).
-double seconds_of(const SimulationSetup& s, Arithmetic a, int repeats) {
-  double best = 0;
+double seconds_of(const SimulationSetup& s, Arithmetic a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  simulate(s, a);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+// The fastest of `repeats` runs of each, the two alternating (a busy
+// machine slows some runs, and both alike).
+std::pair<double, double> fastest_of(const SimulationSetup& a, const SimulationSetup& b, Arithmetic numbers,
+                                     int repeats) {
+  double best_a = 0, best_b = 0;
   for (int i = 0; i < repeats; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    simulate(s, a);
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    best = i == 0 ? t : std::min(best, t);
+    const double ta = seconds_of(a, numbers), tb = seconds_of(b, numbers);
+    best_a = i == 0 ? ta : std::min(best_a, ta);
+    best_b = i == 0 ? tb : std::min(best_b, tb);
   }
-  return best;
+  return {best_a, best_b};
 }
 
 // The parameter set with the model's formula as a custom model.
@@ -65,13 +71,13 @@ int main(int argc, char** argv) {
     f.parameters = with_formula(m.id, s.parameters);
     struct Row { Arithmetic a; Rational duration; int repeats; };
     for (const Row& r : {Row{Arithmetic::double_precision, Rational(100), 20},
-                         Row{Arithmetic::interval, Rational(100), 3},
+                         Row{Arithmetic::interval, Rational(100), 5},
                          Row{Arithmetic::qr, Rational(100), 3},
                          Row{Arithmetic::exact, Rational(2), 1}}) {
       if (filter_numbers && !wanted(to_string(r.a))) continue;
       s.duration = f.duration = r.duration;
       const double steps = to_nearest_double(r.duration / s.dt);
-      const double t = seconds_of(s, r.a, r.repeats), tf = seconds_of(f, r.a, r.repeats);
+      const auto [t, tf] = fastest_of(s, f, r.a, r.repeats);
       worst = std::max(worst, tf / t);
       std::printf("%-18s %-9s %10.0f %12.6f %14.0f %16.0f %8.2f\n", m.name, to_string(r.a), steps, t, steps / t,
                   steps / tf, tf / t);
