@@ -13,6 +13,7 @@ mode=${1:-make}
 # proof folder, then the command that proves it (run from the repository root).
 proofs=(
   "lemma-3-1-newell|certify"
+  "lemma-3-1-every-parameter|certify"
   "lemma-3-2-newell-diagram|diagram"
   "lemma-3-3-ba-newell|certify"
   "lemma-3-4-ba-newell-diagram|diagram"

@@ -24,6 +24,7 @@ set(CFCERT_TEST_UNITS
   formula_test
   custom_model_test
   html_report_test
+  regions_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

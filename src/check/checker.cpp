@@ -33,9 +33,9 @@ struct Statement {
 void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
   sym::ScopedProgram scope(st.program);
   using sym::Expr;
-  const Params<Expr> p = lift_params<Expr>(pr.parameters);
   std::vector<Expr> x;
   for (int i = 0; i < var_count; ++i) x.push_back(Expr::variable(i));
+  const Params<Expr> p = problem::params_at(pr, x);  // a ranging parameter is a variable
   const problem::Built<Expr> b = problem::build(pr, p, x);
   const auto obs = problem::problem_obligations(pr, p, b);
   const Obligation<Expr>& o = obs.at(k);
@@ -262,7 +262,7 @@ class LeafChecker {
  private:
   Tri defined(const std::vector<RI>& x) const {
     try {
-      return problem::build(pr_, params_, x).defined;
+      return problem::build(pr_, pr_.ranged.empty() ? params_ : problem::params_at(pr_, x), x).defined;
     } catch (const std::domain_error&) {
       return tri_unknown();
     }

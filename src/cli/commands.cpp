@@ -135,6 +135,7 @@ int simulate_command(const SimulateOptions& o) {
   guard_outputs({o.spec_path}, {{"--json", o.json}, {"--csv", o.csv}, {"--figure", o.figure}});
   Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
   for (const auto& a : o.assignments) apply_assignment(spec, a);
+  require_parameter_values(spec, "simulate");
   const SimulationSetup setup = simulation_setup(spec);
   Arithmetic arithmetic = Arithmetic::double_precision;
   if (o.arithmetic == "interval") arithmetic = Arithmetic::interval;
@@ -240,6 +241,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
   for (const auto& a : o.assignments) apply_assignment(spec, a);
   validate_spec(spec);
+  if (spec.initial) require_parameter_values(spec, "certify for all time (/initial)");
   if (!o.principles.empty()) {
     spec.principles.clear();
     for (const auto& name : o.principles) {
@@ -262,7 +264,13 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   text << "certify " << (o.spec_path.empty() ? "--model " + o.model : o.spec_path) << ": model "
        << model_info(spec.model, spec.parameters).name << ", e = " << range(d[static_cast<int>(Var::e)]) << " s, leader "
        << to_string(problems.front().leader.kind) << ", v in " << range(d[static_cast<int>(Var::v)])
-       << " m/s, z in " << range(d[static_cast<int>(Var::z)]) << " m\n";
+       << " m/s, z in " << range(problems.front().gap_from ? problems.front().z_range : d[static_cast<int>(Var::z)]) << " m";
+  for (std::size_t k = 0; k < problems.front().ranged.size(); ++k) {
+    const int var = first_parameter_var + static_cast<int>(k);
+    text << ", " << variable_name(problems.front(), var) << " in " << range(d[var]) << " "
+         << variable_unit(problems.front(), var);
+  }
+  text << "\n";
   ProgressLine progress(o.progress);
   budget.progress = progress.counters();
   const std::string shown_name =
@@ -541,6 +549,7 @@ int matrix_command(const MatrixOptions& o) {
   for (const auto& path : paths) {
     Spec spec = read_spec_file(path);
     validate_spec(spec);
+    if (spec.initial) require_parameter_values(spec, "matrix for all time (/initial)");
     const auto problems = certify_problems(spec);
     std::vector<std::string> cells(principles.size(), "·");
     TraceCache cache;  // the principles of a spec share their traces
@@ -744,8 +753,9 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
   const auto& by_principles = principle_parameters();
   bool first_parameter = true;
   for (const auto& info : parameter_table())
-    if (std::find(read.begin(), read.end(), info.id) != read.end() ||
-        std::find(by_principles.begin(), by_principles.end(), info.id) != by_principles.end())
+    if ((std::find(read.begin(), read.end(), info.id) != read.end() ||
+         std::find(by_principles.begin(), by_principles.end(), info.id) != by_principles.end()) &&
+        std::find(p.ranged.begin(), p.ranged.end(), info.id) == p.ranged.end())  // a ranging one: under "for every"
       out << (first_parameter ? " " : ", ") << info.name << " = " << exact_and_readable(p.parameters[info.id])
           << (std::string(info.unit) == "1" ? "" : std::string(" ") + info.unit),
           first_parameter = false;
@@ -761,14 +771,16 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
   bool first = true;
   for (int i = 0; i < var_count; ++i) {
     if (!free[static_cast<std::size_t>(i)]) continue;
-    const Var x = static_cast<Var>(i);
-    out << (first ? " " : ", ") << var_name(x) << " in " << range_or_value(p.domain[i]) << " " << var_unit(x);
+    out << (first ? " " : ", ") << variable_name(p, i) << " in " << range_or_value(p.domain[i]) << " " << variable_unit(p, i);
     first = false;
   }
   out << "\n    where";
   if (p.premises.empty()) out << " (no premise)";
   for (std::size_t i = 0; i < p.premises.size(); ++i)
     out << (i ? " and " : " ") << principle_info(p.premises[i]).premise_form;
+  if (p.gap_from)
+    out << " and z(t) in " << range_or_value(p.z_range) << " m (z_minus_" << parameter_info(*p.gap_from).name
+        << " = z(t) - " << parameter_info(*p.gap_from).name << ")";
   if (p.principle == PrincipleId::maximum_speed) {
     out << "\n    against";
     for (PrincipleId c : p.options.maximum_speed_constraints) out << " " << principle_info(c).name;
@@ -816,7 +828,13 @@ int check_command(const std::string& path, const std::string& spec_path, bool pa
     auto range = [&](Var x) { return range_or_value(d[static_cast<int>(x)]); };
     std::cout << "  claims on model " << model_info(claim.problem.model, claim.problem.parameters).name << ", leader "
               << to_string(claim.problem.leader.kind) << ", e in " << range(Var::e) << " s, v in " << range(Var::v)
-              << " m/s, z in " << range(Var::z) << " m\n";
+              << " m/s, z in " << (claim.problem.gap_from ? range_or_value(claim.problem.z_range) : range(Var::z)) << " m";
+    for (std::size_t k = 0; k < claim.problem.ranged.size(); ++k) {
+      const int var = first_parameter_var + static_cast<int>(k);
+      std::cout << ", " << variable_name(claim.problem, var) << " in " << range_or_value(d[var]) << " "
+                << variable_unit(claim.problem, var);
+    }
+    std::cout << "\n";
     break;
   }
   if (!spec_path.empty()) {
@@ -893,6 +911,7 @@ Spec spec_of(const ModelOptions& o, const char* command) {
   Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
   for (const auto& a : o.assignments) apply_assignment(spec, a);
   validate_spec(spec);
+  require_parameter_values(spec, command);
   return spec;
 }
 

@@ -42,10 +42,11 @@ std::vector<RationalInterval> point_values(const Point& pt) {
   return x;
 }
 
-PointCheck check_point_at(const CertifyProblem& pr, const Params<RationalInterval>& p, std::size_t k,
-                          const Point& pt) {
+// The parameters are lifted here (square roots at the current precision).
+PointCheck check_point_at(const CertifyProblem& pr, std::size_t k, const Point& pt) {
   PointCheck c;
   const auto x = point_values(pt);
+  const Params<RationalInterval> p = problem::params_at(pr, x);
   Tri in_domain(true);
   const auto free = free_variables(pr);
   for (int i = 0; i < var_count; ++i)
@@ -80,14 +81,12 @@ PointCheck check_point_at(const CertifyProblem& pr, const Params<RationalInterva
 }
 
 // A point check that tightens square-root enclosures once if undecided.
-PointCheck check_point_tight(const CertifyProblem& pr, const Params<RationalInterval>& p, std::size_t k,
-                             const Point& pt) {
-  PointCheck c = check_point_at(pr, p, k, pt);
+PointCheck check_point_tight(const CertifyProblem& pr, std::size_t k, const Point& pt) {
+  PointCheck c = check_point_at(pr, k, pt);
   const bool undecided = !c.holds.is_certain() || !c.premises.is_certain() || !c.defined.is_certain();
   if (undecided && certainly(c.in_domain)) {
     ScopedSqrtBits precise(512);
-    const Params<RationalInterval> tight = lift_params<RationalInterval>(pr.parameters);
-    c = check_point_at(pr, tight, k, pt);
+    c = check_point_at(pr, k, pt);
   }
   return c;
 }
@@ -116,9 +115,9 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
   Compiled c;
   sym::ScopedProgram scope(c.program);
   using sym::Expr;
-  const Params<Expr> p = lift_params<Expr>(pr.parameters);
   std::vector<Expr> x;
   for (int i = 0; i < var_count; ++i) x.push_back(Expr::variable(i));
+  const Params<Expr> p = problem::params_at(pr, x);
   const Built<Expr> b = build(pr, p, x);
   const auto obs = problem_obligations(pr, p, b);
   const Obligation<Expr>& o = obs.at(k);
@@ -200,8 +199,7 @@ class BoxProcessor {
   BoxProcessor(const CertifyProblem& pr, const Compiled& c, std::size_t k, const Box& initial)
       : pr_(pr), c_(c), k_(k), free_(free_variables(pr)), initial_(initial),
         interval_(c.program), gradient_fast_(c.program), gradient_(c.program), exact_(c.program),
-        p_interval_(lift_params<Interval>(pr.parameters)),
-        p_exact_(lift_params<RationalInterval>(pr.parameters)) {}
+        p_interval_(lift_params<Interval>(pr.parameters)) {}
 
   BoxResult process(const Box& box) {
     BoxResult r;
@@ -224,7 +222,7 @@ class BoxProcessor {
       return r;
     }
     // Where is the model defined?
-    const Built<Interval> model = build(pr_, p_interval_, x);
+    const Built<Interval> model = build(pr_, pr_.ranged.empty() ? p_interval_ : problem::params_at(pr_, x), x);
     const Tri defined = model.defined;
     std::optional<Point> corner;
     std::array<double, var_count> smear{};
@@ -296,7 +294,7 @@ class BoxProcessor {
     candidates.push_back(centre);
     for (const Point& pt : candidates) {
       ++r.exact_checks;
-      PointCheck check = check_point_tight(pr_, p_exact_, k_, pt);
+      PointCheck check = check_point_tight(pr_, k_, pt);
       const bool confirmed = c_.definedness
                                  ? certainly(check.in_domain) && certainly(check.premises) &&
                                        certainly_not(check.defined)
@@ -448,8 +446,7 @@ class BoxProcessor {
   sym::Evaluator<Grad<Interval>> gradient_fast_;
   sym::Evaluator<Grad<RationalInterval>> gradient_;
   sym::Evaluator<RationalInterval> exact_;
-  Params<Interval> p_interval_;
-  Params<RationalInterval> p_exact_;
+  Params<Interval> p_interval_;  // without ranging parameters
 };
 
 // Relative size of a box: its largest side over the domain's.
@@ -666,8 +663,7 @@ std::vector<SymbolicObligation> symbolic_obligations(const CertifyProblem& probl
 }
 
 PointCheck check_point(const CertifyProblem& problem, const std::string& obligation, const Point& point) {
-  const Params<RationalInterval> p = lift_params<RationalInterval>(problem.parameters);
-  return check_point_tight(problem, p, obligation_index(problem, obligation), point);
+  return check_point_tight(problem, obligation_index(problem, obligation), point);
 }
 
 CertifyResult certify(const CertifyProblem& problem, const CertifyBudget& budget) {

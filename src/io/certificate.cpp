@@ -26,13 +26,25 @@ json range_json(const Range& r) { return {{"min", to_exact_string(r.lo)}, {"max"
 json problem_json(const CertifyProblem& p) {
   json params = json::object();
   for (const auto& info : parameter_table()) params[info.name] = to_exact_string(p.parameters[info.id]);
+  // The state variables by name; a ranging parameter's range under its own
+  // name (its variable is parameter_k for the k-th of "ranged").
   json domain = json::object();
-  for (int i = 0; i < var_count; ++i) domain[var_name(static_cast<Var>(i))] = range_json(p.domain[i]);
+  for (int i = 0; i < first_parameter_var; ++i) domain[var_name(static_cast<Var>(i))] = range_json(p.domain[i]);
+  json ranged = json::array();
+  for (std::size_t k = 0; k < p.ranged.size(); ++k) {
+    ranged.push_back(parameter_info(p.ranged[k]).name);
+    domain[parameter_info(p.ranged[k]).name] = range_json(p.domain[static_cast<std::size_t>(first_parameter_var) + k]);
+  }
   json out = {{"model", model_info(p.model, p.parameters).name},
               {"parameters", params},
               {"leader", leader_to_json(p.leader)},
               {"premises", names_json(p.premises)},
               {"domain", domain}};
+  if (!p.ranged.empty()) out["ranged"] = ranged;
+  if (p.gap_from) {
+    out["gap_from"] = parameter_info(*p.gap_from).name;
+    out["z_range"] = range_json(p.z_range);
+  }
   if (p.principle == PrincipleId::maximum_speed) out["constraints"] = names_json(p.options.maximum_speed_constraints);
   add_custom_model_fields(out, p.parameters);
   return out;
@@ -149,9 +161,37 @@ struct Reader {
     }
     const std::string dp = path + "/domain";
     const json& domain = member(node, path, "domain", "an object of ranges, one per variable");
-    for (int i = 0; i < var_count; ++i) {
+    for (int i = 0; i < first_parameter_var; ++i) {
       const char* name = var_name(static_cast<Var>(i));
       p.domain[i] = range(member(domain, dp, name, "a range {min, max}"), child_pointer(dp, name));
+    }
+    for (int i = first_parameter_var; i < var_count; ++i) p.domain[i] = {Rational(0), Rational(0)};
+    // Ranging parameters: each in the table's order, at most four, its
+    // range valid at both ends (so everywhere in it).
+    if (node.contains("ranged")) {
+      const std::string rp = path + "/ranged";
+      const json& names = array(node["ranged"], rp, "an array of parameter names");
+      if (names.size() > max_ranged_parameters) fail(rp, "at most 4 parameter names", node["ranged"]);
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        const std::string ip = rp + "/" + std::to_string(k);
+        const ParameterInfo* info = find_parameter(text(names[k], ip, "a parameter name"));
+        if (!info || info->integer) fail(ip, "the name of a parameter that can range", names[k]);
+        if (!p.ranged.empty() && !(p.ranged.back() < info->id))
+          fail(ip, "parameter names in the table's order, each once", names[k]);
+        p.ranged.push_back(info->id);
+        const Range r = range(member(domain, dp, info->name, "a range {min, max}"), child_pointer(dp, info->name));
+        for (const Rational& end : {r.lo, r.hi})
+          if (auto expected = check_parameter(*info, end))
+            throw InputError(doc.source, child_pointer(dp, info->name), *expected, to_exact_string(end));
+        p.domain[static_cast<std::size_t>(first_parameter_var) + k] = r;
+      }
+    }
+    if (node.contains("gap_from")) {
+      const std::string gp = path + "/gap_from";
+      const std::string name = text(node["gap_from"], gp, "zeta or zeta_min");
+      if (name != "zeta" && name != "zeta_min") fail(gp, "zeta or zeta_min", node["gap_from"]);
+      p.gap_from = name == "zeta" ? ParameterId::zeta : ParameterId::zeta_min;
+      p.z_range = range(member(node, path, "z_range", "a range {min, max}"), path + "/z_range");
     }
     return p;
   }
@@ -562,9 +602,18 @@ std::string certificate_drift(const CertificateFile& certificate, const Spec& sp
         a.options.maximum_speed_constraints != s->options.maximum_speed_constraints)
       return pp + "/constraints: the certificate has " + names_text(a.options.maximum_speed_constraints) +
              ", the spec " + names_text(s->options.maximum_speed_constraints);
+    auto ranged_text = [](const CertifyProblem& q) {
+      std::string out;
+      for (ParameterId id : q.ranged) out += std::string(out.empty() ? "" : ", ") + parameter_info(id).name;
+      return out.empty() ? std::string("none") : out;
+    };
+    if (a.ranged != s->ranged)
+      return pp + "/ranged: the certificate has " + ranged_text(a) + ", the spec " + ranged_text(*s);
+    if (a.gap_from != s->gap_from || (a.gap_from && !same_range(a.z_range, s->z_range)))
+      return pp + "/gap_from: the certificate and the spec differ";
     for (int v = 0; v < var_count; ++v)
       if (!same_range(a.domain[v], s->domain[v]))
-        return pp + "/domain/" + var_name(static_cast<Var>(v)) + ": the certificate has " + range_text(a.domain[v]) +
+        return pp + "/domain/" + variable_name(a, v) + ": the certificate has " + range_text(a.domain[v]) +
                ", the spec " + range_text(s->domain[v]);
     if (c.all_time) {
       const std::string ap = ip + "/all_time/initial";

@@ -48,7 +48,7 @@ json box_to_json(const CertifyProblem& p, const Box& box) {
   const auto free = free_variables(p);
   for (int i = 0; i < var_count; ++i) {
     if (!free[static_cast<std::size_t>(i)]) continue;
-    out[var_name(static_cast<Var>(i))] = {{"min", to_exact_string(box[i].lo)}, {"max", to_exact_string(box[i].hi)}};
+    out[variable_name(p, i)] = {{"min", to_exact_string(box[i].lo)}, {"max", to_exact_string(box[i].hi)}};
   }
   return out;
 }
@@ -109,14 +109,22 @@ json value_to_json(const RationalInterval& x) {
 }
 
 json counterexample_to_json(const CertifyProblem& p, const Counterexample& cx) {
+  // A ranging parameter's value is the counterexample's: the replay is of
+  // one parameter set.
+  ParameterSet at = p.parameters;
+  for (std::size_t k = 0; k < p.ranged.size(); ++k)
+    at.set(p.ranged[k], cx.point[static_cast<std::size_t>(first_parameter_var) + k]);
   json params = json::object();
   for (const auto& info : parameter_table())
-    if (reads_parameter(p, info.id)) params[info.name] = to_exact_string(p.parameters[info.id]);
+    if (reads_parameter(p, info.id)) params[info.name] = to_exact_string(at[info.id]);
   json point = json::object();
   const auto free = free_variables(p);
-  for (int i = 0; i < var_count; ++i)
-    if (free[static_cast<std::size_t>(i)])
-      point[var_name(static_cast<Var>(i))] = {{"exact", to_exact_string(cx.point[i])}, {"decimal", decimal(cx.point[i])}};
+  for (int i = 0; i < first_parameter_var; ++i)
+    if (free[static_cast<std::size_t>(i)]) {
+      // The spacing itself where the problem's variable is a gap.
+      const Rational x = i == static_cast<int>(Var::z) ? spacing_at(p, cx.point) : cx.point[i];
+      point[var_name(static_cast<Var>(i))] = {{"exact", to_exact_string(x)}, {"decimal", decimal(x)}};
+    }
   json out = {{"principle", principle_info(p.principle).name},
               {"obligation", cx.obligation},
               {"formula", cx.formula},
@@ -350,8 +358,8 @@ std::string counterexample_line(const CertifyProblem& p, const Counterexample& c
   bool first = true;
   for (int i = 0; i < var_count; ++i) {
     if (!free[static_cast<std::size_t>(i)]) continue;
-    out << (first ? "" : ", ") << var_name(static_cast<Var>(i)) << " = " << short_text(cx.point[i])
-        << unit_suffix(var_unit(static_cast<Var>(i)));
+    if (i == static_cast<int>(Var::z)) out << (first ? "" : ", ") << "z = " << short_text(spacing_at(p, cx.point)) << " m";
+    else out << (first ? "" : ", ") << variable_name(p, i) << " = " << short_text(cx.point[i]) << unit_suffix(variable_unit(p, i).c_str());
     // A custom model's input: the value the dawdle variable stands for.
     const CustomModel* m = p.parameters.custom();
     if (m && m->source.input && !m->unit_input && (i == static_cast<int>(Var::dawdle) || i == static_cast<int>(Var::dawdle2)))
@@ -392,7 +400,7 @@ std::string one_step_detail(const CertifyProblem& problem, const CertifyResult& 
       bool first = true;
       for (int k = 0; k < var_count; ++k) {
         if (!free[static_cast<std::size_t>(k)]) continue;
-        detail += std::string(first ? "" : ", ") + var_name(static_cast<Var>(k)) + " " + range_text(u.box[k]);
+        detail += std::string(first ? "" : ", ") + variable_name(problem, k) + " " + range_text(u.box[k]);
         first = false;
       }
       detail += " (" + u.reason + ")";

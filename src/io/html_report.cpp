@@ -927,8 +927,10 @@ std::string one_step_phrase(const CertifyProblem& p, const CertifyResult& r) {
     const auto free = free_variables(p);
     for (int k = 0; k < var_count; ++k)
       if (free[static_cast<std::size_t>(k)]) {
-        const std::string unit = var_unit(static_cast<Var>(k));  // "1": a pure number, no unit written
-        at += std::string(at.empty() ? "" : ", ") + var_name(static_cast<Var>(k)) + " = " + readable(cx.point[k]) +
+        const std::string unit = variable_unit(p, k);  // "1": a pure number, no unit written
+        const bool spacing = k == static_cast<int>(Var::z);  // a gap's spacing, as z
+        at += std::string(at.empty() ? "" : ", ") + (spacing ? std::string("z") : variable_name(p, k)) + " = " +
+              readable(spacing ? spacing_at(p, cx.point) : cx.point[k]) +
               (unit == "1" ? "" : " " + unit);
       }
     std::string s = "violated one step ahead at " + at;
@@ -1264,8 +1266,9 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       const auto free = free_variables(p);
       for (int k = 0; k < var_count; ++k)
         if (free[static_cast<std::size_t>(k)])
-          h << "<tr><th>" << var_name(static_cast<Var>(k)) << " (" << var_unit(static_cast<Var>(k)) << ")</th><td>"
-            << value_cell(cx->point[k]) << "</td></tr>\n";
+          h << "<tr><th>" << (k == static_cast<int>(Var::z) ? std::string("z") : variable_name(p, k)) << " ("
+            << variable_unit(p, k) << ")</th><td>"
+            << value_cell(k == static_cast<int>(Var::z) ? spacing_at(p, cx->point) : cx->point[k]) << "</td></tr>\n";
       if (certainly(c.defined)) {
         h << "<tr><th>next state</th><td>v(t+e) = " << value_cell(c.v_next, "m/s")
           << ", z(t+e) = " << value_cell(c.z_next, "m") << "</td></tr>\n";

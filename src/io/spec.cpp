@@ -523,7 +523,12 @@ std::vector<CertifyProblem> certify_problems(const Spec& spec) {
       leader.max_decel = spec.leader.max_decel;
       break;
   }
-  const Box domain = certify_domain(spec);
+  Box domain = certify_domain(spec);
+  std::vector<ParameterId> ranged;
+  for (const auto& [id, r] : spec.parameter_ranges) {  // the table's order (map by ParameterId)
+    domain[static_cast<std::size_t>(first_parameter_var) + ranged.size()] = {r.lo, r.hi};
+    ranged.push_back(id);
+  }
   std::vector<CertifyProblem> out;
   for (const auto& sel : selected_principles(spec)) {
     CertifyProblem p;
@@ -534,9 +539,31 @@ std::vector<CertifyProblem> certify_problems(const Spec& spec) {
     p.options = sel.options;
     p.leader = leader;
     p.domain = domain;
+    p.ranged = ranged;
+    // A ranging jam spacing the premises assume: z becomes the gap from it.
+    const auto assumes = [&](PrincipleId id) { return std::find(p.premises.begin(), p.premises.end(), id) != p.premises.end(); };
+    for (const auto& [jam, premise] : {std::pair{ParameterId::zeta, PrincipleId::comfort_jam_spacing},
+                                       std::pair{ParameterId::zeta_min, PrincipleId::minimum_jam_spacing}}) {
+      const auto r = spec.parameter_ranges.find(jam);
+      if (p.gap_from || r == spec.parameter_ranges.end() || !assumes(premise)) continue;
+      Range& z = p.domain[static_cast<int>(Var::z)];
+      p.gap_from = jam;
+      p.z_range = z;
+      const Rational lo = z.lo - r->second.hi;
+      z = {lo < Rational(0) ? Rational(0) : lo, z.hi - r->second.lo};  // gap >= 0: the premise
+      if (z.hi < z.lo) z.hi = z.lo;  // no spacing of the range reaches the jam spacing: the premises leave nothing
+    }
     out.push_back(std::move(p));
   }
   return out;
+}
+
+void require_parameter_values(const Spec& spec, const std::string& what) {
+  if (spec.parameter_ranges.empty()) return;
+  const ParameterId id = spec.parameter_ranges.begin()->first;
+  throw InputError(spec.source, std::string("/parameters/") + parameter_info(id).name,
+                   "one value: " + what + " takes one value per parameter (a range is certified one step ahead only, docs/regions.md)",
+                   "a range");
 }
 
 Spec default_spec(const std::string& model_name, const std::string& source) {
@@ -569,6 +596,21 @@ Spec parse_spec(const ExactJson& doc) {
         if (const CustomModel* cm = spec.parameters.custom())
           for (const auto& p : cm->source.parameters) names += ", " + p.name;
         throw InputError(doc.source, path, "a parameter name (" + names + ")", "\"" + item.key() + "\"");
+      }
+      if (item.value().is_object()) {
+        // A range: every value in it (one-step certify, docs/regions.md).
+        const RationalRange r = parse_range(doc, item.value(), path);
+        if (info->integer)
+          throw InputError(doc.source, path, std::string("one value: ") + info->name + " is an integer and cannot range", "a range");
+        set_parameter(spec, *info, r.hi, path + "/max");
+        set_parameter(spec, *info, r.lo, path + "/min");
+        if (r.lo < r.hi) {
+          if (spec.parameter_ranges.size() >= max_ranged_parameters)
+            throw InputError(doc.source, path, "at most " + std::to_string(max_ranged_parameters) + " parameters that range",
+                             "a range");
+          spec.parameter_ranges[info->id] = r;
+        }
+        continue;
       }
       set_parameter(spec, *info, exact_number(doc, item.value(), path), path);
     }
@@ -714,7 +756,10 @@ void apply_assignment(Spec& spec, const std::string& assignment) {
     if (!q)
       throw InputError("command line", where, "a decimal number such as 0.73 or a fraction such as 100/3",
                        "\"" + text + "\"");
-    if (info) set_parameter(spec, *info, *q, where);
+    if (info) {
+      set_parameter(spec, *info, *q, where);
+      spec.parameter_ranges.erase(info->id);  // one value now
+    }
     else set_setting(spec, name, *q, where);
   }
   spec.source = saved_source;
@@ -722,11 +767,37 @@ void apply_assignment(Spec& spec, const std::string& assignment) {
 
 void validate_spec(const Spec& spec) {
   const ModelInfo& m = model_info(spec.model, spec.parameters);
+  const auto lowest = [&](ParameterId id) {
+    const auto r = spec.parameter_ranges.find(id);
+    return r == spec.parameter_ranges.end() ? spec.parameters[id] : r->second.lo;
+  };
+  const auto highest = [&](ParameterId id) {
+    const auto r = spec.parameter_ranges.find(id);
+    return r == spec.parameter_ranges.end() ? spec.parameters[id] : r->second.hi;
+  };
   if (model_uses(m, ParameterId::zeta) && model_uses(m, ParameterId::zeta_min) &&
-      spec.parameters[ParameterId::zeta] < spec.parameters[ParameterId::zeta_min])
+      lowest(ParameterId::zeta) < highest(ParameterId::zeta_min))
     throw InputError(spec.source, "/parameters/zeta_min", "zeta_min <= zeta (" +
-                     to_exact_string(spec.parameters[ParameterId::zeta]) + " m)",
-                     to_exact_string(spec.parameters[ParameterId::zeta_min]));
+                     to_exact_string(lowest(ParameterId::zeta)) + " m)" +
+                     (spec.parameter_ranges.empty() ? "" : " for every value in their ranges"),
+                     to_exact_string(highest(ParameterId::zeta_min)));
+  // The domain's defaults derive from these; with a range they are no one
+  // value, so the spec must give the ranges itself.
+  for (const ParameterId id : {ParameterId::zeta, ParameterId::tau, ParameterId::tau_reaction, ParameterId::mu, ParameterId::beta}) {
+    if (!spec.parameter_ranges.count(id)) continue;
+    const std::string because = std::string(" (its default derives from ") + parameter_info(id).name + ", which ranges)";
+    for (const Var x : {Var::v, Var::z})
+      if (!spec.domain.count(x))
+        throw InputError(spec.source, std::string("/domain/") + var_name(x), std::string("a range") + because,
+                         "nothing (the key is missing)");
+    if (id == ParameterId::mu && spec.leader.kind == LeaderKind::bounded && !spec.leader.max_speed)
+      throw InputError(spec.source, "/leader/max_speed", "a bounded leader's maximum speed (its default is mu, which ranges)",
+                       "nothing (the key is missing)");
+    if (id == ParameterId::mu && spec.leader.kind != LeaderKind::stationary && spec.leader.kind != LeaderKind::bounded &&
+        !spec.leader.speed_given && !spec.domain.count(Var::v_leader))
+      throw InputError(spec.source, "/domain/v_leader", "a range (its default is [0, mu], and mu ranges)",
+                       "nothing (the key is missing)");
+  }
   if (spec.leader.kind == LeaderKind::braking && spec.leader.decel == Rational(0))
     throw InputError(spec.source, "/leader/decel", "a deceleration > 0 for a braking leader", "none");
   // Settings that the leader or the model would silently ignore.
@@ -900,8 +971,11 @@ json spec_to_json(const Spec& spec) {
   if (!spec.description.empty()) out["description"] = spec.description;
   json params = json::object();
   for (const auto& info : parameter_table())
-    if (model_uses(m, info.id) || spec.given.count(info.id))
-      params[info.name] = to_exact_string(spec.parameters[info.id]);
+    if (model_uses(m, info.id) || spec.given.count(info.id)) {
+      const auto r = spec.parameter_ranges.find(info.id);
+      if (r == spec.parameter_ranges.end()) params[info.name] = to_exact_string(spec.parameters[info.id]);
+      else params[info.name] = {{"min", to_exact_string(r->second.lo)}, {"max", to_exact_string(r->second.hi)}};
+    }
   if (const CustomModel* cm = spec.parameters.custom())
     for (std::size_t i = 0; i < cm->source.parameters.size(); ++i)
       params[cm->source.parameters[i].name] = to_exact_string(spec.parameters.own()[i]);

@@ -12,12 +12,31 @@ using problem::build;
 using problem::problem_obligations;
 
 const char* var_name(Var x) {
-  static const char* names[] = {"v", "z", "v_leader", "v_leader_next", "v_leader_next2", "e", "dawdle", "dawdle2"};
+  static const char* names[] = {"v", "z", "v_leader", "v_leader_next", "v_leader_next2", "e", "dawdle", "dawdle2",
+                                "parameter_1", "parameter_2", "parameter_3", "parameter_4"};
   return names[static_cast<int>(x)];
 }
 const char* var_unit(Var x) {
-  static const char* units[] = {"m/s", "m", "m/s", "m/s", "m/s", "s", "1", "1"};
+  static const char* units[] = {"m/s", "m", "m/s", "m/s", "m/s", "s", "1", "1", "1", "1", "1", "1"};
   return units[static_cast<int>(x)];
+}
+std::string variable_name(const CertifyProblem& p, int var) {
+  if (var == vi(Var::z) && p.gap_from) return std::string("z_minus_") + parameter_info(*p.gap_from).name;
+  const auto k = static_cast<std::size_t>(var - first_parameter_var);
+  if (var >= first_parameter_var && k < p.ranged.size()) return parameter_info(p.ranged[k]).name;
+  return var_name(static_cast<Var>(var));
+}
+Rational spacing_at(const CertifyProblem& p, const Point& x) {
+  if (!p.gap_from) return x[vi(Var::z)];
+  const auto it = std::find(p.ranged.begin(), p.ranged.end(), *p.gap_from);
+  const Rational jam = it == p.ranged.end() ? p.parameters[*p.gap_from]
+                                            : x[static_cast<std::size_t>(first_parameter_var + (it - p.ranged.begin()))];
+  return x[vi(Var::z)] + jam;
+}
+std::string variable_unit(const CertifyProblem& p, int var) {
+  const auto k = static_cast<std::size_t>(var - first_parameter_var);
+  if (var >= first_parameter_var && k < p.ranged.size()) return parameter_info(p.ranged[k]).unit;
+  return var_unit(static_cast<Var>(var));
 }
 const char* to_string(LeaderClass c) {
   switch (c) {
@@ -61,6 +80,7 @@ std::array<bool, var_count> free_variables(const CertifyProblem& p) {
   f[static_cast<int>(Var::dawdle)] = model_info(p.model, p.parameters).has_disturbance;
   f[static_cast<int>(Var::dawdle2)] = two && model_info(p.model, p.parameters).has_disturbance;
   if (p.equilibrium_line) f[static_cast<int>(Var::z)] = false;
+  for (std::size_t k = 0; k < p.ranged.size() && k < max_ranged_parameters; ++k) f[static_cast<std::size_t>(first_parameter_var) + k] = true;
   if (p.question == Question::initial) {  // no step is taken
     f[static_cast<int>(Var::e)] = f[static_cast<int>(Var::v_leader_next)] = f[static_cast<int>(Var::dawdle)] = false;
     f[static_cast<int>(Var::v_leader_next2)] = f[static_cast<int>(Var::dawdle2)] = false;
@@ -86,9 +106,9 @@ std::vector<std::string> obligation_names(const CertifyProblem& problem) {
   sym::Program program;
   sym::ScopedProgram scope(program);
   using sym::Expr;
-  const Params<Expr> p = lift_params<Expr>(problem.parameters);
   std::vector<Expr> x;
   for (int i = 0; i < var_count; ++i) x.push_back(Expr::variable(i));
+  const Params<Expr> p = problem::params_at(problem, x);
   std::vector<std::string> names;
   for (const auto& o : problem_obligations(problem, p, build(problem, p, x))) names.emplace_back(o.name);
   return names;

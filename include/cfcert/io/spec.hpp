@@ -34,6 +34,10 @@ struct Spec {
   ModelId model = ModelId::newell;
   ParameterSet parameters;
   std::set<ParameterId> given;      // parameters the spec set
+  // Parameters given as a range {"min", "max"} (docs/regions.md): their
+  // value in `parameters` is the range's min; one-step certify proves for
+  // every value in the range.
+  std::map<ParameterId, RationalRange> parameter_ranges;
   std::set<std::string> given_own;  // a custom model's own parameters the spec set
   std::string model_file;           // "model" named a model file (as written), else empty
   std::optional<RationalRange> dt;  // s
@@ -124,6 +128,9 @@ Box certify_domain(const Spec& spec);
 // One problem per selected principle. Throws InputError for a leader that
 // certify cannot read.
 std::vector<CertifyProblem> certify_problems(const Spec& spec);
+// Throws InputError at the first ranging parameter: `what` (a command, or
+// "for all time") needs one value per parameter.
+void require_parameter_values(const Spec& spec, const std::string& what);
 
 // Reads a principle name; throws InputError listing the names.
 PrincipleId parse_principle_name(const std::string& source, const std::string& path, const std::string& name);

@@ -24,10 +24,17 @@
 
 namespace cfcert {
 
-// The free variables of a one-step question.
-enum class Var : int { v, z, v_leader, v_leader_next, v_leader_next2, e, dawdle, dawdle2 };
-inline constexpr int var_count = 8;
-const char* var_name(Var x);  // "v", "z", "v_leader", ...
+// The free variables of a one-step question. A problem whose parameters
+// range (docs/regions.md) has each ranging parameter as a variable too:
+// parameter_1 is CertifyProblem::ranged[0], and so on.
+enum class Var : int {
+  v, z, v_leader, v_leader_next, v_leader_next2, e, dawdle, dawdle2,
+  parameter_1, parameter_2, parameter_3, parameter_4,
+};
+inline constexpr int var_count = 12;
+inline constexpr int first_parameter_var = 8;
+inline constexpr std::size_t max_ranged_parameters = 4;
+const char* var_name(Var x);  // "v", "z", "v_leader", ..., "parameter_1"
 const char* var_unit(Var x);  // "m/s", "m", "s", "1"
 
 // How the leader's next speeds are determined.
@@ -88,11 +95,26 @@ struct CertifyProblem {
   std::vector<PrincipleId> initial_premises;
   PrincipleOptions options;
   LeaderAssumption leader;
+  // Parameters that range over the domain's parameter_k variables, in the
+  // parameter table's order; their value in `parameters` is not read.
+  std::vector<ParameterId> ranged;
+  // With a ranging jam spacing assumed (premise z >= zeta, or >= zeta'):
+  // the variable z holds the gap z - that parameter, so the premise bounds
+  // one variable (gap >= 0) instead of cutting the box diagonally; z's own
+  // range is z_range, assumed as a premise.
+  std::optional<ParameterId> gap_from;
+  Range z_range{Rational(0), Rational(0)};
   Box domain;  // every variable; a variable not free has lo == hi
 };
 
 // Which variables the problem reads (others are fixed at their lo).
 std::array<bool, var_count> free_variables(const CertifyProblem& p);
+// A variable's name and unit in this problem: a ranging parameter's own
+// ("beta", "m/s^2"); z as a gap, "z_minus_zeta".
+std::string variable_name(const CertifyProblem& p, int var);
+std::string variable_unit(const CertifyProblem& p, int var);
+// The spacing z (m) at a point: the gap plus its jam spacing with gap_from.
+Rational spacing_at(const CertifyProblem& p, const Point& x);
 
 enum class Verdict { certified, violated, inconclusive };
 const char* to_string(Verdict v);
@@ -215,14 +237,41 @@ N leader_next(const LeaderAssumption& l, const N& v_leader, const N& e, const N&
   return N(0);
 }
 
+// The problem's parameters at x: its parameter set, each ranging
+// parameter the value of its variable.
+template <class N> Params<N> params_at(const CertifyProblem& pr, const std::vector<N>& x) {
+  Params<N> p = lift_params<N>(pr.parameters);
+  if (pr.ranged.empty()) return p;
+  for (std::size_t k = 0; k < pr.ranged.size(); ++k) {
+    const N& value = x[static_cast<std::size_t>(first_parameter_var) + k];
+    switch (pr.ranged[k]) {
+      case ParameterId::zeta: p.zeta = value; break;
+      case ParameterId::zeta_min: p.zeta_min = value; break;
+      case ParameterId::tau: p.tau = value; break;
+      case ParameterId::tau_reaction: p.tau_reaction = value; break;
+      case ParameterId::mu: p.mu = value; break;
+      case ParameterId::alpha: p.alpha = value; break;
+      case ParameterId::beta: p.beta = value; break;
+      case ParameterId::tau_1: p.tau_1 = value; break;
+      case ParameterId::alpha_prime: p.alpha_prime = value; break;
+      case ParameterId::sigma: p.sigma = value; break;
+      case ParameterId::jerk_max: p.jerk_max = value; break;
+      case ParameterId::delta: throw std::invalid_argument("delta cannot range");
+    }
+  }
+  // alpha, beta > 0 over their ranges by validation.
+  p.sqrt_alpha_beta = num::sqrt_checked(p.alpha * p.beta).root;
+  return p;
+}
+
 template <class N>
 Built<N> build(const CertifyProblem& pr, const Params<N>& p, const std::vector<N>& x) {
   Built<N> b;
   const N& e = x[vi(Var::e)];
   const N v_leader = pr.leader.kind == LeaderClass::stationary ? N(0) : x[vi(Var::v_leader)];
-  const N z = pr.equilibrium_line
-                  ? num::lift<N>(pr.parameters[ParameterId::zeta]) + num::lift<N>(pr.parameters[ParameterId::tau]) * x[vi(Var::v)]
-                  : x[vi(Var::z)];
+  const N z = pr.equilibrium_line ? p.zeta + p.tau * x[vi(Var::v)]
+              : !pr.gap_from          ? x[vi(Var::z)]
+                                      : x[vi(Var::z)] + (*pr.gap_from == ParameterId::zeta ? p.zeta : p.zeta_min);
   const State<N> now{x[vi(Var::v)], z, v_leader};
   const N vl1 = leader_next(pr.leader, v_leader, e, x[vi(Var::v_leader_next)], b.leader_conditions);
   const Update<N> u1 = evaluate(pr.model, p, now, e, x[vi(Var::dawdle)]);
@@ -354,6 +403,10 @@ template <class N> std::vector<Condition<N>> premise_conditions(const CertifyPro
     }
   for (const auto& c : o.premises) out.push_back(c);
   for (const auto& c : b.leader_conditions) out.push_back(c);
+  if (pr.gap_from) {  // z itself within its range
+    out.push_back({b.t.now.z, num::lift<N>(pr.z_range.lo)});
+    out.push_back({num::lift<N>(pr.z_range.hi), b.t.now.z});
+  }
   if (pr.question != Question::initial)
     for (const Template& t : pr.templates) {
       out.push_back(template_condition(t, p, b.t.now));

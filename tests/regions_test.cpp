@@ -1,0 +1,118 @@
+// Parameters that range (docs/regions.md): a one-step verdict covers every
+// value in the range. Checked against a hand-derived threshold, Lemma 3.1
+// (e <= tau), and single-valued runs at sampled parameter points.
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "cfcert/engine/certify.hpp"
+#include "cfcert/io/errors.hpp"
+#include "cfcert/io/json_exact.hpp"
+#include "cfcert/io/spec.hpp"
+
+using namespace cfcert;
+
+namespace {
+
+Spec spec_of(const std::string& text) { return parse_spec(parse_exact_json(text, "test.json")); }
+
+CertifyResult certify_first(const Spec& spec) {
+  CertifyBudget budget;
+  budget.time_limit = 20;
+  return certify(certify_problems(spec).front(), budget);
+}
+
+// min(v + e alpha, 30) with v <= 20, e = 0.1: v(t+e) <= mu for every state
+// exactly when mu >= 20 + 0.1 * 0.73 = 20.073.
+std::string capped(const std::string& mu_min) {
+  return R"j({"model": {"name": "capped", "update": "min(v + e * alpha, 30)"},
+    "parameters": {"mu": {"min": )j" + mu_min + R"j(, "max": 40}}, "dt": 0.1, "leader": {"type": "stationary"},
+    "domain": {"v": {"min": 0, "max": 20}, "z": {"min": 0, "max": 100}}, "principles": {"speed-limit": {}}})j";
+}
+
+std::string lemma_3_1(const std::string& tau_min) {
+  return R"j({"model": "newell", "parameters": {"tau": {"min": )j" + tau_min + R"j(, "max": 3}, "mu": {"min": 10, "max": 50}},
+    "dt": {"min": 0, "max": 0.5}, "leader": {"type": "bounded", "max_speed": 50},
+    "domain": {"v": {"min": 0, "max": 50}, "z": {"min": 0, "max": 300}},
+    "principles": {"comfort-jam-spacing": {"premises": ["comfort-jam-spacing", "forward-travel"]},
+                   "forward-travel": {"premises": ["comfort-jam-spacing", "forward-travel"]}}})j";
+}
+
+}  // namespace
+
+TEST_CASE("a ranging parameter is a variable of the problem, named as itself") {
+  const Spec spec = spec_of(capped("20"));
+  const auto problems = certify_problems(spec);
+  REQUIRE(problems.front().ranged == std::vector<ParameterId>{ParameterId::mu});
+  const int var = first_parameter_var;
+  CHECK(problems.front().domain[var].lo == Rational(20));
+  CHECK(problems.front().domain[var].hi == Rational(40));
+  CHECK(free_variables(problems.front())[var]);
+  CHECK(variable_name(problems.front(), var) == "mu");
+  CHECK(variable_unit(problems.front(), var) == "m/s");
+}
+
+TEST_CASE("the threshold mu = 20.073 splits certified from violated, exactly") {
+  CHECK(certify_first(spec_of(capped("20.073"))).verdict == Verdict::certified);
+  const Spec below = spec_of(capped("20.072"));
+  const CertifyResult r = certify_first(below);
+  REQUIRE(r.verdict == Verdict::violated);
+  REQUIRE(r.counterexample);
+  const Rational mu = r.counterexample->point[first_parameter_var];
+  CHECK(Rational(20072, 1000) <= mu);
+  CHECK(mu < Rational(20073, 1000));
+  // The violation is a fact at that parameter value, re-checked on its own.
+  const PointCheck c = check_point(certify_problems(below).front(), r.counterexample->obligation, r.counterexample->point);
+  CHECK(c.violated());
+  // And at one value: the same model with mu fixed there is violated too.
+  Spec fixed = below;
+  fixed.parameter_ranges.clear();
+  fixed.parameters.set(ParameterId::mu, mu);
+  CHECK(certify_first(fixed).verdict == Verdict::violated);
+}
+
+TEST_CASE("Lemma 3.1 for every tau in [0.5, 3] and mu in [10, 50], and its failure where e > tau may hold") {
+  const Spec spec = spec_of(lemma_3_1("0.5"));
+  for (const auto& p : certify_problems(spec)) {
+    CAPTURE(principle_info(p.principle).name);
+    CHECK(certify(p).verdict == Verdict::certified);
+  }
+  // Sampled parameter points, each certified on its own.
+  std::mt19937 rng(3);
+  for (int i = 0; i < 6; ++i) {
+    Spec one = spec;
+    one.parameter_ranges.clear();
+    one.parameters.set(ParameterId::tau, Rational(static_cast<int>(50 + rng() % 251), 100));
+    one.parameters.set(ParameterId::mu, Rational(static_cast<int>(10 + rng() % 41)));
+    for (const auto& p : certify_problems(one)) CHECK(certify(p).verdict == Verdict::certified);
+  }
+  // tau down to 0.3 < e = 0.5: the jam spacing can be lost, at a tau < e.
+  const Spec short_gap = spec_of(lemma_3_1("0.3"));
+  const CertifyResult r = certify_first(short_gap);
+  REQUIRE(r.verdict == Verdict::violated);
+  const auto& pt = r.counterexample->point;
+  const auto problem = certify_problems(short_gap).front();
+  const int tau_var = first_parameter_var + 0;  // tau comes before mu in the table
+  REQUIRE(variable_name(problem, tau_var) == "tau");
+  CHECK(pt[tau_var] < pt[static_cast<int>(Var::e)]);
+}
+
+TEST_CASE("a range where one value is needed, or that the defaults cannot follow, is refused") {
+  auto refused = [](const std::string& text, const std::string& where) {
+    try {
+      spec_of(text);
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).find(where) != std::string::npos);
+      return true;
+    }
+    return false;
+  };
+  CHECK(refused(R"j({"model": "idm", "parameters": {"delta": {"min": 2, "max": 4}}})j", "/parameters/delta"));
+  CHECK(refused(R"j({"model": "newell", "parameters": {"tau": {"min": 0.5, "max": 3}}})j", "/domain/v"));
+  CHECK(refused(R"j({"model": "newell", "parameters": {"tau": {"min": 3, "max": 0.5}}})j", "/parameters/tau"));
+  CHECK(refused(R"j({"model": "newell", "parameters": {"tau": {"min": -1, "max": 3}}})j", "/parameters/tau/min"));
+  CHECK(refused(R"j({"model": "idm", "parameters": {"zeta_min": {"min": 5, "max": 8}},
+                    "domain": {"v": {"min": 0, "max": 30}, "z": {"min": 0, "max": 100}}})j", "/parameters/zeta_min"));
+  const Spec spec = spec_of(capped("20"));
+  CHECK_THROWS_AS(require_parameter_values(spec, "simulate"), InputError);
+}
