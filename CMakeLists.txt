@@ -86,6 +86,8 @@ add_library(cfcert_lib
   src/engine/replay.cpp
   src/engine/linearize.cpp
   src/engine/certify.cpp
+  src/engine/region.cpp
+  src/io/region_report.cpp
   src/io/certificate.cpp
   src/io/junit.cpp
   src/io/xml.cpp

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "cfcert/engine/certify.hpp"
+#include "cfcert/engine/region.hpp"
 #include "cfcert/io/errors.hpp"
 #include "cfcert/io/json_exact.hpp"
 #include "cfcert/io/spec.hpp"
@@ -115,4 +116,66 @@ TEST_CASE("a range where one value is needed, or that the defaults cannot follow
                     "domain": {"v": {"min": 0, "max": 30}, "z": {"min": 0, "max": 100}}})j", "/parameters/zeta_min"));
   const Spec spec = spec_of(capped("20"));
   CHECK_THROWS_AS(require_parameter_values(spec, "simulate"), InputError);
+}
+
+TEST_CASE("a paving of mu brackets the threshold 20.073 within the resolution, the same on one thread as on two") {
+  const Spec spec = spec_of(capped("20"));
+  const CertifyProblem problem = certify_problems(spec).front();
+  RegionOptions o;
+  o.resolution = {Rational(1, 100)};
+  RegionResult runs[2];
+  for (unsigned threads : {1u, 2u}) {
+    o.threads = threads;
+    runs[threads - 1] = pave(problem, o);
+  }
+  const RegionResult& r = runs[0];
+  CHECK_FALSE(r.budget_spent);
+  REQUIRE(r.transitions.size() == 1);
+  const VerdictChange& t = r.transitions.front();
+  CHECK(t.from == Verdict::violated);
+  CHECK(t.to == Verdict::certified);
+  const Rational threshold(20073, 1000);
+  CHECK(t.within.lo <= threshold);
+  CHECK(threshold <= t.within.hi);
+  CHECK(t.within.hi - t.within.lo <= Rational(1, 100));
+  // Every region: certified ones lie above the threshold, violated ones
+  // hold their witness, which violates at its own value.
+  for (const Region& region : r.regions) {
+    if (region.verdict == Verdict::certified) CHECK(threshold <= region.box[0].lo);
+    if (region.verdict == Verdict::violated) {
+      REQUIRE(region.witness);
+      const Rational w = region.witness->point[first_parameter_var];
+      CHECK(region.box[0].lo <= w);
+      CHECK(w <= region.box[0].hi);
+      CHECK(w < threshold);
+      CHECK(check_point(with_parameter_box(problem, region.box), region.witness->obligation, region.witness->point).violated());
+    }
+  }
+  // The regions cover the range without overlap.
+  Rational at(20);
+  for (const Region& region : r.regions) {
+    CHECK(region.box[0].lo == at);
+    at = region.box[0].hi;
+  }
+  CHECK(at == Rational(40));
+  // Thread count changes nothing.
+  REQUIRE(runs[1].regions.size() == r.regions.size());
+  for (std::size_t i = 0; i < r.regions.size(); ++i) {
+    CHECK(runs[1].regions[i].verdict == r.regions[i].verdict);
+    CHECK(runs[1].regions[i].box[0].lo == r.regions[i].box[0].lo);
+  }
+}
+
+TEST_CASE("a sub-box of a ranging zeta moves the gap's range with it") {
+  const Spec spec = spec_of(R"j({"model": "newell", "parameters": {"zeta": {"min": 2, "max": 10}},
+    "leader": {"type": "stationary"}, "domain": {"v": {"min": 0, "max": 30}, "z": {"min": 0, "max": 100}},
+    "principles": {"comfort-jam-spacing": {"premises": ["comfort-jam-spacing"]}}})j");
+  const CertifyProblem p = certify_problems(spec).front();
+  REQUIRE(p.gap_from == ParameterId::zeta);
+  const Range& gap = p.domain[static_cast<int>(Var::z)];
+  CHECK(gap.lo == Rational(0));
+  CHECK(gap.hi == Rational(98));  // 100 - 2
+  const CertifyProblem q = with_parameter_box(p, {Range{Rational(4), Rational(6)}});
+  CHECK(q.domain[static_cast<int>(Var::z)].hi == Rational(96));
+  CHECK(certify(q).verdict == Verdict::certified);
 }

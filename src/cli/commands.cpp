@@ -31,6 +31,7 @@
 #include "cfcert/io/formats.hpp"
 #include "cfcert/io/html_report.hpp"
 #include "cfcert/io/junit.hpp"
+#include "cfcert/io/region_report.hpp"
 #include "cfcert/io/simulation_report.hpp"
 #include "cfcert/model/builtin_formulas.hpp"
 #include "cfcert/io/spec.hpp"
@@ -811,6 +812,98 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
 
 }  // namespace
 
+struct RegionOptionsCli {
+  std::string spec_path;
+  std::vector<std::string> assignments, principles, resolutions;
+  std::string json, csv, svg;
+  std::uint64_t max_regions = RegionOptions{}.max_regions;
+  std::uint64_t boxes_per_region = RegionOptions{}.boxes_per_region;
+  double time_limit = RegionOptions{}.time_limit;
+  unsigned threads = 0;
+  bool progress = true;
+};
+
+int region_command(const RegionOptionsCli& o) {
+  guard_outputs({o.spec_path}, {{"--json", o.json}, {"--csv", o.csv}, {"--svg", o.svg}});
+  Spec spec = read_spec_file(o.spec_path);
+  for (const auto& a : o.assignments) apply_assignment(spec, a);
+  validate_spec(spec);
+  if (spec.parameter_ranges.empty())
+    throw InputError(spec.source, "/parameters", "a parameter given as a range {\"min\", \"max\"} (region paves the ranges)",
+                     "none");
+  if (spec.initial)
+    throw InputError(spec.source, "/initial", "no initial set: region answers one step ahead (docs/regions.md)", "an initial set");
+  for (const auto& r : o.resolutions) {
+    const std::string where = "--resolution " + r;
+    const auto eq = r.find('=');
+    const ParameterInfo* info = eq == std::string::npos ? nullptr : find_parameter(r.substr(0, eq));
+    if (!info || !spec.parameter_ranges.count(info->id))
+      throw InputError("command line", where, "NAME=WIDTH for a parameter that ranges in the spec");
+    const auto w = parse_rational(r.substr(eq + 1));
+    if (!w || !(Rational(0) < *w)) throw InputError("command line", where, "a width > 0", "\"" + r.substr(eq + 1) + "\"");
+    spec.resolution[info->id] = *w;
+  }
+  if (!o.principles.empty()) {
+    spec.principles.clear();
+    for (const auto& name : o.principles) {
+      const PrincipleId id = parse_principle_name("command line", "--principle", name);
+      spec.principles.push_back({id, default_premises(id), {}});
+    }
+  }
+  ProgressLine progress(o.progress);
+  std::vector<PrincipleRegions> all;
+  for (const CertifyProblem& p : certify_problems(spec)) {
+    PrincipleRegions pr;
+    pr.problem = p;
+    pr.options.max_regions = o.max_regions;
+    pr.options.boxes_per_region = o.boxes_per_region;
+    pr.options.time_limit = o.time_limit;
+    pr.options.threads = o.threads;
+    pr.options.progress = progress.counters();
+    for (std::size_t k = 0; k < p.ranged.size(); ++k) {
+      const auto given = spec.resolution.find(p.ranged[k]);
+      const Range& d = p.domain[static_cast<std::size_t>(first_parameter_var) + k];
+      // Default: 64 regions along one parameter, 16 per side of a plane, 8 beyond.
+      const int parts = p.ranged.size() == 1 ? 64 : p.ranged.size() == 2 ? 16 : 8;
+      pr.options.resolution.push_back(given != spec.resolution.end() ? given->second : (d.hi - d.lo) / Rational(parts));
+    }
+    progress.stage(std::filesystem::path(o.spec_path).filename().string() + ": " + principle_info(p.principle).name + ", regions");
+    pr.result = pave(p, pr.options);
+    all.push_back(std::move(pr));
+  }
+  progress.done();
+  std::ostream& text = o.json == "-" ? std::cerr : std::cout;
+  text << "region " << o.spec_path << ": model " << model_info(spec.model, spec.parameters).name;
+  for (std::size_t k = 0; k < all.front().problem.ranged.size(); ++k) {
+    const CertifyProblem& p = all.front().problem;
+    const int var = first_parameter_var + static_cast<int>(k);
+    text << ", " << variable_name(p, var) << " in [" << readable(p.domain[var].lo) << ", " << readable(p.domain[var].hi)
+         << "] (resolution " << readable(all.front().options.resolution[k]) << ")";
+  }
+  text << "\n";
+  text << "principle               verdict        regions  certified  violated  inconclusive   time  transitions\n";
+  Verdict overall = Verdict::certified;
+  for (const auto& pr : all) {
+    std::uint64_t by[3] = {0, 0, 0};
+    for (const Region& r : pr.result.regions) ++by[static_cast<int>(r.verdict)];
+    const Verdict v = paving_verdict(pr.result);
+    if (v == Verdict::violated || (v == Verdict::inconclusive && overall == Verdict::certified)) overall = v;
+    std::string changes;
+    for (const VerdictChange& t : pr.result.transitions)
+      changes += std::string(changes.empty() ? "" : "; ") + to_string(t.from) + " to " + to_string(t.to) + " in [" +
+                 readable(t.within.lo) + ", " + readable(t.within.hi) + "]";
+    char line[200];
+    std::snprintf(line, sizeof line, "%-23s %-13s %8zu %10llu %9llu %13llu %6.1fs  ", principle_info(pr.problem.principle).name,
+                  to_string(v), pr.result.regions.size(), static_cast<unsigned long long>(by[0]),
+                  static_cast<unsigned long long>(by[1]), static_cast<unsigned long long>(by[2]), pr.result.seconds);
+    text << line << changes << (pr.result.budget_spent ? " (region budget spent)" : "") << "\n";
+  }
+  if (!o.json.empty()) write_file_atomically(o.json, region_report(spec, all).dump(2) + "\n");
+  if (!o.csv.empty()) write_file_atomically(o.csv, region_csv(all));
+  if (!o.svg.empty()) write_file_atomically(o.svg, region_svg(all));
+  return overall == Verdict::certified ? code(ExitCode::ok) : overall == Verdict::violated ? 1 : 3;
+}
+
 int check_command(const std::string& path, const std::string& spec_path, bool partial) {
   const auto start = std::chrono::steady_clock::now();
   CertificateFile certificate = read_certificate_file(path);
@@ -1154,6 +1247,28 @@ int run(int argc, char** argv) {
   replay->add_option("file", replay_path, "JSON file")->required();
   replay->footer("Exit codes: 0 every counterexample confirmed, 1 one is not, 2 bad input.");
 
+  RegionOptionsCli reg;
+  CLI::App* region = app.add_subcommand("region", "Pave a spec's parameter ranges into certified, violated and inconclusive regions (docs/regions.md)");
+  region->add_option("spec", reg.spec_path, "Spec file with at least one parameter range (JSON; docs/spec.md)")->required();
+  region->add_option("--set", reg.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
+  region->add_option("--principle", reg.principles, "Only this principle, with default premises (repeatable)");
+  region->add_option("--resolution", reg.resolutions, "NAME=WIDTH: do not split that parameter below WIDTH (default: its range / 64, / 16 for two parameters, / 8 for more)");
+  region->add_option("--json", reg.json, "Write the region report to FILE ('-' for standard output)");
+  region->add_option("--csv", reg.csv, "Write a row per region to FILE");
+  region->add_option("--svg", reg.svg, "Write the map of the regions to FILE (SVG)");
+  region->add_option("--max-regions", reg.max_regions, "Regions certified per principle before the rest are left inconclusive (default 4096)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10000000}));
+  region->add_option("--boxes-per-region", reg.boxes_per_region, "One-step boxes per obligation of each region (default 20000)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
+  region->add_option("--time-limit", reg.time_limit, "Seconds per principle's paving, 0 for none (default 600)")
+      ->check(finite)
+      ->check(CLI::Range(0.0, 86400.0));
+  region->add_option("--threads", reg.threads, "Worker threads of each region (default: one per hardware thread)")
+      ->check(CLI::Range(0u, 256u));
+  region->add_flag("!--no-progress", reg.progress, "No progress line on standard error (shown only when it is a terminal)");
+  region->footer("Exit codes: 0 every region certified, 1 a region violated, 3 none violated but some inconclusive,\n"
+                 "2 bad input, 4 a file could not be written.");
+
   PhasesOptions ph;
   CLI::App* phases = app.add_subcommand("phases", "The phase diagram in the (v, z) plane behind a stationary leader, as SVG");
   phases->add_option("spec", ph.model.spec_path, "Spec file (JSON; docs/spec.md)");
@@ -1264,6 +1379,7 @@ int run(int argc, char** argv) {
     if (check->parsed()) return check_command(check_path, check_spec, check_partial);
     if (matrix->parsed()) return matrix_command(mat);
     if (phases->parsed()) return phases_command(ph);
+    if (region->parsed()) return region_command(reg);
     if (app.got_subcommand("principles")) return principles_command();
     if (diagram->parsed()) return diagram_command(diag, z_max, samples, diagram_certificate);
     if (equilibria->parsed()) return equilibria_command(eq);

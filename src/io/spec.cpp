@@ -578,7 +578,8 @@ Spec parse_spec(const ExactJson& doc) {
   spec.source = doc.source;
   const json& root = require_object(doc, doc.value, "");
   reject_unknown_keys(doc, root, "", {"description", "model", "parameters", "dt", "leader", "simulation",
-                                      "domain", "principles", "budget", "initial", "horizon", "grid", "diagram"});
+                                      "domain", "principles", "budget", "initial", "horizon", "grid", "diagram",
+                                      "resolution"});
   if (!root.contains("model")) throw InputError(doc.source, "/model", "a model name", "nothing (the key is missing)");
   parse_model(doc, root["model"], spec);
   if (root.contains("description"))
@@ -613,6 +614,19 @@ Spec parse_spec(const ExactJson& doc) {
         continue;
       }
       set_parameter(spec, *info, exact_number(doc, item.value(), path), path);
+    }
+  }
+
+  if (root.contains("resolution")) {
+    const json& res = require_object(doc, root["resolution"], "/resolution");
+    for (const auto& item : res.items()) {
+      const std::string path = child_pointer("/resolution", item.key());
+      const ParameterInfo* info = find_parameter(item.key());
+      if (!info || !spec.parameter_ranges.count(info->id))
+        throw InputError(doc.source, path, "the name of a parameter that ranges in /parameters", "\"" + item.key() + "\"");
+      const Rational w = exact_number(doc, item.value(), path);
+      if (!(Rational(0) < w)) throw InputError(doc.source, path, "a width > 0", to_exact_string(w));
+      spec.resolution[info->id] = w;
     }
   }
 
@@ -759,6 +773,7 @@ void apply_assignment(Spec& spec, const std::string& assignment) {
     if (info) {
       set_parameter(spec, *info, *q, where);
       spec.parameter_ranges.erase(info->id);  // one value now
+      spec.resolution.erase(info->id);
     }
     else set_setting(spec, name, *q, where);
   }
@@ -980,6 +995,11 @@ json spec_to_json(const Spec& spec) {
     for (std::size_t i = 0; i < cm->source.parameters.size(); ++i)
       params[cm->source.parameters[i].name] = to_exact_string(spec.parameters.own()[i]);
   out["parameters"] = params;
+  if (!spec.resolution.empty()) {
+    json res = json::object();
+    for (const auto& [id, w] : spec.resolution) res[parameter_info(id).name] = to_exact_string(w);
+    out["resolution"] = res;
+  }
   if (spec.dt) {
     if (spec.dt->is_value()) out["dt"] = to_exact_string(spec.dt->lo);
     else out["dt"] = {{"min", to_exact_string(spec.dt->lo)}, {"max", to_exact_string(spec.dt->hi)}};

@@ -16,6 +16,7 @@ inline constexpr JsonFormat simulation_report_format{"cfcert-simulation-report",
 inline constexpr JsonFormat diagram_report_format{"cfcert-diagram-report", 1};
 inline constexpr JsonFormat equilibria_report_format{"cfcert-equilibria-report", 1};
 inline constexpr JsonFormat certificate_format{"cfcert-certificate", 1};
+inline constexpr JsonFormat region_report_format{"cfcert-region-report", 1};
 
 // {"format": name, "version": n, "tool": {"name": "cfcert", "version": ...}}
 inline nlohmann::json format_header(const JsonFormat& f) {

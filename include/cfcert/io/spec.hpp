@@ -38,6 +38,9 @@ struct Spec {
   // value in `parameters` is the range's min; one-step certify proves for
   // every value in the range.
   std::map<ParameterId, RationalRange> parameter_ranges;
+  // `cfcert region`: the width below which a ranging parameter's side is
+  // not split (default: its range / 64).
+  std::map<ParameterId, Rational> resolution;
   std::set<std::string> given_own;  // a custom model's own parameters the spec set
   std::string model_file;           // "model" named a model file (as written), else empty
   std::optional<RationalRange> dt;  // s
