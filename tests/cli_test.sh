@@ -459,5 +459,46 @@ sed "s#$SPECS/models/acc-ctg.json#$work/acc-other.json#" "$work/acc-ft.json" >"$
 expect 6 "a certificate of another formula is drift" -- "$CFCERT" check --spec "$work/acc-ft-other.json" "$work/acc.cert.json"
 has "$work/out" "model_definition: the certificate's model"
 
+# Parameter ranges (docs/regions.md): one-step certify over a range, region maps.
+cat >"$work/capped.json" <<'JSON'
+{"model": {"name": "capped", "update": "min(v + e * alpha, 30)"},
+ "parameters": {"mu": {"min": 20, "max": 40}}, "dt": 0.1, "leader": {"type": "stationary"},
+ "domain": {"v": {"min": 0, "max": 20}, "z": {"min": 0, "max": 100}}, "principles": {"speed-limit": {}},
+ "resolution": {"mu": 0.01}}
+JSON
+expect 1 "a range with a violating value is violated" -- "$CFCERT" certify --no-progress "$work/capped.json" --json "$work/capped.report.json"
+has "$work/out" "mu = 20 m/s"
+expect 0 "its counterexample replays at its parameter value" -- "$CFCERT" replay "$work/capped.report.json"
+expect 1 "region paves the range" -- "$CFCERT" region --no-progress "$work/capped.json" --json "$work/capped.regions.json" --csv "$work/capped.regions.csv" --svg "$work/capped.regions.svg"
+has "$work/out" "violated to certified in"
+expect 0 "the region report matches its schema" -- validate "$SPECS/region-report.schema.json" "$work/capped.regions.json"
+has "$work/capped.regions.csv" "speed-limit,certified,mu,"
+has "$work/capped.regions.svg" 'data-verdict="violated"'
+sed 's/"min": 20, "max": 40/"min": 20.1, "max": 40/' "$work/capped.json" >"$work/capped-above.json"
+expect 0 "a range above the threshold is one certified region" -- "$CFCERT" region --no-progress "$work/capped-above.json"
+expect 2 "region needs a range" -- "$CFCERT" region --no-progress "$SPECS/newell.json"
+has "$work/err" "/parameters: expected a parameter given as a range"
+expect 2 "simulate needs one value per parameter" -- "$CFCERT" simulate "$work/capped.json"
+has "$work/err" "/parameters/mu: expected one value"
+expect 2 "a resolution names a ranging parameter" -- "$CFCERT" region --no-progress "$work/capped.json" --resolution beta=0.1
+expect 0 "Lemma 3.1 for every parameter, with a certificate" -- "$CFCERT" certify --no-progress "$SPECS/newell-lemma-3-1-parameters.json" --certificate "$work/l31.cert.json"
+expect 0 "its certificate checks against the spec" -- "$CFCERT" check --spec "$SPECS/newell-lemma-3-1-parameters.json" "$work/l31.cert.json"
+python3 -c "
+import json, sys
+c = json.load(open(sys.argv[1]))
+c['principles'][0]['problem']['domain']['tau']['min'] = '0.4'
+json.dump(c, open(sys.argv[2], 'w'))
+" "$work/l31.cert.json" "$work/l31-wider.cert.json"
+expect 6 "a certificate over another parameter range is drift" -- "$CFCERT" check --spec "$SPECS/newell-lemma-3-1-parameters.json" "$work/l31-wider.cert.json"
+
+cat >"$work/diagram-one.json" <<'JSON'
+{"model": "newell", "parameters": {"zeta": 7, "tau": 1.6, "mu": 30}, "dt": 0.1, "diagram": {"z_max": 100}}
+JSON
+sed 's/"tau": 1.6/"tau": {"min": 1.6, "max": 3}/; s/"dt": 0.1,/"dt": 0.1, "domain": {"v": {"min": 0, "max": 30}, "z": {"min": 0, "max": 100}},/' \
+  "$work/diagram-one.json" >"$work/diagram-range.json"
+expect 0 "a diagram certificate at one tau" -- "$CFCERT" diagram "$work/diagram-one.json" --certificate "$work/diagram-one.cert.json"
+expect 2 "does not stand for a spec whose tau ranges" -- "$CFCERT" check --spec "$work/diagram-range.json" "$work/diagram-one.cert.json"
+has "$work/err" "/parameters/tau: expected one value"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

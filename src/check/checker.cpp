@@ -396,6 +396,12 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
     if (!c.valid) out.failure = std::string(name) + ", " + what + ", " + c.failure;
     return c.valid;
   };
+  if (claim.all_time && !claim.problem.ranged.empty()) {
+    // The for-all-time proofs (lead-ins, grids, initial sets) are of one
+    // parameter set: over a range they would prove its one value only.
+    out.failure = std::string(name) + ": a for-all-time claim over a parameter range (only one-step claims may range)";
+    return out;
+  }
   if (claim.one_step && !add(check_question(claim.problem, *claim.one_step), "one step")) return out;
   if (claim.all_time) {
     const auto& a = *claim.all_time;

@@ -933,6 +933,10 @@ int check_command(const std::string& path, const std::string& spec_path, bool pa
   if (!spec_path.empty()) {
     Spec spec = read_spec_file(spec_path);
     validate_spec(spec);
+    // What takes one value per parameter cannot be the spec's over a range.
+    if (certificate.diagram) require_parameter_values(spec, "a fundamental diagram");
+    for (const auto& claim : certificate.claims)
+      if (claim.all_time) require_parameter_values(spec, "a for-all-time claim");
     const std::string drift = certificate_drift(certificate, spec);
     if (!drift.empty()) {
       std::cout << "rejected: the certificate does not match " << spec_path << ": " << drift << "\n";

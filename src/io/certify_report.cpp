@@ -516,9 +516,12 @@ ParameterSet parameters_at(const ExactJson& doc, const json& node, const std::st
     if (auto expected = check_parameter(*info, q)) throw InputError(doc.source, ppath, *expected, to_exact_string(q));
     out.set(info->id, q);
   }
-  if (!find_model(string_at(doc, member(doc, node, path, "model", "a model name"), path + "/model")))
-    read_custom_model_fields(doc, node, path, out);
-  if (out[ParameterId::zeta] < out[ParameterId::zeta_min])
+  const ModelInfo* builtin = find_model(string_at(doc, member(doc, node, path, "model", "a model name"), path + "/model"));
+  if (!builtin) read_custom_model_fields(doc, node, path, out);
+  // As a spec: zeta_min <= zeta only where the model reads both.
+  const ModelInfo& m = builtin ? *builtin : model_info(ModelId::custom, out);
+  const auto uses = [&](ParameterId id) { return std::find(m.parameters.begin(), m.parameters.end(), id) != m.parameters.end(); };
+  if (uses(ParameterId::zeta) && uses(ParameterId::zeta_min) && out[ParameterId::zeta] < out[ParameterId::zeta_min])
     throw InputError(doc.source, path + "/parameters/zeta_min", "zeta_min <= zeta (" + to_exact_string(out[ParameterId::zeta]) + " m)",
                      to_exact_string(out[ParameterId::zeta_min]));
   return out;
