@@ -26,3 +26,6 @@ target_compile_definitions(cfcert_bench_check PRIVATE CFCERT_SPECS_DIR="${PROJEC
 add_executable(cfcert_bench_grid bench_grid.cpp)
 target_link_libraries(cfcert_bench_grid PRIVATE cfcert_lib)
 target_compile_options(cfcert_bench_grid PRIVATE -Wall -Wextra)
+add_executable(cfcert_bench_region bench_region.cpp)
+target_link_libraries(cfcert_bench_region PRIVATE cfcert_lib)
+target_compile_options(cfcert_bench_region PRIVATE -Wall -Wextra)

@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     f.model = ModelId::custom;
     f.parameters = with_formula(m.id, s.parameters);
     struct Row { Arithmetic a; Rational duration; int repeats; };
-    for (const Row& r : {Row{Arithmetic::double_precision, Rational(100), 20},
+    for (const Row& r : {Row{Arithmetic::double_precision, Rational(100), 50},
                          Row{Arithmetic::interval, Rational(100), 5},
                          Row{Arithmetic::qr, Rational(100), 3},
                          Row{Arithmetic::exact, Rational(2), 1}}) {

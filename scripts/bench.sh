@@ -16,6 +16,7 @@ benches=(
   "cfcert_bench_all_time|60"
   "cfcert_bench_check|specs 5"
   "cfcert_bench_grid|"
+  "cfcert_bench_region|"
   "cfcert_bench_smt|specs 10 5"
 )
 if [ "${1:-}" = --check ]; then

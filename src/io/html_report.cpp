@@ -1021,7 +1021,11 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
     const auto& pp = principle_parameters();
     if (std::find(m.begin(), m.end(), info.id) == m.end() && std::find(pp.begin(), pp.end(), info.id) == pp.end())
       continue;
-    params += std::string(params.empty() ? "" : ", ") + info.name + " = " + to_exact_string(spec.parameters[info.id]) +
+    const auto range = spec.parameter_ranges.find(info.id);
+    params += std::string(params.empty() ? "" : ", ") + info.name +
+              (range == spec.parameter_ranges.end()
+                   ? " = " + to_exact_string(spec.parameters[info.id])
+                   : " in [" + to_exact_string(range->second.lo) + ", " + to_exact_string(range->second.hi) + "]") +
               unit_suffix(info.unit);
   }
   // A custom model: its own parameters, and its formulas as written.
