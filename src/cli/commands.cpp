@@ -815,7 +815,7 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
 struct RegionOptionsCli {
   std::string spec_path;
   std::vector<std::string> assignments, principles, resolutions;
-  std::string json, csv, svg;
+  std::string json, csv, svg, report;
   std::uint64_t max_regions = RegionOptions{}.max_regions;
   std::uint64_t boxes_per_region = RegionOptions{}.boxes_per_region;
   double time_limit = RegionOptions{}.time_limit;
@@ -824,7 +824,7 @@ struct RegionOptionsCli {
 };
 
 int region_command(const RegionOptionsCli& o) {
-  guard_outputs({o.spec_path}, {{"--json", o.json}, {"--csv", o.csv}, {"--svg", o.svg}});
+  guard_outputs({o.spec_path}, {{"--json", o.json}, {"--csv", o.csv}, {"--svg", o.svg}, {"--report", o.report}});
   Spec spec = read_spec_file(o.spec_path);
   for (const auto& a : o.assignments) apply_assignment(spec, a);
   validate_spec(spec);
@@ -901,6 +901,7 @@ int region_command(const RegionOptionsCli& o) {
   if (!o.json.empty()) write_file_atomically(o.json, region_report(spec, all).dump(2) + "\n");
   if (!o.csv.empty()) write_file_atomically(o.csv, region_csv(all));
   if (!o.svg.empty()) write_file_atomically(o.svg, region_svg(all));
+  if (!o.report.empty()) write_region_report(o.report, spec, all);
   return overall == Verdict::certified ? code(ExitCode::ok) : overall == Verdict::violated ? 1 : 3;
 }
 
@@ -1260,6 +1261,7 @@ int run(int argc, char** argv) {
   region->add_option("--json", reg.json, "Write the region report to FILE ('-' for standard output)");
   region->add_option("--csv", reg.csv, "Write a row per region to FILE");
   region->add_option("--svg", reg.svg, "Write the map of the regions to FILE (SVG)");
+  region->add_option("--report", reg.report, "Write the HTML report (index.html with the map, and the JSON, CSV and SVG) into DIR");
   region->add_option("--max-regions", reg.max_regions, "Regions certified per principle before the rest are left inconclusive (default 4096)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10000000}));
   region->add_option("--boxes-per-region", reg.boxes_per_region, "One-step boxes per obligation of each region (default 20000)")

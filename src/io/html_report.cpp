@@ -1,4 +1,5 @@
 #include "cfcert/io/html_report.hpp"
+#include "cfcert/io/region_report.hpp"
 
 #include <openssl/evp.h>
 #include <unistd.h>
@@ -999,6 +1000,66 @@ MarkRow collision_row(const PanelMark& m) {
 
 }  // namespace
 
+// Writes a report's files into DIR, whole or not at all.
+void write_report_directory(const std::string& dir, std::vector<std::pair<std::string, std::string>> files) {
+  namespace fs = std::filesystem;
+  // A fresh directory beside DIR, swapped into place when complete. An
+  // existing DIR is replaced only when it is an earlier report (it holds
+  // the marker cfcert writes into every report), never when it is a file,
+  // another directory, or the working directory or one of its parents; it
+  // stays whole until the new report is complete.
+  files.push_back({report_marker, std::string("cfcert report\n")});
+  const fs::path target(dir);
+  std::error_code probe;
+  if (fs::exists(target, probe)) {
+    if (!fs::is_directory(target)) throw IoError(dir + ": exists and is not a directory");
+    const fs::path here = fs::weakly_canonical(fs::current_path()), there = fs::weakly_canonical(target);
+    for (fs::path p = here; !p.empty(); p = p.parent_path()) {
+      if (p == there) throw IoError(dir + ": is the working directory or one of its parents");
+      if (p == p.parent_path()) break;
+    }
+    if (!fs::is_empty(target) && !fs::exists(target / report_marker))
+      throw IoError(dir + ": exists and is not a cfcert report (no " + std::string(report_marker) +
+                    "); not replacing it");
+  }
+  std::string pattern = dir + ".partial-XXXXXX";
+  if (!::mkdtemp(pattern.data())) throw IoError(dir + ": a temporary folder beside it cannot be created");
+  const fs::path tmp(pattern);
+  std::error_code ec;
+  register_temporary(tmp.string(), true);
+  auto discard = [&] {
+    fs::remove_all(tmp, ec);
+    for (const auto& f : files) unregister_temporary((tmp / f.first).string());
+    unregister_temporary(tmp.string());
+  };
+  try {
+    for (const auto& [name, text] : files) {
+      register_temporary((tmp / name).string());
+      write_text(tmp / name, text);
+    }
+  } catch (...) {
+    discard();
+    throw;
+  }
+  // The old report moves aside only now, and goes once the new one is in.
+  const fs::path old(pattern + ".old");
+  const bool had = fs::exists(target);
+  if (had) fs::rename(target, old, ec);
+  if (ec) {
+    discard();
+    throw IoError(dir + ": the earlier report cannot be moved aside");
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    if (had) fs::rename(old, target, ec);
+    discard();
+    throw IoError(dir + ": cannot be written");
+  }
+  for (const auto& f : files) unregister_temporary((tmp / f.first).string());
+  unregister_temporary(tmp.string());
+  if (had) fs::remove_all(old, ec);
+}
+
 void write_html_report(const std::string& dir, const Spec& spec, const std::vector<CertifyProblem>& problems,
                        const std::vector<CertifyResult>& results, const std::vector<AllTimeReport>& all_time,
                        const ReportInvocation& invocation) {
@@ -1516,61 +1577,63 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
   h << "</body>\n</html>\n";
   files.push_back({"report.md", md.str()});
   files.push_back({"index.html", h.str()});
-  // A fresh directory beside DIR, swapped into place when complete. An
-  // existing DIR is replaced only when it is an earlier report (it holds
-  // the marker cfcert writes into every report), never when it is a file,
-  // another directory, or the working directory or one of its parents; it
-  // stays whole until the new report is complete.
-  files.push_back({report_marker, std::string("cfcert report\n")});
-  const fs::path target(dir);
-  std::error_code probe;
-  if (fs::exists(target, probe)) {
-    if (!fs::is_directory(target)) throw IoError(dir + ": exists and is not a directory");
-    const fs::path here = fs::weakly_canonical(fs::current_path()), there = fs::weakly_canonical(target);
-    for (fs::path p = here; !p.empty(); p = p.parent_path()) {
-      if (p == there) throw IoError(dir + ": is the working directory or one of its parents");
-      if (p == p.parent_path()) break;
+  write_report_directory(dir, std::move(files));
+}
+
+void write_region_report(const std::string& dir, const Spec& spec, const std::vector<PrincipleRegions>& principles) {
+  std::ostringstream h;
+  Verdict overall = Verdict::certified;
+  for (const auto& pr : principles) {
+    const Verdict v = paving_verdict(pr.result);
+    if (v == Verdict::violated || (v == Verdict::inconclusive && overall == Verdict::certified)) overall = v;
+  }
+  const std::string word = to_string(overall);
+  const std::string model = model_info(spec.model, spec.parameters).name;
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>cfcert regions: " << esc(model)
+    << ": " << word << "</title>\n<style>" << style_sheet() << "</style>\n</head>\n<body>\n";
+  h << "<h1>cfcert regions: " << esc(model) << " is <span class=\"" << word << "\" id=\"overall\">" << word
+    << "</span></h1>\n<p class=\"headline\">From " << esc(spec.source)
+    << ". A certified region holds for every parameter value in it (one proof); a violated one holds a witness value "
+       "whose counterexample is confirmed in exact arithmetic; docs/regions.md.</p>\n";
+  h << "<div class=\"figure\">" << region_svg(principles) << "</div>\n";
+  for (const auto& pr : principles) {
+    const CertifyProblem& p = pr.problem;
+    const std::string name = principle_info(p.principle).name;
+    const Verdict v = paving_verdict(pr.result);
+    h << "<h2 id=\"" << esc(name) << "\">" << esc(name) << ": " << verdict_span(v) << "</h2>\n<p>"
+      << esc(principle_info(p.principle).formula) << "; " << pr.result.regions.size() << " regions in "
+      << readable(pr.result.seconds, 3) << " s" << (pr.result.budget_spent ? " (region budget spent)" : "") << ".</p>\n";
+    if (!pr.result.transitions.empty()) {
+      h << "<p>The verdict changes:</p>\n<ul>\n";
+      for (const VerdictChange& t : pr.result.transitions)
+        h << "<li>from " << verdict_span(t.from) << " to " << verdict_span(t.to) << " somewhere in ["
+          << esc(to_exact_string(t.within.lo)) << ", " << esc(to_exact_string(t.within.hi)) << "] ("
+          << esc(readable(t.within.lo)) << " to " << esc(readable(t.within.hi)) << ")</li>\n";
+      h << "</ul>\n";
     }
-    if (!fs::is_empty(target) && !fs::exists(target / report_marker))
-      throw IoError(dir + ": exists and is not a cfcert report (no " + std::string(report_marker) +
-                    "); not replacing it");
-  }
-  std::string pattern = dir + ".partial-XXXXXX";
-  if (!::mkdtemp(pattern.data())) throw IoError(dir + ": a temporary folder beside it cannot be created");
-  const fs::path tmp(pattern);
-  std::error_code ec;
-  register_temporary(tmp.string(), true);
-  auto discard = [&] {
-    fs::remove_all(tmp, ec);
-    for (const auto& f : files) unregister_temporary((tmp / f.first).string());
-    unregister_temporary(tmp.string());
-  };
-  try {
-    for (const auto& [name, text] : files) {
-      register_temporary((tmp / name).string());
-      write_text(tmp / name, text);
+    h << "<table class=\"facts\">\n<tr><th>region</th><th>verdict</th><th>witness and counterexample</th></tr>\n";
+    std::size_t index = 0;
+    for (const Region& r : pr.result.regions) {
+      ++index;
+      std::string box;
+      for (std::size_t k = 0; k < r.box.size(); ++k)
+        box += (k ? ", " : "") + variable_name(p, first_parameter_var + static_cast<int>(k)) + " [" +
+               to_exact_string(r.box[k].lo) + ", " + to_exact_string(r.box[k].hi) + "]";
+      h << "<tr id=\"" << esc(name) << "-" << index << "\"><td>" << esc(box) << "</td><td>" << verdict_span(r.verdict)
+        << "</td><td>";
+      if (r.witness) h << esc(counterexample_line(with_parameter_box(p, r.box), *r.witness));
+      else if (r.verdict == Verdict::inconclusive) h << esc(r.reason);
+      h << "</td></tr>\n";
     }
-  } catch (...) {
-    discard();
-    throw;
+    h << "</table>\n";
   }
-  // The old report moves aside only now, and goes once the new one is in.
-  const fs::path old(pattern + ".old");
-  const bool had = fs::exists(target);
-  if (had) fs::rename(target, old, ec);
-  if (ec) {
-    discard();
-    throw IoError(dir + ": the earlier report cannot be moved aside");
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    if (had) fs::rename(old, target, ec);
-    discard();
-    throw IoError(dir + ": cannot be written");
-  }
-  for (const auto& f : files) unregister_temporary((tmp / f.first).string());
-  unregister_temporary(tmp.string());
-  if (had) fs::remove_all(old, ec);
+  h << "</body>\n</html>\n";
+  std::vector<std::pair<std::string, std::string>> files;
+  files.push_back({"index.html", h.str()});
+  files.push_back({"regions.json", region_report(spec, principles).dump(2) + "\n"});
+  files.push_back({"regions.csv", region_csv(principles)});
+  files.push_back({"regions.svg", region_svg(principles)});
+  write_report_directory(dir, std::move(files));
 }
 
 }  // namespace cfcert

@@ -111,6 +111,14 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
 
 // SHA-256 of a file's bytes, in hex (OpenSSL). Throws IoError.
 std::string file_sha256(const std::string& path);
+// Writes the files (name, contents) into the directory `dir`, whole or not
+// at all: a fresh directory beside it swapped into place, an earlier report
+// replaced, anything else refused (IoError).
+void write_report_directory(const std::string& dir, std::vector<std::pair<std::string, std::string>> files);
+// The paving of `cfcert region` as a report: index.html with the map, the
+// changes of verdict and each violated region's counterexample.
+struct PrincipleRegions;
+void write_region_report(const std::string& dir, const Spec& spec, const std::vector<PrincipleRegions>& principles);
 // SHA-256 of a string's bytes, in hex.
 std::string text_sha256(const std::string& text);
 
