@@ -479,6 +479,14 @@ has "$work/capped-report/index.html" "from <span class=\"violated\">violated</sp
 has "$work/capped-report/index.html" "mu = 20 m/s: v(t+e) &lt;= mu fails"
 sed 's/"min": 20, "max": 40/"min": 20.1, "max": 40/' "$work/capped.json" >"$work/capped-above.json"
 expect 0 "a range above the threshold is one certified region" -- "$CFCERT" region --no-progress "$work/capped-above.json"
+cat >"$work/capped-plane.json" <<'JSON'
+{"model": {"name": "capped", "update": "min(v + e * alpha, 30)"},
+ "parameters": {"mu": {"min": 20, "max": 21}, "alpha": {"min": 0.1, "max": 10}}, "dt": 0.1, "leader": {"type": "stationary"},
+ "domain": {"v": {"min": 0, "max": 20}, "z": {"min": 0, "max": 100}}, "principles": {"speed-limit": {}},
+ "resolution": {"mu": 0.001, "alpha": 0.01}}
+JSON
+expect 1 "region progress on a terminal" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" region "$work/capped-plane.json" --time-limit 2 --max-regions 10000000
+if grep -q 'speed-limit, [0-9,]* regions\? ([0-9,]*/s), certified/violated/unknown [0-9.~]*/' "$work/out"; then ok; else bad "no region progress"; head -c 900 "$work/out"; fi
 expect 2 "region needs a range" -- "$CFCERT" region --no-progress "$SPECS/newell.json"
 has "$work/err" "/parameters: expected a parameter given as a range"
 expect 2 "simulate needs one value per parameter" -- "$CFCERT" simulate "$work/capped.json"

@@ -867,7 +867,7 @@ int region_command(const RegionOptionsCli& o) {
       const int parts = p.ranged.size() == 1 ? 64 : p.ranged.size() == 2 ? 16 : 8;
       pr.options.resolution.push_back(given != spec.resolution.end() ? given->second : (d.hi - d.lo) / Rational(parts));
     }
-    progress.stage(std::filesystem::path(o.spec_path).filename().string() + ": " + principle_info(p.principle).name + ", regions");
+    progress.stage(principle_info(p.principle).name);  // one spec: the line keeps its width for the regions
     pr.result = pave(p, pr.options);
     all.push_back(std::move(pr));
   }

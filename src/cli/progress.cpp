@@ -1,5 +1,7 @@
 #include "progress.hpp"
 
+#include <algorithm>
+
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -63,6 +65,9 @@ void ProgressLine::stage(const std::string& label) {
   base_boxes_ = counters_.boxes.load(std::memory_order_relaxed);
   base_steps_ = counters_.steps.load(std::memory_order_relaxed);
   base_cells_ = counters_.cells.load(std::memory_order_relaxed);
+  base_regions_ = counters_.regions.load(std::memory_order_relaxed);
+  base_certified_ = counters_.certified_ppm.load(std::memory_order_relaxed);
+  base_violated_ = counters_.violated_ppm.load(std::memory_order_relaxed);
   started_ = std::chrono::steady_clock::now();
 }
 
@@ -98,9 +103,18 @@ void ProgressLine::draw(bool clear_only) {
     line += ", " + grouped(n) + " " + (n == 1 ? one : many);
     if (seconds > 0) line += " (" + grouped(static_cast<std::uint64_t>(n / seconds)) + "/s)";
   };
-  part(counters_.boxes.load(std::memory_order_relaxed), base_boxes_, "box", "boxes");
-  part(counters_.steps.load(std::memory_order_relaxed), base_steps_, "step", "steps");
-  part(counters_.cells.load(std::memory_order_relaxed), base_cells_, "cell", "cells");
+  part(counters_.regions.load(std::memory_order_relaxed), base_regions_, "region", "regions");
+  if (counters_.regions.load(std::memory_order_relaxed) != base_regions_) {
+    // The share of the parameter box decided so far, by verdict.
+    const double c = static_cast<double>(counters_.certified_ppm.load(std::memory_order_relaxed) - base_certified_) / 1e4;
+    const double v = static_cast<double>(counters_.violated_ppm.load(std::memory_order_relaxed) - base_violated_) / 1e4;
+    line += ", certified/violated/unknown " + readable(c, 2) + "/" + readable(v, 2) + "/" +
+            readable(std::max(0.0, 100 - c - v), 2) + "%";
+  } else {  // the regions' boxes would crowd the line
+    part(counters_.boxes.load(std::memory_order_relaxed), base_boxes_, "box", "boxes");
+    part(counters_.steps.load(std::memory_order_relaxed), base_steps_, "step", "steps");
+    part(counters_.cells.load(std::memory_order_relaxed), base_cells_, "cell", "cells");
+  }
   line += ", " + readable(seconds, 2) + " s";
   const std::size_t width = terminal_width() - 1;
   if (line.size() > width) line = line.substr(0, width - 3) + "...";

@@ -39,7 +39,8 @@ class ProgressLine {
   std::thread ticker_;
   bool stop_ = false, shown_ = false;
   std::string label_;
-  std::uint64_t base_boxes_ = 0, base_steps_ = 0, base_cells_ = 0;
+  std::uint64_t base_boxes_ = 0, base_steps_ = 0, base_cells_ = 0, base_regions_ = 0, base_certified_ = 0,
+                base_violated_ = 0;
   std::chrono::steady_clock::time_point started_;
 };
 

@@ -132,6 +132,15 @@ RegionResult pave(const CertifyProblem& base, const RegionOptions& o) {
     }
     const auto side = r.verdict == Verdict::certified ? std::nullopt : split_side(r.box, o.resolution);
     if (!side) {
+      if (o.progress) {  // display only
+        double share = 1;
+        for (std::size_t k = 0; k < r.box.size(); ++k)
+          share *= to_nearest_double((r.box[k].hi - r.box[k].lo) / (full[k].hi - full[k].lo));
+        const auto ppm = static_cast<std::uint64_t>(share * 1e6 + 0.5);
+        count_progress(&ProgressCounters::regions, o.progress, 1);
+        if (r.verdict == Verdict::certified) count_progress(&ProgressCounters::certified_ppm, o.progress, ppm);
+        if (r.verdict == Verdict::violated) count_progress(&ProgressCounters::violated_ppm, o.progress, ppm);
+      }
       out.regions.push_back(std::move(r));
       continue;
     }
