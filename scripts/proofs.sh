@@ -22,6 +22,7 @@ proofs=(
   "gipps-simplified-stationary|certify"
   "gipps-simplified-deceleration|certify"
   "bda-newell-beta-threshold|certify"
+  "bda-newell-beta-range|certify"
   "idm-minimum-jam-spacing|certify"
   "projected-braking-all-time|certify"
 )

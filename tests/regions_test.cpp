@@ -1,12 +1,18 @@
-// Parameters that range (docs/regions.md): a one-step verdict covers every
-// value in the range. Checked against a hand-derived threshold, Lemma 3.1
-// (e <= tau), and single-valued runs at sampled parameter points.
+// Parameters that range (docs/regions.md): a one-step or for-all-time
+// verdict covers every value in the range. Checked against hand-derived
+// thresholds (one step; BDA-Newell's beta for all time, Section 3.3),
+// Lemma 3.1 (e <= tau), single-valued runs at sampled parameter points,
+// and the checker on every certified region.
 #include <doctest/doctest.h>
 
 #include <random>
 
+#include "cfcert/check/checker.hpp"
+#include "cfcert/engine/all_time.hpp"
 #include "cfcert/engine/certify.hpp"
 #include "cfcert/engine/region.hpp"
+#include "cfcert/io/certificate.hpp"
+#include "cfcert/io/certify_report.hpp"
 #include "cfcert/io/errors.hpp"
 #include "cfcert/io/json_exact.hpp"
 #include "cfcert/io/spec.hpp"
@@ -178,4 +184,113 @@ TEST_CASE("a sub-box of a ranging zeta moves the gap's range with it") {
   const CertifyProblem q = with_parameter_box(p, {Range{Rational(4), Rational(6)}});
   CHECK(q.domain[static_cast<int>(Var::z)].hi == Rational(96));
   CHECK(certify(q).verdict == Verdict::certified);
+}
+
+namespace {
+// A for-all-time certified result as the checker's claim, through the
+// certificate's JSON (what `cfcert check` reads).
+check::CheckOutcome check_all_time(const CertifyProblem& problem, const InitialSet& initial, const AllTimeResult& r) {
+  std::vector<CertifyResult> one_step(1);
+  one_step[0].verdict = Verdict::inconclusive;
+  std::vector<AllTimeReport> all_time(1);
+  all_time[0].result = r;
+  const nlohmann::json j = certificate_to_json("test", {problem}, one_step, initial, all_time);
+  const CertificateFile c = parse_certificate(parse_exact_json(j.dump(), "certificate.json"));
+  REQUIRE(c.claims.size() == 1);
+  REQUIRE(c.claims[0].all_time);
+  return check::check_claim(c.claims[0]);
+}
+}  // namespace
+
+TEST_CASE("BDA-Newell's beta threshold for all time at dt = 0.001: within 0.01, every region proved or witnessed") {
+  // Section 3.3: in continuous time a stop from every equilibrium state with
+  // v <= 30 m/s needs beta >= 30 / (2 tau) = 9.375; at dt = 0.001 the trace
+  // from (30 m/s, 55 m) still collides at 9.375, and the braking envelope
+  // is inductive from beta >= mu / (2 (tau - e)) = 9.3809 on.
+  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/bda-newell-beta-region.json");
+  const CertifyProblem problem = certify_problems(spec).front();
+  RegionOptions o;
+  o.resolution = {spec.resolution.at(ParameterId::beta)};
+  AllTimeRegions at{*spec.initial, spec.leader, all_time_options(spec)};
+  const RegionResult r = pave(problem, o, &at);
+  CHECK_FALSE(r.budget_spent);
+  REQUIRE(r.transitions.size() == 1);
+  const VerdictChange& t = r.transitions.front();
+  CHECK(t.from == Verdict::violated);
+  CHECK(t.to == Verdict::certified);
+  CHECK(Rational(9375, 1000) <= t.within.lo);
+  CHECK(t.within.hi <= Rational(9385, 1000));
+  CHECK(t.within.hi - t.within.lo <= Rational(1, 100));
+  Rational covered(1);
+  std::size_t certified = 0;
+  for (const Region& region : r.regions) {
+    CHECK(region.box[0].lo == covered);
+    covered = region.box[0].hi;
+    CHECK(region.verdict != Verdict::inconclusive);
+    if (region.verdict == Verdict::violated) {
+      // A collision trace at a value of the region, which a run at that one
+      // value finds again.
+      REQUIRE(region.trace);
+      REQUIRE(region.witness_point.size() == 1);
+      const Rational& beta = region.witness_point[0];
+      CHECK(region.box[0].lo <= beta);
+      CHECK(beta <= region.box[0].hi);
+      CHECK(region.trace->setup.parameters[ParameterId::beta] == beta);
+      CHECK(beta <= Rational(9385, 1000));
+      CHECK(region.trace->obligation == "spacing");
+    }
+    if (region.verdict == Verdict::certified) {
+      ++certified;
+      CHECK(Rational(9375, 1000) <= region.box[0].lo);
+      // Proved again with its covers, and the proof checked.
+      CertifyBudget budget;
+      budget.record_cover = true;
+      budget.time_limit = 0;
+      const CertifyProblem sub = with_parameter_box(problem, region.box);
+      const AllTimeResult again = certify_all_time(sub, *spec.initial, spec.leader, all_time_options(spec), budget);
+      REQUIRE(again.verdict == Verdict::certified);
+      CHECK(again.method == "inductive invariant");
+      const check::CheckOutcome out = check_all_time(sub, *spec.initial, again);
+      INFO(out.failure);
+      CHECK(out.valid);
+    }
+  }
+  CHECK(covered == Rational(12));
+  CHECK(certified >= 1);
+  // The violated values the trace search picked replay at a single value.
+  const Region& below = r.regions.front();
+  const CertifyProblem one = at_parameter_point(problem, below.witness_point);
+  const AllTimeResult single = certify_all_time(one, *spec.initial, spec.leader, all_time_options(spec));
+  CHECK(single.verdict == Verdict::violated);
+}
+
+TEST_CASE("for all time over a range: one proof for every beta, refused by the checker when narrowed or widened") {
+  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/bda-newell-beta-region.json");
+  CertifyProblem problem = with_parameter_box(certify_problems(spec).front(), {{Rational(10), Rational(12)}});
+  CertifyBudget budget;
+  budget.record_cover = true;
+  budget.time_limit = 0;
+  const AllTimeResult r = certify_all_time(problem, *spec.initial, spec.leader, all_time_options(spec), budget);
+  REQUIRE(r.verdict == Verdict::certified);
+  REQUIRE(r.templates.size() == 1);
+  CHECK(r.templates[0].b_is_beta);
+  CHECK(check_all_time(problem, *spec.initial, r).valid);
+  // The same covers do not prove a wider range: the checker rebuilds the
+  // questions over [9, 12], where the envelope is not inductive.
+  CertifyProblem wider = with_parameter_box(problem, {{Rational(9), Rational(12)}});
+  CHECK_FALSE(check_all_time(wider, *spec.initial, r).valid);
+  // Nor one whose envelope is a fixed b = 10 instead of following beta.
+  AllTimeResult fixed = r;
+  fixed.templates[0].b_is_beta = false;
+  fixed.templates[0].b = Rational(10);
+  CHECK_FALSE(check_all_time(problem, *spec.initial, fixed).valid);
+  // Below the threshold a range is violated at a value of it, by a trace.
+  const CertifyProblem low = with_parameter_box(problem, {{Rational(1), Rational(9)}});
+  const AllTimeResult v = certify_all_time(low, *spec.initial, spec.leader, all_time_options(spec));
+  REQUIRE(v.verdict == Verdict::violated);
+  REQUIRE(v.violation);
+  REQUIRE(v.violation->parameter_point.size() == 1);
+  CHECK(v.violation->parameter_point[0].first == ParameterId::beta);
+  CHECK(!(v.violation->parameter_point[0].second < Rational(1)));
+  CHECK(!(Rational(9) < v.violation->parameter_point[0].second));
 }

@@ -396,10 +396,13 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
     if (!c.valid) out.failure = std::string(name) + ", " + what + ", " + c.failure;
     return c.valid;
   };
-  if (claim.all_time && !claim.problem.ranged.empty()) {
-    // The for-all-time proofs (lead-ins, grids, initial sets) are of one
+  if (claim.all_time && !claim.problem.ranged.empty() && (claim.all_time->grid || claim.all_time->defined_everywhere)) {
+    // Grids, lead-ins and definedness everywhere are proofs of one
     // parameter set: over a range they would prove its one value only.
-    out.failure = std::string(name) + ": a for-all-time claim over a parameter range (only one-step claims may range)";
+    // An inductive invariant's questions range over the parameters.
+    out.failure = std::string(name) +
+                  ": a for-all-time claim over a parameter range by a grid or by definedness everywhere (only an "
+                  "inductive invariant may range)";
     return out;
   }
   if (claim.one_step && !add(check_question(claim.problem, *claim.one_step), "one step")) return out;
@@ -408,10 +411,19 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
     const Box& d = claim.problem.domain;
     constexpr int v = static_cast<int>(Var::v), z = static_cast<int>(Var::z), vl = static_cast<int>(Var::v_leader);
     bool inside = true;
-    if (a.initial.kind == InitialKind::box) inside = within(a.initial.v, d[v]) && within(a.initial.z, d[z]);
+    // z's own range: the domain's, or z_range where z holds a gap.
+    const Range& spacing = claim.problem.gap_from ? claim.problem.z_range : d[z];
+    if (a.initial.kind == InitialKind::box) inside = within(a.initial.v, d[v]) && within(a.initial.z, spacing);
     if (a.initial.kind == InitialKind::equilibrium) {
-      const Rational zeta = claim.problem.parameters[ParameterId::zeta], tau = claim.problem.parameters[ParameterId::tau];
-      inside = within(a.initial.v, d[v]) && within({zeta + tau * a.initial.v.lo, zeta + tau * a.initial.v.hi}, d[z]);
+      // Every equilibrium state at every value of zeta and tau (> 0; v >= 0).
+      auto range_of = [&](ParameterId id) {
+        for (std::size_t k = 0; k < claim.problem.ranged.size(); ++k)
+          if (claim.problem.ranged[k] == id) return d[static_cast<std::size_t>(first_parameter_var) + k];
+        return Range{claim.problem.parameters[id], claim.problem.parameters[id]};
+      };
+      const Range zeta = range_of(ParameterId::zeta), tau = range_of(ParameterId::tau);
+      inside = within(a.initial.v, d[v]) && !(a.initial.v.lo < Rational(0)) &&
+               within({zeta.lo + tau.lo * a.initial.v.lo, zeta.hi + tau.hi * a.initial.v.hi}, spacing);
     }
     if (a.initial.kind != InitialKind::premises && a.initial.v_leader && claim.problem.leader.kind != LeaderClass::stationary)
       inside = inside && within(*a.initial.v_leader, d[vl]);

@@ -242,7 +242,6 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
   for (const auto& a : o.assignments) apply_assignment(spec, a);
   validate_spec(spec);
-  if (spec.initial) require_parameter_values(spec, "certify for all time (/initial)");
   if (!o.principles.empty()) {
     spec.principles.clear();
     for (const auto& name : o.principles) {
@@ -550,7 +549,6 @@ int matrix_command(const MatrixOptions& o) {
   for (const auto& path : paths) {
     Spec spec = read_spec_file(path);
     validate_spec(spec);
-    if (spec.initial) require_parameter_values(spec, "matrix for all time (/initial)");
     const auto problems = certify_problems(spec);
     std::vector<std::string> cells(principles.size(), "·");
     TraceCache cache;  // the principles of a spec share their traces
@@ -831,8 +829,6 @@ int region_command(const RegionOptionsCli& o) {
   if (spec.parameter_ranges.empty())
     throw InputError(spec.source, "/parameters", "a parameter given as a range {\"min\", \"max\"} (region paves the ranges)",
                      "none");
-  if (spec.initial)
-    throw InputError(spec.source, "/initial", "no initial set: region answers one step ahead (docs/regions.md)", "an initial set");
   for (const auto& r : o.resolutions) {
     const std::string where = "--resolution " + r;
     const auto eq = r.find('=');
@@ -852,6 +848,7 @@ int region_command(const RegionOptionsCli& o) {
   }
   ProgressLine progress(o.progress);
   std::vector<PrincipleRegions> all;
+  TraceCache cache;  // for all time: the principles of a spec share their traces
   for (const CertifyProblem& p : certify_problems(spec)) {
     PrincipleRegions pr;
     pr.problem = p;
@@ -868,12 +865,26 @@ int region_command(const RegionOptionsCli& o) {
       pr.options.resolution.push_back(given != spec.resolution.end() ? given->second : (d.hi - d.lo) / Rational(parts));
     }
     progress.stage(principle_info(p.principle).name);  // one spec: the line keeps its width for the regions
-    pr.result = pave(p, pr.options);
+    if (spec.initial) {
+      AllTimeRegions at;
+      at.initial = *spec.initial;
+      at.leader = spec.leader;
+      at.options = all_time_options(spec);
+      at.options.cache = &cache;
+      try {
+        pr.result = pave(p, pr.options, &at);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(spec.source, "/initial", "an initial set inside the domain (/domain) for every parameter value", e.what());
+      }
+    } else {
+      pr.result = pave(p, pr.options);
+    }
     all.push_back(std::move(pr));
   }
   progress.done();
   std::ostream& text = o.json == "-" ? std::cerr : std::cout;
   text << "region " << o.spec_path << ": model " << model_info(spec.model, spec.parameters).name;
+  if (spec.initial) text << ", for all time";
   for (std::size_t k = 0; k < all.front().problem.ranged.size(); ++k) {
     const CertifyProblem& p = all.front().problem;
     const int var = first_parameter_var + static_cast<int>(k);
@@ -936,8 +947,6 @@ int check_command(const std::string& path, const std::string& spec_path, bool pa
     validate_spec(spec);
     // What takes one value per parameter cannot be the spec's over a range.
     if (certificate.diagram) require_parameter_values(spec, "a fundamental diagram");
-    for (const auto& claim : certificate.claims)
-      if (claim.all_time) require_parameter_values(spec, "a for-all-time claim");
     const std::string drift = certificate_drift(certificate, spec);
     if (!drift.empty()) {
       std::cout << "rejected: the certificate does not match " << spec_path << ": " << drift << "\n";

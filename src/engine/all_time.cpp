@@ -316,6 +316,47 @@ std::string trace_key(const CertifyProblem& pr, const Start& st, const Rational&
   return key;
 }
 
+// A parameter's range in the problem: its own when it ranges, else its value.
+Range parameter_range(const CertifyProblem& pr, ParameterId id) {
+  const auto it = std::find(pr.ranged.begin(), pr.ranged.end(), id);
+  if (it == pr.ranged.end()) return {pr.parameters[id], pr.parameters[id]};
+  return pr.domain[static_cast<std::size_t>(first_parameter_var) + static_cast<std::size_t>(it - pr.ranged.begin())];
+}
+
+// Where traces look over a parameter box: its middle, then its corners
+// (every corner for up to two parameters, else the lowest and highest).
+std::vector<std::vector<Rational>> parameter_points(const CertifyProblem& pr) {
+  const std::size_t n = pr.ranged.size();
+  std::vector<Range> box;
+  for (std::size_t k = 0; k < n; ++k) box.push_back(pr.domain[static_cast<std::size_t>(first_parameter_var) + k]);
+  std::vector<std::vector<Rational>> out;
+  auto add = [&](std::vector<Rational> x) {
+    if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(std::move(x));
+  };
+  std::vector<Rational> middle;
+  for (const Range& r : box) middle.push_back(short_rational_near_middle(r.lo, r.hi));
+  add(middle);
+  if (n <= 2) {
+    for (unsigned mask = 0; mask < (1u << n); ++mask) {
+      std::vector<Rational> corner;
+      for (std::size_t k = 0; k < n; ++k) corner.push_back(mask >> k & 1u ? box[k].hi : box[k].lo);
+      add(corner);
+    }
+  } else {
+    std::vector<Rational> lo, hi;
+    for (const Range& r : box) lo.push_back(r.lo), hi.push_back(r.hi);
+    add(lo), add(hi);
+  }
+  return out;
+}
+
+// "beta = 19/2, " for a trace at a parameter point ("" with none ranging).
+std::string point_text(const CertifyProblem& ranged, const CertifyProblem& at) {
+  std::string out;
+  for (ParameterId id : ranged.ranged) out += std::string(parameter_info(id).name) + " = " + to_exact_string(at.parameters[id]) + ", ";
+  return out;
+}
+
 }  // namespace
 
 AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& initial, const LeaderScript& script,
@@ -332,21 +373,23 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   AllTimeOptions options = given;
   if (!options.cache) options.cache = &own;
   AllTimeResult out;
-  if (initial.kind == InitialKind::box &&
-      (!within(initial.v, problem.domain[vi(Var::v)]) || !within(initial.z, problem.domain[vi(Var::z)])))
+  const Range& domain_z = problem.gap_from ? problem.z_range : problem.domain[vi(Var::z)];
+  if (initial.kind == InitialKind::box && (!within(initial.v, problem.domain[vi(Var::v)]) || !within(initial.z, domain_z)))
     throw std::invalid_argument("the initial box does not lie in the domain");
   if (initial.v_leader && problem.leader.kind != LeaderClass::stationary &&
       !within(*initial.v_leader, problem.domain[vi(Var::v_leader)]))
     throw std::invalid_argument("the initial leader speeds do not lie in the domain");
   if (initial.kind == InitialKind::equilibrium) {
-    const Rational zeta = problem.parameters[ParameterId::zeta], tau = problem.parameters[ParameterId::tau];
-    const Range z{zeta + tau * initial.v.lo, zeta + tau * initial.v.hi};
-    if (!within(initial.v, problem.domain[vi(Var::v)]) || !within(z, problem.domain[vi(Var::z)]))
+    // Every equilibrium state of every parameter value (zeta, tau > 0, v >= 0).
+    const Range zeta = parameter_range(problem, ParameterId::zeta), tau = parameter_range(problem, ParameterId::tau);
+    const Range z{zeta.lo + tau.lo * initial.v.lo, zeta.hi + tau.hi * initial.v.hi};
+    if (!within(initial.v, problem.domain[vi(Var::v)]) || !within(z, domain_z))
       throw std::invalid_argument("the initial equilibrium states do not lie in the domain");
   }
 
   // Defined at every state: nothing a trajectory does can break it.
-  if (problem.principle == PrincipleId::well_defined && problem::defined_everywhere(problem.model, problem.parameters)) {
+  if (problem.principle == PrincipleId::well_defined && problem.ranged.empty() &&
+      problem::defined_everywhere(problem.model, problem.parameters)) {
     out.verdict = Verdict::certified;
     out.method = "defined everywhere";
     out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -388,6 +431,13 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     leader.kind = LeaderKind::braking;
     leader.decel = problem.leader.max_decel ? *problem.leader.max_decel : Rational(1000);
   }
+  // The problems traces follow: this one, or over a parameter box one per
+  // point parameter_points() picks (a violation is then at that point).
+  std::vector<CertifyProblem> trace_problems;
+  if (problem.ranged.empty()) trace_problems.push_back(problem);
+  else
+    for (const auto& x : parameter_points(problem)) trace_problems.push_back(at_parameter_point(problem, x));
+  const CertifyProblem* traced = &trace_problems.front();
   std::uint64_t exact_left = options.exact_steps;  // exact steps left for this question
   std::optional<TraceOutcome> last;  // of the last trace run
   // The states of a trace to the horizon, computed once for the cache: in
@@ -406,7 +456,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     states_only.deviation.reset();
     const std::uint64_t limit =
         std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / step)));
-    CertifyProblem dynamics = problem;  // no obligation but definedness: the states only
+    CertifyProblem dynamics = *traced;  // no obligation but definedness: the states only
     dynamics.principle = PrincipleId::well_defined;
     TraceOutcome r = run_trace<FastInterval>(dynamics, st, step, leader, o, states_only, deadline, &m.entry->states);
     m.steps += r.steps;
@@ -415,7 +465,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     const Box3& end = m.entry->states.back();
     const bool wide = end[0].sup() - end[0].inf() > 1e-6 || end[1].sup() - end[1].inf() > 1e-6;
     if (r.end == TraceEnd::lost || (r.end == TraceEnd::clean && wide)) {
-      EnclosedTrace q = enclose_trajectory(problem.model, problem.parameters, st.v, st.z, st.v_leader, step, leader,
+      EnclosedTrace q = enclose_trajectory(traced->model, traced->parameters, st.v, st.z, st.v_leader, step, leader,
                                            limit, exact_deadline, run.dawdle);
       m.steps += q.steps;
       const TraceEnd q_end = q.end == EnclosureEnd::undefined ? TraceEnd::violated
@@ -452,7 +502,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   auto key_of = [&](const Start& st, const Run& run, const AllTimeOptions& o) {
     const std::uint64_t limit =
         std::min<std::uint64_t>(o.max_steps, static_cast<std::uint64_t>(floor_to_long(o.horizon / run.step)));
-    return trace_key(problem, st, run.step, leader, limit) + " dawdle " + to_exact_string(run.dawdle);
+    return trace_key(*traced, st, run.step, leader, limit) + " dawdle " + to_exact_string(run.dawdle);
   };
   // One trace, with nothing shared written (so two can run at once). With
   // exact_reruns: its states from the cache when it has them, else made
@@ -479,11 +529,11 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
         r.made = m.entry;
         entry = m.entry;
       }
-      r.t = run_trace<FastInterval>(problem, st, step, leader, o, run.inputs, deadline, nullptr, entry.get());
+      r.t = run_trace<FastInterval>(*traced, st, step, leader, o, run.inputs, deadline, nullptr, entry.get());
       r.steps += r.t.steps;
       return r;
     }
-    r.t = run_trace<FastInterval>(problem, st, step, leader, o, run.inputs, deadline);
+    r.t = run_trace<FastInterval>(*traced, st, step, leader, o, run.inputs, deadline);
     r.steps += r.t.steps;
     return r;
   };
@@ -494,7 +544,9 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   auto search_traces = [&](const AllTimeOptions& o, bool exact_reruns) {
     const auto exact_deadline = std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                                  std::chrono::duration<double>(options.exact_seconds)));
-    const std::vector<Start> all = starts(problem, initial, options.grid);
+    for (const CertifyProblem& at : trace_problems) {
+    traced = &at;
+    const std::vector<Start> all = starts(at, initial, options.grid);
     for (const Run& run : runs)
       for (std::size_t i = 0; i < all.size(); i += 2) {
         const std::size_t n = std::min<std::size_t>(2, all.size() - i);
@@ -521,18 +573,21 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
           const TraceOutcome& t = r.t;
           last = t;
           if (exact_reruns && t.end == TraceEnd::lost)
-            out.notes.push_back("the trace from v = " + to_exact_string(st.v) + ", z = " + to_exact_string(st.z) +
+            out.notes.push_back("the trace from " + point_text(problem, at) + "v = " + to_exact_string(st.v) + ", z = " + to_exact_string(st.z) +
                                 (t.leader_left ? " stopped where its leader leaves the domain"
                                                : " could not be enclosed to its end"));
           if (t.violation) {
             out.verdict = Verdict::violated;
             out.method = "trace";
             out.violation = t.violation;
+            for (ParameterId id : problem.ranged) out.violation->parameter_point.push_back({id, at.parameters[id]});
             out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
             return true;
           }
         }
       }
+    }
+    traced = &trace_problems.front();
     return false;
   };
   AllTimeOptions brief = options;
@@ -557,8 +612,9 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     // minimum time gap at t+e compares with the shrunken z(t+e)).
     const std::vector<PrincipleId> base = {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel};
     if (base != stronger && base != problem.premises) candidates.push_back({base, {}});
-    for (const Template& t : {Template{Template::time_gap, Rational(0)}, Template{Template::stopping_distance, Rational(0)},
-                              Template{Template::braking_envelope, problem.parameters[ParameterId::beta]}})
+    Template envelope{Template::braking_envelope, problem.parameters[ParameterId::beta]};
+    envelope.b_is_beta = std::find(problem.ranged.begin(), problem.ranged.end(), ParameterId::beta) != problem.ranged.end();
+    for (const Template& t : {Template{Template::time_gap, Rational(0)}, Template{Template::stopping_distance, Rational(0)}, envelope})
       candidates.push_back({stronger, {t}});
   }
   // Failing questions fail fast (a counterexample), so a capped budget
@@ -581,10 +637,13 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       out.boxes += r.stats.boxes;
       if (r.counterexample) {
         const Counterexample& cx = *r.counterexample;
-        const Rational z = q.equilibrium_line ? q.parameters[ParameterId::zeta] +
-                                                    q.parameters[ParameterId::tau] * cx.point[vi(Var::v)]
-                                              : cx.point[vi(Var::z)];
-        failure = ": " + cx.obligation + " fails at v = " + to_exact_string(cx.point[vi(Var::v)]) +
+        std::vector<Rational> values;
+        for (std::size_t k = 0; k < q.ranged.size(); ++k) values.push_back(cx.point[static_cast<std::size_t>(first_parameter_var) + k]);
+        const CertifyProblem at = at_parameter_point(q, values);
+        const Rational z = q.equilibrium_line ? at.parameters[ParameterId::zeta] +
+                                                    at.parameters[ParameterId::tau] * cx.point[vi(Var::v)]
+                                              : spacing_at(q, cx.point);
+        failure = ": " + cx.obligation + " fails at " + point_text(q, at) + "v = " + to_exact_string(cx.point[vi(Var::v)]) +
                   ", z = " + to_exact_string(z);
       } else if (r.verdict == Verdict::inconclusive) {
         failure = ": undecided within the budget";
@@ -636,8 +695,11 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     if (why.empty() && !g.uncovered.empty()) why = "part of the initial set lies outside the largest invariant union";
     return std::to_string(g.invariant.size()) + " of " + std::to_string(g.leaves) + " cells invariant; " + why;
   };
+  // Grids and lead-ins are of one parameter set: over a box they are not tried.
+  if (!problem.ranged.empty() && (options.region_grid || options.tail_grid))
+    out.notes.push_back("grid invariants and traces into them are not tried over a parameter range");
   // 1b. A grid invariant over the region the spec gives.
-  if (options.region_grid) {
+  if (options.region_grid && problem.ranged.empty()) {
     GridTarget target;
     target.kind = initial.kind == InitialKind::box           ? GridTarget::box
                   : initial.kind == InitialKind::equilibrium ? GridTarget::equilibrium
@@ -657,7 +719,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   }
 
   // 2. A trace that violates it, to the horizon.
-  const std::vector<Start> all_starts = starts(problem, initial, options.grid);
+  const std::vector<Start> all_starts = starts(trace_problems.front(), initial, options.grid);
   if (!out_of_time() && search_traces(options, true)) return out;
   if (out_of_time()) {
     char limit[32];
@@ -675,10 +737,10 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
                                                                   RationalInterval(all_starts.empty() ? Rational(0) : all_starts[0].v_leader)});
   // Under a range of dawdling the lead-in must hold for every sequence in
   // it: one trace with the range at every step, in boxes.
-  if (disturbed && dawdling.lo != dawdling.hi && options.tail_grid && all_starts.size() == 1 && steps.size() == 1 && last &&
+  if (disturbed && dawdling.lo != dawdling.hi && options.tail_grid && problem.ranged.empty() && all_starts.size() == 1 && steps.size() == 1 && last &&
       last->end == TraceEnd::clean && last->proved)
     last = run_trace<FastInterval>(problem, all_starts[0], steps[0], leader, options, all_inputs, deadline);
-  if (options.tail_grid && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
+  if (options.tail_grid && problem.ranged.empty() && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
       problem.leader.kind != LeaderClass::bounded && last && last->end == TraceEnd::clean && last->proved &&
       (!own_form || certainly(own_form->holds()))) {
     LeadIn lead;
@@ -721,7 +783,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       out.notes.push_back("grid invariant within " + to_exact_string(r) + " of the trace's end: " + grid_note(res));
     }
   }
-  out.notes.push_back("no violation on " + std::to_string(out.traces) + " traces from the initial set");
+  out.notes.push_back("no violation on " + std::to_string(out.traces) + " traces from the initial set" +
+                      (problem.ranged.empty() ? "" : " at " + std::to_string(trace_problems.size()) + " parameter points"));
   out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
 }

@@ -306,6 +306,31 @@ class BoxProcessor {
       }
     }
     // Split.
+    // Over ranging parameters, undecided premises are split where their
+    // own derivatives say: a narrow parameter range scaled to its width
+    // would otherwise be split as often as the state.
+    std::array<double, var_count> premise_smear{};
+    bool have_premise_smear = false;
+    if (!certainly(premises) && !pr_.ranged.empty() && st != sym::EvalStatus::failed) {
+      std::vector<Grad<Interval>> gx(var_count), gvalues;
+      for (int i = 0; i < var_count; ++i)
+        gx[static_cast<std::size_t>(i)] = free_[static_cast<std::size_t>(i)] && box[i].lo < box[i].hi
+                                              ? Grad<Interval>::variable(enclosing_interval(box[i]), static_cast<std::size_t>(i), var_count)
+                                              : Grad<Interval>::constant(enclosing_interval(box[i]));
+      if (gradient_fast_.run(gx, gvalues) != sym::EvalStatus::failed) {
+        for (const auto& cond : c_.premises) {
+          const Interval& m = values[static_cast<std::size_t>(cond.margin)];
+          if (certainly(m >= Interval(0))) continue;
+          const Grad<Interval>& g = gvalues[static_cast<std::size_t>(cond.margin)];
+          for (int i = 0; i < var_count; ++i) {
+            const Interval d = g.partial(static_cast<std::size_t>(i));
+            premise_smear[static_cast<std::size_t>(i)] +=
+                std::max(std::fabs(d.inf()), std::fabs(d.sup())) * to_nearest_double(box[i].hi - box[i].lo);
+          }
+        }
+        have_premise_smear = true;
+      }
+    }
     int best = -1;
     double best_score = -1;
     for (int i = 0; i < var_count; ++i) {
@@ -316,6 +341,7 @@ class BoxProcessor {
       // The margin's derivatives say where to split, unless the premises
       // are what is undecided: then the widest scaled side.
       if (have_smear && certainly(premises)) score = smear[static_cast<std::size_t>(i)] + 1e-12 * score;
+      else if (have_premise_smear) score = premise_smear[static_cast<std::size_t>(i)] + 1e-12 * score;
       if (score > best_score) best_score = score, best = i;
     }
     if (best < 0) {

@@ -26,19 +26,45 @@ CertifyProblem with_parameter_box(const CertifyProblem& base, const std::vector<
 
 namespace {
 
-// Stage 1: the one-step verdict over one region.
-Region decide(const CertifyProblem& base, const std::vector<Range>& box, const RegionOptions& o) {
+// Stage 1: the verdict over one region: one step ahead, or for all time.
+Region decide(const CertifyProblem& base, const std::vector<Range>& box, const RegionOptions& o,
+              const AllTimeRegions* all_time) {
   CertifyBudget budget;
   budget.max_boxes = o.boxes_per_region;
   budget.time_limit = 0;  // the box budget alone: the same verdict on any machine
   budget.threads = o.threads;
   budget.progress = o.progress;
-  const CertifyResult r = certify(with_parameter_box(base, box), budget);
+  const CertifyProblem problem = with_parameter_box(base, box);
   Region out;
   out.box = box;
+  if (all_time) {
+    AllTimeOptions options = all_time->options;
+    options.invariant_seconds = 0;  // step and box budgets only
+    options.invariant_boxes = o.boxes_per_region;
+    options.exact_seconds = 1e9;
+    options.progress = o.progress;
+    const AllTimeResult r = certify_all_time(problem, all_time->initial, all_time->leader, options, budget);
+    out.verdict = r.verdict;
+    out.boxes = r.boxes;
+    out.traces = r.traces;
+    if (r.violation) {
+      for (const auto& [id, value] : r.violation->parameter_point) out.witness_point.push_back(value);
+      out.trace = r.violation;
+    }
+    if (r.verdict == Verdict::inconclusive) {
+      for (const std::string& note : r.notes) out.reason += (out.reason.empty() ? "" : "; ") + note;
+      if (out.reason.empty()) out.reason = "undecided";
+    }
+    return out;
+  }
+  const CertifyResult r = certify(problem, budget);
   out.verdict = r.verdict;
   out.boxes = r.stats.boxes;
-  if (r.counterexample) out.witness = r.counterexample;
+  if (r.counterexample) {
+    out.witness = r.counterexample;
+    for (std::size_t k = 0; k < box.size(); ++k)
+      out.witness_point.push_back(r.counterexample->point[static_cast<std::size_t>(first_parameter_var) + k]);
+  }
   if (r.verdict == Verdict::inconclusive)
     out.reason = r.unresolved.empty() ? "one-step budget spent" : r.unresolved.front().reason;
   return out;
@@ -70,12 +96,10 @@ std::vector<VerdictChange> transitions_of(const std::vector<Region>& regions, st
   std::vector<VerdictChange> out;
   const Region* last = nullptr;
   const auto known_hi = [&](const Region& r) {
-    return r.verdict == Verdict::violated ? r.witness->point[static_cast<std::size_t>(first_parameter_var) + ranged_index]
-                                          : r.box[0].hi;
+    return r.verdict == Verdict::violated ? r.witness_point[ranged_index] : r.box[ranged_index].hi;
   };
   const auto known_lo = [&](const Region& r) {
-    return r.verdict == Verdict::violated ? r.witness->point[static_cast<std::size_t>(first_parameter_var) + ranged_index]
-                                          : r.box[0].lo;
+    return r.verdict == Verdict::violated ? r.witness_point[ranged_index] : r.box[ranged_index].lo;
   };
   for (const Region& r : regions) {
     if (r.verdict == Verdict::inconclusive) continue;
@@ -87,7 +111,7 @@ std::vector<VerdictChange> transitions_of(const std::vector<Region>& regions, st
 
 }  // namespace
 
-RegionResult pave(const CertifyProblem& base, const RegionOptions& o) {
+RegionResult pave(const CertifyProblem& base, const RegionOptions& o, const AllTimeRegions* all_time) {
   if (base.ranged.empty()) throw std::invalid_argument("no parameter ranges");
   if (o.resolution.size() != base.ranged.size()) throw std::invalid_argument("a resolution per ranging parameter");
   for (const Rational& r : o.resolution)
@@ -101,13 +125,11 @@ RegionResult pave(const CertifyProblem& base, const RegionOptions& o) {
   // when the witness lies in it: it is violated without another search.
   struct Pending {
     std::vector<Range> box;
-    std::optional<Counterexample> witness;
+    std::optional<Region> witness;  // the violated region cut, its witness in this box
   };
-  const auto contains = [&](const std::vector<Range>& box, const Counterexample& w) {
-    for (std::size_t k = 0; k < box.size(); ++k) {
-      const Rational& x = w.point[static_cast<std::size_t>(first_parameter_var) + k];
-      if (x < box[k].lo || box[k].hi < x) return false;
-    }
+  const auto contains = [&](const std::vector<Range>& box, const std::vector<Rational>& w) {
+    for (std::size_t k = 0; k < box.size(); ++k)
+      if (w[k] < box[k].lo || box[k].hi < w[k]) return false;
     return true;
   };
   std::deque<Pending> queue;
@@ -117,9 +139,9 @@ RegionResult pave(const CertifyProblem& base, const RegionOptions& o) {
     queue.pop_front();
     Region r;
     if (item.witness) {
+      r = std::move(*item.witness);
       r.box = item.box;
-      r.verdict = Verdict::violated;
-      r.witness = std::move(item.witness);
+      r.boxes = 0, r.traces = 0;
     } else if (out.certified_runs >= o.max_regions || (o.time_limit > 0 && elapsed() > o.time_limit)) {
       out.budget_spent = true;
       r.box = std::move(item.box);
@@ -127,7 +149,7 @@ RegionResult pave(const CertifyProblem& base, const RegionOptions& o) {
       out.regions.push_back(std::move(r));
       continue;
     } else {
-      r = decide(base, item.box, o);
+      r = decide(base, item.box, o, all_time);
       ++out.certified_runs;
     }
     const auto side = r.verdict == Verdict::certified ? std::nullopt : split_side(r.box, o.resolution);
@@ -148,7 +170,8 @@ RegionResult pave(const CertifyProblem& base, const RegionOptions& o) {
     Pending first{r.box, std::nullopt}, second{r.box, std::nullopt};
     first.box[*side].hi = cut;
     second.box[*side].lo = cut;
-    if (r.witness) (contains(first.box, *r.witness) ? first : second).witness = r.witness;
+    if (r.verdict == Verdict::violated && r.witness_point.size() == r.box.size())
+      (contains(first.box, r.witness_point) ? first : second).witness = r;
     queue.push_back(std::move(first));
     queue.push_back(std::move(second));
   }

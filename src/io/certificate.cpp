@@ -315,7 +315,9 @@ struct Reader {
       for (Template::Kind k : {Template::time_gap, Template::stopping_distance, Template::braking_envelope})
         if (kind == template_kind(k)) t.kind = k, found = true;
       if (!found) throw InputError(doc.source, ip + "/kind", "time_gap, stopping_distance or braking_envelope", "\"" + kind + "\"");
-      if (t.kind == Template::braking_envelope) {
+      if (t.kind == Template::braking_envelope && a[i].is_object() && a[i].contains("b") && a[i]["b"] == "beta") {
+        t.b_is_beta = true;  // the envelope follows the parameter beta
+      } else if (t.kind == Template::braking_envelope) {
         t.b = number(member(a[i], ip, "b", "a deceleration, m/s^2"), ip + "/b");
         if (!(Rational(0) < t.b)) throw InputError(doc.source, ip + "/b", "a positive deceleration", to_exact_string(t.b));
       }
@@ -424,7 +426,7 @@ json certificate_to_json(const std::string& spec_name, const std::vector<Certify
         json templates = json::array();
         for (const auto& t : a.templates) {
           json tj = {{"kind", template_kind(t.kind)}};
-          if (t.kind == Template::braking_envelope) tj["b"] = to_exact_string(t.b);
+          if (t.kind == Template::braking_envelope) tj["b"] = t.b_is_beta ? std::string("beta") : to_exact_string(t.b);
           templates.push_back(tj);
         }
         json questions = json::array();

@@ -247,7 +247,12 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
       violation["relation"] = v.relation;
       violation["rhs"] = bounds_json(v.rhs);
     }
-    if (!a.trace_csv.empty()) violation["trace_csv"] = a.trace_csv;
+    if (!v.parameter_point.empty()) {
+      json at = json::object();
+      for (const auto& [id, value] : v.parameter_point) at[parameter_info(id).name] = to_exact_string(value);
+      violation["parameter_point"] = at;
+    }
+        if (!a.trace_csv.empty()) violation["trace_csv"] = a.trace_csv;
     out["violation"] = violation;
   }
   if (a.metrics) out["metrics"] = summary_to_json(*a.metrics);
@@ -263,7 +268,8 @@ std::string all_time_detail(const AllTimeReport& report) {
   std::string detail;
   if (r.violation) {
     const TraceViolation& v = *r.violation;
-    detail = "from v = " + short_text(v.v0) + " m/s, z = " + short_text(v.z0) + " m: at t = " + short_text(v.time) +
+    for (const auto& [id, value] : v.parameter_point) detail += std::string(parameter_info(id).name) + " = " + short_text(value) + ", ";
+    detail += "from v = " + short_text(v.v0) + " m/s, z = " + short_text(v.z0) + " m: at t = " + short_text(v.time) +
              " s (step " + std::to_string(v.step) + ") " + v.formula + " fails";
     if (v.obligation != "defined") {
       const auto [left, right] = readable_apart(v.lhs, v.rhs);

@@ -1594,7 +1594,8 @@ void write_region_report(const std::string& dir, const Spec& spec, const std::ve
   h << "<h1>cfcert regions: " << esc(model) << " is <span class=\"" << word << "\" id=\"overall\">" << word
     << "</span></h1>\n<p class=\"headline\">From " << esc(spec.source)
     << ". A certified region holds for every parameter value in it (one proof); a violated one holds a witness value "
-       "whose counterexample is confirmed in exact arithmetic; docs/regions.md.</p>\n";
+       "whose counterexample is confirmed in exact arithmetic, or, for all time, whose trace is enclosed rigorously; "
+       "docs/regions.md.</p>\n";
   h << "<div class=\"figure\">" << region_svg(principles) << "</div>\n";
   for (const auto& pr : principles) {
     const CertifyProblem& p = pr.problem;
@@ -1622,6 +1623,12 @@ void write_region_report(const std::string& dir, const Spec& spec, const std::ve
       h << "<tr id=\"" << esc(name) << "-" << index << "\"><td>" << esc(box) << "</td><td>" << verdict_span(r.verdict)
         << "</td><td>";
       if (r.witness) h << esc(counterexample_line(with_parameter_box(p, r.box), *r.witness));
+      else if (r.trace) {
+        AllTimeReport a;
+        a.result.verdict = Verdict::violated;
+        a.result.violation = r.trace;
+        h << esc("for all time: " + all_time_detail(a));
+      }
       else if (r.verdict == Verdict::inconclusive) h << esc(r.reason);
       h << "</td></tr>\n";
     }

@@ -31,9 +31,8 @@ std::string unit_of(const CertifyProblem& p, std::size_t k) {
   const std::string u = variable_unit(p, first_parameter_var + static_cast<int>(k));
   return u == "1" ? "" : " (" + u + ")";
 }
-const Rational& witness_value(const Region& r, std::size_t k) {
-  return r.witness->point[static_cast<std::size_t>(first_parameter_var) + k];
-}
+const Rational& witness_value(const Region& r, std::size_t k) { return r.witness_point[k]; }
+bool has_witness(const Region& r) { return r.witness_point.size() == r.box.size() && !r.box.empty(); }
 
 // The share of the parameter box's volume in each verdict.
 json areas(const PrincipleRegions& pr) {
@@ -77,12 +76,20 @@ json region_report(const Spec& spec, const std::vector<PrincipleRegions>& princi
       json box = json::object();
       for (std::size_t k = 0; k < r.box.size(); ++k) box[name_of(p, k)] = range_json(r.box[k]);
       json entry = {{"box", box}, {"verdict", to_string(r.verdict)}, {"boxes", r.boxes}};
-      if (r.witness) {
+      if (has_witness(r)) {
         json at = json::object();
         for (std::size_t k = 0; k < r.box.size(); ++k) at[name_of(p, k)] = to_exact_string(witness_value(r, k));
         entry["witness"] = at;
-        entry["counterexample"] = counterexample_to_json(p, *r.witness);
       }
+      if (r.witness) entry["counterexample"] = counterexample_to_json(p, *r.witness);
+      if (r.trace) {
+        AllTimeReport a;
+        a.result.verdict = Verdict::violated;
+        a.result.method = "trace";
+        a.result.violation = r.trace;
+        entry["trace"] = all_time_json(at_parameter_point(with_parameter_box(p, r.box), r.witness_point), a)["violation"];
+      }
+      if (r.traces) entry["traces"] = r.traces;
       if (r.verdict == Verdict::inconclusive) entry["reason"] = r.reason;
       regions.push_back(entry);
     }
@@ -125,7 +132,7 @@ std::string region_csv(const std::vector<PrincipleRegions>& principles) {
           continue;
         }
         out << "," << name_of(pr.problem, k) << "," << to_exact_string(r.box[k].lo) << "," << to_exact_string(r.box[k].hi)
-            << "," << (r.witness ? to_exact_string(witness_value(r, k)) : "");
+            << "," << (has_witness(r) ? to_exact_string(witness_value(r, k)) : "");
       }
       out << "\n";
     }
@@ -173,7 +180,7 @@ std::string region_svg(const std::vector<PrincipleRegions>& principles) {
     }
     body << "</g>\n<g class=\"witnesses\">\n";
     for (const Region& r : pr.result.regions) {
-      if (!r.witness) continue;
+      if (!has_witness(r)) continue;
       const double wx = sx(witness_value(r, 0)), wy = dims == 1 ? y + h / 2 : sy(witness_value(r, 1));
       body << "<path d=\"M" << wx - 3 << " " << wy - 3 << " l6 6 m0 -6 l-6 6\" stroke=\"#000\" stroke-width=\"1\"><title>witness ";
       for (std::size_t k = 0; k < r.box.size(); ++k)

@@ -562,7 +562,7 @@ void require_parameter_values(const Spec& spec, const std::string& what) {
   if (spec.parameter_ranges.empty()) return;
   const ParameterId id = spec.parameter_ranges.begin()->first;
   throw InputError(spec.source, std::string("/parameters/") + parameter_info(id).name,
-                   "one value: " + what + " takes one value per parameter (a range is certified one step ahead only, docs/regions.md)",
+                   "one value: " + what + " takes one value per parameter (ranges are for certify, region and check, docs/regions.md)",
                    "a range");
 }
 

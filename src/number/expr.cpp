@@ -199,6 +199,9 @@ struct Expander {
       }
       case Op::div: {
         const Node& d = g.node(n.args[1]);
+        // 0 / d is 0 wherever it is defined (a stationary leader's braking
+        // distance 0^2 / (2 beta) with beta ranging).
+        if (g.node(n.args[0]).op == Op::constant && g.node(n.args[0]).value == Rational(0)) return Polynomial{};
         if (d.op != Op::constant || d.value == Rational(0)) return std::nullopt;
         auto a = of(n.args[0]);
         if (!a) return std::nullopt;

@@ -1,6 +1,7 @@
 #include "cfcert/statement/question.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace cfcert {
 
@@ -26,6 +27,19 @@ std::string variable_name(const CertifyProblem& p, int var) {
   if (var >= first_parameter_var && k < p.ranged.size()) return parameter_info(p.ranged[k]).name;
   return var_name(static_cast<Var>(var));
 }
+CertifyProblem at_parameter_point(const CertifyProblem& p, const std::vector<Rational>& values) {
+  if (values.size() != p.ranged.size()) throw std::invalid_argument("a value per ranging parameter");
+  CertifyProblem out = p;
+  for (std::size_t k = 0; k < values.size(); ++k) out.parameters.set(p.ranged[k], values[k]);
+  out.ranged.clear();
+  for (std::size_t k = 0; k < max_ranged_parameters; ++k) out.domain[static_cast<std::size_t>(first_parameter_var) + k] = {Rational(0), Rational(0)};
+  if (out.gap_from) {
+    out.domain[vi(Var::z)] = p.z_range;
+    out.gap_from.reset();
+  }
+  return out;
+}
+
 Rational spacing_at(const CertifyProblem& p, const Point& x) {
   if (!p.gap_from) return x[vi(Var::z)];
   const auto it = std::find(p.ranged.begin(), p.ranged.end(), *p.gap_from);
@@ -64,7 +78,8 @@ std::string to_string(const Template& t) {
   switch (t.kind) {
     case Template::time_gap: return "clearance >= tau v";
     case Template::stopping_distance: return "clearance >= v tau' + v^2/(2 beta)";
-    case Template::braking_envelope: return "clearance >= v^2/(2 b), b = " + to_exact_string(t.b) + " m/s^2";
+    case Template::braking_envelope:
+      return t.b_is_beta ? "clearance >= v^2/(2 beta)" : "clearance >= v^2/(2 b), b = " + to_exact_string(t.b) + " m/s^2";
   }
   return "?";
 }
@@ -144,6 +159,17 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
     ini.question = Question::initial;
     ini.domain[vi(Var::v)] = initial.v;
     ini.domain[vi(Var::z)] = initial.z;
+    if (problem.gap_from) {
+      // z holds the gap from a ranging jam spacing: every gap of the
+      // initial spacings at every value of it (below 0 where some state
+      // lies under the jam spacing, which the question then refutes).
+      const auto it = std::find(problem.ranged.begin(), problem.ranged.end(), *problem.gap_from);
+      const Range jam = it == problem.ranged.end()
+                            ? Range{problem.parameters[*problem.gap_from], problem.parameters[*problem.gap_from]}
+                            : problem.domain[static_cast<std::size_t>(first_parameter_var) +
+                                             static_cast<std::size_t>(it - problem.ranged.begin())];
+      ini.domain[vi(Var::z)] = {initial.z.lo - jam.hi, initial.z.hi - jam.lo};
+    }
     if (problem.leader.kind != LeaderClass::stationary && initial.v_leader)
       ini.domain[vi(Var::v_leader)] = *initial.v_leader;
     ini.equilibrium_line = initial.kind == InitialKind::equilibrium;

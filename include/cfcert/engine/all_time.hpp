@@ -93,6 +93,9 @@ struct TraceViolation {
   std::string relation;        // ">=", ">", "<=" or "<" between lhs and rhs
   Bounds lhs, rhs;             // the failed inequality's sides as its formula reads them (empty for well-defined)
   SimulationSetup setup;       // the run that reproduces it (cfcert simulate)
+  // Over a parameter range: the ranging parameters' values of this trace
+  // (also in setup.parameters), in the problem's `ranged` order.
+  std::vector<std::pair<ParameterId, Rational>> parameter_point;
 };
 
 struct AllTimeResult {
@@ -115,7 +118,9 @@ struct AllTimeResult {
 };
 
 // problem: the one-step problem of the principle (its premises, domain,
-// leader). script: the leader of the traces (for a bounded leader class,
+// leader). Over ranging parameters, the invariant is proved for every value
+// in their box (a braking envelope then follows beta), traces run at the
+// box's middle and corners, and grids are not tried. script: the leader of the traces (for a bounded leader class,
 // one that brakes at max_decel to a stop). Throws std::invalid_argument if
 // the initial set does not lie in the domain.
 AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& initial, const LeaderScript& script,

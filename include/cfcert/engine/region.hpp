@@ -4,7 +4,8 @@
 // in it), violated (a witness parameter value with its counterexample) or
 // inconclusive, down to a resolution per parameter.
 //
-// Stages, per region: certify the one-step question over the region; a
+// Stages, per region: certify the one-step question over the region (or,
+// with an initial set, the for-all-time question: engine/all_time.hpp); a
 // certified region is final; a violated or undecided one is halved on the
 // parameter widest against its resolution, until every side is within its
 // resolution. Regions are certified one after another, in breadth-first
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cfcert/engine/all_time.hpp"
 #include "cfcert/engine/certify.hpp"
 
 namespace cfcert {
@@ -32,9 +34,12 @@ struct RegionOptions {
 struct Region {
   std::vector<Range> box;  // per ranging parameter
   Verdict verdict = Verdict::inconclusive;
-  std::optional<Counterexample> witness;  // violated: a parameter value and state that violate
+  std::vector<Rational> witness_point;    // violated: the parameter value that violates
+  std::optional<Counterexample> witness;  // one step: the point (parameters and state) that violates
+  std::optional<TraceViolation> trace;    // for all time: the trace from the witness value that violates
   std::string reason;                     // inconclusive: why
   std::uint64_t boxes = 0;
+  std::uint64_t traces = 0;  // for all time: simulated
 };
 
 // A change of verdict along a single parameter: somewhere in [lo, hi] the
@@ -57,8 +62,18 @@ struct RegionResult {
 // follows a ranging jam spacing).
 CertifyProblem with_parameter_box(const CertifyProblem& base, const std::vector<Range>& box);
 
+// The for-all-time question of each region: from this initial set, behind
+// this leader, with these trace options (their time limits are replaced by
+// step budgets, so the paving does not depend on the machine).
+struct AllTimeRegions {
+  InitialSet initial;
+  LeaderScript leader;
+  AllTimeOptions options;
+};
+
 // Throws std::invalid_argument when the problem has no ranging parameter
-// or the resolutions do not match them.
-RegionResult pave(const CertifyProblem& base, const RegionOptions& options);
+// or the resolutions do not match them (or, for all time, the initial set
+// does not lie in the domain).
+RegionResult pave(const CertifyProblem& base, const RegionOptions& options, const AllTimeRegions* all_time = nullptr);
 
 }  // namespace cfcert

@@ -75,7 +75,7 @@ class Program {
   // a - b with both sides expanded into a sum of monomials (rational
   // coefficients, products of variable powers) when both are polynomial:
   // built from constants, variables, +, -, *, negation, squares, integer
-  // powers and division by a constant. Then terms that cancel are gone
+  // powers and division by a constant (0 / d counts as 0). Then terms that cancel are gone
   // ((c - e (v - e b)) - (v - e b)^2/(2 b) - (c - v^2/(2 b)) = e^2 b/2).
   // Otherwise, or when nothing cancels or the expansion would pass
   // max_terms, it is sub(a, b).

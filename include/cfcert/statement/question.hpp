@@ -71,6 +71,9 @@ using Point = std::array<Rational, var_count>;
 struct Template {
   enum Kind { time_gap, stopping_distance, braking_envelope } kind = time_gap;
   Rational b{1};  // braking_envelope's deceleration, m/s^2
+  // braking_envelope with b = the parameter beta itself (as beta ranges,
+  // the envelope follows it); `b` is then not read.
+  bool b_is_beta = false;
 };
 std::string to_string(const Template& t);
 
@@ -115,6 +118,9 @@ std::string variable_name(const CertifyProblem& p, int var);
 std::string variable_unit(const CertifyProblem& p, int var);
 // The spacing z (m) at a point: the gap plus its jam spacing with gap_from.
 Rational spacing_at(const CertifyProblem& p, const Point& x);
+// The problem at one value of its ranging parameters (in `ranged` order):
+// those values set, nothing ranging, z its own spacing again.
+CertifyProblem at_parameter_point(const CertifyProblem& p, const std::vector<Rational>& values);
 
 enum class Verdict { certified, violated, inconclusive };
 const char* to_string(Verdict v);
@@ -304,7 +310,11 @@ template <class N> Condition<N> template_condition(const Template& t, const Para
   switch (t.kind) {
     case Template::time_gap: return {c, p.tau * s.v};
     case Template::stopping_distance: return {c, principle_detail::stopping_distance(p, s.v)};
-    case Template::braking_envelope: return {c, num::square(s.v) / (N(2) * num::lift<N>(t.b))};
+    case Template::braking_envelope:
+      // With b = beta (> 0), as 2 beta c >= v^2: polynomial, so that the
+      // premise and its image after a step cancel when expanded.
+      if (t.b_is_beta) return {N(2) * p.beta * c, num::square(s.v)};
+      return {c, num::square(s.v) / (N(2) * num::lift<N>(t.b))};
   }
   return {c, c};
 }
@@ -411,6 +421,10 @@ template <class N> std::vector<Condition<N>> premise_conditions(const CertifyPro
     for (const Template& t : pr.templates) {
       out.push_back(template_condition(t, p, b.t.now));
       if (solved_form && t.kind == Template::stopping_distance) out.push_back(stopping_distance_speed_form(p, b.t.now));
+      // The same premise as c >= v^2 / (2 beta): what cancels against a
+      // spacing's own step (c(t+e) = c - e v(t+e)) is this form.
+      if (t.kind == Template::braking_envelope && t.b_is_beta)
+        out.push_back({principle_detail::clearance(p, b.t.now), num::square(b.t.now.v) / (N(2) * p.beta)});
     }
   return out;
 }
