@@ -502,6 +502,39 @@ json.dump(c, open(sys.argv[2], 'w'))
 " "$work/l31.cert.json" "$work/l31-wider.cert.json"
 expect 6 "a certificate over another parameter range is drift" -- "$CFCERT" check --spec "$SPECS/newell-lemma-3-1-parameters.json" "$work/l31-wider.cert.json"
 
+# For all time over a range (docs/regions.md): BDA-Newell's beta threshold.
+sed 's/"min": 1, "max": 12/"min": 9, "max": 10/' "$SPECS/bda-newell-beta-region.json" >"$work/bda-beta.json"
+expect 1 "for all time over a range, a collision at a value of it" -- "$CFCERT" certify --no-progress "$work/bda-beta.json" --json "$work/bda-beta.report.json"
+has "$work/out" "violated      trace"
+has "$work/out" "beta = 9, from v = 30 m/s"
+expect 0 "its report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/bda-beta.report.json"
+expect 0 "its trace replays at that value" -- "$CFCERT" replay "$work/bda-beta.report.json"
+has "$work/out" "for all time, beta = 9, from v = 30 m/s"
+python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1]))
+r['principles'][0]['all_time']['violation']['parameter_point']['beta'] = '9.5'
+json.dump(r, open(sys.argv[2], 'w'))
+" "$work/bda-beta.report.json" "$work/bda-beta-other.report.json"
+expect 1 "a trace claimed at another value of the range is not confirmed" -- "$CFCERT" replay "$work/bda-beta-other.report.json"
+has "$work/out" "its beta is 9.5, its replay's 9"
+expect 1 "region for all time brackets the threshold" -- "$CFCERT" region --no-progress "$work/bda-beta.json" --resolution beta=0.05 --json "$work/bda-beta.regions.json" --report "$work/bda-beta-report"
+has "$work/out" "for all time, beta in \[9, 10\]"
+has "$work/out" "violated to certified in \[9.375,"
+expect 0 "the region report with traces matches its schema" -- validate "$SPECS/region-report.schema.json" "$work/bda-beta.regions.json"
+has "$work/bda-beta.regions.json" '"parameter_point"'
+has "$work/bda-beta-report/index.html" "for all time: beta = "
+expect 1 "every beta in [9.385, 12], for all time, with a certificate (one step alone is violated)" -- "$CFCERT" certify --no-progress "$ROOT_DIR/proofs/bda-newell-beta-range/spec.json" --certificate "$work/bda-range.cert.json"
+expect 0 "the checker proves it for every beta in the range" -- "$CFCERT" check --spec "$ROOT_DIR/proofs/bda-newell-beta-range/spec.json" "$work/bda-range.cert.json" --require-all
+has "$work/out" "beta in \[9.385, 12\] m/s^2"
+python3 -c "
+import json, sys
+c = json.load(open(sys.argv[1]))
+c['principles'][0]['problem']['domain']['beta']['min'] = '9'
+json.dump(c, open(sys.argv[2], 'w'))
+" "$work/bda-range.cert.json" "$work/bda-range-wider.cert.json"
+expect 6 "the same proof over a wider range is rejected" -- "$CFCERT" check "$work/bda-range-wider.cert.json"
+
 cat >"$work/diagram-one.json" <<'JSON'
 {"model": "newell", "parameters": {"zeta": 7, "tau": 1.6, "mu": 30}, "dt": 0.1, "diagram": {"z_max": 100}}
 JSON

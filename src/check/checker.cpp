@@ -88,7 +88,7 @@ std::string box_text(const CertifyProblem& pr, const Box& box) {
   bool first = true;
   for (int i = 0; i < var_count; ++i) {
     if (!free[static_cast<std::size_t>(i)]) continue;
-    out << (first ? "" : ", ") << var_name(static_cast<Var>(i)) << " in [" << to_exact_string(box[i].lo) << ", "
+    out << (first ? "" : ", ") << variable_name(pr, i) << " in [" << to_exact_string(box[i].lo) << ", "
         << to_exact_string(box[i].hi) << "]";
     first = false;
   }

@@ -677,6 +677,13 @@ int replay_command(const std::string& path) {
       if (k.v0 && *k.v0 != t.setup.v0) wrong.push_back("its initial v is not its replay's");
       if (k.z0 && *k.z0 != t.setup.z0) wrong.push_back("its initial z is not its replay's");
       if (k.time && *k.time != Rational(static_cast<long>(t.step)) * t.setup.dt) wrong.push_back("its time is not step * dt");
+      std::string at;  // the values of a range the trace ran at: its replay's own
+      for (const auto& [id, value] : k.parameter_point) {
+        at += std::string(parameter_info(id).name) + " = " + readable(value) + ", ";
+        if (t.setup.parameters[id] != value)
+          wrong.push_back(std::string("its ") + parameter_info(id).name + " is " + to_exact_string(value) + ", its replay's " +
+                          to_exact_string(t.setup.parameters[id]));
+      }
       if (r.confirmed && t.obligation != "defined") {
         if (k.relation && *k.relation != r.relation) wrong.push_back("the relation is " + r.relation + ", not " + *k.relation);
         if (k.lhs && !meet(*k.lhs, r.lhs)) wrong.push_back("lhs is " + readable(r.lhs) + ", not " + readable(*k.lhs));
@@ -685,7 +692,7 @@ int replay_command(const std::string& path) {
       const bool ok = r.confirmed && wrong.empty();
       confirmed += ok;
       std::cout << (ok ? "confirmed    " : "NOT confirmed ") << principle_info(t.principle).name << "/"
-                << t.obligation << " (" << c.where << "): for all time, from v = " << readable(t.setup.v0)
+                << t.obligation << " (" << c.where << "): for all time, " << at << "from v = " << readable(t.setup.v0)
                 << " m/s, z = " << readable(t.setup.z0) << " m, at step " << t.step << " (t = "
                 << readable(Rational(static_cast<long>(t.step)) * t.setup.dt) << " s)";
       if (!t.setup.dawdle_changes.empty() || model_info(t.setup.model, t.setup.parameters).has_disturbance)

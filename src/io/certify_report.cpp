@@ -648,6 +648,16 @@ void read_trace_claims(const ExactJson& doc, const json& v, const std::string& p
     claims.z0 = exact_at(doc, member(doc, s, spath, "z", "the initial spacing"), spath + "/z");
   }
   if (v.contains("time")) claims.time = exact_at(doc, v["time"], path + "/time");
+  if (v.contains("parameter_point")) {
+    const std::string ppath = path + "/parameter_point";
+    if (!v["parameter_point"].is_object())
+      throw InputError(doc.source, ppath, "an object of parameter values", describe_json(v["parameter_point"]));
+    for (const auto& item : v["parameter_point"].items()) {
+      const ParameterInfo* info = find_parameter(item.key());
+      if (!info) throw InputError(doc.source, ppath, "a parameter name", "\"" + item.key() + "\"");
+      claims.parameter_point.push_back({info->id, exact_at(doc, item.value(), ppath + "/" + item.key())});
+    }
+  }
 }
 
 // A for-all-time violation's replay object (certify_report's

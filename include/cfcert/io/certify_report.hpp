@@ -96,6 +96,8 @@ struct ReplayClaims {
   std::optional<std::uint64_t> step;
   std::optional<Bounds> lhs, rhs;
   std::optional<Rational> v0, z0, time;
+  // Over a parameter range: the values the trace ran at (parameter_point).
+  std::vector<std::pair<ParameterId, Rational>> parameter_point;
 };
 
 struct ReplayCase {
