@@ -6,7 +6,10 @@
 //  - the capped model over (mu, alpha): the speed limit holds exactly for
 //    mu >= 20 + alpha / 10, alpha in [0.1, 10] (two parameters, a map with a diagonal edge);
 //  - IDM's minimum jam spacing one step ahead over (alpha, beta) in
-//    [0.3, 3] x [0.5, 4] (two parameters, one proof).
+//    [0.3, 3] x [0.5, 4] (two parameters, one proof);
+//  - BDA-Newell's beta threshold for all time from the equilibrium line
+//    (specs/bda-newell-beta-region.json) at dt = 0.001, 0.01 and 0.1 s, and
+//    at dt = 0.001 as the resolution is halved (goal: to 0.01 in under 30 s).
 #include <chrono>
 #include <cstdio>
 
@@ -22,12 +25,12 @@ CertifyProblem first_problem(const char* text) {
   return certify_problems(parse_spec(parse_exact_json(text, "bench"))).front();
 }
 
-void row(const char* name, const CertifyProblem& p, std::vector<Rational> resolution) {
+void row(const char* name, const CertifyProblem& p, std::vector<Rational> resolution, const AllTimeRegions* all_time = nullptr) {
   RegionOptions o;
   o.resolution = std::move(resolution);
   o.time_limit = 300;
   const auto t0 = std::chrono::steady_clock::now();
-  const RegionResult r = pave(p, o);
+  const RegionResult r = pave(p, o, all_time);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::size_t by[3] = {0, 0, 0};
   for (const Region& x : r.regions) ++by[static_cast<int>(x.verdict)];
@@ -68,5 +71,16 @@ int main() {
     "principles": {"minimum-jam-spacing": {"premises": ["minimum-jam-spacing", "forward-travel"]}}})j");
   for (const int parts : {4, 8})
     row("idm jam spacing (alpha, beta)", idm, {Rational(27, 10 * parts), Rational(35, 10 * parts)});
+  Spec bda = read_spec_file(CFCERT_SPECS_DIR "/bda-newell-beta-region.json");
+  const AllTimeRegions from_line{*bda.initial, bda.leader, all_time_options(bda)};
+  for (const Rational& w : {Rational(8, 100), Rational(4, 100), Rational(2, 100), Rational(1, 100)})
+    row("bda-newell beta, all time, 0.001", certify_problems(bda).front(), {w}, &from_line);
+  for (const char* dt : {"0.01", "0.1"}) {
+    Spec at = bda;
+    apply_assignment(at, std::string("dt=") + dt);
+    validate_spec(at);
+    const AllTimeRegions line{*at.initial, at.leader, all_time_options(at)};
+    row((std::string("bda-newell beta, all time, ") + dt).c_str(), certify_problems(at).front(), {Rational(1, 100)}, &line);
+  }
   return 0;
 }

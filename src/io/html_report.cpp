@@ -1534,10 +1534,11 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       for (const auto& t : a.templates) inv += " and " + to_string(t);
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: by the inductive invariant "
         << esc(inv) << " (" << count_of(a.boxes, "box", "boxes") << ").</li>\n</ul>\n";
-      if (stationary) h << draw(a.invariant_premises, a.templates, "the invariant set");
+      // A picture is of one parameter set: over a range there is none to draw.
+      if (stationary && p.ranged.empty()) h << draw(a.invariant_premises, a.templates, "the invariant set");
     } else {
       h << "</ul>\n";
-      if (stationary) h << draw(p.premises, {}, "the premises' states");
+      if (stationary && p.ranged.empty()) h << draw(p.premises, {}, "the premises' states");
     }
   }
   // Where the evidence is.

@@ -146,7 +146,7 @@ std::string region_svg(const std::vector<PrincipleRegions>& principles) {
   double y = 30;
   body << "<text x=\"" << left << "\" y=\"18\" class=\"title\">Parameter regions: certified "
        << "<tspan fill=\"#2ca02c\">&#9632;</tspan>, violated <tspan fill=\"#d62728\">&#9632;</tspan> (witness &#215;),"
-       << " inconclusive <tspan fill=\"#bbbbbb\">&#9632;</tspan></text>\n";
+       << " inconclusive <tspan fill=\"#bbbbbb\">&#9632;</tspan>; the defaults &#9671;</text>\n";
   for (const auto& pr : principles) {
     const CertifyProblem& p = pr.problem;
     const std::size_t dims = p.ranged.size();
@@ -188,6 +188,25 @@ std::string region_svg(const std::vector<PrincipleRegions>& principles) {
       body << "</title></path>\n";
     }
     body << "</g>\n";
+    // The parameter table's default values, where the box holds them.
+    {
+      const ParameterSet defaults;
+      bool inside = true;
+      std::vector<Rational> at;
+      for (std::size_t k = 0; k < dims; ++k) {
+        const Rational& d = defaults[p.ranged[k]];
+        const Range& side = p.domain[static_cast<std::size_t>(first_parameter_var) + k];
+        inside = inside && !(d < side.lo) && !(side.hi < d);
+        at.push_back(d);
+      }
+      if (inside && dims >= 1) {
+        const double dx_ = sx(at[0]), dy_ = dims == 1 ? y + h / 2 : sy(at[1]);
+        body << "<path class=\"default\" d=\"M" << dx_ << " " << dy_ - 5 << " l5 5 l-5 5 l-5 -5 z\" fill=\"#fff\" "
+             << "stroke=\"#000\" stroke-width=\"1.2\"><title>the defaults: ";
+        for (std::size_t k = 0; k < dims; ++k) body << (k ? ", " : "") << xml_escape(name_of(p, k)) << " = " << to_exact_string(at[k]);
+        body << "</title></path>\n";
+      }
+    }
     for (const VerdictChange& t : pr.result.transitions) {
       const double a = sx(t.within.lo), b = sx(t.within.hi);
       body << "<rect class=\"transition\" x=\"" << a - 1 << "\" y=\"" << y - 4 << "\" width=\"" << std::max(2.0, b - a + 2)
