@@ -5,6 +5,8 @@
 // and the checker on every certified region.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "cfcert/check/checker.hpp"
@@ -293,4 +295,67 @@ TEST_CASE("for all time over a range: one proof for every beta, refused by the c
   CHECK(v.violation->parameter_point[0].first == ParameterId::beta);
   CHECK(!(v.violation->parameter_point[0].second < Rational(1)));
   CHECK(!(Rational(9) < v.violation->parameter_point[0].second));
+}
+
+TEST_CASE("simplified Gipps: the safe stopping distance fails one step ahead for every (tau', beta), as derived") {
+  // The model's safe speed solves B(v(t+e)) = c(t) = z - zeta, B(v) = v tau' + v^2/(2 beta);
+  // behind a stopped car c(t+e) = c(t) - e v(t+e) < B(v(t+e)) whenever v(t+e) > 0.
+  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/gipps-simplified-ssd-region.json");
+  const CertifyProblem problem = certify_problems(spec).front();
+  REQUIRE(problem.ranged == std::vector<ParameterId>{ParameterId::tau_reaction, ParameterId::beta});
+  RegionOptions o;
+  o.resolution = {spec.resolution.at(ParameterId::tau_reaction), spec.resolution.at(ParameterId::beta)};
+  const RegionResult r = pave(problem, o);
+  CHECK(r.regions.size() >= 16);  // split down to the resolution: at least 4 x 4
+  for (const Region& region : r.regions) {
+    CHECK(region.verdict == Verdict::violated);
+    REQUIRE(region.witness);
+    CHECK(check_point(with_parameter_box(problem, region.box), region.witness->obligation, region.witness->point).violated());
+    // Independently, in doubles: at the region's middle, from a state on
+    // the boundary c = B(v) with v = 10 m/s, the step lands well inside it.
+    const double tau = (to_nearest_double(region.box[0].lo) + to_nearest_double(region.box[0].hi)) / 2;
+    const double beta = (to_nearest_double(region.box[1].lo) + to_nearest_double(region.box[1].hi)) / 2;
+    const double e = 0.1, alpha = 0.73, mu = 100.0 / 3, v = 10;
+    const auto stop = [&](double u) { return u * tau + u * u / (2 * beta); };
+    const double c = stop(v);
+    const double safe = -beta * tau + std::sqrt(beta * beta * tau * tau + 2 * beta * c);
+    const double next = std::min(v + e * alpha * (1 - v / mu), safe);
+    CHECK(c - e * next < stop(next) - 0.5 * e * next);
+  }
+}
+
+TEST_CASE("for all time with a ranging zeta: the spacing stays within z's own range, not the gap's") {
+  // BDA-Newell with beta = 1 braking from 30 m/s needs about 450 m, so from
+  // z near 20000 m it passes below z = 100 m, the domain's least z, and on
+  // below zeta: I = {z >= zeta, v >= 0} within the domain is not inductive.
+  // (Compared with the gap's least value 100 - 8 it looked inductive.)
+  const Spec crash = spec_of(R"j({"model": "bda-newell",
+    "parameters": {"zeta": {"min": 0.001, "max": 8}, "tau": 1.6, "mu": 30, "alpha": 0.73, "beta": 1}, "dt": 0.1,
+    "leader": {"type": "stationary"}, "domain": {"v": {"min": 0, "max": 30}, "z": {"min": 100, "max": 20000}},
+    "initial": {"type": "box", "v": {"min": 29, "max": 30}, "z": {"min": 19000, "max": 20000}},
+    "principles": {"comfort-jam-spacing": {"premises": ["comfort-jam-spacing", "forward-travel"]}}})j");
+  const CertifyProblem p = certify_problems(crash).front();
+  REQUIRE(p.gap_from == ParameterId::zeta);
+  CHECK(certify_all_time(p, *crash.initial, crash.leader, all_time_options(crash)).verdict != Verdict::certified);
+  // Independently, in doubles: at zeta = 7.5 the follower from (30, 20000) ends below zeta.
+  double v = 30, z = 20000, lowest = z;
+  for (int k = 0; k < 20000 && v > 0; ++k) {
+    v = std::max(v - 0.1, std::min({v + 0.1 * 0.73 * (1 - v / 30), 30.0, (z - 7.5) / 1.6}));
+    z -= 0.1 * v;
+    lowest = std::min(lowest, z);
+  }
+  CHECK(lowest < 7.5);
+  // BA-Newell keeps it for every zeta in [2, 10] from a box: certified, and checked.
+  const Spec kept = spec_of(R"j({"model": "ba-newell",
+    "parameters": {"zeta": {"min": 2, "max": 10}, "tau": 1.6, "mu": 30, "alpha": 0.73}, "dt": 0.1,
+    "leader": {"type": "stationary"}, "domain": {"v": {"min": 0, "max": 30}, "z": {"min": 0, "max": 700}},
+    "initial": {"type": "box", "v": {"min": 0, "max": 10}, "z": {"min": 50, "max": 600}},
+    "principles": {"comfort-jam-spacing": {"premises": ["comfort-jam-spacing", "forward-travel"]}}})j");
+  const CertifyProblem q = certify_problems(kept).front();
+  CertifyBudget budget;
+  budget.record_cover = true;
+  budget.time_limit = 0;
+  const AllTimeResult r = certify_all_time(q, *kept.initial, kept.leader, all_time_options(kept), budget);
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(check_all_time(q, *kept.initial, r).valid);
 }

@@ -370,7 +370,10 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
   if (pr.question == Question::invariance) {
     const Box& d = pr.domain;
     auto bound = [&](const char* name, const char* formula, const N& value, Var x, bool upper) {
-      const N edge = num::lift<N>(upper ? d[vi(x)].hi : d[vi(x)].lo);
+      // Where z holds a gap, the spacing z(t+e) stays within z's own range
+      // (then the gap does too, once z(t+e) >= the jam spacing is proved).
+      const Range& r = x == Var::z && pr.gap_from ? pr.z_range : d[vi(x)];
+      const N edge = num::lift<N>(upper ? r.hi : r.lo);
       out.push_back({name, formula, {}, false, upper ? Condition<N>{edge, value} : Condition<N>{value, edge}});
     };
     bound("stays-v-min", "v(t+e) >= the domain's least v", at.v, Var::v, false);
