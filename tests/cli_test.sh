@@ -510,6 +510,7 @@ has "$work/out" "beta = 9, from v = 30 m/s"
 expect 0 "its report matches the schema" -- validate "$SPECS/certify-report.schema.json" "$work/bda-beta.report.json"
 expect 0 "its trace replays at that value" -- "$CFCERT" replay "$work/bda-beta.report.json"
 has "$work/out" "for all time, beta = 9, from v = 30 m/s"
+has "$work/out" "(/principles/0/one_step/counterexample): beta = 9, v = 30 m/s"
 python3 -c "
 import json, sys
 r = json.load(open(sys.argv[1]))

@@ -11,8 +11,11 @@ FORMULA = {m: os.path.join(SPECS, "models", m + ".json") for m in
            ["newell", "ba-newell", "bda-newell", "idm", "idm-2013", "gipps-simplified", "gipps", "krauss"]}
 failures = []
 # Verdicts the formula may leave inconclusive where the built-in decides
-# (none now; listed so that a change either way is seen, never a contradiction).
-KNOWN_GAPS = set()
+# (listed so that a change either way is seen, never a contradiction).
+# Over (tau', beta) the search stops at the first violation
+# (stopping-region-invariant, 173 boxes); by then the built-in has proved
+# no-early-braking within the first stage's 256 boxes, the formula not.
+KNOWN_GAPS = {("gipps-simplified-ssd-region.json", "/principles/0/one_step/obligations/0")}
 
 
 def verdicts(report):

@@ -716,11 +716,18 @@ int replay_command(const std::string& path) {
     for (const auto& o : obligations(c.problem.principle, lift_params<RationalInterval>(c.problem.parameters),
                                      Transition<RationalInterval>{}, c.problem.options))
       if (c.obligation == o.name) cx.formula = o.formula;
-    const std::vector<std::string> wrong = point_mismatches(c.claims, cx);
+    std::vector<std::string> wrong = point_mismatches(c.claims, cx);
+    std::string at;  // the values of a range the counterexample used: its parameters' own
+    for (const auto& [id, value] : c.claims.parameter_point) {
+      at += std::string(parameter_info(id).name) + " = " + readable(value) + ", ";
+      if (c.problem.parameters[id] != value)
+        wrong.push_back(std::string("its ") + parameter_info(id).name + " is " + to_exact_string(value) + ", its parameters' " +
+                        to_exact_string(c.problem.parameters[id]));
+    }
     const bool ok = check.violated() && wrong.empty();
     confirmed += ok;
     std::cout << (ok ? "confirmed    " : "NOT confirmed ") << principle_info(c.problem.principle).name << "/"
-              << c.obligation << " (" << c.where << "): " << counterexample_line(c.problem, cx) << " (exact)";
+              << c.obligation << " (" << c.where << "): " << at << counterexample_line(c.problem, cx) << " (exact)";
     if (!check.violated()) {
       std::cout << " [premises " << to_string(check.premises) << ", defined " << to_string(check.defined)
                 << ", holds " << to_string(check.holds) << "]";

@@ -136,6 +136,11 @@ json counterexample_to_json(const CertifyProblem& p, const Counterexample& cx) {
               {"defined", certainly(cx.check.defined)}};
   if (p.principle == PrincipleId::maximum_speed) out["constraints"] = names(p.options.maximum_speed_constraints);
   add_custom_model_fields(out, p.parameters);
+  if (!p.ranged.empty()) {  // which of the parameters are the range's witness value
+    json w = json::object();
+    for (std::size_t k = 0; k < p.ranged.size(); ++k) w[parameter_info(p.ranged[k]).name] = to_exact_string(at[p.ranged[k]]);
+    out["parameter_point"] = w;
+  }
   if (certainly(cx.check.defined)) {
     out["relation"] = cx.check.relation;  // lhs relation rhs is what the formula asks
     out["values"] = {{"v_next", value_to_json(cx.check.v_next)},
@@ -543,6 +548,19 @@ std::vector<PrincipleId> constraints_at(const ExactJson& doc, const json& cs, co
   return out;
 }
 
+// A counterexample's or trace's parameter_point (over a range: the values it used).
+void read_parameter_point(const ExactJson& doc, const json& v, const std::string& path, ReplayClaims& claims) {
+  if (!v.contains("parameter_point")) return;
+  const std::string ppath = path + "/parameter_point";
+  if (!v["parameter_point"].is_object())
+    throw InputError(doc.source, ppath, "an object of parameter values", describe_json(v["parameter_point"]));
+  for (const auto& item : v["parameter_point"].items()) {
+    const ParameterInfo* info = find_parameter(item.key());
+    if (!info) throw InputError(doc.source, ppath, "a parameter name", "\"" + item.key() + "\"");
+    claims.parameter_point.push_back({info->id, exact_at(doc, item.value(), child_pointer(ppath, item.key()))});
+  }
+}
+
 ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& path) {
   ReplayCase c;
   c.where = path.empty() ? "/" : path;
@@ -618,6 +636,7 @@ ReplayCase read_case(const ExactJson& doc, const json& cx, const std::string& pa
       if (node.contains("decimal")) claims.decimals.push_back({"values/" + key, {decimal_at(doc, node["decimal"], vpath + "/decimal"), x}});
     }
   }
+  read_parameter_point(doc, cx, path, claims);
   return c;
 }
 
@@ -648,16 +667,7 @@ void read_trace_claims(const ExactJson& doc, const json& v, const std::string& p
     claims.z0 = exact_at(doc, member(doc, s, spath, "z", "the initial spacing"), spath + "/z");
   }
   if (v.contains("time")) claims.time = exact_at(doc, v["time"], path + "/time");
-  if (v.contains("parameter_point")) {
-    const std::string ppath = path + "/parameter_point";
-    if (!v["parameter_point"].is_object())
-      throw InputError(doc.source, ppath, "an object of parameter values", describe_json(v["parameter_point"]));
-    for (const auto& item : v["parameter_point"].items()) {
-      const ParameterInfo* info = find_parameter(item.key());
-      if (!info) throw InputError(doc.source, ppath, "a parameter name", "\"" + item.key() + "\"");
-      claims.parameter_point.push_back({info->id, exact_at(doc, item.value(), ppath + "/" + item.key())});
-    }
-  }
+  read_parameter_point(doc, v, path, claims);
 }
 
 // A for-all-time violation's replay object (certify_report's
