@@ -460,6 +460,8 @@ expect 6 "a certificate of another formula is drift" -- "$CFCERT" check --spec "
 has "$work/out" "model_definition: the certificate's model"
 
 # Parameter ranges (docs/regions.md): one-step certify over a range, region maps.
+# json_edit IN OUT STATEMENT: IN's JSON as d, changed by a Python statement, written to OUT.
+json_edit() { python3 -c "import json, sys; d = json.load(open(sys.argv[1])); $3; json.dump(d, open(sys.argv[2], 'w'))" "$1" "$2"; }
 cat >"$work/capped.json" <<'JSON'
 {"model": {"name": "capped", "update": "min(v + e * alpha, 30)"},
  "parameters": {"mu": {"min": 20, "max": 40}}, "dt": 0.1, "leader": {"type": "stationary"},
@@ -494,12 +496,7 @@ has "$work/err" "/parameters/mu: expected one value"
 expect 2 "a resolution names a ranging parameter" -- "$CFCERT" region --no-progress "$work/capped.json" --resolution beta=0.1
 expect 0 "Lemma 3.1 for every parameter, with a certificate" -- "$CFCERT" certify --no-progress "$SPECS/newell-lemma-3-1-parameters.json" --certificate "$work/l31.cert.json"
 expect 0 "its certificate checks against the spec" -- "$CFCERT" check --spec "$SPECS/newell-lemma-3-1-parameters.json" "$work/l31.cert.json"
-python3 -c "
-import json, sys
-c = json.load(open(sys.argv[1]))
-c['principles'][0]['problem']['domain']['tau']['min'] = '0.4'
-json.dump(c, open(sys.argv[2], 'w'))
-" "$work/l31.cert.json" "$work/l31-wider.cert.json"
+json_edit "$work/l31.cert.json" "$work/l31-wider.cert.json" "d['principles'][0]['problem']['domain']['tau']['min'] = '0.4'"
 expect 6 "a certificate over another parameter range is drift" -- "$CFCERT" check --spec "$SPECS/newell-lemma-3-1-parameters.json" "$work/l31-wider.cert.json"
 
 # For all time over a range (docs/regions.md): BDA-Newell's beta threshold.
@@ -511,12 +508,7 @@ expect 0 "its report matches the schema" -- validate "$SPECS/certify-report.sche
 expect 0 "its trace replays at that value" -- "$CFCERT" replay "$work/bda-beta.report.json"
 has "$work/out" "for all time, beta = 9, from v = 30 m/s"
 has "$work/out" "(/principles/0/one_step/counterexample): beta = 9, v = 30 m/s"
-python3 -c "
-import json, sys
-r = json.load(open(sys.argv[1]))
-r['principles'][0]['all_time']['violation']['parameter_point']['beta'] = '9.5'
-json.dump(r, open(sys.argv[2], 'w'))
-" "$work/bda-beta.report.json" "$work/bda-beta-other.report.json"
+json_edit "$work/bda-beta.report.json" "$work/bda-beta-other.report.json" "d['principles'][0]['all_time']['violation']['parameter_point']['beta'] = '9.5'"
 expect 1 "a trace claimed at another value of the range is not confirmed" -- "$CFCERT" replay "$work/bda-beta-other.report.json"
 has "$work/out" "its beta is 9.5, its replay's 9"
 expect 1 "region for all time brackets the threshold" -- "$CFCERT" region --no-progress "$work/bda-beta.json" --resolution beta=0.05 --json "$work/bda-beta.regions.json" --report "$work/bda-beta-report"
@@ -528,12 +520,7 @@ has "$work/bda-beta-report/index.html" "for all time: beta = "
 expect 1 "every beta in [9.385, 12], for all time, with a certificate (one step alone is violated)" -- "$CFCERT" certify --no-progress "$ROOT_DIR/proofs/bda-newell-beta-range/spec.json" --certificate "$work/bda-range.cert.json"
 expect 0 "the checker proves it for every beta in the range" -- "$CFCERT" check --spec "$ROOT_DIR/proofs/bda-newell-beta-range/spec.json" "$work/bda-range.cert.json" --require-all
 has "$work/out" "beta in \[9.385, 12\] m/s^2"
-python3 -c "
-import json, sys
-c = json.load(open(sys.argv[1]))
-c['principles'][0]['problem']['domain']['beta']['min'] = '9'
-json.dump(c, open(sys.argv[2], 'w'))
-" "$work/bda-range.cert.json" "$work/bda-range-wider.cert.json"
+json_edit "$work/bda-range.cert.json" "$work/bda-range-wider.cert.json" "d['principles'][0]['problem']['domain']['beta']['min'] = '9'"
 expect 6 "the same proof over a wider range is rejected" -- "$CFCERT" check "$work/bda-range-wider.cert.json"
 
 cat >"$work/diagram-one.json" <<'JSON'

@@ -416,12 +416,7 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
     if (a.initial.kind == InitialKind::box) inside = within(a.initial.v, d[v]) && within(a.initial.z, spacing);
     if (a.initial.kind == InitialKind::equilibrium) {
       // Every equilibrium state at every value of zeta and tau (> 0; v >= 0).
-      auto range_of = [&](ParameterId id) {
-        for (std::size_t k = 0; k < claim.problem.ranged.size(); ++k)
-          if (claim.problem.ranged[k] == id) return d[static_cast<std::size_t>(first_parameter_var) + k];
-        return Range{claim.problem.parameters[id], claim.problem.parameters[id]};
-      };
-      const Range zeta = range_of(ParameterId::zeta), tau = range_of(ParameterId::tau);
+      const Range zeta = parameter_range(claim.problem, ParameterId::zeta), tau = parameter_range(claim.problem, ParameterId::tau);
       inside = within(a.initial.v, d[v]) && !(a.initial.v.lo < Rational(0)) &&
                within({zeta.lo + tau.lo * a.initial.v.lo, zeta.hi + tau.hi * a.initial.v.hi}, spacing);
     }

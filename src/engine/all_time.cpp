@@ -316,13 +316,6 @@ std::string trace_key(const CertifyProblem& pr, const Start& st, const Rational&
   return key;
 }
 
-// A parameter's range in the problem: its own when it ranges, else its value.
-Range parameter_range(const CertifyProblem& pr, ParameterId id) {
-  const auto it = std::find(pr.ranged.begin(), pr.ranged.end(), id);
-  if (it == pr.ranged.end()) return {pr.parameters[id], pr.parameters[id]};
-  return pr.domain[static_cast<std::size_t>(first_parameter_var) + static_cast<std::size_t>(it - pr.ranged.begin())];
-}
-
 // Where traces look over a parameter box: its middle, then its corners
 // (every corner for up to two parameters, else the lowest and highest).
 std::vector<std::vector<Rational>> parameter_points(const CertifyProblem& pr) {

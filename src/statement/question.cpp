@@ -27,6 +27,12 @@ std::string variable_name(const CertifyProblem& p, int var) {
   if (var >= first_parameter_var && k < p.ranged.size()) return parameter_info(p.ranged[k]).name;
   return var_name(static_cast<Var>(var));
 }
+Range parameter_range(const CertifyProblem& p, ParameterId id) {
+  const auto it = std::find(p.ranged.begin(), p.ranged.end(), id);
+  if (it == p.ranged.end()) return {p.parameters[id], p.parameters[id]};
+  return p.domain[static_cast<std::size_t>(first_parameter_var) + static_cast<std::size_t>(it - p.ranged.begin())];
+}
+
 CertifyProblem at_parameter_point(const CertifyProblem& p, const std::vector<Rational>& values) {
   if (values.size() != p.ranged.size()) throw std::invalid_argument("a value per ranging parameter");
   CertifyProblem out = p;
@@ -163,11 +169,7 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
       // z holds the gap from a ranging jam spacing: every gap of the
       // initial spacings at every value of it (below 0 where some state
       // lies under the jam spacing, which the question then refutes).
-      const auto it = std::find(problem.ranged.begin(), problem.ranged.end(), *problem.gap_from);
-      const Range jam = it == problem.ranged.end()
-                            ? Range{problem.parameters[*problem.gap_from], problem.parameters[*problem.gap_from]}
-                            : problem.domain[static_cast<std::size_t>(first_parameter_var) +
-                                             static_cast<std::size_t>(it - problem.ranged.begin())];
+      const Range jam = parameter_range(problem, *problem.gap_from);
       ini.domain[vi(Var::z)] = {initial.z.lo - jam.hi, initial.z.hi - jam.lo};
     }
     if (problem.leader.kind != LeaderClass::stationary && initial.v_leader)

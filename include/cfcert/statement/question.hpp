@@ -118,6 +118,8 @@ std::string variable_name(const CertifyProblem& p, int var);
 std::string variable_unit(const CertifyProblem& p, int var);
 // The spacing z (m) at a point: the gap plus its jam spacing with gap_from.
 Rational spacing_at(const CertifyProblem& p, const Point& x);
+// A parameter's range in the problem: its own where it ranges, else its one value.
+Range parameter_range(const CertifyProblem& p, ParameterId id);
 // The problem at one value of its ranging parameters (in `ranged` order):
 // those values set, nothing ranging, z its own spacing again.
 CertifyProblem at_parameter_point(const CertifyProblem& p, const std::vector<Rational>& values);
