@@ -189,3 +189,61 @@ TEST_CASE("QrStepper steps a whole box: double runs from it stay in every enclos
   CHECK(width(box) < 0.025);
   CHECK(width(box) * 10 < width(plain));
 }
+
+TEST_CASE("QR boxes over a parameter box hold the run of every sampled value of it, and stay narrow to the stop") {
+  // The IDM from rest 2500 m behind a stopped car (Treiber's Figure 2) for
+  // every alpha in [0.73, 0.7305] and beta in [1.67, 1.6705]: one enclosure
+  // whose boxes hold the trajectory of each (alpha, beta) of the box. The
+  // parameters' effect is carried as its own columns of the frame, so the
+  // boxes stay about as wide as the runs' own spread.
+  Spec spec = default_spec("idm");
+  spec.parameters.set(ParameterId::mu, Rational(100, 3));
+  const Range alpha{q("0.73"), q("0.7305")}, beta{q("1.67"), q("1.6705")};
+  LeaderScript stopped;
+  stopped.kind = LeaderKind::stationary;
+  const std::uint64_t steps = 125000;
+  const EnclosedTrace t = enclose_trajectory(ModelId::idm, spec.parameters, q("0"), q("2500"), q("0"), q("0.001"), stopped,
+                                             steps, std::chrono::steady_clock::time_point::max(), q("0"),
+                                             {{ParameterId::alpha, alpha}, {ParameterId::beta, beta}});
+  REQUIRE(t.end == EnclosureEnd::horizon);
+  REQUIRE(t.states.size() == steps + 1);
+  std::vector<std::vector<State<double>>> runs;
+  for (int i = 0; i <= 2; ++i)
+    for (int j = 0; j <= 2; ++j) {
+      ParameterSet ps = spec.parameters;
+      ps.set(ParameterId::alpha, alpha.lo + (alpha.hi - alpha.lo) * Rational(i, 2));
+      ps.set(ParameterId::beta, beta.lo + (beta.hi - beta.lo) * Rational(j, 2));
+      const Params<double> p = lift_params<double>(ps);
+      std::vector<State<double>> run{{0.0, 2500.0, 0.0}};
+      for (std::uint64_t k = 0; k < steps; ++k) {
+        const Update<double> u = evaluate(ModelId::idm, p, run.back(), 0.001, 0.0);
+        run.push_back(Transition<double>{run.back(), 0.001, u.v_next, 0.0}.next_state());
+      }
+      runs.push_back(std::move(run));
+    }
+  std::size_t misses = 0;
+  double widest_box = 0, widest_spread = 0;
+  for (std::uint64_t k = 0; k <= steps; k += 50) {
+    const auto& box = t.states[k];
+    double lo_z = 1e300, hi_z = -1e300;
+    for (const auto& run : runs) {
+      const State<double>& s = run[k];
+      const double margin = 1e-6 * (1 + std::abs(s.z));  // the double runs' own rounding
+      if (s.v < box[0].inf() - margin || box[0].sup() + margin < s.v || s.z < box[1].inf() - margin ||
+          box[1].sup() + margin < s.z)
+        ++misses;
+      lo_z = std::min(lo_z, s.z), hi_z = std::max(hi_z, s.z);
+    }
+    widest_box = std::max(widest_box, box[1].sup() - box[1].inf());
+    widest_spread = std::max(widest_spread, hi_z - lo_z);
+  }
+  CHECK(misses == 0);
+  // The runs spread by about half a metre in z on the way; the boxes hold
+  // them within half as much again, and end at the stop (0, 7 m) tight.
+  CHECK(widest_spread > 0.3);
+  CHECK_MESSAGE(widest_box < 1.5 * widest_spread, "box " << widest_box << " m, runs " << widest_spread << " m");
+  const auto& end = t.states.back();
+  CHECK(end[0].sup() - end[0].inf() < 0.01);
+  CHECK(end[1].sup() - end[1].inf() < 0.01);
+  CHECK(std::abs(end[1].inf() - 7) < 0.01);
+}

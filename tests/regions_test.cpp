@@ -359,3 +359,74 @@ TEST_CASE("for all time with a ranging zeta: the spacing stays within z's own ra
   REQUIRE(r.verdict == Verdict::certified);
   CHECK(check_all_time(q, *kept.initial, r).valid);
 }
+
+TEST_CASE("a grid over a parameter box: the IDM near its stop for every (alpha, beta) of a band, checked, refused wider") {
+  const Spec spec = read_spec_file(std::string(CFCERT_SPECS_DIR) + "/idm-stop-grid-range.json");
+  CertifyProblem problem;
+  for (const CertifyProblem& p : certify_problems(spec))
+    if (p.principle == PrincipleId::minimum_jam_spacing) problem = p;
+  REQUIRE(problem.ranged == std::vector<ParameterId>{ParameterId::alpha, ParameterId::beta});
+  const AllTimeResult r = certify_all_time(problem, *spec.initial, spec.leader, all_time_options(spec));
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "grid invariant");
+  REQUIRE(r.grid);
+  const check::CheckOutcome ok = check_all_time(problem, *spec.initial, r);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // A sub-box is proved by the same cells; a wider one is not (its cells
+  // are rebuilt over the wider box, where some image leaves W).
+  CHECK(check_all_time(with_parameter_box(problem, {{Rational(73, 100), Rational(74, 100)}, {Rational(167, 100), Rational(168, 100)}}),
+                       *spec.initial, r).valid);
+  const check::CheckOutcome wide = check_all_time(
+      with_parameter_box(problem, {{Rational(1, 2), Rational(1)}, {Rational(1), Rational(2)}}), *spec.initial, r);
+  CHECK_FALSE(wide.valid);
+  // Independently: double runs at random parameters of the box, from
+  // random states of the initial box, keep z >= zeta' for 60 s.
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int k = 0; k < 40; ++k) {
+    ParameterSet ps = problem.parameters;
+    ps.set(ParameterId::alpha, rational_from_double(0.7 + 0.1 * unit(rng)));
+    ps.set(ParameterId::beta, rational_from_double(1.6 + 0.1 * unit(rng)));
+    const Params<double> p = lift_params<double>(ps);
+    State<double> s{-1 + 2 * unit(rng), 6 + 3 * unit(rng), 0};
+    for (int step = 0; step < 6000; ++step) {
+      const Update<double> u = evaluate(ModelId::idm, p, s, 0.01, 0.0);
+      REQUIRE(certainly(u.defined));
+      s = Transition<double>{s, 0.01, u.v_next, 0.0}.next_state();
+      REQUIRE(s.z >= 5);
+    }
+  }
+}
+
+TEST_CASE("Treiber's start over a small (alpha, beta) box: one trace over the whole box into a grid, checked, refused wider") {
+  const Spec spec = spec_of(R"j({"model": "idm",
+    "parameters": {"zeta": 7, "zeta_min": 5, "tau": 1.6, "mu": "100/3", "delta": 4,
+                   "alpha": {"min": 0.73, "max": 0.7305}, "beta": {"min": 1.67, "max": 1.6705}},
+    "dt": 0.001, "leader": {"type": "stationary"},
+    "domain": {"v": {"min": -2, "max": "100/3"}, "z": {"min": 0, "max": 2600}},
+    "initial": {"type": "box", "v": 0, "z": 2500}, "horizon": 125,
+    "principles": {"minimum-jam-spacing": {}}})j");
+  const CertifyProblem problem = certify_problems(spec).front();
+  AllTimeOptions o = all_time_options(spec);
+  o.invariant_seconds = 0;
+  CertifyBudget budget;
+  budget.max_boxes = 2000;  // the invariant candidates fail here anyway
+  const AllTimeResult r = certify_all_time(problem, *spec.initial, spec.leader, o, budget);
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "trace into a grid invariant");
+  REQUIRE(r.lead_in);
+  CHECK(r.lead_in->arithmetic == TraceArithmetic::qr);
+  CHECK(r.lead_in->steps == 125000);
+  // Every trajectory of the box ends near the stop (0, 7 m).
+  CHECK(r.lead_in->v_end.hi - r.lead_in->v_end.lo < 0.01);
+  CHECK(std::abs(r.lead_in->z_end.mid() - 7) < 0.01);
+  const check::CheckOutcome ok = check_all_time(problem, *spec.initial, r);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // Ten times wider in alpha, the checker's own trace over the box spreads
+  // past the grid before the horizon.
+  const check::CheckOutcome wide =
+      check_all_time(with_parameter_box(problem, {{Rational(73, 100), Rational(735, 1000)}, {Rational(167, 100), Rational(16705, 10000)}}),
+                     *spec.initial, r);
+  CHECK_FALSE(wide.valid);
+  CHECK(wide.failure.find("lead-in") != std::string::npos);
+}

@@ -396,13 +396,13 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
     if (!c.valid) out.failure = std::string(name) + ", " + what + ", " + c.failure;
     return c.valid;
   };
-  if (claim.all_time && !claim.problem.ranged.empty() && (claim.all_time->grid || claim.all_time->defined_everywhere)) {
-    // Grids, lead-ins and definedness everywhere are proofs of one
-    // parameter set: over a range they would prove its one value only.
-    // An inductive invariant's questions range over the parameters.
+  if (claim.all_time && !claim.problem.ranged.empty() && claim.all_time->defined_everywhere) {
+    // Definedness everywhere is proved for one parameter set. An inductive
+    // invariant's questions, and a grid's cells and lead-in, are proved
+    // here over the whole parameter box.
     out.failure = std::string(name) +
-                  ": a for-all-time claim over a parameter range by a grid or by definedness everywhere (only an "
-                  "inductive invariant may range)";
+                  ": a for-all-time claim over a parameter range by definedness everywhere (an inductive "
+                  "invariant or a grid may range)";
     return out;
   }
   if (claim.one_step && !add(check_question(claim.problem, *claim.one_step), "one step")) return out;

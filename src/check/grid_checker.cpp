@@ -86,7 +86,7 @@ std::optional<double> exact_double(const Rational& q) {
 
 class GridCheck {
  public:
-  GridCheck(const CertifyProblem& pr, const GridProof& g) : pr_(pr), g_(g), p_(lift_params<Interval>(pr.parameters)) {}
+  GridCheck(const CertifyProblem& pr, const GridProof& g) : pr_(pr), g_(g), p_(problem::params_over_box<Interval>(pr)) {}
 
   std::string run(const InitialSet& initial) {
     if (std::string why = setup(); !why.empty()) return why;
@@ -148,7 +148,8 @@ class GridCheck {
     const Range& d = pr_.domain[vi(Var::dawdle)];
     const bool dawdles = model_info(pr_.model, pr_.parameters).has_disturbance;
     if (e.lo == e.hi && (!dawdles || d.lo == d.hi))
-      stepper_ = std::make_unique<MeanValueStep>(pr_.model, pr_.parameters, e.lo, dawdles ? d.lo : Rational(0));
+      stepper_ = std::make_unique<MeanValueStep>(pr_.model, pr_.parameters, e.lo, dawdles ? d.lo : Rational(0),
+                                                  parameter_ranges(pr_));
     if (pr_.leader.kind == LeaderClass::bounded) {
       max_speed_ = enclosing_interval({pr_.leader.max_speed, pr_.leader.max_speed});
       if (pr_.leader.max_accel) max_accel_ = enclosing_interval({*pr_.leader.max_accel, *pr_.leader.max_accel});
@@ -366,6 +367,17 @@ class GridCheck {
     return {};
   }
 
+  // Each ranging parameter's variable: its whole range (every cell and
+  // trace step is proved for every value of the box).
+  template <class N> void parameters_into(std::vector<N>& x) const {
+    for (std::size_t k = 0; k < pr_.ranged.size(); ++k) {
+      const Range& r = pr_.domain[static_cast<std::size_t>(first_parameter_var) + k];
+      N& slot = x[static_cast<std::size_t>(first_parameter_var) + k];
+      if constexpr (std::is_same_v<N, RationalInterval>) slot = RationalInterval(r.lo, r.hi);
+      else slot = enclosing_interval(r);
+    }
+  }
+
   std::string prove_cell(const Cell& c) const {
     const Box box = clip(c, outer_);
     std::vector<Interval> x(var_count, Interval(0));
@@ -376,6 +388,7 @@ class GridCheck {
     x[vi(Var::e)] = e_;
     x[vi(Var::dawdle)] = enclosing_interval(pr_.domain[vi(Var::dawdle)]);
     x[vi(Var::dawdle2)] = enclosing_interval(pr_.domain[vi(Var::dawdle2)]);
+    parameters_into(x);
     const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
     MeanValueStep::Set frame;
     if (stepper_) frame = MeanValueStep::of_box(x[vi(Var::v)], x[vi(Var::z)]);
@@ -513,8 +526,9 @@ class GridCheck {
     else return x;
   }
   template <class N> std::string trace(const LeadIn& l, Box& end) const {
-    const Params<N> p = lift_params<N>(pr_.parameters);
+    const Params<N> p = problem::params_over_box<N>(pr_);
     std::vector<N> x(var_count, N(0));
+    parameters_into(x);
     x[vi(Var::v)] = num::lift<N>(l.v0);
     x[vi(Var::z)] = num::lift<N>(l.z0);
     x[vi(Var::v_leader)] = pr_.leader.kind == LeaderClass::stationary ? N(0) : num::lift<N>(l.v_leader0);
@@ -543,8 +557,11 @@ class GridCheck {
   // mean-value set, and every step from the box proved.
   std::string qr_trace(const LeadIn& l, Box& end) const {
     const Range& d = pr_.domain[vi(Var::dawdle)];
-    const MeanValueStep stepper(pr_.model, pr_.parameters, l.e, model_info(pr_.model, pr_.parameters).has_disturbance ? d.lo : Rational(0));
+    const MeanValueStep stepper(pr_.model, pr_.parameters, l.e,
+                                model_info(pr_.model, pr_.parameters).has_disturbance ? d.lo : Rational(0),
+                                parameter_ranges(pr_));
     std::vector<Interval> x(var_count, Interval(0));
+    parameters_into(x);
     x[vi(Var::v)] = num::lift<Interval>(l.v0);
     x[vi(Var::z)] = num::lift<Interval>(l.z0);
     x[vi(Var::v_leader)] = pr_.leader.kind == LeaderClass::stationary ? Interval(0) : num::lift<Interval>(l.v_leader0);
@@ -619,6 +636,10 @@ CheckOutcome check_grid(const CertifyProblem& problem, const InitialSet& initial
   CheckOutcome out;
   if (problem.question != Question::principle || !problem.templates.empty() || problem.equilibrium_line) {
     out.failure = "a grid invariant answers a principle's question over the (v, z) plane";
+    return out;
+  }
+  if (problem.gap_from) {
+    out.failure = "a grid invariant over a parameter range needs z as the spacing, not a gap";
     return out;
   }
   GridCheck check(problem, proof);

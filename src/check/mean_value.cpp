@@ -1,6 +1,7 @@
 #include "cfcert/check/mean_value.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "cfcert/number/expr.hpp"
@@ -12,7 +13,7 @@ namespace cfcert::check {
 namespace {
 
 // Variables of the step's expression.
-enum Slot : int { v_slot, z_slot, leader_slot, leader_next_slot };
+enum Slot : int { v_slot, z_slot, leader_slot, leader_next_slot, first_parameter_slot };
 
 using M2 = std::array<Interval, 4>;
 using V2 = std::array<Interval, 2>;
@@ -55,16 +56,28 @@ bool inverse(const M2& a, M2& out) {
 struct MeanValueStep::Program {
   sym::Program dag;
   int v_next = -1, z_next = -1;
+  std::vector<Interval> parameters;  // P_k, variable slot 4 + k
+  std::vector<double> mids;          // a double inside each
   std::unique_ptr<sym::Evaluator<Interval>> values;
   std::unique_ptr<sym::Evaluator<Grad<Interval>>> slopes;
 };
 
-MeanValueStep::MeanValueStep(ModelId model, const ParameterSet& parameters, const Rational& e, const Rational& dawdle)
+MeanValueStep::MeanValueStep(ModelId model, const ParameterSet& parameters, const Rational& e, const Rational& dawdle,
+                             const std::vector<ParameterRange>& ranges)
     : program_(std::make_unique<Program>()) {
+  for (const ParameterRange& r : ranges) {
+    const Interval hull = enclosing_interval(r.range);
+    program_->parameters.push_back(hull);
+    program_->mids.push_back(std::min(std::max(centre(hull), hull.inf()), hull.sup()));
+  }
   {
     sym::ScopedProgram scope(program_->dag);
     using sym::Expr;
-    const Params<Expr> p = lift_params<Expr>(parameters);
+    Params<Expr> p = lift_params<Expr>(parameters);
+    for (std::size_t k = 0; k < ranges.size(); ++k)
+      if (!set_parameter(p, ranges[k].id, Expr::variable(first_parameter_slot + static_cast<int>(k))))
+        throw std::invalid_argument("delta cannot range");
+    if (!ranges.empty()) refresh_derived(p);
     const Expr v = Expr::variable(v_slot), z = Expr::variable(z_slot);
     const Expr vl = Expr::variable(leader_slot), vl_next = Expr::variable(leader_next_slot);
     const Expr step = Expr::constant(e);
@@ -87,14 +100,27 @@ MeanValueStep::Set MeanValueStep::of_box(const Interval& v, const Interval& z) {
 }
 
 bool MeanValueStep::step(Set& s, const Interval& vl, const Interval& vl_next, std::array<Interval, 2>& enclosure) const {
+  const std::size_t np = program_->parameters.size();
+  if (s.c.size() != np) s.c.assign(np, {0.0, 0.0});
+  std::vector<Interval> offset_p(np);  // p - mid P
+  for (std::size_t k = 0; k < np; ++k) offset_p[k] = program_->parameters[k] - Interval(program_->mids[k]);
   const V2 m{Interval(s.m[0]), Interval(s.m[1])};
-  const V2 spread = times(s.a, s.r);
+  V2 spread = times(s.a, s.r);
+  for (std::size_t k = 0; k < np; ++k) {
+    spread[0] += Interval(s.c[k][0]) * offset_p[k];
+    spread[1] += Interval(s.c[k][1]) * offset_p[k];
+  }
   const V2 h{m[0] + spread[0], m[1] + spread[1]};
   const Interval hv(std::min(h[0].inf(), s.m[0]), std::max(h[0].sup(), s.m[0]));
   const Interval hz(std::min(h[1].inf(), s.m[1]), std::max(h[1].sup(), s.m[1]));
-  std::vector<Grad<Interval>> over_h = {Grad<Interval>::variable(hv, v_slot, 2), Grad<Interval>::variable(hz, z_slot, 2),
+  const std::size_t n = 2 + np;
+  std::vector<Grad<Interval>> over_h = {Grad<Interval>::variable(hv, v_slot, n), Grad<Interval>::variable(hz, z_slot, n),
                                         Grad<Interval>::constant(vl), Grad<Interval>::constant(vl_next)};
   std::vector<Interval> at_m = {m[0], m[1], vl, vl_next};
+  for (std::size_t k = 0; k < np; ++k) {
+    over_h.push_back(Grad<Interval>::variable(program_->parameters[k], 2 + k, n));
+    at_m.push_back(Interval(program_->mids[k]));
+  }
   std::vector<Grad<Interval>> g;
   std::vector<Interval> f;
   if (program_->slopes->run(over_h, g) != sym::EvalStatus::ok || program_->values->run(at_m, f) != sym::EvalStatus::ok)
@@ -105,17 +131,31 @@ bool MeanValueStep::step(Set& s, const Interval& vl, const Interval& vl_next, st
   const V2 fm{f[static_cast<std::size_t>(program_->v_next)], f[static_cast<std::size_t>(program_->z_next)]};
   const M2 b = product(jacobian, s.a);
   const std::array<double, 2> m_next{centre(fm[0]), centre(fm[1])};
+  V2 rest{fm[0] - Interval(m_next[0]), fm[1] - Interval(m_next[1])};
+  std::vector<std::array<double, 2>> c_next(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    const V2 moved_c = times(jacobian, {Interval(s.c[k][0]), Interval(s.c[k][1])});
+    const V2 column{moved_c[0] + gv.partial(2 + k), moved_c[1] + gz.partial(2 + k)};
+    c_next[k] = {centre(column[0]), centre(column[1])};
+    if (!std::isfinite(c_next[k][0]) || !std::isfinite(c_next[k][1])) return false;
+    rest[0] += (column[0] - Interval(c_next[k][0])) * offset_p[k];
+    rest[1] += (column[1] - Interval(c_next[k][1])) * offset_p[k];
+  }
   const M2 a_next = frame_for(b, s.r);
   M2 a_inv;
   if (!inverse(a_next, a_inv)) return false;
   const V2 moved = times(product(a_inv, b), s.r);
-  const V2 offset = times(a_inv, {fm[0] - Interval(m_next[0]), fm[1] - Interval(m_next[1])});
+  const V2 offset = times(a_inv, rest);
   const V2 r_next{moved[0] + offset[0], moved[1] + offset[1]};
   const V2 back = times(a_next, r_next);
-  const V2 out{Interval(m_next[0]) + back[0], Interval(m_next[1]) + back[1]};
+  V2 out{Interval(m_next[0]) + back[0], Interval(m_next[1]) + back[1]};
+  for (std::size_t k = 0; k < np; ++k) {
+    out[0] += Interval(c_next[k][0]) * offset_p[k];
+    out[1] += Interval(c_next[k][1]) * offset_p[k];
+  }
   for (const Interval& x : {r_next[0], r_next[1], out[0], out[1]})
     if (!bounded(x)) return false;
-  s.m = m_next, s.a = a_next, s.r = r_next;
+  s.m = m_next, s.a = a_next, s.r = r_next, s.c = std::move(c_next);
   enclosure = out;
   return true;
 }

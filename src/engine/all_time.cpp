@@ -159,7 +159,8 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
   out.arithmetic = from   ? from->arithmetic
                    : fast ? TraceArithmetic::interval
                           : TraceArithmetic::exact;
-  const Params<N> p = lift_params<N>(pr.parameters);
+  // Over a parameter box, every step for every value in it.
+  const Params<N> p = problem::params_over_box<N>(pr);
   const N e = num::lift<N>(e_exact), eta = hull_of<N>(inputs.dawdle);
   const bool disturbed = model_info(pr.model, pr.parameters).has_disturbance;
   const Range& leader_range = pr.domain[vi(Var::v_leader)];
@@ -297,6 +298,45 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
   }
   if (record) record->push_back({to_interval(s.v), to_interval(s.z), to_interval(s.v_leader)});
   return out;
+}
+
+// A trace over the whole parameter box, for a lead-in: its states
+// enclosed by the QR method with every ranging parameter an interval (in
+// boxes under a range of dawdling, which must hold for every sequence),
+// every step's obligations checked over the box. Empty, with a note, when
+// it is not proved to its end. (A violation over the box is not reported
+// as one: a violation names one parameter point, which the point traces
+// look for.)
+std::optional<TraceOutcome> trace_over_box(const CertifyProblem& problem, const Start& start, const Rational& step,
+                                           const LeaderScript& leader, const AllTimeOptions& options,
+                                           const TraceInputs& inputs, bool dawdle_range, Clock::time_point deadline,
+                                           AllTimeResult& out) {
+  TraceOutcome t;
+  if (dawdle_range) {
+    t = run_trace<FastInterval>(problem, start, step, leader, options, inputs, deadline);
+  } else {
+    const std::uint64_t limit =
+        std::min<std::uint64_t>(options.max_steps, static_cast<std::uint64_t>(floor_to_long(options.horizon / step)));
+    EnclosedTrace q = enclose_trajectory(problem.model, problem.parameters, start.v, start.z, start.v_leader, step, leader,
+                                         limit, deadline, inputs.dawdle.lo, parameter_ranges(problem));
+    out.steps += q.steps;
+    if (q.end != EnclosureEnd::horizon && q.end != EnclosureEnd::at_rest) {
+      out.notes.push_back("the trace over the parameter box could not be enclosed past step " + std::to_string(q.steps) +
+                          (q.end == EnclosureEnd::undefined ? " (the model is undefined on its box)" : ""));
+      return std::nullopt;
+    }
+    TraceCache::Entry entry;
+    entry.states = std::move(q.states);
+    entry.arithmetic = TraceArithmetic::qr;
+    t = run_trace<FastInterval>(problem, start, step, leader, options, inputs, deadline, nullptr, &entry);
+  }
+  out.steps += t.steps;
+  if (t.end != TraceEnd::clean || !t.proved) {
+    out.notes.push_back("the trace over the parameter box is not proved at every step (" + std::to_string(t.steps) +
+                        " steps)");
+    return std::nullopt;
+  }
+  return t;
 }
 
 // The initial set's leader speeds, for a grid's target (the grid works
@@ -688,11 +728,13 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     if (why.empty() && !g.uncovered.empty()) why = "part of the initial set lies outside the largest invariant union";
     return std::to_string(g.invariant.size()) + " of " + std::to_string(g.leaves) + " cells invariant; " + why;
   };
-  // Grids and lead-ins are of one parameter set: over a box they are not tried.
-  if (!problem.ranged.empty() && (options.region_grid || options.tail_grid))
-    out.notes.push_back("grid invariants and traces into them are not tried over a parameter range");
-  // 1b. A grid invariant over the region the spec gives.
-  if (options.region_grid && problem.ranged.empty()) {
+  // Over a ranging jam spacing z is a gap, which a grid's cells cannot be.
+  const bool griddable = !problem.gap_from;
+  if (!griddable && (options.region_grid || options.tail_grid))
+    out.notes.push_back("grid invariants are not tried over a ranging jam spacing assumed as a premise");
+  // 1b. A grid invariant over the region the spec gives (over a parameter
+  // box, every cell proved for every value in it).
+  if (options.region_grid && griddable) {
     GridTarget target;
     target.kind = initial.kind == InitialKind::box           ? GridTarget::box
                   : initial.kind == InitialKind::equilibrium ? GridTarget::equilibrium
@@ -725,7 +767,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
 
   // 3. One initial state, one step and a deterministic leader: a trace
   // whose every step is proved, into a grid invariant around its end.
-  const auto own_form = premise_condition(problem.principle, lift_params<RationalInterval>(problem.parameters),
+  const auto own_form = premise_condition(problem.principle, problem::params_over_box<RationalInterval>(problem),
                                           State<RationalInterval>{RationalInterval(initial.v.lo), RationalInterval(initial.z.lo),
                                                                   RationalInterval(all_starts.empty() ? Rational(0) : all_starts[0].v_leader)});
   // Under a range of dawdling the lead-in must hold for every sequence in
@@ -733,7 +775,16 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   if (disturbed && dawdling.lo != dawdling.hi && options.tail_grid && problem.ranged.empty() && all_starts.size() == 1 && steps.size() == 1 && last &&
       last->end == TraceEnd::clean && last->proved)
     last = run_trace<FastInterval>(problem, all_starts[0], steps[0], leader, options, all_inputs, deadline);
-  if (options.tail_grid && problem.ranged.empty() && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
+  // Over a parameter box the traces above were at points of it; the
+  // lead-in must hold for every value: one trace over the box.
+  if (!problem.ranged.empty()) {
+    last.reset();
+    if (options.tail_grid && griddable && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
+        problem.leader.kind != LeaderClass::bounded && !out_of_time())
+      last = trace_over_box(problem, all_starts[0], steps[0], leader, options, all_inputs, disturbed && dawdling.lo != dawdling.hi,
+                            deadline, out);
+  }
+  if (options.tail_grid && griddable && initial.kind == InitialKind::box && all_starts.size() == 1 && steps.size() == 1 &&
       problem.leader.kind != LeaderClass::bounded && last && last->end == TraceEnd::clean && last->proved &&
       (!own_form || certainly(own_form->holds()))) {
     LeadIn lead;

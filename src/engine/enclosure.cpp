@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "cfcert/number/expr.hpp"
 #include "cfcert/number/expr_eval.hpp"
@@ -19,11 +20,20 @@ struct StepProgram {
   int v_next = -1, z_next = -1;
 };
 
-StepProgram build(ModelId model, const ParameterSet& ps, const Rational& e, const Rational& dawdle) {
+constexpr int first_parameter_slot = 4;
+
+// With ranging parameters, each is one more input (slot 4, 5, ...): the
+// step is then enclosed for every value of the box at once.
+StepProgram build(ModelId model, const ParameterSet& ps, const Rational& e, const Rational& dawdle,
+                  const std::vector<ParameterRange>& ranges) {
   StepProgram s;
   sym::ScopedProgram scope(s.program);
   using sym::Expr;
-  const Params<Expr> p = lift_params<Expr>(ps);
+  Params<Expr> p = lift_params<Expr>(ps);
+  for (std::size_t k = 0; k < ranges.size(); ++k)
+    if (!set_parameter(p, ranges[k].id, Expr::variable(first_parameter_slot + static_cast<int>(k))))
+      throw std::invalid_argument("delta cannot range");
+  if (!ranges.empty()) refresh_derived(p);
   const Expr v = Expr::variable(slot_v), z = Expr::variable(slot_z);
   const Expr vl = Expr::variable(slot_leader), vl_next = Expr::variable(slot_leader_next);
   const Expr step = Expr::constant(e);
@@ -83,11 +93,22 @@ struct QrStepper::Impl {
   StepProgram prog;
   sym::Evaluator<FastInterval> point_eval;
   sym::Evaluator<Grad<FastInterval>> jacobian_eval;
-  explicit Impl(StepProgram p) : prog(std::move(p)), point_eval(prog.program), jacobian_eval(prog.program) {}
+  std::vector<FastInterval> parameters;  // the ranging parameters' hulls, by slot
+  std::vector<double> parameter_mid;     // a double inside each
+  Impl(StepProgram p, const std::vector<ParameterRange>& ranges)
+      : prog(std::move(p)), point_eval(prog.program), jacobian_eval(prog.program) {
+    if (ranges.size() > max_ranged_parameters) throw std::invalid_argument("too many ranging parameters");
+    for (const ParameterRange& r : ranges) {
+      const Interval hull = enclosing_interval(r.range);
+      parameters.push_back(to_fast(hull));
+      parameter_mid.push_back(std::clamp(0.5 * hull.inf() + 0.5 * hull.sup(), hull.inf(), hull.sup()));
+    }
+  }
 };
 
-QrStepper::QrStepper(ModelId model, const ParameterSet& ps, const Rational& e, const Rational& dawdle)
-    : impl_(std::make_unique<Impl>(build(model, ps, e, dawdle))) {}
+QrStepper::QrStepper(ModelId model, const ParameterSet& ps, const Rational& e, const Rational& dawdle,
+                     const std::vector<ParameterRange>& ranges)
+    : impl_(std::make_unique<Impl>(build(model, ps, e, dawdle, ranges), ranges)) {}
 QrStepper::~QrStepper() = default;
 
 QrStepper::Frame QrStepper::frame_of(const FastInterval& v, const FastInterval& z) {
@@ -95,17 +116,34 @@ QrStepper::Frame QrStepper::frame_of(const FastInterval& v, const FastInterval& 
   f.m = {mid(v), mid(z)};
   f.a = {FastInterval(1), FastInterval(0), FastInterval(0), FastInterval(1)};
   f.r = {v - FastInterval(f.m[0]), z - FastInterval(f.m[1])};
+  f.c = {};  // the box holds its states for every parameter value
   return f;
 }
 
 bool QrStepper::step(Frame& f, const FastInterval& vl, const FastInterval& vl_next, Vec& enclosure) const {
-  // The mean-value step, over H = hull(m + A r, m).
-  const Vec mr = add({FastInterval(f.m[0]), FastInterval(f.m[1])}, mul(f.a, f.r));
+  // The set is m + A r + C p~, p~ = p - mid(P) over the parameter box P
+  // (the C p~ term only with ranging parameters). The mean-value step in
+  // (v, z, p) jointly, over H = hull(set, m) x P:
+  //   F(x, p) in F(m, mid P) + J_x(H) (A r + C p~) + J_p(H) p~,
+  // so C' = mid(J_x C + J_p) carries the parameters' effect along exactly
+  // as they are (one p for the whole trajectory), and only the rest of
+  // J_x C + J_p, times p~, joins r.
+  const std::size_t np = impl_->parameters.size();
+  std::array<FastInterval, max_ranged_parameters> pr{};  // p~ of each parameter
+  for (std::size_t k = 0; k < np; ++k) pr[k] = impl_->parameters[k] - FastInterval(impl_->parameter_mid[k]);
+  Vec mr = add({FastInterval(f.m[0]), FastInterval(f.m[1])}, mul(f.a, f.r));
+  for (std::size_t k = 0; k < np; ++k)
+    mr = add(mr, {FastInterval(f.c[k][0]) * pr[k], FastInterval(f.c[k][1]) * pr[k]});
   const Vec h{hull(mr[0], FastInterval(f.m[0])), hull(mr[1], FastInterval(f.m[1]))};
-  std::vector<Grad<FastInterval>> gx = {Grad<FastInterval>::variable(h[0], slot_v, 2),
-                                        Grad<FastInterval>::variable(h[1], slot_z, 2), Grad<FastInterval>::constant(vl),
+  const std::size_t nv = 2 + np;
+  std::vector<Grad<FastInterval>> gx = {Grad<FastInterval>::variable(h[0], slot_v, nv),
+                                        Grad<FastInterval>::variable(h[1], slot_z, nv), Grad<FastInterval>::constant(vl),
                                         Grad<FastInterval>::constant(vl_next)};
   std::vector<FastInterval> px = {FastInterval(f.m[0]), FastInterval(f.m[1]), vl, vl_next};
+  for (std::size_t k = 0; k < np; ++k) {
+    gx.push_back(Grad<FastInterval>::variable(impl_->parameters[k], 2 + k, nv));
+    px.push_back(FastInterval(impl_->parameter_mid[k]));
+  }
   std::vector<Grad<FastInterval>> grad_values;
   std::vector<FastInterval> point_values;
   if (impl_->jacobian_eval.run(gx, grad_values) != sym::EvalStatus::ok ||
@@ -118,24 +156,38 @@ bool QrStepper::step(Frame& f, const FastInterval& vl, const FastInterval& vl_ne
   const Vec fm{point_values[static_cast<std::size_t>(prog.v_next)], point_values[static_cast<std::size_t>(prog.z_next)]};
   const Mat b = mul(j, f.a);
   const std::array<double, 2> m_next{mid(fm[0]), mid(fm[1])};
-  const Vec delta{fm[0] - FastInterval(m_next[0]), fm[1] - FastInterval(m_next[1])};
+  Vec delta{fm[0] - FastInterval(m_next[0]), fm[1] - FastInterval(m_next[1])};
+  std::array<std::array<double, 2>, max_ranged_parameters> c_next{};
+  for (std::size_t k = 0; k < np; ++k) {
+    const Vec col = add(mul(j, Vec{FastInterval(f.c[k][0]), FastInterval(f.c[k][1])}), Vec{gv.partial(2 + k), gz.partial(2 + k)});
+    c_next[k] = {mid(col[0]), mid(col[1])};
+    delta = add(delta, {(col[0] - FastInterval(c_next[k][0])) * pr[k], (col[1] - FastInterval(c_next[k][1])) * pr[k]});
+  }
   const Mat q = rotation_of(b, f.r);
   const Mat q_inv = inverse_of_rotation(q);
   const Vec r_next = add(mul(mul(q_inv, b), f.r), mul(q_inv, delta));
-  const Vec out = add({FastInterval(m_next[0]), FastInterval(m_next[1])}, mul(q, r_next));
+  Vec out = add({FastInterval(m_next[0]), FastInterval(m_next[1])}, mul(q, r_next));
+  for (std::size_t k = 0; k < np; ++k)
+    out = add(out, {FastInterval(c_next[k][0]) * pr[k], FastInterval(c_next[k][1]) * pr[k]});
   if (!finite(r_next[0]) || !finite(r_next[1]) || !finite(out[0]) || !finite(out[1])) return false;
-  f.m = m_next, f.a = q, f.r = r_next;
+  for (std::size_t k = 0; k < np; ++k)
+    if (!std::isfinite(c_next[k][0]) || !std::isfinite(c_next[k][1])) return false;
+  f.m = m_next, f.a = q, f.r = r_next, f.c = c_next;
   enclosure = out;
   return true;
 }
 
 EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& ps, const Rational& v0, const Rational& z0,
                                  const Rational& v_leader0, const Rational& e_exact, const LeaderScript& leader,
-                                 std::uint64_t max_steps, Clock::time_point deadline, const Rational& dawdle) {
+                                 std::uint64_t max_steps, Clock::time_point deadline, const Rational& dawdle,
+                                 const std::vector<ParameterRange>& ranges) {
   EnclosedTrace out;
   const UpwardRounding upward;
-  const QrStepper stepper(model, ps, e_exact, dawdle);
-  const Params<FastInterval> p = lift_params<FastInterval>(ps);
+  const QrStepper stepper(model, ps, e_exact, dawdle, ranges);
+  Params<FastInterval> p = lift_params<FastInterval>(ps);
+  for (const ParameterRange& r : ranges)
+    if (!set_parameter(p, r.id, to_fast(enclosing_interval(r.range)))) throw std::invalid_argument("delta cannot range");
+  if (!ranges.empty()) refresh_derived(p);
   const FastInterval e = num::lift<FastInterval>(e_exact), eta = num::lift<FastInterval>(dawdle);
 
   // The state as m + A r, and its box (which may be tighter).

@@ -69,7 +69,7 @@ class Grid {
  public:
   Grid(const CertifyProblem& pr, const Range& rv, const Range& rz, const Range& rl, const GridTarget& target,
        const GridOptions& o)
-      : pr_(pr), target_(target), options_(o), p_(lift_params<Interval>(pr.parameters)) {
+      : pr_(pr), target_(target), options_(o), p_(problem::params_over_box<Interval>(pr)) {
     axis_ = pr.leader.kind != LeaderClass::stationary && rl.lo < rl.hi;
     const Interval v = enclosing_interval(rv), z = enclosing_interval(rz), l = enclosing_interval(rl);
     leader_ = pr.leader.kind == LeaderClass::stationary ? Interval(0) : l;
@@ -116,7 +116,8 @@ class Grid {
       const Range& d = pr.domain[vi(Var::dawdle)];
       const bool dawdles = model_info(pr.model, pr.parameters).has_disturbance;
       if (o.mean_value && e.lo == e.hi && Rational(0) < e.lo && (!dawdles || d.lo == d.hi))
-        stepper_ = std::make_unique<QrStepper>(pr.model, pr.parameters, e.lo, dawdles ? d.lo : Rational(0));
+        stepper_ = std::make_unique<QrStepper>(pr.model, pr.parameters, e.lo, dawdles ? d.lo : Rational(0),
+                                               parameter_ranges(pr));
     }
     dawdle_ = enclosing_interval(pr.domain[vi(Var::dawdle)]);
     dawdle2_ = enclosing_interval(pr.domain[vi(Var::dawdle2)]);
@@ -232,6 +233,8 @@ class Grid {
     x[vi(Var::e)] = e_;
     x[vi(Var::dawdle)] = dawdle_;
     x[vi(Var::dawdle2)] = dawdle2_;
+    for (std::size_t k = 0; k < pr_.ranged.size(); ++k)
+      x[static_cast<std::size_t>(first_parameter_var) + k] = enclosing_interval(pr_.domain[static_cast<std::size_t>(first_parameter_var) + k]);
     const double wv = n.cell.v_hi - n.cell.v_lo, wz = n.cell.z_hi - n.cell.z_lo, wl = n.cell.l_hi - n.cell.l_lo;
     const double mv = (c.v_lo + c.v_hi) / 2, mz = (c.z_lo + c.z_hi) / 2, ml = (c.l_lo + c.l_hi) / 2;
     const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
@@ -696,6 +699,9 @@ GridResult grid_invariant(const CertifyProblem& problem, const Range& region_v, 
     throw std::invalid_argument("grid invariants answer principle questions over the (v, z) plane");
   if (!(region_v.lo < region_v.hi) || !(region_z.lo < region_z.hi))
     throw std::invalid_argument("the grid's region must have width in v and in z");
+  // Over a parameter box every cell is proved for every value in it; z is
+  // the spacing itself (a gap variable would move the cells with zeta).
+  if (problem.gap_from) throw std::invalid_argument("a grid over a ranging jam spacing needs z as the spacing");
   const Range region_l = leader_region(problem, target);
   Grid grid(problem, region_v, region_z, region_l, target, options);
   const bool leader_outside = problem.leader.kind != LeaderClass::stationary && target.leader && !within(*target.leader, region_l);
@@ -704,9 +710,11 @@ GridResult grid_invariant(const CertifyProblem& problem, const Range& region_v, 
       grid.target_outside_ = grid.target_outside_ || !within(target.v, region_v) || !within(target.z, region_z);
       break;
     case GridTarget::equilibrium: {
-      const Rational zeta = problem.parameters[ParameterId::zeta], tau = problem.parameters[ParameterId::tau];
-      grid.target_outside_ = grid.target_outside_ || !within(target.v, region_v) ||
-                             !within({zeta + tau * target.v.lo, zeta + tau * target.v.hi}, region_z);
+      // Every zeta and tau of the box (tau > 0).
+      const Range zeta = parameter_range(problem, ParameterId::zeta), tau = parameter_range(problem, ParameterId::tau);
+      const Rational lo = zeta.lo + (Rational(0) <= target.v.lo ? tau.lo : tau.hi) * target.v.lo;
+      const Rational hi = zeta.hi + (Rational(0) <= target.v.hi ? tau.hi : tau.lo) * target.v.hi;
+      grid.target_outside_ = grid.target_outside_ || !within(target.v, region_v) || !within({lo, hi}, region_z);
       break;
     }
     case GridTarget::premises:

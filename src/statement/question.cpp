@@ -33,6 +33,13 @@ Range parameter_range(const CertifyProblem& p, ParameterId id) {
   return p.domain[static_cast<std::size_t>(first_parameter_var) + static_cast<std::size_t>(it - p.ranged.begin())];
 }
 
+std::vector<ParameterRange> parameter_ranges(const CertifyProblem& p) {
+  std::vector<ParameterRange> out;
+  for (std::size_t k = 0; k < p.ranged.size(); ++k)
+    out.push_back({p.ranged[k], p.domain[static_cast<std::size_t>(first_parameter_var) + k]});
+  return out;
+}
+
 CertifyProblem at_parameter_point(const CertifyProblem& p, const std::vector<Rational>& values) {
   if (values.size() != p.ranged.size()) throw std::invalid_argument("a value per ranging parameter");
   CertifyProblem out = p;

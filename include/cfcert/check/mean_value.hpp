@@ -8,28 +8,39 @@
 // r an interval vector). By the mean value theorem, one component at a
 // time, with Clarke's generalized Jacobian for min and max (Lebourg),
 //   F(m + A r) in F(m) + J(H) A r,   H = hull(m, m + A r);
-// written in a new frame m' + A' r' with m' = mid F(m), A' a rotation
+// (with ranging parameters P, jointly in (v, z, p) over H x P, F(m) at
+// mid P; the parameters' part J_x C + J_p becomes C' = its midpoint, the
+// rest times p - mid P joins r'), written in a new frame m' + A' r' with
+// m' = mid F(m), A' a rotation
 // towards the column of mid(J A) that matters more, and
 //   r' = (A'^-1 J A) r + A'^-1 (F(m) - m'),
 // A'^-1 enclosed in intervals. Soundness needs only that A'^-1 is enclosed;
 // the choice of A' only decides how tight the set stays.
 #include <array>
 #include <memory>
+#include <vector>
 
 #include "cfcert/model/models.hpp"
 #include "cfcert/number/interval.hpp"
+#include "cfcert/statement/question.hpp"
 
 namespace cfcert::check {
 
 class MeanValueStep {
  public:
+  // m + A r + sum_k C_k (p_k - mid P_k): with ranging parameters P, the
+  // column C_k carries the set's dependence on parameter k, so that one
+  // value of p for the whole trajectory is not lost to the box.
   struct Set {
     std::array<double, 2> m{};
     std::array<Interval, 4> a{};  // row major
     std::array<Interval, 2> r{};
+    std::vector<std::array<double, 2>> c;  // one column per ranging parameter (empty: none yet)
   };
-  // The update at step e (s) and one dawdling value.
-  MeanValueStep(ModelId model, const ParameterSet& parameters, const Rational& e, const Rational& dawdle);
+  // The update at step e (s) and one dawdling value; with `ranges`, for
+  // every value of those parameters at once.
+  MeanValueStep(ModelId model, const ParameterSet& parameters, const Rational& e, const Rational& dawdle,
+                const std::vector<ParameterRange>& ranges = {});
   ~MeanValueStep();
   MeanValueStep(const MeanValueStep&) = delete;
   MeanValueStep& operator=(const MeanValueStep&) = delete;

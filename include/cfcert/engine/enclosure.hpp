@@ -35,6 +35,7 @@
 #include "cfcert/model/models.hpp"
 #include "cfcert/number/interval.hpp"
 #include "cfcert/number/ops.hpp"
+#include "cfcert/statement/question.hpp"
 
 namespace cfcert {
 
@@ -74,13 +75,16 @@ struct EnclosedTrace {
 
 // At most max_steps steps of e (s) from (v0, z0, v_leader0) (m/s, m, m/s;
 // v_leader0 unused for a stationary leader), with Krauss's dawdling fixed
-// at `dawdle`. Stops at the deadline (end lost).
+// at `dawdle`; with `ranges`, for every value of those parameters at once
+// (each box then holds the states of every trajectory of the parameter
+// box). Stops at the deadline (end lost).
 EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& parameters, const Rational& v0, const Rational& z0,
                                  const Rational& v_leader0, const Rational& e, const LeaderScript& leader,
                                  std::uint64_t max_steps,
                                  std::chrono::steady_clock::time_point deadline =
                                      std::chrono::steady_clock::time_point::max(),
-                                 const Rational& dawdle = Rational(0));
+                                 const Rational& dawdle = Rational(0),
+                                 const std::vector<ParameterRange>& ranges = {});
 
 // Lohner's QR step on its own, for sets of states that are not one
 // trajectory (a grid cell's box, docs/grid.md): the set is m + A r, and
@@ -94,12 +98,17 @@ class QrStepper {
  public:
   using Vec = std::array<FastInterval, 2>;
   using Mat = std::array<FastInterval, 4>;  // row major
+  // The set m + A r + C (p - mid P): C's column k is the set's
+  // dependence on ranging parameter k (zero without ranges).
   struct Frame {
     std::array<double, 2> m{};
     Mat a{};
     Vec r{};
+    std::array<std::array<double, 2>, max_ranged_parameters> c{};
   };
-  QrStepper(ModelId model, const ParameterSet& parameters, const Rational& e, const Rational& dawdle);
+  // ranges: parameters that range, each enclosed over its whole range.
+  QrStepper(ModelId model, const ParameterSet& parameters, const Rational& e, const Rational& dawdle,
+            const std::vector<ParameterRange>& ranges = {});
   ~QrStepper();
   QrStepper(const QrStepper&) = delete;
   QrStepper& operator=(const QrStepper&) = delete;

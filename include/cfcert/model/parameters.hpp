@@ -94,6 +94,29 @@ template <class N> struct Params {
   N input_lo{}, input_width{};
 };
 
+// One parameter of a lifted set (delta, an integer exponent, has no lifted
+// value and cannot be set here); the derived sqrt(alpha beta) is then
+// recomputed by refresh_derived.
+template <class N> bool set_parameter(Params<N>& p, ParameterId id, const N& value) {
+  switch (id) {
+    case ParameterId::zeta: p.zeta = value; return true;
+    case ParameterId::zeta_min: p.zeta_min = value; return true;
+    case ParameterId::tau: p.tau = value; return true;
+    case ParameterId::tau_reaction: p.tau_reaction = value; return true;
+    case ParameterId::mu: p.mu = value; return true;
+    case ParameterId::alpha: p.alpha = value; return true;
+    case ParameterId::beta: p.beta = value; return true;
+    case ParameterId::tau_1: p.tau_1 = value; return true;
+    case ParameterId::alpha_prime: p.alpha_prime = value; return true;
+    case ParameterId::sigma: p.sigma = value; return true;
+    case ParameterId::jerk_max: p.jerk_max = value; return true;
+    case ParameterId::delta: return false;
+  }
+  return false;
+}
+// alpha, beta > 0 by validation (over their ranges too), so the root is defined.
+template <class N> void refresh_derived(Params<N>& p) { p.sqrt_alpha_beta = num::sqrt_checked(p.alpha * p.beta).root; }
+
 template <class N> Params<N> lift_params(const ParameterSet& set) {
   using P = ParameterId;
   Params<N> p;

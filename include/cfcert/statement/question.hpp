@@ -13,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cfcert/model/gipps.hpp"
@@ -120,6 +121,13 @@ std::string variable_unit(const CertifyProblem& p, int var);
 Rational spacing_at(const CertifyProblem& p, const Point& x);
 // A parameter's range in the problem: its own where it ranges, else its one value.
 Range parameter_range(const CertifyProblem& p, ParameterId id);
+// Each ranging parameter with its range, in `ranged` order (for an
+// enclosure over the whole box: the QR stepper, the checker's mean-value step).
+struct ParameterRange {
+  ParameterId id;
+  Range range;
+};
+std::vector<ParameterRange> parameter_ranges(const CertifyProblem& p);
 // The problem at one value of its ranging parameters (in `ranged` order):
 // those values set, nothing ranging, z its own spacing again.
 CertifyProblem at_parameter_point(const CertifyProblem& p, const std::vector<Rational>& values);
@@ -250,26 +258,26 @@ N leader_next(const LeaderAssumption& l, const N& v_leader, const N& e, const N&
 template <class N> Params<N> params_at(const CertifyProblem& pr, const std::vector<N>& x) {
   Params<N> p = lift_params<N>(pr.parameters);
   if (pr.ranged.empty()) return p;
-  for (std::size_t k = 0; k < pr.ranged.size(); ++k) {
-    const N& value = x[static_cast<std::size_t>(first_parameter_var) + k];
-    switch (pr.ranged[k]) {
-      case ParameterId::zeta: p.zeta = value; break;
-      case ParameterId::zeta_min: p.zeta_min = value; break;
-      case ParameterId::tau: p.tau = value; break;
-      case ParameterId::tau_reaction: p.tau_reaction = value; break;
-      case ParameterId::mu: p.mu = value; break;
-      case ParameterId::alpha: p.alpha = value; break;
-      case ParameterId::beta: p.beta = value; break;
-      case ParameterId::tau_1: p.tau_1 = value; break;
-      case ParameterId::alpha_prime: p.alpha_prime = value; break;
-      case ParameterId::sigma: p.sigma = value; break;
-      case ParameterId::jerk_max: p.jerk_max = value; break;
-      case ParameterId::delta: throw std::invalid_argument("delta cannot range");
-    }
-  }
-  // alpha, beta > 0 over their ranges by validation.
-  p.sqrt_alpha_beta = num::sqrt_checked(p.alpha * p.beta).root;
+  for (std::size_t k = 0; k < pr.ranged.size(); ++k)
+    if (!set_parameter(p, pr.ranged[k], x[static_cast<std::size_t>(first_parameter_var) + k]))
+      throw std::invalid_argument("delta cannot range");
+  refresh_derived(p);
   return p;
+}
+
+// The problem's parameters over its whole parameter box: each ranging
+// parameter the hull of its range (Interval, FastInterval or
+// RationalInterval), so one enclosure holds for every value in the box.
+template <class N> Params<N> params_over_box(const CertifyProblem& pr) {
+  std::vector<N> x(var_count, N(0));
+  for (std::size_t k = 0; k < pr.ranged.size(); ++k) {
+    const Range& r = pr.domain[static_cast<std::size_t>(first_parameter_var) + k];
+    N& slot = x[static_cast<std::size_t>(first_parameter_var) + k];
+    if constexpr (std::is_same_v<N, RationalInterval>) slot = RationalInterval(r.lo, r.hi);
+    else if constexpr (std::is_same_v<N, FastInterval>) slot = to_fast(enclosing_interval(r));
+    else slot = enclosing_interval(r);
+  }
+  return params_at(pr, x);
 }
 
 template <class N>
