@@ -16,6 +16,13 @@
 // possibly undefined on it, even with exact rationals; in the rotating
 // frame the width grows only as the dynamics spreads nearby states.
 //
+// Over a box P of ranging parameters the state is m + A r + C (p - mid P),
+// C a 2 x (parameters) matrix of doubles: the step is the mean-value form
+// in (v, z, p) jointly, F(m) at mid P, and C' = mid(J_x C + J_p), the rest
+// of J_x C + J_p times (p - mid P) going into r'. A trajectory keeps one p
+// throughout; adding the parameters' effect to r at every step would
+// forget that and grow with every step.
+//
 // min and max in the update are covered by Clarke's generalized Jacobian
 // (gradient.hpp), so the mean-value form holds for these piecewise-smooth
 // updates too (Lebourg's theorem, one component at a time).
