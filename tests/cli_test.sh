@@ -522,6 +522,11 @@ expect 0 "the checker proves it for every beta in the range" -- "$CFCERT" check 
 has "$work/out" "beta in \[9.385, 12\] m/s^2"
 json_edit "$work/bda-range.cert.json" "$work/bda-range-wider.cert.json" "d['principles'][0]['problem']['domain']['beta']['min'] = '9'"
 expect 6 "the same proof over a wider range is rejected" -- "$CFCERT" check "$work/bda-range-wider.cert.json"
+expect 1 "the IDM near its stop over an (alpha, beta) band (comfort jam spacing and forward travel violated)" -- "$CFCERT" certify --no-progress "$SPECS/idm-stop-grid-range.json" --certificate "$work/stop-band.cert.json"
+has "$work/out" "minimum-jam-spacing  *certified  *grid invariant"
+expect 0 "its grid over the band is proved again by the checker" -- "$CFCERT" check "$work/stop-band.cert.json"
+json_edit "$work/stop-band.cert.json" "$work/stop-band-wider.cert.json" "d['principles'][0]['problem']['domain']['alpha']['max'] = '1'"
+expect 6 "and refused for a wider band" -- "$CFCERT" check "$work/stop-band-wider.cert.json"
 
 cat >"$work/diagram-one.json" <<'JSON'
 {"model": "newell", "parameters": {"zeta": 7, "tau": 1.6, "mu": 30}, "dt": 0.1, "diagram": {"z_max": 100}}

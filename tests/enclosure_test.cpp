@@ -144,12 +144,14 @@ TEST_CASE("QrStepper steps a whole box: double runs from it stay in every enclos
   spec.parameters.set(ParameterId::mu, Rational(100, 3));
   const QrStepper stepper(ModelId::idm, spec.parameters, Rational(1, 1000), Rational(0));
   const Params<double> p = lift_params<double>(spec.parameters);
-  const Params<FastInterval> pi = lift_params<FastInterval>(spec.parameters);
   const double v0 = -0.01, v1 = 0.01, z0 = 6.99, z1 = 7.01;
   std::vector<State<double>> runs;
   for (int i = 0; i <= 4; ++i)
     for (int j = 0; j <= 4; ++j) runs.push_back({v0 + (v1 - v0) * i / 4, z0 + (z1 - z0) * j / 4, 0.0});
+  // FastInterval arithmetic (its square root too) assumes upward rounding,
+  // and leaves it on: everything of it inside the guard.
   const UpwardRounding upward;
+  const Params<FastInterval> pi = lift_params<FastInterval>(spec.parameters);
   const FastInterval e = num::lift<FastInterval>(Rational(1, 1000));
   auto plain_step = [&](const QrStepper::Vec& b) {
     const Update<FastInterval> u = evaluate(ModelId::idm, pi, State<FastInterval>{b[0], b[1], FastInterval(0)}, e,

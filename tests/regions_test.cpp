@@ -430,3 +430,26 @@ TEST_CASE("Treiber's start over a small (alpha, beta) box: one trace over the wh
   CHECK_FALSE(wide.valid);
   CHECK(wide.failure.find("lead-in") != std::string::npos);
 }
+
+TEST_CASE("a grid over a ranging tau: the checker places the equilibrium line for every tau, not the range's low end") {
+  // Found by review: the region check read tau's one stored value, so a
+  // claim from v in [0, 1.8] passed though at tau = 1.7 the line reaches
+  // z = 7 + 1.7 * 1.8 = 10.06 m, above the grid's region (z <= 10 m).
+  const Spec spec = spec_of(R"j({"model": "idm",
+    "parameters": {"zeta": 7, "zeta_min": 5, "tau": {"min": 1.6, "max": 1.7}, "mu": "100/3", "alpha": 0.73, "beta": 1.67, "delta": 4},
+    "dt": 0.1, "leader": {"type": "stationary"},
+    "domain": {"v": {"min": -2, "max": 2}, "z": {"min": 5, "max": 11}},
+    "initial": {"type": "equilibrium", "v": {"min": 0, "max": 1.7}}, "horizon": 60,
+    "grid": {"v": {"min": -2, "max": 2}, "z": {"min": 5, "max": 10}, "cells": 16, "depth": 6},
+    "principles": {"minimum-jam-spacing": {"premises": ["minimum-jam-spacing"]}}})j");
+  const CertifyProblem problem = certify_problems(spec).front();
+  const AllTimeResult r = certify_all_time(problem, *spec.initial, spec.leader, all_time_options(spec));
+  REQUIRE(r.verdict == Verdict::certified);
+  REQUIRE(r.grid);
+  CHECK(check_all_time(problem, *spec.initial, r).valid);
+  InitialSet more = *spec.initial;
+  more.v.hi = Rational(18, 10);  // 7 + 1.6 * 1.8 = 9.88 m would still fit
+  const check::CheckOutcome out = check_all_time(problem, more, r);
+  CHECK_FALSE(out.valid);
+  CHECK(out.failure.find("do not lie in the region") != std::string::npos);
+}

@@ -460,15 +460,18 @@ class GridCheck {
   }
 
   std::string target(const InitialSet& initial) const {
-    const Range zeta_tau{pr_.parameters[ParameterId::zeta], pr_.parameters[ParameterId::tau]};
+    // Every zeta and tau of the parameter box (tau > 0): the line's lowest
+    // and highest z over the initial speeds.
+    const Range zeta = parameter_range(pr_, ParameterId::zeta), tau = parameter_range(pr_, ParameterId::tau);
+    const Range line{zeta.lo + (Rational(0) <= initial.v.lo ? tau.lo : tau.hi) * initial.v.lo,
+                     zeta.hi + (Rational(0) <= initial.v.hi ? tau.hi : tau.lo) * initial.v.hi};
     auto within = [](const Range& a, const Range& b) { return !(a.lo < b.lo) && !(b.hi < a.hi); };
     switch (initial.kind) {
       case InitialKind::box:
         if (!within(initial.v, g_.v) || !within(initial.z, g_.z)) return "the initial box does not lie in the region";
         break;
       case InitialKind::equilibrium:
-        if (!within(initial.v, g_.v) ||
-            !within({zeta_tau.lo + zeta_tau.hi * initial.v.lo, zeta_tau.lo + zeta_tau.hi * initial.v.hi}, g_.z))
+        if (!within(initial.v, g_.v) || !within(line, g_.z))
           return "the initial equilibrium states do not lie in the region";
         break;
       case InitialKind::premises:
