@@ -9,7 +9,12 @@
 //    [0.3, 3] x [0.5, 4] (two parameters, one proof);
 //  - BDA-Newell's beta threshold for all time from the equilibrium line
 //    (specs/bda-newell-beta-region.json) at dt = 0.001, 0.01 and 0.1 s, and
-//    at dt = 0.001 as the resolution is halved (goal: to 0.01 in under 30 s).
+//    at dt = 0.001 as the resolution is halved (goal: to 0.01 in under 30 s);
+//  - the IDM's minimum jam spacing for all time near its stop over (alpha,
+//    beta) in [0.6, 0.9] x [1.5, 2] (specs/idm-stop-grid-range.json widened:
+//    a grid invariant per region, over its whole box);
+//  - the IDM from Treiber's start over alpha in [0.73, 0.7305], beta in
+//    [1.67, 1.6705] (one trace over the box into a grid).
 #include <chrono>
 #include <cstdio>
 
@@ -42,6 +47,13 @@ void row(const char* name, const CertifyProblem& p, std::vector<Rational> resolu
   std::printf("%-31s %-14s %8zu %6zu %6zu %6zu %9.3f %10.0f  %s%s\n", name, res.c_str(), r.regions.size(), by[0], by[1], by[2],
               s, static_cast<double>(r.certified_runs) / s, bracket.c_str(), r.budget_spent ? " (budget spent)" : "");
   std::fflush(stdout);
+}
+
+// A parameter of a spec as the range [lo, hi] (its value the range's min,
+// as parse_spec leaves it).
+void set_range(Spec& spec, ParameterId id, const Rational& lo, const Rational& hi) {
+  spec.parameter_ranges[id] = {lo, hi};
+  spec.parameters.set(id, lo);
 }
 
 }  // namespace
@@ -82,5 +94,19 @@ int main() {
     const AllTimeRegions line{*at.initial, at.leader, all_time_options(at)};
     row((std::string("bda-newell beta, all time, ") + dt).c_str(), certify_problems(at).front(), {Rational(1, 100)}, &line);
   }
+  Spec stop = read_spec_file(CFCERT_SPECS_DIR "/idm-stop-grid-range.json");
+  set_range(stop, ParameterId::alpha, Rational(6, 10), Rational(9, 10));
+  set_range(stop, ParameterId::beta, Rational(15, 10), Rational(2));
+  const AllTimeRegions near_stop{*stop.initial, stop.leader, all_time_options(stop)};
+  for (const CertifyProblem& p : certify_problems(stop))
+    if (p.principle == PrincipleId::minimum_jam_spacing)
+      row("idm stop band, all time", p, {Rational(3, 40), Rational(1, 8)}, &near_stop);
+  Spec treiber = read_spec_file(CFCERT_SPECS_DIR "/idm-all-time.json");
+  set_range(treiber, ParameterId::alpha, Rational(73, 100), Rational(7305, 10000));
+  set_range(treiber, ParameterId::beta, Rational(167, 100), Rational(16705, 10000));
+  const AllTimeRegions from_rest{*treiber.initial, treiber.leader, all_time_options(treiber)};
+  for (const CertifyProblem& p : certify_problems(treiber))
+    if (p.principle == PrincipleId::minimum_jam_spacing)
+      row("idm Treiber start, all time", p, {Rational(1, 2000), Rational(1, 2000)}, &from_rest);
   return 0;
 }
