@@ -44,7 +44,7 @@ void row(const char* name, const CertifyProblem& p, std::vector<Rational> resolu
   std::string bracket = "-";
   if (!r.transitions.empty())
     bracket = "[" + to_exact_string(r.transitions.front().within.lo) + ", " + to_exact_string(r.transitions.front().within.hi) + "]";
-  std::printf("%-31s %-14s %8zu %6zu %6zu %6zu %9.3f %10.0f  %s%s\n", name, res.c_str(), r.regions.size(), by[0], by[1], by[2],
+  std::printf("%-31s %-14s %8zu %6zu %6zu %6zu %9.3f %10.1f  %s%s\n", name, res.c_str(), r.regions.size(), by[0], by[1], by[2],
               s, static_cast<double>(r.certified_runs) / s, bracket.c_str(), r.budget_spent ? " (budget spent)" : "");
   std::fflush(stdout);
 }

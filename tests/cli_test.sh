@@ -527,6 +527,9 @@ has "$work/out" "minimum-jam-spacing  *certified  *grid invariant"
 expect 0 "its grid over the band is proved again by the checker" -- "$CFCERT" check "$work/stop-band.cert.json"
 json_edit "$work/stop-band.cert.json" "$work/stop-band-wider.cert.json" "d['principles'][0]['problem']['domain']['alpha']['max'] = '1'"
 expect 6 "and refused for a wider band" -- "$CFCERT" check "$work/stop-band-wider.cert.json"
+json_edit "$work/stop-band.cert.json" "$work/stop-band-unlisted.cert.json" "d['principles'][0]['problem']['ranged'].remove('alpha')"
+expect 2 "a parameter's range left in the domain but not listed as ranging is an input error" -- "$CFCERT" check "$work/stop-band-unlisted.cert.json"
+has "$work/err" "/principles/0/problem/domain/alpha"
 
 cat >"$work/diagram-one.json" <<'JSON'
 {"model": "newell", "parameters": {"zeta": 7, "tau": 1.6, "mu": 30}, "dt": 0.1, "diagram": {"z_max": 100}}

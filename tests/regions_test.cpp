@@ -2,7 +2,8 @@
 // verdict covers every value in the range. Checked against hand-derived
 // thresholds (one step; BDA-Newell's beta for all time, Section 3.3),
 // Lemma 3.1 (e <= tau), single-valued runs at sampled parameter points,
-// and the checker on every certified region.
+// double runs at random values of a box (grids over a parameter box), and
+// the checker on every certified region.
 #include <doctest/doctest.h>
 
 #include <algorithm>

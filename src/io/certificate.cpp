@@ -186,6 +186,16 @@ struct Reader {
         p.domain[static_cast<std::size_t>(first_parameter_var) + k] = r;
       }
     }
+    // Nothing else in the domain: a parameter's range not listed in
+    // "ranged" would be silently a claim about its one stored value.
+    for (auto it = domain.begin(); it != domain.end(); ++it) {
+      bool known = false;
+      for (int i = 0; i < first_parameter_var; ++i) known = known || it.key() == var_name(static_cast<Var>(i));
+      for (ParameterId id : p.ranged) known = known || it.key() == parameter_info(id).name;
+      if (!known)
+        throw InputError(doc.source, child_pointer(dp, it.key()),
+                         "a variable's range, or the range of a parameter listed in \"ranged\"", "\"" + it.key() + "\"");
+    }
     if (node.contains("gap_from")) {
       const std::string gp = path + "/gap_from";
       const std::string name = text(node["gap_from"], gp, "zeta or zeta_min");
