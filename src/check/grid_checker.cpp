@@ -367,17 +367,6 @@ class GridCheck {
     return {};
   }
 
-  // Each ranging parameter's variable: its whole range (every cell and
-  // trace step is proved for every value of the box).
-  template <class N> void parameters_into(std::vector<N>& x) const {
-    for (std::size_t k = 0; k < pr_.ranged.size(); ++k) {
-      const Range& r = pr_.domain[static_cast<std::size_t>(first_parameter_var) + k];
-      N& slot = x[static_cast<std::size_t>(first_parameter_var) + k];
-      if constexpr (std::is_same_v<N, RationalInterval>) slot = RationalInterval(r.lo, r.hi);
-      else slot = enclosing_interval(r);
-    }
-  }
-
   std::string prove_cell(const Cell& c) const {
     const Box box = clip(c, outer_);
     std::vector<Interval> x(var_count, Interval(0));
@@ -388,7 +377,7 @@ class GridCheck {
     x[vi(Var::e)] = e_;
     x[vi(Var::dawdle)] = enclosing_interval(pr_.domain[vi(Var::dawdle)]);
     x[vi(Var::dawdle2)] = enclosing_interval(pr_.domain[vi(Var::dawdle2)]);
-    parameters_into(x);
+    problem::parameter_box_into(pr_, x);
     const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;
     MeanValueStep::Set frame;
     if (stepper_) frame = MeanValueStep::of_box(x[vi(Var::v)], x[vi(Var::z)]);
@@ -531,7 +520,7 @@ class GridCheck {
   template <class N> std::string trace(const LeadIn& l, Box& end) const {
     const Params<N> p = problem::params_over_box<N>(pr_);
     std::vector<N> x(var_count, N(0));
-    parameters_into(x);
+    problem::parameter_box_into(pr_, x);
     x[vi(Var::v)] = num::lift<N>(l.v0);
     x[vi(Var::z)] = num::lift<N>(l.z0);
     x[vi(Var::v_leader)] = pr_.leader.kind == LeaderClass::stationary ? N(0) : num::lift<N>(l.v_leader0);
@@ -564,7 +553,7 @@ class GridCheck {
                                 model_info(pr_.model, pr_.parameters).has_disturbance ? d.lo : Rational(0),
                                 parameter_ranges(pr_));
     std::vector<Interval> x(var_count, Interval(0));
-    parameters_into(x);
+    problem::parameter_box_into(pr_, x);
     x[vi(Var::v)] = num::lift<Interval>(l.v0);
     x[vi(Var::z)] = num::lift<Interval>(l.z0);
     x[vi(Var::v_leader)] = pr_.leader.kind == LeaderClass::stationary ? Interval(0) : num::lift<Interval>(l.v_leader0);

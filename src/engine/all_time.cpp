@@ -131,11 +131,6 @@ namespace {
 // continued soundly (the model possibly undefined on it). With `record`,
 // the state boxes are appended to it; with `from` (N = FastInterval), the
 // states are taken from a recorded trace instead of being computed.
-template <class N> N hull_of(const Range& r) {
-  if constexpr (std::is_same_v<N, RationalInterval>) return RationalInterval(r.lo, r.hi);
-  else if constexpr (std::is_same_v<N, FastInterval>) return to_fast(enclosing_interval(r));
-  else return enclosing_interval(r);
-}
 
 // The inputs of a trace besides the leader: Krauss's dawdling at every
 // step, a range (every sequence in it at once, for a proved trace) or one
@@ -161,7 +156,7 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
                           : TraceArithmetic::exact;
   // Over a parameter box, every step for every value in it.
   const Params<N> p = problem::params_over_box<N>(pr);
-  const N e = num::lift<N>(e_exact), eta = hull_of<N>(inputs.dawdle);
+  const N e = num::lift<N>(e_exact), eta = problem::enclosure_of<N>(inputs.dawdle);
   const bool disturbed = model_info(pr.model, pr.parameters).has_disturbance;
   const Range& leader_range = pr.domain[vi(Var::v_leader)];
   const Range& leader_next_range = pr.domain[vi(Var::v_leader_next)];

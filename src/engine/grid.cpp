@@ -233,8 +233,7 @@ class Grid {
     x[vi(Var::e)] = e_;
     x[vi(Var::dawdle)] = dawdle_;
     x[vi(Var::dawdle2)] = dawdle2_;
-    for (std::size_t k = 0; k < pr_.ranged.size(); ++k)
-      x[static_cast<std::size_t>(first_parameter_var) + k] = enclosing_interval(pr_.domain[static_cast<std::size_t>(first_parameter_var) + k]);
+    problem::parameter_box_into(pr_, x);
     const double wv = n.cell.v_hi - n.cell.v_lo, wz = n.cell.z_hi - n.cell.z_lo, wl = n.cell.l_hi - n.cell.l_lo;
     const double mv = (c.v_lo + c.v_hi) / 2, mz = (c.z_lo + c.z_hi) / 2, ml = (c.l_lo + c.l_hi) / 2;
     const bool free_leader = axis_ && pr_.leader.kind == LeaderClass::bounded;

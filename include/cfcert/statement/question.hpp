@@ -265,18 +265,27 @@ template <class N> Params<N> params_at(const CertifyProblem& pr, const std::vect
   return p;
 }
 
+// A range as an enclosure in N (Interval, FastInterval or RationalInterval).
+template <class N> N enclosure_of(const Range& r) {
+  if constexpr (std::is_same_v<N, RationalInterval>) return RationalInterval(r.lo, r.hi);
+  else if constexpr (std::is_same_v<N, FastInterval>) return to_fast(enclosing_interval(r));
+  else return enclosing_interval(r);
+}
+
+// Each ranging parameter's variable of x set to its whole range, so that
+// a step from x holds for every value of the parameter box.
+template <class N> void parameter_box_into(const CertifyProblem& pr, std::vector<N>& x) {
+  for (std::size_t k = 0; k < pr.ranged.size(); ++k)
+    x[static_cast<std::size_t>(first_parameter_var) + k] =
+        enclosure_of<N>(pr.domain[static_cast<std::size_t>(first_parameter_var) + k]);
+}
+
 // The problem's parameters over its whole parameter box: each ranging
-// parameter the hull of its range (Interval, FastInterval or
-// RationalInterval), so one enclosure holds for every value in the box.
+// parameter the hull of its range, so one enclosure holds for every value
+// in the box.
 template <class N> Params<N> params_over_box(const CertifyProblem& pr) {
   std::vector<N> x(var_count, N(0));
-  for (std::size_t k = 0; k < pr.ranged.size(); ++k) {
-    const Range& r = pr.domain[static_cast<std::size_t>(first_parameter_var) + k];
-    N& slot = x[static_cast<std::size_t>(first_parameter_var) + k];
-    if constexpr (std::is_same_v<N, RationalInterval>) slot = RationalInterval(r.lo, r.hi);
-    else if constexpr (std::is_same_v<N, FastInterval>) slot = to_fast(enclosing_interval(r));
-    else slot = enclosing_interval(r);
-  }
+  parameter_box_into(pr, x);
   return params_at(pr, x);
 }
 
