@@ -264,3 +264,36 @@ TEST_CASE("The Newell family is defined at every state: well-definedness for all
   for (ModelId m : {ModelId::idm, ModelId::idm_2013, ModelId::gipps_simplified, ModelId::gipps, ModelId::krauss})
     CHECK_FALSE(problem::defined_everywhere(m, default_spec(model_info(m).name).parameters));
 }
+
+TEST_CASE("Newell behind a stopped car never speeds up from its time-gap line or inside it (the closing invariant)") {
+  const Case c = load("newell-all-time.json");
+  for (PrincipleId id : {PrincipleId::bounded_acceleration, PrincipleId::maximum_speed}) {
+    const AllTimeResult r = run(c, id);
+    CHECK(r.verdict == Verdict::certified);
+    CHECK(r.method == "inductive invariant");
+    REQUIRE(r.templates.size() == 1);
+    CHECK(r.templates[0].kind == Template::closing);
+  }
+  // Brute force, exactly: from states at or inside the line (z - zeta <=
+  // tau v), the speed never rises and the state stays inside.
+  const ParameterSet ps = c.spec.parameters;
+  const Rational zeta = ps[ParameterId::zeta], tau = ps[ParameterId::tau], e(1, 10);
+  const Params<RationalInterval> p = lift_params<RationalInterval>(ps);
+  std::mt19937_64 rng(3);
+  for (int s = 0; s < 200; ++s) {
+    Rational v(static_cast<int>(rng() % 3001), 100);                      // [0, 30] m/s
+    Rational z = zeta + tau * v * Rational(static_cast<int>(rng() % 1001), 1000);  // zeta .. the line
+    for (int k = 0; k < 200; ++k) {
+      const Update<RationalInterval> u =
+          evaluate(ModelId::newell, p, State<RationalInterval>{RationalInterval(v), RationalInterval(z), RationalInterval(0)},
+                   RationalInterval(e), RationalInterval(0));
+      REQUIRE(certainly(u.defined));
+      const Rational next = u.v_next.lower();
+      REQUIRE(u.v_next.upper() == next);  // exact
+      REQUIRE(!(v < next));
+      v = next;
+      z = z - e * v;
+      REQUIRE(!(tau * v < z - zeta));
+    }
+  }
+}

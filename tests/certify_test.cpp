@@ -237,3 +237,61 @@ TEST_CASE("Simplified Gipps brakes no harder than beta wherever clearance >= B(v
   p.premises = css_ft;
   expect(certify(p), Verdict::violated);
 }
+
+TEST_CASE("The IDM's minimum time gap touches 0 at its stop: decided by second order about the tangent point") {
+  // On the premise v <= (z - zeta)/tau the margin m = (z - zeta)/tau - v - e a
+  // is 0 at (v, z) = (0, zeta) with the premise's own margin p: no box
+  // around that corner decides m >= 0 to first order. The multiplier that
+  // cancels the gradient across p = 0 there is lambda = 1 - tau e alpha
+  // (da/dv = -tau alpha / (zeta - zeta') * 2 (zeta - zeta') / 2 = -tau alpha,
+  // da/dz = alpha at the stop), so g = m - lambda p has a minimum 0 at the
+  // corner, and a positive definite Hessian around it.
+  for (const char* spec : {"idm.json", "idm-2013.json"}) {
+    CAPTURE(spec);
+    const CertifyProblem p = problem_of(spec, PrincipleId::minimum_time_gap);
+    CertifyBudget budget;
+    budget.record_cover = true;
+    budget.threads = 1;
+    const CertifyResult r = certify(p, budget);
+    REQUIRE(r.verdict == Verdict::certified);
+    const Rational e = p.domain[static_cast<int>(Var::e)].lo;
+    const Rational lambda = Rational(1) - p.parameters[ParameterId::tau] * e * p.parameters[ParameterId::alpha];
+    CHECK(lambda == q("0.998832"));
+    int tangents = 0;
+    bool at_stop = false;
+    for (const auto& o : r.obligations)
+      for (const CoverNode& n : *o.cover) {
+        if (n.kind != CoverNode::tangent) continue;
+        ++tangents;
+        REQUIRE(n.tangent_proof);
+        const TangentProof& t = *n.tangent_proof;
+        CHECK(!(t.lambda < Rational(0)));
+        bool v0 = false, z7 = false;
+        for (const auto& [var, value] : t.at) {
+          if (var == static_cast<int>(Var::v) && value == Rational(0)) v0 = true;
+          if (var == static_cast<int>(Var::z) && value == Rational(7)) z7 = true;
+        }
+        if (v0 && z7) {
+          at_stop = true;
+          CHECK(t.lambda == lambda);
+          CHECK(Rational(0) < t.mu);
+        }
+      }
+    CHECK(tangents >= 1);
+    CHECK(at_stop);
+    // Exact re-evaluation round the corner, where the margin is of order v^2.
+    std::mt19937_64 rng(7);
+    int checked = 0;
+    for (int s = 0; s < 3000; ++s) {
+      Point pt;
+      for (int i = 0; i < var_count; ++i) pt[i] = p.domain[i].lo;
+      pt[static_cast<int>(Var::v)] = Rational(static_cast<int>(rng() % 10001), 1000000);  // [0, 0.01] m/s
+      pt[static_cast<int>(Var::z)] = Rational(7) + Rational(static_cast<int>(rng() % 20001), 1000000);  // [7, 7.02] m
+      const PointCheck c = check_point(p, obligation_names(p.principle).front(), pt);
+      if (!certainly(c.premises) || !certainly(c.defined)) continue;
+      ++checked;
+      REQUIRE(possibly(c.holds));
+    }
+    CHECK(checked > 1000);
+  }
+}

@@ -354,3 +354,70 @@ TEST_CASE("Well-definedness for all time by an update defined everywhere: checke
   idm.problem.parameters = default_spec("idm").parameters;
   CHECK(rejected_naming(check::check_claim(idm), "not defined at every state"));
 }
+
+TEST_CASE("A tangent leaf is re-proved by the checker's own second-order test; a changed multiplier, curvature or point is rejected") {
+  for (const char* name : {"idm.json", "idm-2013.json"}) {
+    CAPTURE(name);
+    const Made m = make(name);
+    PrincipleClaim base = claim(m, PrincipleId::minimum_time_gap);
+    REQUIRE(base.one_step);
+    REQUIRE(check::check_claim(base).valid);
+    // The tangent leaf at the stop (v, z) = (0, zeta).
+    Cover* cover = nullptr;
+    std::size_t at = 0;
+    for (auto& o : base.one_step->obligations)
+      for (std::size_t i = 0; i < o.second.size(); ++i) {
+        const CoverNode& n = o.second[i];
+        if (n.kind != CoverNode::tangent || !n.tangent_proof) continue;
+        for (const auto& [var, value] : n.tangent_proof->at)
+          if (var == static_cast<int>(Var::z) && value == Rational(7)) cover = &o.second, at = i;
+      }
+    REQUIRE(cover);
+    const TangentProof original = *(*cover)[at].tangent_proof;
+    auto with = [&](auto change) {
+      PrincipleClaim c = base;
+      for (auto& o : c.one_step->obligations)
+        if (o.second.size() == cover->size()) {
+          auto t = std::make_shared<TangentProof>(original);
+          change(*t);
+          o.second[at].tangent_proof = t;
+        }
+      return check::check_claim(c);
+    };
+    CHECK(with([](TangentProof&) {}).valid);
+    CHECK(rejected_naming(with([](TangentProof& t) { t.lambda = Rational(1); }), "second order does not show g >= 0"));
+    CHECK(rejected_naming(with([](TangentProof& t) { t.lambda = Rational(-1); }), "a negative multiplier"));
+    CHECK(rejected_naming(with([](TangentProof& t) { t.mu = t.mu * Rational(100); }), "not shown >= mu"));
+    CHECK(rejected_naming(with([](TangentProof& t) { t.premise = 7; }), "not one of the question's"));
+    CHECK(rejected_naming(with([](TangentProof& t) {
+                            for (auto& [var, value] : t.at)
+                              if (var == static_cast<int>(Var::z)) value = value + Rational(1, 100000);
+                          }),
+                          "second order does not show g >= 0"));
+    CHECK(rejected_naming(with([](TangentProof& t) { t.at.pop_back(); }), "leaves a variable of the box out"));
+    CHECK(rejected_naming(with([](TangentProof& t) {
+                            for (auto& [var, value] : t.at)
+                              if (var == static_cast<int>(Var::z)) value = Rational(1000);
+                          }),
+                          "outside the box"));
+  }
+}
+
+TEST_CASE("Newell never speeds up behind a stopped car: the closing invariant, checked, and refused where it is not inductive") {
+  const Made m = make("newell-all-time.json");
+  for (PrincipleId id : {PrincipleId::bounded_acceleration, PrincipleId::maximum_speed}) {
+    CAPTURE(principle_info(id).name);
+    const PrincipleClaim c = claim(m, id);
+    REQUIRE(c.all_time);
+    REQUIRE(c.all_time->templates.size() == 1);
+    CHECK(c.all_time->templates[0].kind == Template::closing);
+    CHECK(check::check_claim(c).valid);
+    // Without the template the principle fails one step ahead on the set:
+    // far behind the stopped car Newell jumps to its speed limit.
+    bool refuted = false;
+    for (const auto& q : invariant_questions(c.problem, c.all_time->initial, c.all_time->premises, {}))
+      if (std::string(q.role) != "initial" && std::string(q.role) != "inductive")
+        refuted = refuted || certify(q.problem).verdict == Verdict::violated;
+    CHECK(refuted);
+  }
+}

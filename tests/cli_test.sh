@@ -191,13 +191,15 @@ for p in report["principles"]:
 done
 
 # Progress: one line redrawn on a terminal's standard error, cleared when
-# done; nothing at all when standard error is a file.
-expect 3 "progress on a terminal" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$SPECS/idm.json" --principle minimum-time-gap --time-limit 1.5
-has "$work/out" 'idm.json: minimum-time-gap, one step, [0-9,]* boxes ([0-9,]*/s), [0-9.]* s'
+# done; nothing at all when standard error is a file. Krauss behind any
+# leader at e = 0.5 s is a question the time limits below cut short.
+printf '{"model": "krauss", "dt": 0.5, "leader": {"type": "bounded", "max_speed": 30, "max_decel": 3}}' >"$work/slow.json"
+expect 3 "progress on a terminal" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$work/slow.json" --principle minimum-jam-spacing --time-limit 1.5
+has "$work/out" 'slow.json: minimum-jam-spacing, one step, [0-9,]* boxes ([0-9,]*/s), [0-9.]* s'
 has "$work/out" '\\r\\x1b\[Kprinciple  *verdict'
-expect 3 "no progress line with --no-progress" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$SPECS/idm.json" --principle minimum-time-gap --time-limit 1 --no-progress
+expect 3 "no progress line with --no-progress" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$work/slow.json" --principle minimum-jam-spacing --time-limit 1 --no-progress
 if grep -q 'boxes (' "$work/out"; then bad "--no-progress still shows progress"; else ok; fi
-expect 3 "no progress when standard error is a file" -- "$CFCERT" certify "$SPECS/idm.json" --principle minimum-time-gap --time-limit 1
+expect 3 "no progress when standard error is a file" -- "$CFCERT" certify "$work/slow.json" --principle minimum-jam-spacing --time-limit 1
 if grep -q $'\x1b' "$work/err" "$work/out" || grep -q 'boxes (' "$work/err"; then bad "progress escapes in a file"; else ok; fi
 expect 1 "progress for all time" -- /usr/bin/python3 "$ROOT_DIR/tests/progress_pty.py" "$CFCERT" certify "$SPECS/bda-newell-all-time.json" --principle minimum-jam-spacing --set beta=9.375 --time-limit 3
 if grep -q 'minimum-jam-spacing, for all time, [0-9,]* \(boxes\|steps\|cells\)' "$work/out"; then ok; else bad "no progress for all time"; head -c 900 "$work/out"; fi

@@ -172,7 +172,7 @@ CheckOutcome walk_cover(const Cover& cover, const BoxT& root, const std::string&
                                std::to_string(stack.size()) + " boxes missing, the next " + text(stack.back()) + ")"};
   // Every leaf; the first failure by entry wins.
   auto failed = first_failure(leaves.size(), [&] {
-    return [&, check = make()](std::size_t i) { return check(cover[leaves[i].first].kind, leaves[i].second); };
+    return [&, check = make()](std::size_t i) { return check(cover[leaves[i].first], leaves[i].second); };
   });
   if (failed) {
     const auto& l = leaves[failed->first];
@@ -192,13 +192,20 @@ CheckOutcome walk_cover(const Cover& cover, const BoxT& root, const std::string&
 class LeafChecker {
  public:
   LeafChecker(const CertifyProblem& pr, const Statement& st)
-      : pr_(pr), st_(st), free_(free_variables(pr)), values_(st.program), doubles_(st.program), grads_(st.program),
+      : pr_(pr), st_(st), free_(free_variables(pr)), values_(st.program), doubles_(st.program), grads_(st.program), seconds_(st.program),
         params_(lift_params<RI>(pr.parameters)) {}
 
   // Empty when the leaf is decided as it says; else why not.
-  std::string check(CoverNode::Kind kind, const Box& box) {
+  std::string check(const CoverNode& node, const Box& box) {
+    const CoverNode::Kind kind = node.kind;
     std::vector<RI> x;
     for (const Range& r : box) x.emplace_back(r.lo, r.hi);
+    if (kind == CoverNode::tangent) {
+      if (st_.definedness) return "a definedness obligation has no margin";
+      if (!node.tangent_proof) return "a tangent leaf without its proof";
+      if (!certainly(defined(x))) return "the model is not shown defined on all of it";
+      return by_second_order(box, *node.tangent_proof);
+    }
     if (kind == CoverNode::gradient) {  // derivatives carry their own values
       if (st_.definedness) return "a definedness obligation has no margin";
       if (!certainly(defined(x))) return "the model is not shown defined on all of it";
@@ -254,7 +261,8 @@ class LeafChecker {
             return "a branch of the margin is not shown >= 0";
         }
         return {};
-      case CoverNode::split: break;
+      case CoverNode::split:
+      case CoverNode::tangent: break;
     }
     return "not a leaf";
   }
@@ -313,12 +321,124 @@ class LeafChecker {
 
   bool open(const Box& face, int i) const { return free_[static_cast<std::size_t>(i)] && face[i].lo < face[i].hi; }
 
+  // A tangent leaf: g = m - lambda p over the box, where p is the named
+  // premise (none: g = m) and lambda >= 0, so that m >= g wherever p >= 0.
+  // Taylor about the given point q of the box with every Hessian of g over
+  // the box >= mu I:  g(x) >= g(q) + sum_i [g_i(q) t_i + mu t_i^2 / 2],
+  // t = x - q, each term bounded below on its side of the box.
+  std::string by_second_order(const Box& box, const TangentProof& proof) const {
+    if (proof.lambda < Rational(0)) return "a negative multiplier";
+    if (proof.premise < -1 || proof.premise >= static_cast<int>(st_.premises.size()))
+      return "the multiplier's premise is not one of the question's";
+    if (proof.premise < 0 && proof.lambda != Rational(0)) return "a multiplier without a premise";
+    const int p = proof.premise < 0 ? -1 : st_.premises[static_cast<std::size_t>(proof.premise)].first;
+    // q: a value inside the box for exactly its open variables.
+    std::vector<int> slots;
+    std::vector<Rational> q(var_count);
+    for (int i = 0; i < var_count; ++i) q[static_cast<std::size_t>(i)] = box[i].lo;
+    for (const auto& [var, value] : proof.at) {
+      if (var < 0 || var >= var_count || !open(box, var)) return "the expansion point names a variable the box does not range";
+      if (std::find(slots.begin(), slots.end(), var) != slots.end()) return "the expansion point names a variable twice";
+      if (value < box[var].lo || box[var].hi < value) return "the expansion point lies outside the box";
+      slots.push_back(var);
+      q[static_cast<std::size_t>(var)] = value;
+    }
+    for (int i = 0; i < var_count; ++i)
+      if (open(box, i) && std::find(slots.begin(), slots.end(), i) == slots.end())
+        return "the expansion point leaves a variable of the box out";
+    const std::size_t n = slots.size();
+    // g and its gradient at q, exactly.
+    std::vector<Grad<RI>> xq(var_count), atq;
+    for (int i = 0; i < var_count; ++i) xq[static_cast<std::size_t>(i)] = Grad<RI>::constant(RI(q[static_cast<std::size_t>(i)]));
+    for (std::size_t s = 0; s < n; ++s)
+      xq[static_cast<std::size_t>(slots[s])] = Grad<RI>::variable(RI(q[static_cast<std::size_t>(slots[s])]), s, n);
+    // Second derivatives over the box: derivatives of derivatives.
+    using Second = Grad<Grad<RI>>;
+    std::vector<Second> xb(var_count), atb;
+    for (int i = 0; i < var_count; ++i) xb[static_cast<std::size_t>(i)] = Second::constant(Grad<RI>::constant(RI(box[i].lo, box[i].hi)));
+    for (std::size_t s = 0; s < n; ++s) {
+      const Range& r = box[slots[s]];
+      Second v{Grad<RI>::variable(RI(r.lo, r.hi), s, n), std::vector<Grad<RI>>(n, Grad<RI>::constant(RI(0)))};
+      v.d[s] = Grad<RI>::constant(RI(1));
+      xb[static_cast<std::size_t>(slots[s])] = v;
+    }
+    // The point's derivatives along the branches (min, max, if()) that hold
+    // on the whole box, where g is twice differentiable.
+    sym::Branches branches;
+    try {
+      if (seconds_.run(xb, atb, &branches) != sym::EvalStatus::ok) return "the margin's second derivatives cannot be enclosed on the box";
+      branches.mode = sym::Branches::replay;
+      if (grads_.run(xq, atq, &branches) != sym::EvalStatus::ok) return "the margin's derivatives at the expansion point cannot be evaluated";
+    } catch (const std::domain_error&) {
+      return "the margin is not twice differentiable on the box";
+    }
+    const RI lambda(proof.lambda);
+    auto of_g = [&](auto get) {
+      auto v = get(static_cast<std::size_t>(st_.margin));
+      if (p >= 0) v = v - lambda * get(static_cast<std::size_t>(p));
+      return v;
+    };
+    const RI value = of_g([&](std::size_t k) { return atq[k].v; });
+    // Every Hessian H of g over the box lies within centre +- radius, so
+    // H >= centre - r I with r the largest row sum of the radius; mu I <=
+    // centre - r I when centre - (mu + r) I has positive LDL^T pivots.
+    std::vector<std::vector<Rational>> centre(n, std::vector<Rational>(n)), radius(n, std::vector<Rational>(n));
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) {
+        const RI a = of_g([&](std::size_t k) { return atb[k].partial(i).partial(j); });
+        const RI b = of_g([&](std::size_t k) { return atb[k].partial(j).partial(i); });
+        const Rational lo = a.lower() < b.lower() ? a.lower() : b.lower();
+        const Rational hi = a.upper() < b.upper() ? b.upper() : a.upper();
+        centre[i][j] = (lo + hi) / Rational(2);
+        radius[i][j] = (hi - lo) / Rational(2);
+      }
+    Rational r(0);
+    for (std::size_t i = 0; i < n; ++i) {
+      Rational row(0);
+      for (std::size_t j = 0; j < n; ++j) row = row + radius[i][j];
+      if (r < row) r = row;
+    }
+    std::vector<std::vector<Rational>> lower(n, std::vector<Rational>(n, Rational(0)));
+    std::vector<Rational> pivots(n, Rational(0));
+    for (std::size_t i = 0; i < n; ++i) {
+      Rational d = centre[i][i] - proof.mu - r;
+      for (std::size_t j = 0; j < i; ++j) d = d - lower[i][j] * lower[i][j] * pivots[j];
+      if (!(Rational(0) < d)) return "the Hessians of g over the box are not shown >= mu";
+      pivots[i] = d;
+      for (std::size_t k = i + 1; k < n; ++k) {
+        Rational s = centre[k][i];
+        for (std::size_t j = 0; j < i; ++j) s = s - lower[k][j] * lower[i][j] * pivots[j];
+        lower[k][i] = s / d;
+      }
+    }
+    Rational bound = value.lower();
+    for (std::size_t s = 0; s < n; ++s) {
+      const RI slope = of_g([&](std::size_t k) { return atq[k].partial(s); });
+      const Rational lo = box[slots[s]].lo - q[static_cast<std::size_t>(slots[s])];
+      const Rational hi = box[slots[s]].hi - q[static_cast<std::size_t>(slots[s])];
+      // The least of a t + mu t^2 / 2 over t in [lo, hi], a in the slope.
+      std::optional<Rational> least;
+      for (const Rational& a : {slope.lower(), slope.upper()}) {
+        std::vector<Rational> ts = {lo, hi};
+        if (Rational(0) < proof.mu && lo < -a / proof.mu && -a / proof.mu < hi) ts.push_back(-a / proof.mu);
+        for (const Rational& t : ts) {
+          const Rational v = a * t + proof.mu * t * t / Rational(2);
+          if (!least || v < *least) least = v;
+        }
+      }
+      bound = bound + *least;
+    }
+    if (bound < Rational(0)) return "second order does not show g >= 0 on the box";
+    return {};
+  }
+
   const CertifyProblem& pr_;
   const Statement& st_;
   std::array<bool, var_count> free_;
   sym::Evaluator<RI> values_;
   sym::Evaluator<Interval> doubles_;
   sym::Evaluator<Grad<RI>> grads_;
+  sym::Evaluator<Grad<Grad<RI>>> seconds_;
   Params<RI> params_;
 };
 
@@ -350,8 +470,8 @@ CheckOutcome check_cover(const CertifyProblem& problem, const std::string& oblig
       cover, st.root, where, "domain", [&](int var) { return free[static_cast<std::size_t>(var)]; },
       [&](const Box& b) { return box_text(problem, b); },
       [&] {
-        return [checker = std::make_shared<LeafChecker>(problem, st)](CoverNode::Kind kind, const Box& b) {
-          return checker->check(kind, b);
+        return [checker = std::make_shared<LeafChecker>(problem, st)](const CoverNode& node, const Box& b) {
+          return checker->check(node, b);
         };
       });
 }
@@ -513,7 +633,8 @@ CheckOutcome check_diagram(const DiagramClaim& claim) {
     const Rational v = sign > 0 ? Rational(0) : mu;
     const Cover& cover = sign > 0 ? claim.cover.at_zero : claim.cover.at_mu;
     auto holds = [&](const RI& x) { return certainly(sign > 0 ? x >= zero : x <= zero); };
-    const auto leaf = [&](CoverNode::Kind kind, const std::array<Range, 2>& b) -> std::string {
+    const auto leaf = [&](const CoverNode& node, const std::array<Range, 2>& b) -> std::string {
+                                  const CoverNode::Kind kind = node.kind;
                                   RI x;
                                   if (!value(b, x)) return "g is not shown defined on all of it";
                                   if (kind == CoverNode::interval) return holds(x) ? "" : "intervals do not show the sign";
@@ -540,7 +661,8 @@ CheckOutcome check_diagram(const DiagramClaim& claim) {
       return out;
     }
   }
-  const auto unique_leaf = [&](CoverNode::Kind kind, const std::array<Range, 2>& b) -> std::string {
+  const auto unique_leaf = [&](const CoverNode& leaf_node, const std::array<Range, 2>& b) -> std::string {
+        const CoverNode::Kind kind = leaf_node.kind;
         if (kind == CoverNode::interval) {
           RI x;
           if (!value(b, x)) return "g is not shown defined on all of it";

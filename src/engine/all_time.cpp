@@ -642,7 +642,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     if (base != stronger && base != problem.premises) candidates.push_back({base, {}});
     Template envelope{Template::braking_envelope, problem.parameters[ParameterId::beta]};
     envelope.b_is_beta = std::find(problem.ranged.begin(), problem.ranged.end(), ParameterId::beta) != problem.ranged.end();
-    for (const Template& t : {Template{Template::time_gap, Rational(0)}, Template{Template::stopping_distance, Rational(0)}, envelope})
+    for (const Template& t : {Template{Template::time_gap, Rational(0)}, Template{Template::stopping_distance, Rational(0)}, envelope,
+                              Template{Template::closing, Rational(0)}})
       candidates.push_back({stronger, {t}});
   }
   // Failing questions fail fast (a counterexample), so a capped budget

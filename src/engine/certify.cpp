@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <Eigen/Eigenvalues>
+
 #include "cfcert/number/expr.hpp"
 #include "cfcert/number/expr_eval.hpp"
 #include "cfcert/number/gradient.hpp"
@@ -186,6 +188,7 @@ struct BoxResult {
   bool partly_undefined = false;
   bool monotone = false;
   std::uint64_t exact_checks = 0;
+  std::shared_ptr<const TangentProof> tangent;  // proof tangent
   Box first, second;  // the halves, when split
   std::optional<Counterexample> counterexample;
   std::string reason;
@@ -198,7 +201,7 @@ class BoxProcessor {
  public:
   BoxProcessor(const CertifyProblem& pr, const Compiled& c, std::size_t k, const Box& initial)
       : pr_(pr), c_(c), k_(k), free_(free_variables(pr)), initial_(initial),
-        interval_(c.program), gradient_fast_(c.program), gradient_(c.program), exact_(c.program),
+        interval_(c.program), gradient_fast_(c.program), gradient_(c.program), exact_(c.program), hessian_(c.program),
         p_interval_(lift_params<Interval>(pr.parameters)) {}
 
   BoxResult process(const Box& box) {
@@ -281,6 +284,16 @@ class BoxProcessor {
           r.outcome = Outcome::proved;
           r.monotone = monotone;
           return r;
+        }
+        // Near a tangency: second order about a point of the box.
+        if (st != sym::EvalStatus::failed && c_.branches.size() == 1 &&
+            values[static_cast<std::size_t>(c_.margin)].inf() > -1e-3) {
+          ++r.exact_checks;
+          if ((r.tangent = tangent_tier(box, values))) {
+            r.outcome = Outcome::proved;
+            r.proof = CoverNode::tangent;
+            return r;
+          }
         }
         corner = g.corner;
       }
@@ -365,6 +378,223 @@ class BoxProcessor {
   }
 
  private:
+  using RI = RationalInterval;
+
+  // ---- tangencies (CoverNode::tangent) --------------------------------------
+  // The margin m touches 0 on the box, often on the boundary of the one
+  // premise p the box straddles: no first-order form decides it. Try
+  // g = m - lambda p >= 0 on the whole box by Taylor's theorem about a point
+  // q: the box's middle, its faces' middles, and their projections onto
+  // p = 0 (where the multiplier lambda = <grad m, grad p> / |grad p|^2 at q
+  // cancels the gradient across the premise's boundary).
+  std::shared_ptr<const TangentProof> tangent_tier(const Box& box, const std::vector<Interval>& values) {
+    std::vector<int> open;
+    for (int i = 0; i < var_count; ++i)
+      if (free_[static_cast<std::size_t>(i)] && box[i].lo < box[i].hi) open.push_back(i);
+    if (open.empty() || open.size() > 6) return nullptr;
+    int premise = -1;
+    for (std::size_t k = 0; k < c_.premises.size(); ++k) {
+      const Interval& m = values[static_cast<std::size_t>(c_.premises[k].margin)];
+      if (certainly(c_.premises[k].strict ? m > Interval(0) : m >= Interval(0))) continue;
+      if (premise >= 0) return nullptr;  // two undecided premises
+      premise = static_cast<int>(k);
+    }
+    std::vector<Point> bases;
+    Point centre;
+    for (int i = 0; i < var_count; ++i) centre[i] = box[i].lo < box[i].hi ? mid(box[i]) : box[i].lo;
+    bases.push_back(centre);
+    for (int i : open)
+      for (const Rational& edge : {box[i].lo, box[i].hi}) {
+        Point b = centre;
+        b[i] = edge;
+        bases.push_back(b);
+      }
+    std::vector<Point> points;
+    auto add = [&](const Point& q) {
+      if (std::find(points.begin(), points.end(), q) == points.end()) points.push_back(q);
+    };
+    for (const Point& b : bases) {
+      if (premise >= 0)
+        for (std::size_t s = 0; s < open.size(); ++s)
+          if (auto q = project(box, open, b, c_.premises[static_cast<std::size_t>(premise)].margin, s)) add(*q);
+      add(b);
+    }
+    // The second derivatives over the box, once for every point.
+    using H2 = Grad<Grad<RI>>;
+    const std::size_t n = open.size();
+    std::vector<H2> x(var_count), hv;
+    for (int i = 0; i < var_count; ++i)
+      x[static_cast<std::size_t>(i)] = H2::constant(Grad<RI>::constant(RI(box[i].lo, box[i].hi)));
+    for (std::size_t s = 0; s < n; ++s) {
+      const Range& r = box[open[s]];
+      H2 v{Grad<RI>::variable(RI(r.lo, r.hi), s, n), std::vector<Grad<RI>>(n, Grad<RI>::constant(RI(0)))};
+      v.d[s] = Grad<RI>::constant(RI(1));
+      x[static_cast<std::size_t>(open[s])] = v;
+    }
+    sym::Branches branches;
+    try {
+      if (hessian_.run(x, hv, &branches) != sym::EvalStatus::ok) return nullptr;
+    } catch (const std::domain_error&) {
+      return nullptr;
+    }
+    branches.mode = sym::Branches::replay;
+    for (const Point& q : points)
+      if (auto proof = tangent_at(box, open, q, premise, hv, branches)) return proof;
+    return nullptr;
+  }
+
+  // Exact values and gradients (in the open variables) at a point.
+  bool point_gradients(const std::vector<int>& open, const Point& q, std::vector<Grad<RI>>& out,
+                       sym::Branches* branches = nullptr) const {
+    std::vector<Grad<RI>> x(var_count);
+    for (int i = 0; i < var_count; ++i) x[static_cast<std::size_t>(i)] = Grad<RI>::constant(RI(q[i]));
+    for (std::size_t s = 0; s < open.size(); ++s)
+      x[static_cast<std::size_t>(open[s])] = Grad<RI>::variable(RI(q[open[s]]), s, open.size());
+    try {
+      return gradient_.run(x, out, branches) == sym::EvalStatus::ok;
+    } catch (const std::domain_error&) {
+      return false;
+    }
+  }
+
+  // b moved onto p = 0 along the open variable `slot` (Newton, in exact
+  // arithmetic; p linear in it lands exactly), within the box.
+  std::optional<Point> project(const Box& box, const std::vector<int>& open, Point q, int pnode, std::size_t slot) const {
+    std::vector<Grad<RI>> g;
+    for (int round = 0; round < 4; ++round) {
+      if (!point_gradients(open, q, g)) return std::nullopt;
+      const Grad<RI>& p = g[static_cast<std::size_t>(pnode)];
+      if (p.v.lower() == 0 && p.v.upper() == 0) return q;
+      const RI d = p.partial(slot);
+      if (!certainly(d > RI(0)) && !certainly(d < RI(0))) return std::nullopt;
+      const std::size_t best = slot;
+      const int i = open[best];
+      const RI step = RI(q[i]) - p.v / p.partial(static_cast<std::size_t>(best));
+      Rational x = step.lower() == step.upper() ? step.lower() : short_rational_near_middle(step.lower(), step.upper());
+      if (x < box[i].lo) x = box[i].lo;
+      if (box[i].hi < x) x = box[i].hi;
+      if (x == q[i]) return q;
+      q[i] = x;
+    }
+    return q;
+  }
+
+  std::shared_ptr<const TangentProof> tangent_at(const Box& box, const std::vector<int>& open, const Point& q,
+                                                 int premise, const std::vector<Grad<Grad<RI>>>& hv,
+                                                 sym::Branches& branches) const {
+    const std::size_t n = open.size();
+    const int pnode = premise < 0 ? -1 : c_.premises[static_cast<std::size_t>(premise)].margin;
+    std::vector<Grad<RI>> at;
+    if (!point_gradients(open, q, at, &branches)) return nullptr;
+    const Grad<RI>& m = at[static_cast<std::size_t>(c_.margin)];
+    Rational lambda(0);
+    if (pnode >= 0) {
+      const Grad<RI>& p = at[static_cast<std::size_t>(pnode)];
+      RI num(0), den(0);
+      for (std::size_t s = 0; s < n; ++s) {
+        num = num + m.partial(s) * p.partial(s);
+        den = den + num::square(p.partial(s));
+      }
+      if (!certainly(den > RI(0))) return nullptr;
+      const RI l = num / den;
+      lambda = l.lower() == l.upper() ? l.lower() : short_rational_near_middle(l.lower(), l.upper());
+      if (lambda < Rational(0)) lambda = Rational(0);
+    }
+    auto second = [&](int node, std::size_t i, std::size_t j) {
+      return hv[static_cast<std::size_t>(node)].partial(i).partial(j);
+    };
+    std::vector<std::vector<Rational>> centre(n, std::vector<Rational>(n)), radius(n, std::vector<Rational>(n));
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) {
+        RI h = second(c_.margin, i, j), t = second(c_.margin, j, i);
+        if (pnode >= 0) h = h - RI(lambda) * second(pnode, i, j), t = t - RI(lambda) * second(pnode, j, i);
+        const Rational lo = std::min(h.lower(), t.lower()), hi = std::max(h.upper(), t.upper());
+        centre[i][j] = (lo + hi) / Rational(2);
+        radius[i][j] = (hi - lo) / Rational(2);
+      }
+    Rational rho(0);
+    for (std::size_t i = 0; i < n; ++i) {
+      Rational row(0);
+      for (std::size_t j = 0; j < n; ++j) row = row + radius[i][j];
+      if (rho < row) rho = row;
+    }
+    Eigen::MatrixXd hc(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        hc(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = to_nearest_double(centre[i][j]);
+    const double least = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(hc, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    if (!std::isfinite(least)) return nullptr;
+    // Gradient of g at q.
+    std::vector<RI> grad(n);
+    RI value = m.v;
+    for (std::size_t s = 0; s < n; ++s) grad[s] = m.partial(s);
+    if (pnode >= 0) {
+      const Grad<RI>& p = at[static_cast<std::size_t>(pnode)];
+      value = value - RI(lambda) * p.v;
+      for (std::size_t s = 0; s < n; ++s) grad[s] = grad[s] - RI(lambda) * p.partial(s);
+    }
+    for (double share : {0.9, 0.5, 1.1, 2.0}) {
+      if ((least > 0) != (share < 1)) continue;
+      const Rational shifted = rational_from_double(share * least);  // mu + rho
+      if (!positive_definite(centre, shifted)) continue;
+      // A short mu at most shifted - rho keeps centre - (mu + rho) I definite.
+      const Rational exact_mu = shifted - rho;
+      const Rational slack = (exact_mu < Rational(0) ? -exact_mu : exact_mu) / Rational(1000);
+      const Rational mu = short_rational_near_middle(exact_mu - slack, exact_mu);
+      Rational bound = value.lower();
+      for (std::size_t s = 0; s < n; ++s) {
+        const Range& r = box[open[s]];
+        bound = bound + least_of_quadratic(grad[s], mu, r.lo - q[open[s]], r.hi - q[open[s]]);
+      }
+      if (Rational(0) <= bound) {
+        auto proof = std::make_shared<TangentProof>();
+        proof->premise = premise;
+        proof->lambda = lambda;
+        proof->mu = mu;
+        for (int i : open) proof->at.push_back({i, q[i]});
+        return proof;
+      }
+    }
+    return nullptr;
+  }
+
+  // Is A - shift I positive definite? Exact LDL^T: every pivot > 0.
+  static bool positive_definite(const std::vector<std::vector<Rational>>& a, const Rational& shift) {
+    const std::size_t n = a.size();
+    std::vector<std::vector<Rational>> l(n, std::vector<Rational>(n, Rational(0)));
+    std::vector<Rational> d(n, Rational(0));
+    for (std::size_t i = 0; i < n; ++i) {
+      Rational pivot = a[i][i] - shift;
+      for (std::size_t j = 0; j < i; ++j) pivot = pivot - l[i][j] * l[i][j] * d[j];
+      if (!(Rational(0) < pivot)) return false;
+      d[i] = pivot;
+      for (std::size_t r = i + 1; r < n; ++r) {
+        Rational s = a[r][i];
+        for (std::size_t j = 0; j < i; ++j) s = s - l[r][j] * l[i][j] * d[j];
+        l[r][i] = s / pivot;
+      }
+    }
+    return true;
+  }
+
+  // min of a t + mu t^2 / 2 over t in [lo, hi] and a in the enclosure.
+  static Rational least_of_quadratic(const RI& a, const Rational& mu, const Rational& lo, const Rational& hi) {
+    Rational best(0);
+    bool first = true;
+    for (const Rational& slope : {a.lower(), a.upper()}) {
+      std::vector<Rational> ts = {lo, hi};
+      if (Rational(0) < mu) {
+        const Rational t = -slope / mu;
+        if (lo < t && t < hi) ts.push_back(t);
+      }
+      for (const Rational& t : ts) {
+        const Rational v = slope * t + mu * t * t / Rational(2);
+        if (first || v < best) best = v, first = false;
+      }
+    }
+    return best;
+  }
+
   struct GradientVerdict {
     bool proved = false, monotone = false;
     bool near_tangent = false, near_zero_derivative = false;  // worth an exact retry
@@ -472,6 +702,7 @@ class BoxProcessor {
   sym::Evaluator<Grad<Interval>> gradient_fast_;
   sym::Evaluator<Grad<RationalInterval>> gradient_;
   sym::Evaluator<RationalInterval> exact_;
+  sym::Evaluator<Grad<Grad<RationalInterval>>> hessian_;
   Params<Interval> p_interval_;  // without ranging parameters
 };
 
@@ -564,17 +795,17 @@ class ObligationSearch {
         st.exact_checks += r.exact_checks;
         switch (r.outcome) {
           case Outcome::proved:
-            set_node(from.node, {r.proof, -1, Rational(0)});
+            set_node(from.node, {r.proof, -1, Rational(0), r.tangent});
             ++st.proved;
             if (r.partly_undefined) ++st.partly_undefined;
             if (r.monotone) ++st.monotone_decisions;
             break;
           case Outcome::discarded:
-            set_node(from.node, {CoverNode::discarded, -1, Rational(0)});
+            set_node(from.node, {CoverNode::discarded, -1, Rational(0), nullptr});
             ++st.discarded;
             break;
           case Outcome::undefined:
-            set_node(from.node, {CoverNode::undefined, -1, Rational(0)});
+            set_node(from.node, {CoverNode::undefined, -1, Rational(0), nullptr});
             ++st.undefined;
             break;
           case Outcome::counterexample:

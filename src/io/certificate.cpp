@@ -1,5 +1,7 @@
 #include "cfcert/io/certificate.hpp"
 
+#include <cstdlib>
+#include <memory>
 #include <sstream>
 
 #include "cfcert/io/errors.hpp"
@@ -55,6 +57,7 @@ const char* template_kind(Template::Kind k) {
     case Template::time_gap: return "time_gap";
     case Template::stopping_distance: return "stopping_distance";
     case Template::braking_envelope: return "braking_envelope";
+    case Template::closing: return "closing";
   }
   return "?";
 }
@@ -214,7 +217,39 @@ struct Reader {
       const std::string where = path + " (entry " + std::to_string(index) + ", \"" + token + "\")";
       CoverNode n;
       const auto colon = token.find(':');
-      if (colon != std::string::npos) {
+      if (token.size() > 3 && token.compare(0, 2, "t{") == 0 && token.back() == '}') {
+        n.kind = CoverNode::tangent;
+        auto proof = std::make_shared<TangentProof>();
+        std::istringstream fields(token.substr(2, token.size() - 3));
+        std::string field;
+        bool have_p = false, have_l = false, have_m = false;
+        const char* expected = "a tangent leaf t{p=INDEX;l=LAMBDA;m=MU;VAR=VALUE;...} with exact numbers";
+        while (std::getline(fields, field, ';')) {
+          const auto eq = field.find('=');
+          if (eq == std::string::npos) throw InputError(doc.source, where, expected, "\"" + field + "\"");
+          const std::string key = field.substr(0, eq), value = field.substr(eq + 1);
+          if (key == "p") {
+            char* end = nullptr;
+            const long k = std::strtol(value.c_str(), &end, 10);
+            if (value.empty() || *end != '\0' || k < -1 || k > 64) throw InputError(doc.source, where, expected, "\"" + field + "\"");
+            proof->premise = static_cast<int>(k), have_p = true;
+            continue;
+          }
+          const auto q = parse_rational(value);
+          if (!q) throw InputError(doc.source, where, expected, "\"" + field + "\"");
+          if (key == "l") proof->lambda = *q, have_l = true;
+          else if (key == "m") proof->mu = *q, have_m = true;
+          else {
+            int var = -1;
+            for (int i = 0; i < var_count; ++i)
+              if (key == var_name(static_cast<Var>(i))) var = i;
+            if (var < 0) throw InputError(doc.source, where, expected, "\"" + field + "\"");
+            proof->at.push_back({var, *q});
+          }
+        }
+        if (!have_p || !have_l || !have_m) throw InputError(doc.source, where, expected, "\"" + token + "\"");
+        n.tangent_proof = std::move(proof);
+      } else if (colon != std::string::npos) {
         n.kind = CoverNode::split;
         const std::string var = token.substr(0, colon);
         for (int i = 0; i < var_count; ++i)
@@ -226,7 +261,7 @@ struct Reader {
       } else if (token.size() == 1 && std::string("igbdu").find(token[0]) != std::string::npos) {
         n.kind = static_cast<CoverNode::Kind>(token[0]);
       } else {
-        throw InputError(doc.source, where, "a split VAR:CUT or a leaf (i, g, b, d or u)", "\"" + token + "\"");
+        throw InputError(doc.source, where, "a split VAR:CUT or a leaf (i, g, b, d, u or t{...})", "\"" + token + "\"");
       }
       out.push_back(std::move(n));
     }
@@ -322,9 +357,9 @@ struct Reader {
       Template t;
       const std::string kind = text(member(a[i], ip, "kind", "a template kind"), ip + "/kind");
       bool found = false;
-      for (Template::Kind k : {Template::time_gap, Template::stopping_distance, Template::braking_envelope})
+      for (Template::Kind k : {Template::time_gap, Template::stopping_distance, Template::braking_envelope, Template::closing})
         if (kind == template_kind(k)) t.kind = k, found = true;
-      if (!found) throw InputError(doc.source, ip + "/kind", "time_gap, stopping_distance or braking_envelope", "\"" + kind + "\"");
+      if (!found) throw InputError(doc.source, ip + "/kind", "time_gap, stopping_distance, braking_envelope or closing", "\"" + kind + "\"");
       if (t.kind == Template::braking_envelope && a[i].is_object() && a[i].contains("b") && a[i]["b"] == "beta") {
         t.b_is_beta = true;  // the envelope follows the parameter beta
       } else if (t.kind == Template::braking_envelope) {
@@ -372,8 +407,17 @@ std::string cover_to_text(const Cover& cover) {
   std::string out;
   for (const auto& n : cover) {
     if (!out.empty()) out += ' ';
-    if (n.kind == CoverNode::split) out += std::string(var_name(static_cast<Var>(n.var))) + ":" + to_exact_string(n.cut);
-    else out += static_cast<char>(n.kind);
+    if (n.kind == CoverNode::split) {
+      out += std::string(var_name(static_cast<Var>(n.var))) + ":" + to_exact_string(n.cut);
+    } else if (n.kind == CoverNode::tangent && n.tangent_proof) {
+      // t{p=PREMISE;l=LAMBDA;m=MU;VAR=VALUE;...}
+      const TangentProof& t = *n.tangent_proof;
+      out += "t{p=" + std::to_string(t.premise) + ";l=" + to_exact_string(t.lambda) + ";m=" + to_exact_string(t.mu);
+      for (const auto& [var, value] : t.at) out += ";" + std::string(var_name(static_cast<Var>(var))) + "=" + to_exact_string(value);
+      out += "}";
+    } else {
+      out += static_cast<char>(n.kind);
+    }
   }
   return out;
 }

@@ -90,6 +90,7 @@ Interval enclosing_interval(const Range& r) {
 std::string to_string(const Template& t) {
   switch (t.kind) {
     case Template::time_gap: return "clearance >= tau v";
+    case Template::closing: return "clearance <= tau v";
     case Template::stopping_distance: return "clearance >= v tau' + v^2/(2 beta)";
     case Template::braking_envelope:
       return t.b_is_beta ? "clearance >= v^2/(2 beta)" : "clearance >= v^2/(2 b), b = " + to_exact_string(t.b) + " m/s^2";

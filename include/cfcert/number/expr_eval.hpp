@@ -30,6 +30,9 @@ template <class N> struct ConstantLifter {
 template <class C> struct ConstantLifter<Grad<C>> {
   static Grad<C> lift(const Rational& q) { return Grad<C>::constant(num::lift<C>(q)); }
 };
+template <class C> struct ConstantLifter<Grad<Grad<C>>> {
+  static Grad<Grad<C>> lift(const Rational& q) { return Grad<Grad<C>>::constant(Grad<C>::constant(num::lift<C>(q))); }
+};
 
 // Division where the quotient is defined. A division by 0 leaves the
 // expression (and the model that computes it) undefined at that point, so
@@ -63,6 +66,16 @@ template <class C> Grad<C> log_where_positive(const Grad<C>&) {
   throw std::domain_error("gradient: log of an enclosure that may be <= 0");
 }
 
+// Which argument each min and max took, and which way each if() went (1:
+// then, 0: else), per node (-1: undecided): recorded over a box, then
+// replayed at a point of it, so that the point's derivatives are those of
+// the branch that holds on the whole box (where two arguments tie at the
+// point, either could otherwise be taken).
+struct Branches {
+  enum Mode { record, replay } mode = record;
+  std::vector<signed char> taken;
+};
+
 template <class N> class Evaluator {
  public:
   explicit Evaluator(const Program& p) : program_(p), constants_(p.size()) {
@@ -78,8 +91,11 @@ template <class N> class Evaluator {
 
   // variables[slot] is the value of variable `slot`; values gets one entry
   // per node.
-  EvalStatus run(const std::vector<N>& variables, std::vector<N>& values) const {
+  EvalStatus run(const std::vector<N>& variables, std::vector<N>& values, Branches* branches = nullptr) const {
     if (values.size() != program_.size()) values.resize(program_.size());
+    const bool recording = branches && branches->mode == Branches::record;
+    const bool replaying = branches && branches->mode == Branches::replay && branches->taken.size() == program_.size();
+    if (recording) branches->taken.assign(program_.size(), -1);
     EvalStatus status = EvalStatus::ok;
     // Truth values of condition nodes (only programs with if() have any).
     std::vector<Tri> truth(program_.has_conditions() ? program_.size() : 0, Tri(true));
@@ -120,9 +136,21 @@ template <class N> class Evaluator {
           case Op::neg: values[i] = -at(0); break;
           case Op::min:
           case Op::max: {
+            if (replaying && branches->taken[i] >= 0) {
+              values[i] = at(static_cast<std::size_t>(branches->taken[i]));
+              break;
+            }
             N acc = at(0);
-            for (std::size_t k = 1; k < n.args.size(); ++k)
+            int which = 0;
+            for (std::size_t k = 1; k < n.args.size(); ++k) {
+              if (recording && which >= 0) {
+                const bool keep = n.op == Op::min ? certainly(compared(acc) <= compared(at(k))) : certainly(compared(acc) >= compared(at(k)));
+                const bool take = n.op == Op::min ? certainly(compared(at(k)) <= compared(acc)) : certainly(compared(at(k)) >= compared(acc));
+                which = keep ? which : take ? static_cast<int>(k) : -1;
+              }
               acc = n.op == Op::min ? num::min(acc, at(k)) : num::max(acc, at(k));
+            }
+            if (recording) branches->taken[i] = static_cast<signed char>(n.args.size() < 127 ? which : -1);
             values[i] = acc;
             break;
           }
@@ -162,7 +190,9 @@ template <class N> class Evaluator {
           case Op::logical_or: truth[i] = truth[static_cast<std::size_t>(n.args[0])] | truth[static_cast<std::size_t>(n.args[1])]; break;
           case Op::logical_not: truth[i] = !truth[static_cast<std::size_t>(n.args[0])]; break;
           case Op::select: {
-            const Tri c = truth[static_cast<std::size_t>(n.args[0])];
+            Tri c = truth[static_cast<std::size_t>(n.args[0])];
+            if (replaying && branches->taken[i] >= 0) c = Tri(branches->taken[i] == 1);
+            if (recording) branches->taken[i] = certainly(c) ? 1 : certainly_not(c) ? 0 : -1;
             values[i] = certainly(c) ? at(1) : certainly_not(c) ? at(2) : num::hull(at(1), at(2));
             break;
           }

@@ -52,6 +52,19 @@ template <class C> struct Grad {
   C partial(std::size_t i) const { return i < d.size() ? d[i] : C(0); }
 };
 
+// Nested, Grad<Grad<C>> carries second derivatives: the outer d[i] is a
+// Grad<C> whose own d[j] encloses d^2/dx_i dx_j over the box. Conditions
+// compare values; a hull of derivatives (a kink: min, max or an undecided
+// if()) holds first derivatives only, so a second derivative through one
+// is refused.
+template <class C> auto operator<(const Grad<C>& a, const Grad<C>& b) { return a.v < b.v; }
+template <class C> auto operator>(const Grad<C>& a, const Grad<C>& b) { return a.v > b.v; }
+template <class C> auto operator<=(const Grad<C>& a, const Grad<C>& b) { return a.v <= b.v; }
+template <class C> auto operator>=(const Grad<C>& a, const Grad<C>& b) { return a.v >= b.v; }
+template <class C> Grad<C> enclosure_hull(const Grad<C>&, const Grad<C>&) {
+  throw std::domain_error("second derivatives: a kink (min, max) that is undecided on the box");
+}
+
 namespace grad_detail {
 template <class C, class F> std::vector<C> combine(const Grad<C>& a, const Grad<C>& b, F f) {
   const std::size_t n = std::max(a.d.size(), b.d.size());

@@ -10,6 +10,7 @@
 // of engine/ (docs/certificate.md, "What is trusted").
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -69,8 +70,11 @@ using Point = std::array<Rational, var_count>;
 //   time_gap           c >= tau v
 //   stopping_distance  c >= v tau' + v^2 / (2 beta)
 //   braking_envelope   c >= v^2 / (2 b)
+//   closing            c <= tau v (at or inside the time-gap line: a follower
+//                      that never speeds up, such as Newell's behind a
+//                      stopped car, stays there)
 struct Template {
-  enum Kind { time_gap, stopping_distance, braking_envelope } kind = time_gap;
+  enum Kind { time_gap, stopping_distance, braking_envelope, closing } kind = time_gap;
   Rational b{1};  // braking_envelope's deceleration, m/s^2
   // braking_envelope with b = the parameter beta itself (as beta ranges,
   // the envelope follows it); `b` is then not read.
@@ -139,6 +143,19 @@ const char* to_string(Verdict v);
 // box splits from the domain, in preorder, each leaf saying how its box was
 // decided. A split's first child is [lo, cut] in its variable, the second
 // [cut, hi].
+//
+// A tangent leaf (docs/certificate.md, "Tangencies"): where the margin m
+// touches 0 on the box, often where a premise p is 0 too, the claim is
+// g = m - lambda p >= 0 on the whole box (lambda >= 0; then m >= g >= 0
+// wherever p >= 0), by Taylor's theorem about a point q of the box:
+//   g(x) >= g(q) + grad g(q) . (x - q) + mu/2 |x - q|^2,
+// with mu at most the least eigenvalue of every Hessian of g over the box.
+// Over the free variables of the box only.
+struct TangentProof {
+  int premise = -1;  // the premise's index in the statement's premises; -1: g = m
+  Rational lambda{0}, mu{0};
+  std::vector<std::pair<int, Rational>> at;  // q: (variable, value) for each free variable of the box
+};
 struct CoverNode {
   enum Kind : char {
     split = 's',
@@ -147,10 +164,15 @@ struct CoverNode {
     branches = 'b',   // each branch >= 0, by intervals or by exact derivatives
     discarded = 'd',  // the premises certainly fail
     undefined = 'u',  // the model is certainly undefined
+    tangent = 't',    // g = margin - lambda premise >= 0 by second order (TangentProof)
   };
+  CoverNode() = default;
+  CoverNode(Kind k, int v = -1, Rational c = Rational(0), std::shared_ptr<const TangentProof> t = nullptr)
+      : kind(k), var(v), cut(std::move(c)), tangent_proof(std::move(t)) {}
   Kind kind = interval;
   int var = -1;  // split: the variable cut
   Rational cut{0};
+  std::shared_ptr<const TangentProof> tangent_proof;  // kind tangent
 };
 using Cover = std::vector<CoverNode>;
 
@@ -328,6 +350,9 @@ template <class N> Condition<N> template_condition(const Template& t, const Para
   const N c = principle_detail::clearance(p, s);
   switch (t.kind) {
     case Template::time_gap: return {c, p.tau * s.v};
+    // As v >= c / tau: a principle's margin minus this one cancels the
+    // time-gap speed (z - zeta) / tau the Newell family writes.
+    case Template::closing: return {s.v, c / p.tau};
     case Template::stopping_distance: return {c, principle_detail::stopping_distance(p, s.v)};
     case Template::braking_envelope:
       // With b = beta (> 0), as 2 beta c >= v^2: polynomial, so that the
