@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,17 @@ std::vector<z3::expr> translate(z3::context& c, const sym::Program& p, std::vect
         e.push_back(acc);
         break;
       }
+      case sym::Op::less: e.push_back(a(0) < a(1)); break;
+      case sym::Op::less_equal: e.push_back(a(0) <= a(1)); break;
+      case sym::Op::logical_and: e.push_back(a(0) && a(1)); break;
+      case sym::Op::logical_or: e.push_back(a(0) || a(1)); break;
+      case sym::Op::logical_not: e.push_back(!a(0)); break;
+      case sym::Op::select: e.push_back(z3::ite(a(0), a(1), a(2))); break;
+      // Nonlinear real arithmetic has no exponential: such questions are
+      // not posed to Z3.
+      case sym::Op::exp:
+      case sym::Op::log:
+      case sym::Op::tanh: throw std::domain_error("exp, log and tanh are outside Z3's nonlinear real arithmetic");
     }
   }
   return e;
@@ -99,6 +111,7 @@ int main(int argc, char** argv) {
       // Z3: violated as soon as one obligation is sat; certified if all unsat.
       const auto t1 = std::chrono::steady_clock::now();
       std::string z3_verdict = "certified";
+      try {
       for (const auto& o : symbolic_obligations(problem)) {
         z3::context c;
         z3::solver solver(c);
@@ -129,18 +142,23 @@ int main(int argc, char** argv) {
         }
         if (answer == z3::unknown) z3_verdict = "unknown";
       }
+      } catch (const std::domain_error&) {
+        z3_verdict = "unsupported";
+      }
       const double s_z3 = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
       t_cfcert += s_cfcert;
       t_z3 += s_z3;
       ++questions;
       const std::string ours = to_string(r.verdict);
-      if (z3_verdict == "unknown") ++z3_undecided;
+      if (z3_verdict == "unknown" || z3_verdict == "unsupported") ++z3_undecided;
       if (ours == "inconclusive") ++cfcert_undecided;
       if (z3_verdict == ours) ++agree;
-      else if (z3_verdict != "unknown" && ours != "inconclusive") ++disagree;
+      else if (z3_verdict != "unknown" && z3_verdict != "unsupported" && ours != "inconclusive") ++disagree;
       std::printf("%-26s %-24s %-13s %10.4f %-13s %10.4f%s\n", std::filesystem::path(path).filename().c_str(),
                   principle_info(problem.principle).name, ours.c_str(), s_cfcert, z3_verdict.c_str(), s_z3,
-                  z3_verdict != ours && z3_verdict != "unknown" && ours != "inconclusive" ? "  DISAGREE" : "");
+                  z3_verdict != ours && z3_verdict != "unknown" && z3_verdict != "unsupported" && ours != "inconclusive"
+                      ? "  DISAGREE"
+                      : "");
       std::fflush(stdout);
     }
   }

@@ -24,6 +24,7 @@ proofs=(
   "bda-newell-beta-threshold|certify"
   "bda-newell-beta-range|certify"
   "idm-minimum-jam-spacing|certify"
+  "idm-minimum-time-gap|certify"
   "idm-stop-band|certify"
   "projected-braking-all-time|certify"
 )

@@ -307,6 +307,34 @@ printf '{"format": "cfcert-certificate", "version": 1, "tool": "x", "principles"
 expect 2 "a malformed certificate" -- "$CFCERT" check "$work/badcert.json"
 has "$work/err" "badcert.json: /principles/0/problem/model: expected a model name"
 expect 2 "check without a file" -- "$CFCERT" check
+
+# Second order: the IDM's minimum time gap, whose proof has tangent leaves
+# t{...}; the premise they name counts bounds too (forward travel first).
+printf '{"model": "idm", "parameters": {"mu": "100/3"}, "dt": 0.001, "leader": {"type": "stationary"}, "principles": {"minimum-time-gap": {"premises": ["forward-travel", "minimum-time-gap"]}}}' >"$work/idm-mtg.json"
+expect 0 "the IDM's minimum time gap, certified by second order" -- "$CFCERT" certify "$work/idm-mtg.json" --no-progress --certificate "$work/idm-mtg.cert.json"
+has "$work/out" "^minimum-time-gap  *certified"
+grep -q 't{p=1;l=0.998832;m=[0-9/]*;v=0;z=7}' "$work/idm-mtg.cert.json" && ok || bad "no tangent leaf at the stop naming premise 1"
+expect 0 "its certificate checks" -- "$CFCERT" check "$work/idm-mtg.cert.json" --spec "$work/idm-mtg.json"
+sed 's/t{p=1;l=0.998832;/t{p=1;p=1;l=0.998832;/' "$work/idm-mtg.cert.json" >"$work/idm-mtg-twice.cert.json"
+expect 2 "a tangent leaf naming p twice" -- "$CFCERT" check "$work/idm-mtg-twice.cert.json"
+has "$work/err" "p given twice"
+sed 's/t{p=1;l=0.998832;/t{p=1;l=0.9;/' "$work/idm-mtg.cert.json" >"$work/idm-mtg-lambda.cert.json"
+expect 6 "a tangent leaf with another multiplier" -- "$CFCERT" check "$work/idm-mtg-lambda.cert.json"
+has "$work/out" "second order does not show g >= 0 on the box"
+# The closing invariant: Newell never speeds up behind a stopped car.
+expect 1 "Newell for all time from its equilibrium line" -- "$CFCERT" certify "$SPECS/newell-all-time.json" --no-progress --certificate "$work/newell-at.cert.json"
+has "$work/out" "^bounded-acceleration  *certified  *inductive invariant .*clearance <= tau v"
+expect 0 "its certificate checks" -- "$CFCERT" check "$work/newell-at.cert.json"
+/usr/bin/python3 -c '
+import json, sys
+c = json.load(open(sys.argv[1]))
+for p in c["principles"]:
+    for t in p.get("all_time", {}).get("invariant", {}).get("templates", []):
+        t["b"] = "1"
+json.dump(c, open(sys.argv[2], "w"))
+' "$work/newell-at.cert.json" "$work/newell-at-b.cert.json"
+expect 2 "a closing template with a deceleration" -- "$CFCERT" check "$work/newell-at-b.cert.json"
+has "$work/err" "templates/0/b: expected only kind (a b belongs to a braking envelope)"
 expect 2 "--require-all needs --spec" -- "$CFCERT" check "$work/l31.cert.json" --require-all
 
 # Gates for CI: several specs, the worst exit code, JUnit XML.

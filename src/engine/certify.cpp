@@ -98,6 +98,7 @@ PointCheck check_point_tight(const CertifyProblem& pr, std::size_t k, const Poin
 struct CompiledCondition {
   int margin;  // node: lhs - rhs
   bool strict;
+  int index;   // in premise_conditions(), which certificates name (bounds of one variable included)
 };
 
 struct Compiled {
@@ -137,7 +138,9 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
   // Premises that bound one variable by a constant shrink the box instead
   // of being tested box by box.
   const auto free = free_variables(pr);
+  int index = -1;
   for (const auto& cond : premise_conditions(pr, p, b, o)) {
+    ++index;
     const int m = cond.margin().id;
     const sym::Node& n = c.program.node(m);
     const sym::Program& g = c.program;
@@ -162,7 +165,7 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
       if (!lower && bound < r.hi) r.hi = bound;
       if (!cond.strict) continue;  // fully expressed by the box
     }
-    c.premises.push_back({m, cond.strict});
+    c.premises.push_back({m, cond.strict, index});
   }
   if (!c.definedness) {
     std::vector<int> parts = {c.margin};
@@ -419,16 +422,18 @@ class BoxProcessor {
           if (auto q = project(box, open, b, c_.premises[static_cast<std::size_t>(premise)].margin, s)) add(*q);
       add(b);
     }
-    // The second derivatives over the box, once for every point.
-    using H2 = Grad<Grad<RI>>;
+    // The second derivatives over the box, once for every point, in
+    // outward-rounded doubles (the bounds are exact doubles, so the
+    // factorization below stays short).
+    using H2 = Grad<Grad<Interval>>;
     const std::size_t n = open.size();
     std::vector<H2> x(var_count), hv;
     for (int i = 0; i < var_count; ++i)
-      x[static_cast<std::size_t>(i)] = H2::constant(Grad<RI>::constant(RI(box[i].lo, box[i].hi)));
+      x[static_cast<std::size_t>(i)] = H2::constant(Grad<Interval>::constant(enclosing_interval(box[i])));
     for (std::size_t s = 0; s < n; ++s) {
-      const Range& r = box[open[s]];
-      H2 v{Grad<RI>::variable(RI(r.lo, r.hi), s, n), std::vector<Grad<RI>>(n, Grad<RI>::constant(RI(0)))};
-      v.d[s] = Grad<RI>::constant(RI(1));
+      H2 v{Grad<Interval>::variable(enclosing_interval(box[open[s]]), s, n),
+           std::vector<Grad<Interval>>(n, Grad<Interval>::constant(Interval(0)))};
+      v.d[s] = Grad<Interval>::constant(Interval(1));
       x[static_cast<std::size_t>(open[s])] = v;
     }
     sym::Branches branches;
@@ -457,39 +462,87 @@ class BoxProcessor {
     }
   }
 
-  // b moved onto p = 0 along the open variable `slot` (Newton, in exact
-  // arithmetic; p linear in it lands exactly), within the box.
+  // b moved onto p = 0 along the open variable `slot` (Newton in doubles,
+  // then the shortest rational within 1e-12 of it, so that a linear p
+  // lands on its exact root), within the box.
   std::optional<Point> project(const Box& box, const std::vector<int>& open, Point q, int pnode, std::size_t slot) const {
-    std::vector<Grad<RI>> g;
-    for (int round = 0; round < 4; ++round) {
-      if (!point_gradients(open, q, g)) return std::nullopt;
-      const Grad<RI>& p = g[static_cast<std::size_t>(pnode)];
-      if (p.v.lower() == 0 && p.v.upper() == 0) return q;
-      const RI d = p.partial(slot);
-      if (!certainly(d > RI(0)) && !certainly(d < RI(0))) return std::nullopt;
-      const std::size_t best = slot;
-      const int i = open[best];
-      const RI step = RI(q[i]) - p.v / p.partial(static_cast<std::size_t>(best));
-      Rational x = step.lower() == step.upper() ? step.lower() : short_rational_near_middle(step.lower(), step.upper());
-      if (x < box[i].lo) x = box[i].lo;
-      if (box[i].hi < x) x = box[i].hi;
-      if (x == q[i]) return q;
-      q[i] = x;
+    const int i = open[slot];
+    double x = to_nearest_double(q[i]);
+    std::vector<Grad<Interval>> at(var_count), g;
+    for (int round = 0; round < 6; ++round) {
+      for (int k = 0; k < var_count; ++k) at[static_cast<std::size_t>(k)] = Grad<Interval>::constant(num::lift<Interval>(q[k]));
+      at[static_cast<std::size_t>(i)] = Grad<Interval>::variable(Interval(x), 0, 1);
+      try {
+        if (gradient_fast_.run(at, g) == sym::EvalStatus::failed) return std::nullopt;
+      } catch (const std::domain_error&) {
+        return std::nullopt;
+      }
+      const Grad<Interval>& p = g[static_cast<std::size_t>(pnode)];
+      const double value = (p.v.inf() + p.v.sup()) / 2, slope = (p.partial(0).inf() + p.partial(0).sup()) / 2;
+      if (!std::isfinite(value) || !std::isfinite(slope) || slope == 0) return std::nullopt;
+      const double next = x - value / slope;
+      if (!std::isfinite(next)) return std::nullopt;
+      const bool done = std::fabs(next - x) <= 1e-15 * std::max(1.0, std::fabs(x));
+      x = next;
+      if (done) break;
     }
+    const double tol = 1e-12 * std::max(1.0, std::fabs(x));
+    Rational r = short_rational_near_middle(rational_from_double(x - tol), rational_from_double(x + tol));
+    if (r < box[i].lo) r = box[i].lo;
+    if (box[i].hi < r) r = box[i].hi;
+    q[i] = r;
     return q;
   }
 
   std::shared_ptr<const TangentProof> tangent_at(const Box& box, const std::vector<int>& open, const Point& q,
-                                                 int premise, const std::vector<Grad<Grad<RI>>>& hv,
+                                                 int premise, const std::vector<Grad<Grad<Interval>>>& hv,
                                                  sym::Branches& branches) const {
-    const std::size_t n = open.size();
     const int pnode = premise < 0 ? -1 : c_.premises[static_cast<std::size_t>(premise)].margin;
+    // The margin and premise at q in outward-rounded doubles first (enough
+    // wherever g(q) is not 0), then exactly.
+    {
+      std::vector<Grad<Interval>> x(var_count), at;
+      for (int i = 0; i < var_count; ++i) x[static_cast<std::size_t>(i)] = Grad<Interval>::constant(num::lift<Interval>(q[i]));
+      for (std::size_t s = 0; s < open.size(); ++s)
+        x[static_cast<std::size_t>(open[s])] = Grad<Interval>::variable(num::lift<Interval>(q[open[s]]), s, open.size());
+      bool ok = false;
+      try {
+        ok = gradient_fast_.run(x, at, &branches) == sym::EvalStatus::ok;
+      } catch (const std::domain_error&) {
+      }
+      auto exact = [&](int node) {
+        Grad<RI> g;
+        if (node < 0) return g;
+        const Grad<Interval>& d = at[static_cast<std::size_t>(node)];
+        auto to = [](const Interval& y) { return RI(rational_from_double(y.inf()), rational_from_double(y.sup())); };
+        g.v = to(d.v);
+        for (std::size_t s = 0; s < open.size(); ++s) g.d.push_back(to(d.partial(s)));
+        return g;
+      };
+      auto finite = [&](int node) {
+        if (node < 0) return true;
+        const Grad<Interval>& d = at[static_cast<std::size_t>(node)];
+        bool f = std::isfinite(d.v.inf()) && std::isfinite(d.v.sup());
+        for (std::size_t s = 0; s < open.size(); ++s) f = f && std::isfinite(d.partial(s).inf()) && std::isfinite(d.partial(s).sup());
+        return f;
+      };
+      if (ok && finite(c_.margin) && finite(pnode))
+        if (auto proof = tangent_with(box, open, q, premise, hv, exact(c_.margin), exact(pnode))) return proof;
+    }
     std::vector<Grad<RI>> at;
     if (!point_gradients(open, q, at, &branches)) return nullptr;
-    const Grad<RI>& m = at[static_cast<std::size_t>(c_.margin)];
+    return tangent_with(box, open, q, premise, hv, at[static_cast<std::size_t>(c_.margin)],
+                        pnode < 0 ? Grad<RI>() : at[static_cast<std::size_t>(pnode)]);
+  }
+
+  // m, p: the margin and the premise (if any) with their gradients at q.
+  std::shared_ptr<const TangentProof> tangent_with(const Box& box, const std::vector<int>& open, const Point& q,
+                                                   int premise, const std::vector<Grad<Grad<Interval>>>& hv,
+                                                   const Grad<RI>& m, const Grad<RI>& p) const {
+    const std::size_t n = open.size();
+    const int pnode = premise < 0 ? -1 : c_.premises[static_cast<std::size_t>(premise)].margin;
     Rational lambda(0);
     if (pnode >= 0) {
-      const Grad<RI>& p = at[static_cast<std::size_t>(pnode)];
       RI num(0), den(0);
       for (std::size_t s = 0; s < n; ++s) {
         num = num + m.partial(s) * p.partial(s);
@@ -506,8 +559,10 @@ class BoxProcessor {
     std::vector<std::vector<Rational>> centre(n, std::vector<Rational>(n)), radius(n, std::vector<Rational>(n));
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j) {
-        RI h = second(c_.margin, i, j), t = second(c_.margin, j, i);
-        if (pnode >= 0) h = h - RI(lambda) * second(pnode, i, j), t = t - RI(lambda) * second(pnode, j, i);
+        auto exact = [](const Interval& y) { return RI(rational_from_double(y.inf()), rational_from_double(y.sup())); };
+        RI h = exact(second(c_.margin, i, j)), t = exact(second(c_.margin, j, i));
+        if (pnode >= 0)
+          h = h - RI(lambda) * exact(second(pnode, i, j)), t = t - RI(lambda) * exact(second(pnode, j, i));
         const Rational lo = std::min(h.lower(), t.lower()), hi = std::max(h.upper(), t.upper());
         centre[i][j] = (lo + hi) / Rational(2);
         radius[i][j] = (hi - lo) / Rational(2);
@@ -529,7 +584,6 @@ class BoxProcessor {
     RI value = m.v;
     for (std::size_t s = 0; s < n; ++s) grad[s] = m.partial(s);
     if (pnode >= 0) {
-      const Grad<RI>& p = at[static_cast<std::size_t>(pnode)];
       value = value - RI(lambda) * p.v;
       for (std::size_t s = 0; s < n; ++s) grad[s] = grad[s] - RI(lambda) * p.partial(s);
     }
@@ -548,7 +602,7 @@ class BoxProcessor {
       }
       if (Rational(0) <= bound) {
         auto proof = std::make_shared<TangentProof>();
-        proof->premise = premise;
+        proof->premise = premise < 0 ? -1 : c_.premises[static_cast<std::size_t>(premise)].index;
         proof->lambda = lambda;
         proof->mu = mu;
         for (int i : open) proof->at.push_back({i, q[i]});
@@ -702,7 +756,7 @@ class BoxProcessor {
   sym::Evaluator<Grad<Interval>> gradient_fast_;
   sym::Evaluator<Grad<RationalInterval>> gradient_;
   sym::Evaluator<RationalInterval> exact_;
-  sym::Evaluator<Grad<Grad<RationalInterval>>> hessian_;
+  sym::Evaluator<Grad<Grad<Interval>>> hessian_;
   Params<Interval> p_interval_;  // without ranging parameters
 };
 

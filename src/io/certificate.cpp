@@ -229,6 +229,7 @@ struct Reader {
           if (eq == std::string::npos) throw InputError(doc.source, where, expected, "\"" + field + "\"");
           const std::string key = field.substr(0, eq), value = field.substr(eq + 1);
           if (key == "p") {
+            if (have_p) throw InputError(doc.source, where, expected, "\"" + field + "\" (p given twice)");
             char* end = nullptr;
             const long k = std::strtol(value.c_str(), &end, 10);
             if (value.empty() || *end != '\0' || k < -1 || k > 64) throw InputError(doc.source, where, expected, "\"" + field + "\"");
@@ -237,6 +238,8 @@ struct Reader {
           }
           const auto q = parse_rational(value);
           if (!q) throw InputError(doc.source, where, expected, "\"" + field + "\"");
+          if ((key == "l" && have_l) || (key == "m" && have_m))
+            throw InputError(doc.source, where, expected, "\"" + field + "\" (" + key + " given twice)");
           if (key == "l") proof->lambda = *q, have_l = true;
           else if (key == "m") proof->mu = *q, have_m = true;
           else {
@@ -360,6 +363,10 @@ struct Reader {
       for (Template::Kind k : {Template::time_gap, Template::stopping_distance, Template::braking_envelope, Template::closing})
         if (kind == template_kind(k)) t.kind = k, found = true;
       if (!found) throw InputError(doc.source, ip + "/kind", "time_gap, stopping_distance, braking_envelope or closing", "\"" + kind + "\"");
+      for (const auto& [key, value] : a[i].items())
+        if (key != "kind" && !(key == "b" && t.kind == Template::braking_envelope))
+          throw InputError(doc.source, ip + "/" + key, t.kind == Template::braking_envelope ? "only kind and b" : "only kind (a b belongs to a braking envelope)",
+                           "\"" + key + "\"");
       if (t.kind == Template::braking_envelope && a[i].is_object() && a[i].contains("b") && a[i]["b"] == "beta") {
         t.b_is_beta = true;  // the envelope follows the parameter beta
       } else if (t.kind == Template::braking_envelope) {
