@@ -556,6 +556,10 @@ class BoxProcessor {
     auto second = [&](int node, std::size_t i, std::size_t j) {
       return hv[static_cast<std::size_t>(node)].partial(i).partial(j);
     };
+    for (int node : {c_.margin, pnode})
+      for (std::size_t i = 0; node >= 0 && i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j)
+          if (!std::isfinite(second(node, i, j).inf()) || !std::isfinite(second(node, i, j).sup())) return nullptr;
     std::vector<std::vector<Rational>> centre(n, std::vector<Rational>(n)), radius(n, std::vector<Rational>(n));
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j) {
@@ -594,7 +598,7 @@ class BoxProcessor {
       // A short mu at most shifted - rho keeps centre - (mu + rho) I definite.
       const Rational exact_mu = shifted - rho;
       const Rational slack = (exact_mu < Rational(0) ? -exact_mu : exact_mu) / Rational(1000);
-      const Rational mu = short_rational_near_middle(exact_mu - slack, exact_mu);
+      const Rational mu = slack == Rational(0) ? exact_mu : short_rational_near_middle(exact_mu - slack, exact_mu);
       Rational bound = value.lower();
       for (std::size_t s = 0; s < n; ++s) {
         const Range& r = box[open[s]];
