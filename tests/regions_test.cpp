@@ -412,7 +412,10 @@ TEST_CASE("Treiber's start over a small (alpha, beta) box: one trace over the wh
   o.invariant_seconds = 0;
   CertifyBudget budget;
   budget.max_boxes = 2000;  // the invariant candidates fail here anyway
+  budget.time_limit = 0;     // the verdict from the budgets alone, however slow the build (sanitizers)
   const AllTimeResult r = certify_all_time(problem, *spec.initial, spec.leader, o, budget);
+  const std::string last_note = r.notes.empty() ? std::string() : r.notes.back();
+  INFO(last_note);
   REQUIRE(r.verdict == Verdict::certified);
   CHECK(r.method == "trace into a grid invariant");
   REQUIRE(r.lead_in);
