@@ -64,6 +64,7 @@ add_library(cfcert_core
   src/model/models.cpp
   src/model/custom.cpp
   src/model/builtin_formulas.cpp
+  src/model/sumo_models.cpp
   src/principle/principles.cpp
   src/formula/formula.cpp
   src/number/transcendental.cpp
@@ -105,12 +106,14 @@ add_library(cfcert_lib
   src/io/simulation_report.cpp
   src/io/certify_report.cpp
   src/io/readable.cpp
+  src/io/sumo.cpp
 )
 target_include_directories(cfcert_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(cfcert_lib PUBLIC ${CFCERT_FP_FLAGS} PRIVATE ${CFCERT_WARNINGS})
 target_compile_definitions(cfcert_core PUBLIC CFCERT_VERSION="${PROJECT_VERSION}")
 find_package(OpenSSL REQUIRED)
-target_link_libraries(cfcert_lib PUBLIC cfcert_checker cfcert_core nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+cfcert_require(pugixml "libpugixml-dev")
+target_link_libraries(cfcert_lib PUBLIC cfcert_checker cfcert_core nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto pugixml)
 
 add_executable(cfcert src/cli/main.cpp src/cli/commands.cpp src/cli/progress.cpp)
 target_compile_options(cfcert PRIVATE ${CFCERT_WARNINGS})

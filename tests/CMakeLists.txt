@@ -56,6 +56,9 @@ add_test(NAME formula_models_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGE
 add_test(NAME report_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
          SPECS=${PROJECT_SOURCE_DIR}/specs ARTIFACTS=${CMAKE_BINARY_DIR}/artifacts
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py)
+# SUMO's models against the real SUMO, step by step (docs/sumo.md).
+add_test(NAME sumo_test COMMAND ${CMAKE_COMMAND} -E env CFCERT=$<TARGET_FILE:cfcert>
+         /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sumo_test.py)
 # The checker links no search code: this runner links cfcert_checker alone.
 add_executable(checker_standalone checker_standalone.cpp)
 target_link_libraries(checker_standalone PRIVATE cfcert_checker)

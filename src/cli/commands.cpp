@@ -34,6 +34,8 @@
 #include "cfcert/io/region_report.hpp"
 #include "cfcert/io/simulation_report.hpp"
 #include "cfcert/model/builtin_formulas.hpp"
+#include "cfcert/model/sumo_models.hpp"
+#include "cfcert/io/sumo.hpp"
 #include "cfcert/io/spec.hpp"
 #include "cfcert/model/models.hpp"
 
@@ -102,10 +104,15 @@ std::string simulate_footer() {
 
 int models_command(const std::string& formula_of) {
   if (!formula_of.empty()) {
+    if (const char* text = sumo_model_text(formula_of)) {
+      std::cout << text;
+      return code(ExitCode::ok);
+    }
     const ModelInfo* m = find_model(formula_of);
     if (!m) {
       std::string names;
       for (const auto& row : model_table()) names += std::string(names.empty() ? "" : ", ") + row.name;
+      for (const auto& row : sumo_model_names()) names += ", " + row;
       throw InputError("command line", "--formula", "a built-in model name (" + names + ")", "\"" + formula_of + "\"");
     }
     std::cout << builtin_formula(m->id);
@@ -117,6 +124,16 @@ int models_command(const std::string& formula_of) {
     std::cout << "  phases:";
     for (Phase p : m.phases) std::cout << ' ' << to_string(p);
     if (m.has_disturbance) std::cout << "\n  disturbance: dawdle (eta in [0, 1], --set dawdle=...)";
+    std::cout << "\n\n";
+  }
+  for (const auto& name : sumo_model_names()) {
+    const Spec spec = default_spec(name);
+    const CustomModel& cm = *spec.parameters.custom();
+    std::cout << name << ": " << cm.info.title << "\n  a formula (cfcert models --formula " << name
+              << "; docs/sumo.md); SUMO's defaults:";
+    for (const auto& [parameter, value] : sumo_table_defaults(name)) std::cout << ' ' << parameter << '=' << value;
+    for (std::size_t i = 0; i < cm.source.parameters.size(); ++i)
+      std::cout << ' ' << cm.source.parameters[i].name << '=' << to_exact_string(spec.parameters.own()[i]);
     std::cout << "\n\n";
   }
   return code(ExitCode::ok);
@@ -186,6 +203,7 @@ struct CertifyOptions {
   std::vector<std::string> spec_paths;
   std::string spec_path;  // the one being certified
   std::string model;
+  std::string sumo;  // FILE#VTYPE: a SUMO vType instead of a spec (docs/sumo.md)
   std::vector<std::string> assignments;
   std::vector<std::string> principles;
   std::string json;
@@ -235,11 +253,55 @@ std::vector<std::string> computing_options(int argc, char** argv, const std::vec
 }
 
 // One spec (or --model); its JUnit test cases go to *suite.
+// The spec of a SUMO vType (FILE#VTYPE), its warnings on standard error.
+Spec sumo_spec(const std::string& reference, const std::string& option) {
+  const SumoImport imported = import_sumo_vtype(parse_sumo_reference(reference, option));
+  for (const auto& w : imported.warnings) std::cerr << "cfcert: warning: " << reference << ": " << w << "\n";
+  return parse_spec(parse_exact_json(imported.spec.dump(), reference));
+}
+
+struct SumoOptions {
+  std::string file, vtype, out, spec_path, id = "cfcert";
+  std::string step_length = "1", lane_speed;
+};
+
+int sumo_import_command(const SumoOptions& o) {
+  SumoImportOptions options;
+  options.file = o.file;
+  options.vtype_id = o.vtype;
+  const auto number = [](const std::string& text, const char* option) {
+    const auto q = parse_rational(text);
+    if (!q || !(Rational(0) < *q) || Rational(1000) < *q)
+      throw InputError("command line", option, "a decimal number in (0, 1000]", "\"" + text + "\"");
+    return *q;
+  };
+  options.step_length = number(o.step_length, "--step-length");
+  if (!o.lane_speed.empty()) options.lane_speed = number(o.lane_speed, "--lane-speed");
+  const SumoImport imported = import_sumo_vtype(options);
+  for (const auto& w : imported.warnings) std::cerr << "cfcert: warning: " << o.file << "#" << o.vtype << ": " << w << "\n";
+  // What is written must read back as a spec: parsed here before it is written.
+  const std::string text = imported.spec.dump(2) + "\n";
+  (void)parse_spec(parse_exact_json(text, o.file + "#" + o.vtype));
+  if (o.out.empty() || o.out == "-") std::cout << text;
+  else write_file_atomically(o.out, text);
+  return code(ExitCode::ok);
+}
+
+int sumo_export_command(const SumoOptions& o) {
+  const Spec spec = read_spec_file(o.spec_path);
+  validate_spec(spec);
+  const std::string xml = export_sumo_vtype(spec, o.id);
+  if (o.out.empty() || o.out == "-") std::cout << xml;
+  else write_file_atomically(o.out, xml);
+  return code(ExitCode::ok);
+}
+
 int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   const std::string started = junit_timestamp();
-  if (o.spec_path.empty() == o.model.empty())
-    throw InputError("command line", "certify", "either a spec file or --model NAME (exactly one)");
-  Spec spec = o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
+  if (int(!o.spec_path.empty()) + int(!o.model.empty()) + int(!o.sumo.empty()) != 1)
+    throw InputError("command line", "certify", "either a spec file, --model NAME or --sumo FILE#VTYPE (exactly one)");
+  Spec spec = !o.sumo.empty() ? sumo_spec(o.sumo, "--sumo")
+              : o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
   for (const auto& a : o.assignments) apply_assignment(spec, a);
   validate_spec(spec);
   if (!o.principles.empty()) {
@@ -261,7 +323,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   std::ostream& text = o.json == "-" ? std::cerr : std::cout;
   const Box& d = problems.front().domain;
   auto range = [](const Range& r) { return r.lo == r.hi ? readable(r.lo) : "[" + readable(r.lo) + ", " + readable(r.hi) + "]"; };
-  text << "certify " << (o.spec_path.empty() ? "--model " + o.model : o.spec_path) << ": model "
+  text << "certify " << (!o.sumo.empty() ? "--sumo " + o.sumo : o.spec_path.empty() ? "--model " + o.model : o.spec_path) << ": model "
        << model_info(spec.model, spec.parameters).name << ", e = " << range(d[static_cast<int>(Var::e)]) << " s, leader "
        << to_string(problems.front().leader.kind) << ", v in " << range(d[static_cast<int>(Var::v)])
        << " m/s, z in " << range(problems.front().gap_from ? problems.front().z_range : d[static_cast<int>(Var::z)]) << " m";
@@ -1248,6 +1310,7 @@ int run(int argc, char** argv) {
   certify->add_option("spec", cert.spec_paths, "Spec files (JSON; docs/spec.md); several give one summary and the worst exit code");
   certify->add_option("--model", cert.model, "Model name, instead of a spec file");
   certify->add_option("--set", cert.assignments, "NAME=VALUE: override a parameter or setting (repeatable)");
+  certify->add_option("--sumo", cert.sumo, "FILE#VTYPE: a SUMO vType of a route file, instead of a spec (docs/sumo.md)");
   certify->add_option("--principle", cert.principles, "Certify only this principle, with default premises (repeatable)");
   certify->add_option("--json", cert.json, "Write the JSON report to FILE ('-' for standard output)");
   certify->add_option("--traces", cert.traces, "Write the CSV of every violating for-all-time trace into DIR")
@@ -1362,6 +1425,23 @@ int run(int argc, char** argv) {
   equilibria->add_option("--json", eq.json, "Write the JSON report to FILE ('-' for standard output)");
   equilibria->footer("Exit codes: 0 the stop found and classified, 3 no isolated stop, 2 bad input.");
 
+  SumoOptions sumo_options;
+  CLI::App* sumo = app.add_subcommand("sumo", "SUMO interop: a vType as a spec, a spec as a vType (docs/sumo.md)");
+  sumo->require_subcommand(1);
+  CLI::App* sumo_import = sumo->add_subcommand("import", "Write the spec of a SUMO vType (standard output, or --out)");
+  sumo_import->add_option("file", sumo_options.file, "SUMO route file (.rou.xml) holding the vType")->required();
+  sumo_import->add_option("--vtype", sumo_options.vtype, "The vType's id")->required();
+  sumo_import->add_option("--step-length", sumo_options.step_length, "SUMO's --step-length, s (default 1)");
+  sumo_import->add_option("--lane-speed", sumo_options.lane_speed,
+                          "The lane's speed limit, m/s: the desired speed is then min(maxSpeed, lane speed x speedFactor)");
+  sumo_import->add_option("--out", sumo_options.out, "Write the spec to FILE");
+  sumo_import->footer("Exit codes: 0 written, 2 bad input (file, vType or attribute named), 4 cannot write.");
+  CLI::App* sumo_export = sumo->add_subcommand("export", "Write a SUMO route file with the vType of a spec's SUMO model");
+  sumo_export->add_option("spec", sumo_options.spec_path, "Spec file of a SUMO model (sumo-idm)")->required();
+  sumo_export->add_option("--id", sumo_options.id, "The vType's id (default cfcert)");
+  sumo_export->add_option("--out", sumo_options.out, "Write the route file to FILE");
+  sumo_export->footer("Exit codes: 0 written, 2 bad input (not a SUMO model, a parameter that ranges), 4 cannot write.");
+
   remove_temporaries_on_signal();
   // An unknown command or option before any command is named as such, with
   // the nearest command (CLI11 would only say that a command is required).
@@ -1412,6 +1492,8 @@ int run(int argc, char** argv) {
     if (app.got_subcommand("principles")) return principles_command();
     if (diagram->parsed()) return diagram_command(diag, z_max, samples, diagram_certificate);
     if (equilibria->parsed()) return equilibria_command(eq);
+    if (sumo_import->parsed()) return sumo_import_command(sumo_options);
+    if (sumo_export->parsed()) return sumo_export_command(sumo_options);
   } catch (const InputError& e) {
     std::cerr << "cfcert: error: " << e.what() << "\n";
     return code(ExitCode::usage);

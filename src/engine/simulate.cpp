@@ -16,6 +16,7 @@ const char* to_string(LeaderKind k) {
     case LeaderKind::constant: return "constant";
     case LeaderKind::braking: return "braking";
     case LeaderKind::bounded: return "bounded";
+    case LeaderKind::trajectory: return "trajectory";
   }
   return "?";
 }
@@ -151,11 +152,15 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
   std::size_t next_change = 0;  // of setup.dawdle_changes
   const N leader_decel_step = num::lift<N>(setup.leader.decel * setup.dt);
   const StepTime time_of(setup.dt);
-  const auto total = static_cast<std::uint64_t>(floor_to_long(setup.duration / setup.dt));
+  const auto& recorded = setup.leader.trajectory;
+  const bool by_trajectory = setup.leader.kind == LeaderKind::trajectory;
+  auto total = static_cast<std::uint64_t>(floor_to_long(setup.duration / setup.dt));
+  if (by_trajectory) total = std::min<std::uint64_t>(total, recorded.empty() ? 0 : recorded.size() - 1);
 
   N v = num::lift<N>(setup.v0), z = num::lift<N>(setup.z0);
-  const N v_leader_start =
-      setup.leader.kind == LeaderKind::stationary ? N(0) : num::lift<N>(setup.leader.speed);
+  const N v_leader_start = setup.leader.kind == LeaderKind::stationary ? N(0)
+                           : by_trajectory ? num::lift<N>(recorded.front().v)
+                                           : num::lift<N>(setup.leader.speed);
   N v_leader = v_leader_start;
   N position(0);  // follower's X, m, from its start
 
@@ -194,7 +199,14 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
     if (setup.leader.kind == LeaderKind::braking)
       v_leader_next = num::max(N(0), v_leader_start - num::from_count<N>(static_cast<long>(k + 1)) * leader_decel_step);
     position = keep_bounded(position + e * u.v_next);
-    z = keep_bounded(z + e * (v_leader_next - u.v_next));
+    if (by_trajectory) {
+      // The spacing from the recorded positions, so that the leader's
+      // rounding in the record does not accumulate.
+      v_leader_next = num::lift<N>(recorded[k + 1].v);
+      z = keep_bounded(num::lift<N>(recorded[k + 1].x - recorded.front().x) + num::lift<N>(setup.z0) - position);
+    } else {
+      z = keep_bounded(z + e * (v_leader_next - u.v_next));
+    }
     v = keep_bounded(u.v_next);
     v_leader = v_leader_next;
     if (cb.progress && (k & 0xFFFF) == 0) cb.progress(k, total);
@@ -255,6 +267,8 @@ SimulationSummary simulate(const SimulationSetup& setup, Arithmetic arithmetic,
     case Arithmetic::double_precision: return run<double>(setup, callbacks);
     case Arithmetic::interval: return run<Interval>(setup, callbacks);
     case Arithmetic::qr: {
+      if (setup.leader.kind == LeaderKind::trajectory)
+        throw std::invalid_argument("simulate: qr arithmetic takes a scripted leader, not a trajectory");
       if (!setup.dawdle_changes.empty())
         throw std::invalid_argument("simulate: qr arithmetic takes one dawdling value, not a sequence");
       const auto total = static_cast<std::uint64_t>(floor_to_long(setup.duration / setup.dt));

@@ -1,8 +1,12 @@
 #include "cfcert/io/spec.hpp"
+
+#include "cfcert/model/sumo_models.hpp"
 #include "cfcert/io/simulation_report.hpp"
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <tuple>
 
 #include "cfcert/io/errors.hpp"
 #include "cfcert/io/html_report.hpp"
@@ -12,6 +16,8 @@ namespace cfcert {
 using nlohmann::json;
 
 namespace {
+
+constexpr std::size_t max_trajectory_rows = 100000000;
 
 const std::vector<SettingInfo> settings = {
     {"dt", "s", "0.001", "0", true, "100", "time step e"},
@@ -49,16 +55,75 @@ std::string setting_range_text(const SettingInfo& info) {
 namespace {
 
 LeaderKind parse_leader_kind(const std::string& source, const std::string& path, const std::string& text) {
-  for (LeaderKind k : {LeaderKind::stationary, LeaderKind::constant, LeaderKind::braking, LeaderKind::bounded})
+  for (LeaderKind k : {LeaderKind::stationary, LeaderKind::constant, LeaderKind::braking, LeaderKind::bounded,
+                       LeaderKind::trajectory})
     if (text == to_string(k)) return k;
-  throw InputError(source, path, "one of \"stationary\", \"constant\", \"braking\", \"bounded\"",
+  throw InputError(source, path, "one of \"stationary\", \"constant\", \"braking\", \"bounded\", \"trajectory\"",
                    "\"" + text + "\"");
+}
+
+// A trajectory leader's CSV (docs/spec.md): a header naming t, x and v
+// (other columns ignored), then one row per step, numbers read exactly.
+std::vector<LeaderScript::Sample> read_leader_trajectory(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw IoError("cannot read " + file);
+  std::string line;
+  std::size_t line_number = 0;
+  const auto split = [](const std::string& text) {
+    std::vector<std::string> cells;
+    std::string cell;
+    for (char c : text) {
+      if (c == ',') cells.push_back(cell), cell.clear();
+      else if (c != '\r') cell += c;
+    }
+    cells.push_back(cell);
+    return cells;
+  };
+  int t_col = -1, x_col = -1, v_col = -1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty() || line[0] == '#') continue;
+    const auto cells = split(line);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (cells[i] == "t") t_col = static_cast<int>(i);
+      if (cells[i] == "x") x_col = static_cast<int>(i);
+      if (cells[i] == "v") v_col = static_cast<int>(i);
+    }
+    break;
+  }
+  if (t_col < 0 || x_col < 0 || v_col < 0)
+    throw InputError(file, "line " + std::to_string(line_number), "a header naming the columns t, x and v",
+                     line_number ? "\"" + line + "\"" : "an empty file");
+  std::vector<LeaderScript::Sample> out;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty() || line[0] == '#') continue;
+    const auto cells = split(line);
+    const std::string where = "line " + std::to_string(line_number);
+    LeaderScript::Sample s;
+    for (auto [col, name, target] : {std::tuple{t_col, "t", &s.t}, std::tuple{x_col, "x", &s.x}, std::tuple{v_col, "v", &s.v}}) {
+      const auto q = static_cast<std::size_t>(col) < cells.size() ? parse_rational(cells[static_cast<std::size_t>(col)])
+                                                                  : std::nullopt;
+      if (!q)
+        throw InputError(file, where + ", column " + name, "a decimal number",
+                         static_cast<std::size_t>(col) < cells.size() ? "\"" + cells[static_cast<std::size_t>(col)] + "\""
+                                                                      : "nothing");
+      *target = *q;
+    }
+    if (s.v < Rational(0)) throw InputError(file, where + ", column v", "a speed >= 0 m/s", to_exact_string(s.v));
+    if (out.size() >= max_trajectory_rows)
+      throw InputError(file, where, "at most " + std::to_string(max_trajectory_rows) + " rows", "more");
+    out.push_back(s);
+  }
+  if (out.size() < 2) throw InputError(file, "line " + std::to_string(line_number), "at least two rows (t = 0 and t = dt)", std::to_string(out.size()) + " rows");
+  return out;
 }
 
 const ModelInfo& parse_model_name(const std::string& source, const std::string& path, const std::string& name) {
   if (const ModelInfo* m = find_model(name)) return *m;
   std::string names;
   for (const auto& m : model_table()) names += std::string(names.empty() ? "" : ", ") + m.name;
+  for (const auto& m : sumo_model_names()) names += ", " + m;
   throw InputError(source, path, "a model name (" + names + ")", "\"" + name + "\"");
 }
 
@@ -271,6 +336,19 @@ std::shared_ptr<const CustomModel> read_custom_model(const ExactJson& doc, const
 
 namespace {
 
+// A SUMO model (docs/sumo.md): its formula, and SUMO's defaults for the
+// table parameters it maps a vType onto. False for another name.
+bool use_sumo_model(Spec& spec, const std::string& name) {
+  const char* text = sumo_model_text(name);
+  if (!text) return false;
+  const ExactJson model_doc = parse_exact_json(text, "model " + name);
+  spec.model = ModelId::custom;
+  use_custom_model(spec.parameters, parse_custom_model(model_doc, model_doc.value, ""));
+  for (const auto& [parameter, value] : sumo_table_defaults(name))
+    spec.parameters.set(find_parameter(parameter)->id, *parse_rational(value));
+  return true;
+}
+
 void parse_model(const ExactJson& doc, const json& node, Spec& spec) {
   if (node.is_object()) {
     auto m = parse_custom_model(doc, node, "/model");
@@ -283,6 +361,7 @@ void parse_model(const ExactJson& doc, const json& node, Spec& spec) {
     spec.model = m->id;
     return;
   }
+  if (use_sumo_model(spec, name)) return;
   if (name.size() < 5 || name.substr(name.size() - 5) != ".json") parse_model_name(doc.source, "/model", name);
   namespace fs = std::filesystem;
   fs::path file(name);
@@ -516,6 +595,9 @@ std::vector<CertifyProblem> certify_problems(const Spec& spec) {
       leader.kind = LeaderClass::braking;
       leader.decel = spec.leader.decel;
       break;
+    case LeaderKind::trajectory:
+      throw InputError(spec.source, "/leader/type", "a leader certify can range over (stationary, constant, braking or bounded)",
+                       "\"trajectory\" (a recorded leader, for simulate)");
     case LeaderKind::bounded:
       leader.kind = LeaderClass::bounded;
       leader.max_speed = spec.leader.max_speed ? *spec.leader.max_speed : spec.parameters[ParameterId::mu];
@@ -569,6 +651,7 @@ void require_parameter_values(const Spec& spec, const std::string& what) {
 Spec default_spec(const std::string& model_name, const std::string& source) {
   Spec spec;
   spec.source = source;
+  if (use_sumo_model(spec, model_name)) return spec;
   spec.model = parse_model_name(source, "--model", model_name).id;
   return spec;
 }
@@ -651,10 +734,22 @@ Spec parse_spec(const ExactJson& doc) {
 
   if (root.contains("leader")) {
     const json& leader = require_object(doc, root["leader"], "/leader");
-    reject_unknown_keys(doc, leader, "/leader", {"type", "speed", "decel", "max_speed", "max_accel", "max_decel"});
+    reject_unknown_keys(doc, leader, "/leader", {"type", "speed", "decel", "max_speed", "max_accel", "max_decel", "file"});
     if (!leader.contains("type"))
       throw InputError(doc.source, "/leader/type", "a leader type", "nothing (the key is missing)");
     spec.leader.kind = parse_leader_kind(doc.source, "/leader/type", require_string(doc, leader["type"], "/leader/type"));
+    if (spec.leader.kind == LeaderKind::trajectory) {
+      if (!leader.contains("file"))
+        throw InputError(doc.source, "/leader/file", "the path of the leader's CSV (t,x,v), relative to the spec's folder",
+                         "nothing (the key is missing)");
+      spec.leader.file = require_string(doc, leader["file"], "/leader/file");
+      std::filesystem::path file(spec.leader.file);
+      if (file.is_relative() && doc.source != "command line") file = std::filesystem::path(doc.source).parent_path() / file;
+      spec.leader.trajectory = read_leader_trajectory(file.string());
+    } else if (leader.contains("file")) {
+      throw InputError(doc.source, "/leader/file", "no file except for a \"trajectory\" leader",
+                       std::string("a ") + to_string(spec.leader.kind) + " leader");
+    }
     if (leader.contains("speed")) set_setting(spec, "leader_speed", exact_number(doc, leader["speed"], "/leader/speed"), "/leader/speed");
     if (leader.contains("decel")) set_setting(spec, "leader_decel", exact_number(doc, leader["decel"], "/leader/decel"), "/leader/decel");
     const std::pair<const char*, std::optional<Rational>*> bounds[] = {
@@ -820,6 +915,9 @@ void validate_spec(const Spec& spec) {
   if (spec.leader.kind == LeaderKind::stationary && spec.leader.speed_given)
     throw InputError(spec.source, "/leader/speed", "no speed for a stationary leader (or --set leader_speed)",
                      to_exact_string(spec.leader.speed));
+  if (spec.leader.kind == LeaderKind::trajectory && spec.leader.speed_given)
+    throw InputError(spec.source, "/leader/speed", "no speed for a trajectory leader (its file gives every speed)",
+                     to_exact_string(spec.leader.speed));
   if (spec.leader.kind != LeaderKind::braking && spec.leader.decel != Rational(0))
     throw InputError(spec.source, "/leader/decel", std::string("no decel except for a braking leader, not a ") + kind + " one",
                      to_exact_string(spec.leader.decel));
@@ -884,8 +982,17 @@ SimulationSetup simulation_setup(const Spec& spec) {
   if (spec.stop_speed) s.stop_speed = *spec.stop_speed;
   s.leader = spec.leader;
   if (s.leader.kind == LeaderKind::bounded)
-    throw InputError(spec.source, "/leader/type", "a scripted leader for simulate (stationary, constant or braking)",
+    throw InputError(spec.source, "/leader/type", "a scripted leader for simulate (stationary, constant, braking or trajectory)",
                      "\"bounded\" (a class of leaders, for certify)");
+  if (s.leader.kind == LeaderKind::trajectory) {
+    // Its rows at t = k dt: the record and the step must agree.
+    for (std::size_t k = 0; k < s.leader.trajectory.size(); ++k)
+      if (!(s.leader.trajectory[k].t == Rational(static_cast<long>(k)) * s.dt))
+        throw InputError(s.leader.file, "row " + std::to_string(k + 1),
+                         "t = " + to_exact_string(Rational(static_cast<long>(k)) * s.dt) + " s (row k at k dt, dt = " +
+                             to_exact_string(s.dt) + " s)",
+                         to_exact_string(s.leader.trajectory[k].t));
+  }
   if (Rational(static_cast<long>(max_simulation_steps)) < s.duration / s.dt) {
     // Blame what the spec set: a tiny dt, or else a long T.
     const bool dt_given = spec.dt.has_value();
@@ -1005,7 +1112,8 @@ json spec_to_json(const Spec& spec) {
     else out["dt"] = {{"min", to_exact_string(spec.dt->lo)}, {"max", to_exact_string(spec.dt->hi)}};
   }
   json leader = {{"type", to_string(spec.leader.kind)}};
-  if (spec.leader.kind != LeaderKind::stationary) leader["speed"] = to_exact_string(spec.leader.speed);
+  if (spec.leader.kind == LeaderKind::trajectory) leader["file"] = spec.leader.file;
+  else if (spec.leader.kind != LeaderKind::stationary) leader["speed"] = to_exact_string(spec.leader.speed);
   if (spec.leader.kind == LeaderKind::braking) leader["decel"] = to_exact_string(spec.leader.decel);
   if (spec.leader.max_speed) leader["max_speed"] = to_exact_string(*spec.leader.max_speed);
   if (spec.leader.max_accel) leader["max_accel"] = to_exact_string(*spec.leader.max_accel);

@@ -36,6 +36,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "cfcert/engine/simulate.hpp"
@@ -53,6 +54,7 @@ template <class N> N scripted_leader_speed(const LeaderScript& script, const Rat
   switch (script.kind) {
     case LeaderKind::stationary: return N(0);
     case LeaderKind::constant: return num::lift<N>(v0);
+    case LeaderKind::trajectory: throw std::logic_error("scripted_leader_speed: a trajectory leader");
     case LeaderKind::braking:
     case LeaderKind::bounded: {
       const Rational v = v0 - Rational(static_cast<long>(k + 1)) * e * script.decel;

@@ -18,6 +18,7 @@ enum class LeaderKind {
   constant,    // v_L = speed throughout
   braking,     // v_L starts at speed and brakes at decel to a stop
   bounded,     // certify only: any leader within speed and acceleration bounds
+  trajectory,  // simulate only: positions and speeds given at every step (a recorded or SUMO leader)
 };
 const char* to_string(LeaderKind k);
 
@@ -29,6 +30,13 @@ struct LeaderScript {
   // A bounded leader (certify): v_L in [0, max_speed], changing by at most
   // e max_accel up and e max_decel down per step (m/s, m/s^2).
   std::optional<Rational> max_speed, max_accel, max_decel;
+  // A trajectory leader (simulate): its front position X_L (m) and speed
+  // (m/s) at t = k e for k = 0, 1, ..., read from `file` (docs/spec.md).
+  struct Sample {
+    Rational t, x, v;
+  };
+  std::vector<Sample> trajectory;
+  std::string file;  // as the spec wrote it
 };
 
 // interval: boxes of outward-rounded doubles; qr: the same, kept by

@@ -16,12 +16,19 @@
 #include <stdexcept>
 #include <utility>
 #include <vector>
+#include <type_traits>
 
 #include "cfcert/formula/formula.hpp"
 #include "cfcert/number/ops.hpp"
 #include "cfcert/number/transcendental.hpp"
+#include "cfcert/number/rational_interval.hpp"
 
 namespace cfcert::formula {
+
+// Bits an exact node value may take before it is rounded outward to
+// exact_keep_bits significant bits per end.
+inline constexpr std::size_t exact_max_bits = 8192;
+inline constexpr unsigned exact_keep_bits = 512;
 
 template <class N> struct Evaluation {
   N value{};
@@ -227,6 +234,10 @@ void evaluate_into(const Formula& f, const std::vector<N>& slots, NodeValues<N>&
       case Op::logical_not: logical(sym::Op::logical_not, !t(0)); break;
     }
     def[i] = defined;
+    // Exact values stay exact while short; a long chain of products (SUMO's
+    // IDM sub-steps, two steps for the jerk) would grow without bound, so
+    // beyond exact_max_bits each end is rounded outward (still an enclosure).
+    if constexpr (std::is_same_v<N, RationalInterval>) value[i] = value[i].bounded(exact_max_bits, exact_keep_bits);
   }
   if (end > 0) out.defined = def[end - 1];
 }

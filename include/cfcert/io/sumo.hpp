@@ -1,0 +1,45 @@
+#pragma once
+// SUMO's files (docs/sumo.md): a vType of a route file as a cfcert spec,
+// a spec as a vType, read and written with pugixml.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cfcert/io/spec.hpp"
+#include "cfcert/number/rational.hpp"
+
+namespace cfcert {
+
+struct SumoImportOptions {
+  std::string file;      // a route (or additional) file holding the vType
+  std::string vtype_id;
+  Rational step_length{1};             // SUMO's --step-length, s (its default 1 s)
+  std::optional<Rational> lane_speed;  // the lane's speed limit, m/s: with it, the speed factor counts
+};
+
+struct SumoImport {
+  nlohmann::json spec;                // a spec (docs/spec.md), numbers as exact strings
+  std::vector<std::string> warnings;  // attributes not used, and why
+};
+
+// The spec of the vType: its model, its attributes mapped onto parameters
+// (docs/sumo.md), dt the step length, a stationary leader. Throws
+// InputError (the file, the vType's XPath, what was expected) for a
+// missing file or vType, an attribute that is not a number or out of
+// range, and what cfcert cannot run as SUMO does (another car-following
+// model, an action step other than the step, delta other than 4).
+SumoImport import_sumo_vtype(const SumoImportOptions& options);
+
+// "FILE.rou.xml#ID" split into the file and the vType; InputError (at
+// `option`) without a '#'.
+SumoImportOptions parse_sumo_reference(const std::string& reference, const std::string& option);
+
+// A SUMO route file holding the spec's model as a vType `id`: its
+// attributes from the spec's parameters (docs/sumo.md). Throws InputError
+// for a spec whose model is not a SUMO model, or whose parameters range
+// where SUMO's vType holds one value.
+std::string export_sumo_vtype(const Spec& spec, const std::string& id);
+
+}  // namespace cfcert

@@ -1,0 +1,288 @@
+#include "cfcert/io/sumo.hpp"
+
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <pugixml.hpp>
+
+#include "cfcert/io/errors.hpp"
+#include "cfcert/model/custom.hpp"
+#include "cfcert/model/sumo_models.hpp"
+
+namespace cfcert {
+
+namespace {
+
+// SUMO 1.15's passenger-car defaults (src/utils/vehicle/SUMOVTypeParameter.cpp,
+// src/microsim/cfmodels/MSCFModel.cpp, MSCFModel_IDM.cpp): the values a
+// vType takes for an attribute it does not give.
+const std::map<std::string, std::string> passenger_defaults = {
+    {"accel", "2.6"}, {"decel", "4.5"}, {"emergencyDecel", "9"}, {"tau", "1"},   {"minGap", "2.5"},
+    {"length", "5"},  {"maxSpeed", "55.55"}, {"speedFactor", "1"}, {"speedDev", "0.1"},
+    {"sigma", "0.5"}, {"delta", "4"},   {"stepping", "0.25"},
+};
+// SUMO cuts its speed-factor distribution normc(mean, dev, 0.2, 2) there.
+const char* const speed_factor_min = "0.2";
+const char* const speed_factor_max = "2";
+
+// Attributes that do not change how SUMO's car-following model moves a
+// vehicle on one lane: named in a warning, never dropped silently.
+const std::set<std::string> display_only = {
+    "color", "guiShape", "width", "height", "imgFile", "osgFile", "emissionClass", "personCapacity",
+    "containerCapacity", "boardingDuration", "loadingDuration", "probability", "laneChangeModel",
+    "latAlignment", "minGapLat", "maxSpeedLat", "mass", "jmCrossingGap", "jmIgnoreKeepClearTime",
+    "jmDriveAfterYellowTime", "jmDriveAfterRedTime", "jmDriveRedSpeed", "jmIgnoreFoeProb", "jmIgnoreFoeSpeed",
+    "jmSigmaMinor", "jmTimegapMinor", "impatience", "collisionMinGapFactor", "desiredMaxSpeed",
+    "scale", "manoeuverAngleTimes", "parkingBadges", "carriageLength", "locomotiveLength", "carriageGap",
+    "timeToTeleport", "timeToTeleportBidi", "speedFactorPremature", "lcStrategic", "lcCooperative",
+    "lcSpeedGain", "lcKeepRight", "lcOvertakeRight", "lcLookaheadLeft", "lcSpeedGainRight",
+    "lcSublane", "lcPushy", "lcPushyGap", "lcAssertive", "lcImpatience", "lcTimeToImpatience",
+    "lcAccelLat", "lcMaxSpeedLatStanding", "lcMaxSpeedLatFactor", "lcTurnAlignmentDistance",
+    "lcLaneDiscipline", "lcSigma", "lcKeepRightAcceptanceTime", "lcOvertakeDeltaSpeedFactor"};
+
+std::string vtype_path(const std::string& id) { return "/vType[@id='" + id + "']"; }
+
+Rational attribute_number(const std::string& file, const std::string& path, const std::string& text,
+                          const Rational& lo, const Rational& hi, const std::string& unit) {
+  const auto q = parse_rational(text);
+  if (!q) throw InputError(file, path, "a decimal number", "\"" + text + "\"");
+  if (*q < lo || hi < *q)
+    throw InputError(file, path, "a number in [" + to_exact_string(lo) + ", " + to_exact_string(hi) + "] " + unit,
+                     text);
+  return *q;
+}
+
+// [lo, hi] of a speedFactor: a number, or normc(mean, dev, min, max) / norm(mean, dev).
+std::pair<Rational, Rational> speed_factor_range(const std::string& file, const std::string& path,
+                                                 const std::string& factor, const Rational& dev) {
+  const auto number = parse_rational(factor);
+  if (number) {
+    if (!(Rational(0) < *number)) throw InputError(file, path + "/@speedFactor", "a factor > 0", factor);
+    if (dev == Rational(0)) return {*number, *number};
+    return {*parse_rational(speed_factor_min), *parse_rational(speed_factor_max)};
+  }
+  const auto open = factor.find('(');
+  const std::string kind = factor.substr(0, open);
+  if (open == std::string::npos || factor.back() != ')' || (kind != "norm" && kind != "normc"))
+    throw InputError(file, path + "/@speedFactor", "a number, norm(mean, dev) or normc(mean, dev, min, max)", factor);
+  std::vector<Rational> args;
+  std::stringstream in(factor.substr(open + 1, factor.size() - open - 2));
+  for (std::string cell; std::getline(in, cell, ',');) {
+    const auto first = cell.find_first_not_of(' '), last = cell.find_last_not_of(' ');
+    const auto q = first == std::string::npos ? std::nullopt : parse_rational(cell.substr(first, last - first + 1));
+    if (!q) throw InputError(file, path + "/@speedFactor", "decimal numbers as the distribution's arguments", factor);
+    args.push_back(*q);
+  }
+  if ((kind == "norm" && args.size() != 2) || (kind == "normc" && args.size() != 4))
+    throw InputError(file, path + "/@speedFactor", kind == "norm" ? "norm(mean, dev)" : "normc(mean, dev, min, max)", factor);
+  if (args[1] == Rational(0)) return {args[0], args[0]};
+  if (kind == "norm") return {*parse_rational(speed_factor_min), *parse_rational(speed_factor_max)};
+  if (args[3] < args[2] || !(Rational(0) < args[2]))
+    throw InputError(file, path + "/@speedFactor", "0 < min <= max", factor);
+  return {args[2], args[3]};
+}
+
+}  // namespace
+
+SumoImportOptions parse_sumo_reference(const std::string& reference, const std::string& option) {
+  const auto hash = reference.rfind('#');
+  if (hash == std::string::npos || hash == 0 || hash + 1 == reference.size())
+    throw InputError("command line", option, "FILE#VTYPE (a SUMO route file and the id of a vType in it)",
+                     "\"" + reference + "\"");
+  SumoImportOptions o;
+  o.file = reference.substr(0, hash);
+  o.vtype_id = reference.substr(hash + 1);
+  return o;
+}
+
+SumoImport import_sumo_vtype(const SumoImportOptions& options) {
+  const std::string& file = options.file;
+  if (!std::filesystem::is_regular_file(file)) throw IoError("cannot read " + file);
+  pugi::xml_document doc;
+  const pugi::xml_parse_result parsed = doc.load_file(file.c_str());
+  if (!parsed) {
+    // pugixml reports a byte offset: the line makes it findable.
+    std::string path = "byte " + std::to_string(parsed.offset);
+    throw InputError(file, path, "well-formed XML", parsed.description());
+  }
+  const std::string& id = options.vtype_id;
+  const pugi::xml_node vtype = doc.find_node([&](const pugi::xml_node& n) {
+    return std::string(n.name()) == "vType" && id == n.attribute("id").value();
+  });
+  const std::string path = vtype_path(id);
+  if (!vtype) {
+    std::string ids;
+    for (const pugi::xpath_node& n : doc.select_nodes("//vType"))
+      ids += std::string(ids.empty() ? "" : ", ") + n.node().attribute("id").value();
+    throw InputError(file, path, "a vType of that id" + (ids.empty() ? std::string(" (the file has none)") : " (the file has " + ids + ")"),
+                     "none");
+  }
+  SumoImport out;
+  std::map<std::string, std::string> given;
+  for (const pugi::xml_attribute& a : vtype.attributes()) given[a.name()] = a.value();
+  const std::string cf = given.count("carFollowModel") ? given["carFollowModel"] : "Krauss";
+  if (cf != "IDM")
+    throw InputError(file, path + "/@carFollowModel",
+                     "IDM (cfcert runs SUMO's IDM as sumo-idm; docs/sumo.md lists what it supports)", "\"" + cf + "\"");
+  if (given.count("vClass") && given["vClass"] != "passenger")
+    for (const char* key : {"accel", "decel", "emergencyDecel", "minGap", "length", "maxSpeed", "speedDev"})
+      if (!given.count(key))
+        throw InputError(file, path + "/@" + key,
+                         "the attribute given: cfcert knows SUMO's passenger defaults only, and vClass is " + given["vClass"],
+                         "nothing");
+  const auto value = [&](const std::string& key) {
+    return given.count(key) ? given.at(key) : passenger_defaults.at(key);
+  };
+  const auto number = [&](const std::string& key, const char* lo, const char* hi, const std::string& unit) {
+    return attribute_number(file, path + "/@" + key, value(key), *parse_rational(lo), *parse_rational(hi), unit);
+  };
+  const Rational accel = number("accel", "0.001", "100", "m/s^2"), decel = number("decel", "0.001", "100", "m/s^2");
+  const Rational emergency = number("emergencyDecel", "0", "100", "m/s^2");
+  const Rational tau = number("tau", "0.001", "20", "s"), min_gap = number("minGap", "0", "100", "m");
+  const Rational length = number("length", "0.001", "1000", "m"), max_speed = number("maxSpeed", "0.001", "1000", "m/s");
+  const Rational stepping = number("stepping", "0.001", "100", "s");
+  const Rational delta = number("delta", "0", "100", "");
+  if (!(delta == Rational(4)))
+    throw InputError(file, path + "/@delta", "4 (sumo-idm writes SUMO's default exponent as ^4)", value("delta"));
+  const Rational dev = number("speedDev", "0", "10", "");
+  const Rational step = options.step_length;
+  if (!(step < Rational(sumo_idm_max_substeps * 2 + 1, 2) * stepping))
+    throw InputError(file, path + "/@stepping",
+                     "a stepping that gives SUMO's IDM at most " + std::to_string(sumo_idm_max_substeps) +
+                         " sub-steps per step (step length " + to_exact_string(step) + " s: stepping > " +
+                         to_exact_string(step / Rational(sumo_idm_max_substeps * 2 + 1, 2)) + " s)",
+                     value("stepping"));
+  if (given.count("actionStepLength")) {
+    const Rational action = attribute_number(file, path + "/@actionStepLength", given["actionStepLength"], Rational(0),
+                                             Rational(1000), "s");
+    if (!(action == step))
+      throw InputError(file, path + "/@actionStepLength",
+                       "the step length " + to_exact_string(step) + " s (cfcert models a decision every step)",
+                       given["actionStepLength"]);
+  }
+  if (!(min_gap + length <= Rational(1000)))
+    throw InputError(file, path + "/@minGap", "minGap + length at most 1000 m", to_exact_string(min_gap + length));
+
+  // The desired speed: SUMO's min(maxSpeed, lane speed x speed factor).
+  nlohmann::json parameters = nlohmann::json::object();
+  std::optional<std::pair<Rational, Rational>> mu_range;
+  Rational mu = max_speed;
+  if (options.lane_speed) {
+    const auto [lo, hi] = speed_factor_range(file, path, value("speedFactor"), dev);
+    const auto desired = [&](const Rational& f) {
+      const Rational s = *options.lane_speed * f;
+      return s < max_speed ? s : max_speed;
+    };
+    if (desired(lo) == desired(hi)) mu = desired(lo);
+    else mu_range = {desired(lo), desired(hi)};
+  } else {
+    for (const char* key : {"speedFactor", "speedDev"})
+      if (given.count(key))
+        out.warnings.push_back(std::string(key) + " not used: without --lane-speed the lane never limits the vehicle, "
+                               "whose desired speed is then its maxSpeed");
+  }
+  parameters["zeta"] = to_exact_string(length + min_gap);
+  parameters["zeta_min"] = to_exact_string(length);
+  parameters["tau"] = to_exact_string(tau);
+  parameters["alpha"] = to_exact_string(accel);
+  parameters["beta"] = to_exact_string(decel);
+  if (mu_range) parameters["mu"] = {{"min", to_exact_string(mu_range->first)}, {"max", to_exact_string(mu_range->second)}};
+  else parameters["mu"] = to_exact_string(mu);
+  parameters["stepping"] = to_exact_string(stepping);
+  parameters["emergency_decel"] = to_exact_string(emergency);
+  parameters["max_speed"] = to_exact_string(max_speed);
+
+  static const std::set<std::string> mapped = {"id", "carFollowModel", "vClass", "accel", "decel", "emergencyDecel",
+                                               "tau", "minGap", "length", "maxSpeed", "speedFactor", "speedDev",
+                                               "stepping", "delta", "actionStepLength"};
+  for (const auto& [key, text] : given) {
+    if (mapped.count(key)) continue;
+    if (key == "sigma") out.warnings.push_back("sigma not used: SUMO's IDM does not dawdle");
+    else if (key == "apparentDecel") out.warnings.push_back("apparentDecel not used: SUMO's IDM does not read its leader's deceleration");
+    else if (display_only.count(key)) out.warnings.push_back(key + " not used: it does not change car following on one lane");
+    else out.warnings.push_back(key + " not used: cfcert does not know this attribute");
+  }
+  for (const pugi::xml_node& child : vtype.children())
+    if (child.type() == pugi::node_element)
+      out.warnings.push_back(std::string("<") + child.name() + "> not used: cfcert reads the vType's attributes only");
+
+  nlohmann::json spec;
+  spec["description"] = "SUMO vType " + id + " of " + std::filesystem::path(file).filename().string() +
+                        " (carFollowModel " + cf + "), step length " + to_exact_string(step) + " s" +
+                        (options.lane_speed ? ", lane speed " + to_exact_string(*options.lane_speed) + " m/s" : "");
+  spec["model"] = "sumo-idm";
+  spec["parameters"] = parameters;
+  spec["dt"] = to_exact_string(step);
+  spec["leader"] = {{"type", "stationary"}};
+  if (mu_range) {
+    // The certify domain's defaults derive from mu: give them for its largest value.
+    const Rational m = mu_range->second, reaction(1);
+    const Rational stop = m * reaction + m * m / (Rational(2) * decel);
+    spec["domain"] = {{"v", {{"min", "0"}, {"max", to_exact_string(m)}}},
+                      {"z", {{"min", "0"}, {"max", to_exact_string(length + min_gap + m * tau + Rational(2) * stop)}}}};
+  }
+  out.spec = spec;
+  return out;
+}
+
+std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
+  const CustomModel* cm = spec.parameters.custom();
+  const char* text = cm ? sumo_model_text(cm->source.name) : nullptr;
+  if (!text)
+    throw InputError(spec.source, "/model", "a SUMO model (sumo-idm) to export as a vType",
+                     std::string("\"") + model_info(spec.model, spec.parameters).name + "\"");
+  // The definition must be cfcert's own: an edited formula of the same name is not SUMO's model.
+  const ExactJson generated = parse_exact_json(text, "model " + cm->source.name);
+  const Spec reference = default_spec(cm->source.name);
+  if (reference.parameters.custom()->hash != cm->hash)
+    throw InputError(spec.source, "/model", "sumo-idm as cfcert defines it (cfcert models --formula sumo-idm)",
+                     "a model of that name with another definition");
+  (void)generated;
+  for (const auto& [pid, range] : spec.parameter_ranges)
+    throw InputError(spec.source, std::string("/parameters/") + parameter_info(pid).name,
+                     "one value (a vType holds one value per attribute)", "a range");
+  const auto own = [&](const std::string& name) {
+    for (std::size_t i = 0; i < cm->source.parameters.size(); ++i)
+      if (cm->source.parameters[i].name == name) return spec.parameters.own()[i];
+    throw std::logic_error("export_sumo_vtype: no parameter " + name);
+  };
+  const ParameterSet& p = spec.parameters;
+  pugi::xml_document doc;
+  pugi::xml_node routes = doc.append_child("routes");
+  const Rational mu = p[ParameterId::mu], max_speed = own("max_speed");
+  routes.append_child(pugi::node_comment)
+      .set_value((" cfcert sumo export: " + (spec.source.empty() ? std::string("spec") : spec.source) +
+                  ". The vehicle's desired speed mu = " + to_exact_string(mu) +
+                  " m/s is SUMO's min(maxSpeed, lane speed x speedFactor): " +
+                  (mu == max_speed ? std::string("a lane at least this fast") : "a lane of " + to_exact_string(mu) + " m/s") +
+                  " with speedFactor 1 and speedDev 0 gives it. ")
+                     .c_str());
+  pugi::xml_node v = routes.append_child("vType");
+  const auto decimal = [&](const Rational& q) {
+    const std::string t = to_exact_string(q);
+    if (t.find('/') != std::string::npos)
+      throw InputError(spec.source, "/parameters", "values with a terminating decimal (SUMO reads decimals)", t);
+    return t;
+  };
+  const auto set = [&](const char* key, const std::string& value) { v.append_attribute(key).set_value(value.c_str()); };
+  set("id", id);
+  set("carFollowModel", "IDM");
+  set("accel", decimal(p[ParameterId::alpha]));
+  set("decel", decimal(p[ParameterId::beta]));
+  set("emergencyDecel", decimal(own("emergency_decel")));
+  set("tau", decimal(p[ParameterId::tau]));
+  set("minGap", decimal(p[ParameterId::zeta] - p[ParameterId::zeta_min]));
+  set("length", decimal(p[ParameterId::zeta_min]));
+  set("maxSpeed", decimal(max_speed));
+  set("delta", "4");
+  set("stepping", decimal(own("stepping")));
+  set("speedFactor", "1");
+  set("speedDev", "0");
+  std::ostringstream out;
+  doc.save(out, "  ");
+  return out.str();
+}
+
+}  // namespace cfcert

@@ -1,0 +1,110 @@
+#include "cfcert/model/sumo_models.hpp"
+
+#include <map>
+
+namespace cfcert {
+
+namespace {
+
+// One SUMO IDM sub-step (MSCFModel_IDM::_v, src/microsim/cfmodels/
+// MSCFModel_IDM.cpp): from speed `v` and bumper gap `g` behind a leader
+// at `lead`, desired gap `s`, gap clamped at NUMERICAL_EPS = 0.001 m,
+// speed clamped at 0, the gap shrunk by the sub-step's closing only.
+// `min_gap` is "ms" for followSpeed (respectMinGap) and "0" for freeSpeed.
+void idm_substeps(std::map<std::string, std::string>& lets, const std::string& prefix, int n,
+                  const std::string& gap0, const std::string& lead, const std::string& min_gap) {
+  const std::string N = std::to_string(n);
+  std::string v = "v", g = gap0;
+  for (int i = 1; i <= n; ++i) {
+    const std::string vi = prefix + "_v" + std::to_string(i), gi = prefix + "_g" + std::to_string(i);
+    const std::string clamped = "max(0.001, " + g + ")";
+    const std::string s = "(max(0, " + v + " * tau + " + v + " * (" + v + " - " + lead + ") / tsa) + " + min_gap + ")";
+    lets[vi] = "max(0, " + v + " + e * alpha * (1 - (" + v + " / max(0.001, mu))^4 - " + s + "^2 / " + clamped +
+               "^2) / " + N + ")";
+    if (i < n) lets[gi] = clamped + " - max(0, e * (" + vi + " - " + lead + ") / " + N + ")";
+    v = vi;
+    g = gi;
+  }
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\\\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string sumo_idm_text() {
+  std::map<std::string, std::string> lets;
+  lets["ms"] = "zeta - zeta_min";                 // SUMO's minGap, m
+  lets["gap"] = "z - zeta_min";                   // bumper-to-bumper gap, m (gap2pred + minGap)
+  lets["tsa"] = "2 * sqrt(alpha * beta)";         // myTwoSqrtAccelDecel
+  std::string follow, free;
+  for (int n = 1; n <= sumo_idm_max_substeps; ++n) {
+    const std::string N = std::to_string(n);
+    idm_substeps(lets, "f" + N, n, "gap", "v_L", "ms");
+    idm_substeps(lets, "r" + N, n, "1000000", "mu", "0");
+    const std::string fv = "f" + N + "_v" + N, rv = "r" + N + "_v" + N;
+    if (n < sumo_idm_max_substeps) {
+      const std::string bound = std::to_string(n) + ".5 * stepping";
+      follow += "if(e < " + bound + ", " + fv + ", ";
+      free += "if(e < " + bound + ", " + rv + ", ";
+    } else {
+      follow += fv + std::string(n - 1, ')');
+      free += rv + std::string(n - 1, ')');
+    }
+  }
+  lets["follow"] = follow;                        // followSpeed
+  lets["free"] = free;                            // freeSpeed, v <= mu
+  lets["v_pos"] = "min(follow, free)";
+  // MSCFModel::finalizeSpeed with MSCFModel_IDM::minNextSpeed.
+  lets["v_min"] = "min(max(v - e * max(beta, min(emergency_decel, 1.5)), 0), max(v_pos, max(v - e * emergency_decel, 0)))";
+  lets["v_max"] = "min(v_pos, v + e * alpha, max_speed)";
+  lets["v_final"] = "max(v_min, v_max)";
+  std::string out = R"j({
+  "name": "sumo-idm",
+  "description": "SUMO 1.15's IDM as SUMO runs it (MSCFModel_IDM): sub-steps, gap clamp, speed clamp at 0, finalizeSpeed's bounds and the stop at |v| < NUMERICAL_EPS_SPEED",
+  "parameters": {
+    "stepping": {"default": 0.25, "unit": "s", "description": "SUMO's cf-attribute stepping: the IDM runs max(1, int(e / stepping + 0.5)) sub-steps", "range": {"min": 0.001, "max": 100}},
+    "emergency_decel": {"default": 9, "unit": "m/s^2", "description": "SUMO's emergencyDecel", "range": {"min": 0, "max": 100}},
+    "max_speed": {"default": 55.55, "unit": "m/s", "description": "SUMO's vType maxSpeed (mu is the lane's speed for the vehicle, at most this)", "range": {"min": 0.001, "max": 1000}}
+  },
+  "let": {
+)j";
+  bool first = true;
+  for (const auto& [name, text] : lets) {
+    out += std::string(first ? "" : ",\n") + "    " + json_string(name) + ": " + json_string(text);
+    first = false;
+  }
+  out += R"j(
+  },
+  "defined_when": "v <= mu and e < )j" + std::to_string(sumo_idm_max_substeps) + R"j(.5 * stepping",
+  "update": "if(v_final < 0.0001 * e, 0, v_final)",
+  "phases": [["stopped", "v_next <= 0"], ["accelerating", "v_next > v"], ["cruising", "v_next >= v"], ["decelerating", "v_next < v"]]
+}
+)j";
+  return out;
+}
+
+}  // namespace
+
+const char* sumo_model_text(std::string_view name) {
+  static const std::string idm = sumo_idm_text();
+  if (name == "sumo-idm") return idm.c_str();
+  return nullptr;
+}
+
+const std::vector<std::string>& sumo_model_names() {
+  static const std::vector<std::string> names = {"sumo-idm"};
+  return names;
+}
+
+const std::vector<std::pair<std::string, std::string>>& sumo_table_defaults(std::string_view name) {
+  // SUMO's passenger vType: length 5 m, minGap 2.5 m, tau 1 s, accel
+  // 2.6 m/s^2, decel 4.5 m/s^2 (src/utils/vehicle/SUMOVTypeParameter.cpp).
+  static const std::vector<std::pair<std::string, std::string>> idm = {
+      {"zeta", "7.5"}, {"zeta_min", "5"}, {"tau", "1"}, {"alpha", "2.6"}, {"beta", "4.5"}};
+  static const std::vector<std::pair<std::string, std::string>> none;
+  return name == "sumo-idm" ? idm : none;
+}
+
+}  // namespace cfcert

@@ -1,0 +1,176 @@
+#!/usr/bin/env python3
+"""cfcert's SUMO models against the real SUMO (docs/sumo.md).
+
+A straight one-lane road built with netconvert, three scenarios (the
+paper's Figure-2 lead-vehicle problem behind a stopped car, an approach to
+a slower leader, a platoon of 5 behind a leader braking to a stop), each at
+step lengths 0.01, 0.1 and 1 s. SUMO writes its FCD with --precision 6;
+`cfcert simulate` runs each follower behind its SUMO leader's recorded
+trajectory, free, from SUMO's first state, and must give SUMO's speed and
+position at every step to the output's precision.
+
+Environment: CFCERT (the binary); sumo and netconvert on PATH.
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+from decimal import Decimal
+
+CFCERT = os.environ["CFCERT"]
+# SUMO prints 6 decimals, each within half a unit (5e-7) of its double:
+# the value compared, the first state the run starts from and the leader's
+# record are each rounded so, three half units at most between them.
+TOLERANCE = 1.5e-6
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def run(cmd, **kw):
+    r = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if r.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} exited {r.returncode}:\n{r.stdout}\n{r.stderr}")
+    return r
+
+
+ROAD = 5000  # m
+LANE_SPEED = 25  # m/s
+IDM_TYPE = ('<vType id="idm" carFollowModel="IDM" accel="2.6" decel="4.5" emergencyDecel="9" tau="1" '
+            'minGap="2.5" length="5" maxSpeed="30" speedFactor="1" speedDev="0"/>')
+LEAD_TYPE = '<vType id="lead" carFollowModel="IDM" maxSpeed="{speed}" speedFactor="1" speedDev="0"/>'
+
+SCENARIOS = {
+    # The paper's Figure 2: from rest, 2500 m behind a stopped car.
+    "figure-2": {
+        "lead_speed": 30,
+        "vehicles": [
+            ('leader', 'lead', 2505, 0, '<stop lane="r_0" endPos="2505" duration="100000"/>'),
+            ('f1', 'idm', 5, 0, ''),
+        ],
+        "end": 250,
+    },
+    # At the lane's speed onto a leader cruising at 10 m/s.
+    "approach": {
+        "lead_speed": 10,
+        "vehicles": [
+            ('leader', 'lead', 800, 10, ''),
+            ('f1', 'idm', 5, 25, ''),
+        ],
+        "end": 150,
+    },
+    # Five followers behind a leader that brakes to a stop at 1500 m.
+    "platoon": {
+        "lead_speed": 20,
+        "vehicles": [
+            ('leader', 'lead', 300, 15, '<stop lane="r_0" endPos="1500" duration="100000"/>'),
+            ('f1', 'idm', 250, 15, ''),
+            ('f2', 'idm', 200, 15, ''),
+            ('f3', 'idm', 150, 15, ''),
+            ('f4', 'idm', 100, 15, ''),
+            ('f5', 'idm', 50, 15, ''),
+        ],
+        "end": 200,
+    },
+}
+
+
+def write_net(work):
+    with open(f"{work}/n.nod.xml", "w") as f:
+        f.write(f'<nodes><node id="a" x="0" y="0"/><node id="b" x="{ROAD}" y="0"/></nodes>\n')
+    with open(f"{work}/n.edg.xml", "w") as f:
+        f.write(f'<edges><edge id="r" from="a" to="b" numLanes="1" speed="{LANE_SPEED}"/></edges>\n')
+    run(["netconvert", "-n", f"{work}/n.nod.xml", "-e", f"{work}/n.edg.xml", "-o", f"{work}/net.xml"])
+
+
+def run_sumo(work, name, scenario, step):
+    routes = f"{work}/{name}.rou.xml"
+    with open(routes, "w") as f:
+        f.write("<routes>\n  " + IDM_TYPE + "\n  " + LEAD_TYPE.format(speed=scenario["lead_speed"]) + "\n")
+        f.write('  <route id="rt" edges="r"/>\n')
+        for vid, vtype, pos, speed, inner in scenario["vehicles"]:
+            f.write(f'  <vehicle id="{vid}" type="{vtype}" route="rt" depart="0" departPos="{pos}" '
+                    f'departSpeed="{speed}">{inner}</vehicle>\n')
+        f.write("</routes>\n")
+    fcd = f"{work}/{name}-{step}.fcd.xml"
+    run(["sumo", "-n", f"{work}/net.xml", "-r", routes, "--step-length", str(step), "--end", str(scenario["end"]),
+         "--fcd-output", fcd, "--precision", "6", "--no-step-log", "--no-warnings"])
+    # vehicle -> [(time text, pos, speed)], in time order
+    traces = {}
+    for ts in ET.parse(fcd).getroot():
+        for veh in ts:
+            traces.setdefault(veh.get("id"), []).append((ts.get("time"), veh.get("pos"), veh.get("speed")))
+    return routes, traces
+
+
+def simulate_behind(work, tag, leader_trace, follower_trace, step):
+    """cfcert simulate of sumo-idm behind SUMO's leader, from SUMO's first state."""
+    start = follower_trace[0][0]
+    times = [t for t, _, _ in follower_trace]
+    lead = {t: (x, v) for t, x, v in leader_trace}
+    check(all(t in lead for t in times), f"{tag}: the leader is recorded whenever the follower is")
+    lead_csv = f"{work}/{tag}-leader.csv"
+    with open(lead_csv, "w") as f:
+        f.write("t,x,v\n")
+        for k, t in enumerate(times):
+            x, v = lead[t]
+            # Row k at k e exactly (a decimal, as SUMO prints its times).
+            f.write(f"{Decimal(k) * Decimal(str(step))},{x},{v}\n")
+    x0, v0 = follower_trace[0][1], follower_trace[0][2]
+    z0 = f"{float(lead[start][0]) - float(x0):.6f}"
+    spec = {
+        "model": "sumo-idm",
+        # The vType's maxSpeed; the lane's 25 m/s is the vehicle's desired speed mu.
+        "parameters": {"mu": LANE_SPEED, "max_speed": 30},
+        "dt": step,
+        "leader": {"type": "trajectory", "file": os.path.basename(lead_csv)},
+        "simulation": {"v0": float(v0), "z0": float(z0), "T": float(Decimal(len(times) - 1) * Decimal(str(step)))},
+    }
+    spec_path = f"{work}/{tag}.json"
+    with open(spec_path, "w") as f:
+        json.dump(spec, f)
+    out_csv = f"{work}/{tag}.csv"
+    run([CFCERT, "simulate", spec_path, "--csv", out_csv])
+    rows = list(csv.DictReader(open(out_csv)))
+    check(len(rows) == len(times), f"{tag}: {len(rows)} rows for SUMO's {len(times)} steps")
+    worst_v = worst_x = 0.0
+    for k, (t, x, v) in enumerate(follower_trace[: len(rows)]):
+        cx = float(lead[t][0]) - float(rows[k]["z"])
+        dv, dx = abs(float(rows[k]["v"]) - float(v)), abs(cx - float(x))
+        worst_v, worst_x = max(worst_v, dv), max(worst_x, dx)
+        if dv > TOLERANCE or dx > TOLERANCE:
+            check(False, f"{tag}: step {k} (t = {t}): cfcert v = {rows[k]['v']}, x = {cx:.6f}; SUMO v = {v}, x = {x}")
+            break
+    print(f"{tag}: {len(rows)} steps, largest |dv| = {worst_v:.2e} m/s, |dx| = {worst_x:.2e} m")
+    return worst_v, worst_x
+
+
+def main():
+    with tempfile.TemporaryDirectory() as work:
+        write_net(work)
+        for name, scenario in SCENARIOS.items():
+            for step in (0.01, 0.1, 1):
+                _, traces = run_sumo(work, name, scenario, step)
+                ids = [vid for vid, *_ in scenario["vehicles"]]
+                for ahead, behind in zip(ids, ids[1:]):
+                    check(behind in traces and ahead in traces, f"{name}: SUMO ran {behind} and {ahead}")
+                    simulate_behind(work, f"{name}-{step}-{behind}", traces[ahead], traces[behind], step)
+                if name == "figure-2":
+                    # SUMO's IDM stops short of minGap but never travels backward.
+                    f1 = traces["f1"]
+                    check(min(float(v) for _, _, v in f1) >= 0, f"{name}-{step}: SUMO's IDM never goes backward")
+    if failures:
+        print(f"{len(failures)} failure(s)")
+        sys.exit(1)
+    print("sumo_test: all passed")
+
+
+if __name__ == "__main__":
+    main()
