@@ -85,6 +85,7 @@ target_link_libraries(cfcert_checker PUBLIC cfcert_core)
 add_library(cfcert_lib
   src/engine/simulate.cpp
   src/engine/replay.cpp
+  src/engine/audit.cpp
   src/engine/linearize.cpp
   src/engine/certify.cpp
   src/engine/region.cpp

@@ -110,7 +110,19 @@ def run_sumo(work, name, scenario, step):
     return routes, traces
 
 
-def simulate_behind(work, tag, leader_trace, follower_trace, step):
+def imported_spec(routes, step):
+    """The follower's vType as `cfcert sumo import` writes its spec."""
+    r = run([CFCERT, "sumo", "import", routes, "--vtype", "idm", "--step-length", str(step),
+             "--lane-speed", str(LANE_SPEED)])
+    spec = json.loads(r.stdout)
+    check(spec["model"] == "sumo-idm", "import: the IDM vType is sumo-idm")
+    check(spec["parameters"]["mu"] == str(LANE_SPEED), "import: mu is the lane's speed (speedFactor 1, speedDev 0)")
+    check(spec["parameters"]["zeta"] == "7.5" and spec["parameters"]["zeta_min"] == "5",
+          "import: zeta = length + minGap, zeta_min = length")
+    return spec
+
+
+def simulate_behind(work, tag, spec, leader_trace, follower_trace, step):
     """cfcert simulate of sumo-idm behind SUMO's leader, from SUMO's first state."""
     start = follower_trace[0][0]
     times = [t for t, _, _ in follower_trace]
@@ -125,14 +137,9 @@ def simulate_behind(work, tag, leader_trace, follower_trace, step):
             f.write(f"{Decimal(k) * Decimal(str(step))},{x},{v}\n")
     x0, v0 = follower_trace[0][1], follower_trace[0][2]
     z0 = f"{float(lead[start][0]) - float(x0):.6f}"
-    spec = {
-        "model": "sumo-idm",
-        # The vType's maxSpeed; the lane's 25 m/s is the vehicle's desired speed mu.
-        "parameters": {"mu": LANE_SPEED, "max_speed": 30},
-        "dt": step,
-        "leader": {"type": "trajectory", "file": os.path.basename(lead_csv)},
-        "simulation": {"v0": float(v0), "z0": float(z0), "T": float(Decimal(len(times) - 1) * Decimal(str(step)))},
-    }
+    spec = dict(spec)
+    spec["leader"] = {"type": "trajectory", "file": os.path.basename(lead_csv)}
+    spec["simulation"] = {"v0": v0, "z0": z0, "T": str(Decimal(len(times) - 1) * Decimal(str(step)))}
     spec_path = f"{work}/{tag}.json"
     with open(spec_path, "w") as f:
         json.dump(spec, f)
@@ -157,15 +164,30 @@ def main():
         write_net(work)
         for name, scenario in SCENARIOS.items():
             for step in (0.01, 0.1, 1):
-                _, traces = run_sumo(work, name, scenario, step)
+                routes, traces = run_sumo(work, name, scenario, step)
+                spec = imported_spec(routes, step)
                 ids = [vid for vid, *_ in scenario["vehicles"]]
                 for ahead, behind in zip(ids, ids[1:]):
                     check(behind in traces and ahead in traces, f"{name}: SUMO ran {behind} and {ahead}")
-                    simulate_behind(work, f"{name}-{step}-{behind}", traces[ahead], traces[behind], step)
+                    simulate_behind(work, f"{name}-{step}-{behind}", spec, traces[ahead], traces[behind], step)
                 if name == "figure-2":
                     # SUMO's IDM stops short of minGap but never travels backward.
                     f1 = traces["f1"]
                     check(min(float(v) for _, _, v in f1) >= 0, f"{name}-{step}: SUMO's IDM never goes backward")
+        # Round trip: the vType `cfcert sumo export` writes from the imported
+        # spec makes SUMO drive as the original vType, to the last digit.
+        routes, original = run_sumo(work, "figure-2", SCENARIOS["figure-2"], 1)
+        spec_path = f"{work}/imported.json"
+        with open(spec_path, "w") as f:
+            json.dump(imported_spec(routes, 1), f)
+        exported = run([CFCERT, "sumo", "export", spec_path, "--id", "idm"]).stdout
+        vtype = ET.fromstring(exported).find("vType")
+        check(vtype is not None and vtype.get("carFollowModel") == "IDM", "export: an IDM vType")
+        global IDM_TYPE
+        saved, IDM_TYPE = IDM_TYPE, ET.tostring(vtype, encoding="unicode")
+        _, again = run_sumo(work, "figure-2-exported", SCENARIOS["figure-2"], 1)
+        IDM_TYPE = saved
+        check(again["f1"] == original["f1"], "export: SUMO runs the exported vType exactly as the original")
     if failures:
         print(f"{len(failures)} failure(s)")
         sys.exit(1)

@@ -296,6 +296,94 @@ int sumo_export_command(const SumoOptions& o) {
   return code(ExitCode::ok);
 }
 
+struct AuditOptions {
+  std::string file, spec_path, sumo, json;
+  std::vector<std::string> assignments, principles;
+};
+
+int audit_command(const AuditOptions& o) {
+  if (o.spec_path.empty() == o.sumo.empty())
+    throw InputError("command line", "audit", "the vehicles' parameters: --spec SPEC or --sumo FILE#VTYPE (exactly one)");
+  Spec spec = o.sumo.empty() ? read_spec_file(o.spec_path) : sumo_spec(o.sumo, "--sumo");
+  for (const auto& a : o.assignments) apply_assignment(spec, a);
+  validate_spec(spec);
+  if (!spec.parameter_ranges.empty())
+    throw InputError(spec.source, "/parameters/" + std::string(parameter_info(spec.parameter_ranges.begin()->first).name),
+                     "one value per parameter for an audit (give one with --set)", "a range");
+  std::vector<PrincipleId> principles;
+  for (const auto& name : o.principles) {
+    const PrincipleId id = parse_principle_name("command line", "--principle", name);
+    const auto& audited = audited_principles();
+    if (std::find(audited.begin(), audited.end(), id) == audited.end())
+      throw InputError("command line", "--principle", "a principle data can show (not an objective or well-definedness)", name);
+    principles.push_back(id);
+  }
+  guard_outputs({o.file}, {{"--json", o.json}});
+  Auditor auditor(spec.parameters, principles);
+  const auto step = [&](const std::string& time, std::vector<ObservedVehicle>& vehicles) { auditor.step(time, vehicles); };
+  const auto started = std::chrono::steady_clock::now();
+  const bool csv = o.file.size() >= 4 && o.file.substr(o.file.size() - 4) == ".csv";
+  if (csv) read_trajectory_csv(o.file, step);
+  else read_fcd(o.file, step);
+  const AuditResult r = auditor.finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::ostream& text = o.json == "-" ? std::cerr : std::cout;
+  text << "audit " << o.file << ": " << r.steps << " output steps, " << r.vehicle_steps << " vehicle-steps ("
+       << r.followed_steps << " behind a leader on the lane), parameters of "
+       << (o.sumo.empty() ? o.spec_path : o.sumo) << "\n";
+  text << std::left << std::setw(24) << "principle" << std::setw(10) << "verdict" << std::setw(16) << "pairs violating"
+       << std::setw(12) << "violations" << "worst (margin, vehicle behind leader, t)\n";
+  bool any = false;
+  nlohmann::json out;
+  out["file"] = o.file;
+  out["parameters_from"] = o.sumo.empty() ? o.spec_path : o.sumo;
+  out["steps"] = r.steps;
+  out["vehicle_steps"] = r.vehicle_steps;
+  out["followed_steps"] = r.followed_steps;
+  out["exact_evaluations"] = r.exact_evaluations;
+  out["principles"] = nlohmann::json::array();
+  for (const PrincipleId id : principles.empty() ? audited_principles() : principles) {
+    std::uint64_t violating = 0, violations = 0, pairs = 0;
+    const std::pair<std::string, std::string>* worst_pair = nullptr;
+    const AuditViolation* worst = nullptr;
+    nlohmann::json list = nlohmann::json::array();
+    const auto found = r.pairs.find(id);
+    if (found != r.pairs.end())
+      for (const auto& [pair, a] : found->second) {
+        ++pairs;
+        if (!a.violations) continue;
+        ++violating;
+        violations += a.violations;
+        if (!worst || a.worst->margin < worst->margin) worst = &*a.worst, worst_pair = &pair;
+        list.push_back({{"follower", pair.first}, {"leader", pair.second}, {"checked", a.checked}, {"violations", a.violations},
+                        {"first", {{"t", a.first->time}, {"margin", to_exact_string(a.first->margin)}}},
+                        {"worst", {{"t", a.worst->time}, {"margin", to_exact_string(a.worst->margin)}}}});
+      }
+    any = any || violating > 0;
+    text << std::setw(24) << principle_info(id).name << std::setw(10) << (violating ? "violated" : "kept")
+         << std::setw(16) << (std::to_string(violating) + " of " + std::to_string(pairs)) << std::setw(12) << violations
+         << (worst ? readable(worst->margin) + ", " + worst_pair->first +
+                         (worst_pair->second.empty() ? std::string() : " behind " + worst_pair->second) + ", t = " + worst->time + " s"
+                   : std::string())
+         << "\n";
+    out["principles"].push_back({{"principle", principle_info(id).name},
+                                 {"verdict", violating ? "violated" : "kept"},
+                                 {"pairs", pairs},
+                                 {"pairs_violating", violating},
+                                 {"violations", violations},
+                                 {"violating_pairs", list}});
+  }
+  text << "read and checked in " << std::fixed << std::setprecision(2) << seconds << " s ("
+       << static_cast<std::uint64_t>(r.vehicle_steps / std::max(seconds, 1e-9)) << " vehicle-steps/s)\n";
+  out["seconds"] = seconds;
+  if (!o.json.empty()) {
+    const std::string body = out.dump(2) + "\n";
+    if (o.json == "-") std::cout << body;
+    else write_file_atomically(o.json, body);
+  }
+  return code(any ? ExitCode::violated : ExitCode::ok);
+}
+
 int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   const std::string started = junit_timestamp();
   if (int(!o.spec_path.empty()) + int(!o.model.empty()) + int(!o.sumo.empty()) != 1)
@@ -1425,6 +1513,16 @@ int run(int argc, char** argv) {
   equilibria->add_option("--json", eq.json, "Write the JSON report to FILE ('-' for standard output)");
   equilibria->footer("Exit codes: 0 the stop found and classified, 3 no isolated stop, 2 bad input.");
 
+  AuditOptions audit_options;
+  CLI::App* audit = app.add_subcommand("audit", "Check recorded trajectories (SUMO FCD, or CSV) against the principles");
+  audit->add_option("file", audit_options.file, "SUMO's --fcd-output (XML), or a CSV: id,t,x,v,lane[,leader]")->required();
+  audit->add_option("--spec", audit_options.spec_path, "The vehicles' parameters: a spec");
+  audit->add_option("--sumo", audit_options.sumo, "The vehicles' parameters: FILE#VTYPE of a SUMO route file");
+  audit->add_option("--set", audit_options.assignments, "NAME=VALUE: override a parameter (repeatable)");
+  audit->add_option("--principle", audit_options.principles, "Check only this principle (repeatable)");
+  audit->add_option("--json", audit_options.json, "Write the JSON report to FILE ('-' for standard output)");
+  audit->footer("Exit codes: 0 every principle kept, 1 some violated, 2 bad input, 4 cannot write.");
+
   SumoOptions sumo_options;
   CLI::App* sumo = app.add_subcommand("sumo", "SUMO interop: a vType as a spec, a spec as a vType (docs/sumo.md)");
   sumo->require_subcommand(1);
@@ -1493,6 +1591,7 @@ int run(int argc, char** argv) {
     if (diagram->parsed()) return diagram_command(diag, z_max, samples, diagram_certificate);
     if (equilibria->parsed()) return equilibria_command(eq);
     if (sumo_import->parsed()) return sumo_import_command(sumo_options);
+    if (audit->parsed()) return audit_command(audit_options);
     if (sumo_export->parsed()) return sumo_export_command(sumo_options);
   } catch (const InputError& e) {
     std::cerr << "cfcert: error: " << e.what() << "\n";

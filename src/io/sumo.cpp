@@ -1,6 +1,7 @@
 #include "cfcert/io/sumo.hpp"
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -283,6 +284,106 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
   std::ostringstream out;
   doc.save(out, "  ");
   return out.str();
+}
+
+void read_fcd(const std::string& file,
+              const std::function<void(const std::string& time, std::vector<ObservedVehicle>& vehicles)>& step) {
+  if (!std::filesystem::is_regular_file(file)) throw IoError("cannot read " + file);
+  pugi::xml_document doc;
+  const pugi::xml_parse_result parsed = doc.load_file(file.c_str(), pugi::parse_default & ~pugi::parse_wconv_attribute);
+  if (!parsed) throw InputError(file, "byte " + std::to_string(parsed.offset), "well-formed XML", parsed.description());
+  const pugi::xml_node root = doc.child("fcd-export");
+  if (!root) throw InputError(file, "/", "SUMO's FCD output (a <fcd-export> element)", doc.first_child().name());
+  std::vector<ObservedVehicle> vehicles;
+  std::size_t count = 0;
+  for (const pugi::xml_node& ts : root.children("timestep")) {
+    ++count;
+    const std::string where = "/fcd-export/timestep[" + std::to_string(count) + "]";
+    const pugi::xml_attribute time = ts.attribute("time");
+    if (!time) throw InputError(file, where + "/@time", "the step's time", "nothing");
+    vehicles.clear();
+    std::size_t k = 0;
+    for (const pugi::xml_node& v : ts.children("vehicle")) {
+      ++k;
+      ObservedVehicle o;
+      for (const char* key : {"id", "pos", "speed", "lane"})
+        if (!v.attribute(key))
+          throw InputError(file, where + "/vehicle[" + std::to_string(k) + "]/@" + key,
+                           "the attribute (SUMO writes id, pos, speed and lane unless --fcd-output.attributes leaves them out)",
+                           "nothing");
+      o.id = v.attribute("id").value();
+      o.position = v.attribute("pos").value();
+      o.speed = v.attribute("speed").value();
+      o.lane = v.attribute("lane").value();
+      vehicles.push_back(std::move(o));
+    }
+    assign_leaders(vehicles);
+    try {
+      step(time.value(), vehicles);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(file, where, "decimal numbers in time order", e.what());
+    }
+  }
+}
+
+void read_trajectory_csv(const std::string& file,
+                         const std::function<void(const std::string& time, std::vector<ObservedVehicle>& vehicles)>& step) {
+  std::ifstream in(file);
+  if (!in) throw IoError("cannot read " + file);
+  std::string line, header;
+  std::size_t number = 0;
+  const auto split = [](const std::string& text) {
+    std::vector<std::string> cells(1);
+    for (char c : text) {
+      if (c == ',') cells.emplace_back();
+      else if (c != '\r') cells.back() += c;
+    }
+    return cells;
+  };
+  while (std::getline(in, header) && (++number, header.empty() || header[0] == '#')) {}
+  std::map<std::string, std::size_t> column;
+  const auto names = split(header);
+  for (std::size_t i = 0; i < names.size(); ++i) column[names[i]] = i;
+  for (const char* key : {"id", "t", "x", "v", "lane"})
+    if (!column.count(key))
+      throw InputError(file, "line " + std::to_string(number), "a header naming the columns id, t, x, v, lane (and leader)",
+                       "\"" + header + "\"");
+  const bool given_leaders = column.count("leader") > 0;
+  std::vector<ObservedVehicle> vehicles;
+  std::string time;
+  std::size_t first_line = 0;
+  const auto flush = [&] {
+    if (vehicles.empty()) return;
+    if (!given_leaders) assign_leaders(vehicles);
+    try {
+      step(time, vehicles);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(file, "line " + std::to_string(first_line), "decimal numbers, rows in time order", e.what());
+    }
+    vehicles.clear();
+  };
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    const auto cells = split(line);
+    if (cells.size() < names.size())
+      throw InputError(file, "line " + std::to_string(number), std::to_string(names.size()) + " columns",
+                       std::to_string(cells.size()));
+    const std::string& t = cells[column["t"]];
+    if (t != time) {
+      flush();
+      time = t;
+      first_line = number;
+    }
+    ObservedVehicle o;
+    o.id = cells[column["id"]];
+    o.position = cells[column["x"]];
+    o.speed = cells[column["v"]];
+    o.lane = cells[column["lane"]];
+    if (given_leaders) o.leader = cells[column["leader"]];
+    vehicles.push_back(std::move(o));
+  }
+  flush();
 }
 
 }  // namespace cfcert

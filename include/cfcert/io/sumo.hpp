@@ -1,12 +1,14 @@
 #pragma once
 // SUMO's files (docs/sumo.md): a vType of a route file as a cfcert spec,
 // a spec as a vType, read and written with pugixml.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "cfcert/engine/audit.hpp"
 #include "cfcert/io/spec.hpp"
 #include "cfcert/number/rational.hpp"
 
@@ -41,5 +43,15 @@ SumoImportOptions parse_sumo_reference(const std::string& reference, const std::
 // for a spec whose model is not a SUMO model, or whose parameters range
 // where SUMO's vType holds one value.
 std::string export_sumo_vtype(const Spec& spec, const std::string& id);
+
+// Recorded trajectories for `cfcert audit`: SUMO's FCD output
+// (--fcd-output; each vehicle's leader is the nearest vehicle ahead on its
+// lane), or a CSV with the columns id, t, x, v, lane and optionally leader
+// (docs/sumo.md). Each output step goes to `step` in time order. Throws
+// InputError naming the file and the element or line.
+void read_fcd(const std::string& file, const std::function<void(const std::string& time,
+                                                              std::vector<ObservedVehicle>& vehicles)>& step);
+void read_trajectory_csv(const std::string& file,
+                         const std::function<void(const std::string& time, std::vector<ObservedVehicle>& vehicles)>& step);
 
 }  // namespace cfcert

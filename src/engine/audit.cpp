@@ -1,0 +1,343 @@
+#include "cfcert/engine/audit.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "cfcert/number/interval.hpp"
+#include "cfcert/number/rational_interval.hpp"
+
+namespace cfcert {
+
+const std::vector<PrincipleId>& audited_principles() {
+  static const std::vector<PrincipleId> ids = {
+      PrincipleId::comfort_jam_spacing,    PrincipleId::minimum_jam_spacing,  PrincipleId::forward_travel,
+      PrincipleId::speed_limit,            PrincipleId::minimum_time_gap,     PrincipleId::bounded_acceleration,
+      PrincipleId::bounded_deceleration,   PrincipleId::safe_stopping_distance, PrincipleId::bounded_jerk};
+  return ids;
+}
+
+void assign_leaders(std::vector<ObservedVehicle>& vehicles) {
+  std::vector<std::pair<double, std::size_t>> order;
+  std::unordered_map<std::string, std::vector<std::pair<double, std::size_t>>> lanes;
+  for (std::size_t i = 0; i < vehicles.size(); ++i)
+    lanes[vehicles[i].lane].push_back({std::strtod(vehicles[i].position.c_str(), nullptr), i});
+  for (auto& [lane, list] : lanes) {
+    std::sort(list.begin(), list.end(), [&](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first < b.first : vehicles[a.second].id < vehicles[b.second].id;
+    });
+    for (std::size_t k = 0; k < list.size(); ++k)
+      vehicles[list[k].second].leader = k + 1 < list.size() ? vehicles[list[k + 1].second].id : std::string();
+  }
+}
+
+namespace {
+
+// A recorded decimal: its text (for the exact path) and the tightest
+// interval of doubles around it (strtod rounds to nearest, so the value
+// lies within one double either side).
+struct Recorded {
+  std::string text;
+  Interval value{0};
+};
+
+Recorded record(const std::string& text) {
+  char* end = nullptr;
+  const double d = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(d))
+    throw std::invalid_argument("not a decimal number: \"" + text + "\"");
+  // A whole number (SUMO's "0.000000" at rest) below 2^53 is a double exactly.
+  const auto point = text.find('.');
+  const bool whole = text.find_first_of("eE") == std::string::npos && std::fabs(d) < 9007199254740992.0 &&
+                     (point == std::string::npos || text.find_first_not_of('0', point + 1) == std::string::npos);
+  if (whole) return {text, Interval(d)};
+  return {text, Interval(std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL))};
+}
+
+Rational exact(const Recorded& r) {
+  const auto q = parse_rational(r.text);
+  if (!q) throw std::invalid_argument("not a decimal number: \"" + r.text + "\"");
+  return *q;
+}
+
+// A vehicle at one step, behind its leader (if any).
+struct Seen {
+  std::size_t step = 0;
+  Recorded time, v, x;
+  std::string leader;
+  bool followed = false;
+  Recorded x_leader, v_leader;
+};
+
+// The numbers a principle's margin reads, on one number type.
+template <class N> struct Window {
+  N e, v0, v1, v2;     // v at steps k, k+1, k+2 (k+2 for jerk only), m/s
+  N z0, z1;            // spacing at k, k+1, m
+  N vl0, vl1;          // leader speed at k, k+1, m/s
+};
+
+// Margins (>= 0 where the principle holds) of one principle, and whether
+// each obligation's premises hold; `span` the steps it reads: 1 (the state
+// at k), 2 (k -> k+1) or 3 (k -> k+2).
+template <class N> struct Margin {
+  Tri premise;
+  N margin;
+};
+
+template <class N> std::vector<Margin<N>> margins(PrincipleId id, const Params<N>& p, const Window<N>& w) {
+  using namespace principle_detail;
+  const Tri yes(true);
+  switch (id) {
+    case PrincipleId::comfort_jam_spacing: return {{yes, w.z0 - p.zeta}};
+    case PrincipleId::minimum_jam_spacing: return {{yes, w.z0 - p.zeta_min}};
+    case PrincipleId::forward_travel: return {{yes, w.v0}};
+    case PrincipleId::speed_limit: return {{yes, p.mu - w.v0}};
+    case PrincipleId::minimum_time_gap: return {{yes, (w.z0 - p.zeta) / p.tau - w.v1}};
+    case PrincipleId::bounded_acceleration:
+      return {{yes, w.v0 + w.e * p.alpha * (N(1) - w.v0 / p.mu) - w.v1}};
+    case PrincipleId::bounded_deceleration: return {{yes, w.v1 - (w.v0 - w.e * p.beta)}};
+    case PrincipleId::safe_stopping_distance: {
+      const State<N> now{w.v0, w.z0, w.vl0}, next{w.v1, w.z1, w.vl1};
+      const N c = clearance(p, now), b = stopping_distance(p, w.v0);
+      return {{Tri(c > b), w.v1 - w.v0},
+              {Tri(c >= b), clearance(p, next) - stopping_distance(p, w.v1)}};
+    }
+    case PrincipleId::bounded_jerk: {
+      const N second = w.v2 - N(2) * w.v1 + w.v0, bound = w.e * w.e * p.jerk_max;
+      return {{yes, bound - second}, {yes, second + bound}};
+    }
+    default: return {};
+  }
+}
+
+int span(PrincipleId id) {
+  switch (id) {
+    case PrincipleId::comfort_jam_spacing:
+    case PrincipleId::minimum_jam_spacing:
+    case PrincipleId::forward_travel:
+    case PrincipleId::speed_limit: return 1;
+    case PrincipleId::bounded_jerk: return 3;
+    default: return 2;
+  }
+}
+
+bool needs_leader(PrincipleId id) {
+  return id != PrincipleId::forward_travel && id != PrincipleId::speed_limit && id != PrincipleId::bounded_acceleration &&
+         id != PrincipleId::bounded_deceleration && id != PrincipleId::bounded_jerk;
+}
+
+}  // namespace
+
+struct Auditor::Impl {
+  Params<Interval> p;
+  Params<RationalInterval> exact_p;
+  std::vector<PrincipleId> principles;
+  AuditResult result;
+  std::size_t step = 0;
+  std::optional<Recorded> last_time;
+  // Per vehicle: its last two steps (newest first).
+  std::unordered_map<std::string, std::pair<std::optional<Seen>, std::optional<Seen>>> history;
+
+  void check(PrincipleId id, const std::vector<const Seen*>& window) {
+    const Seen& first = *window.front();
+    const int n = span(id);
+    const bool led = needs_leader(id);
+    if (led) {
+      // The same leader throughout the window.
+      for (int k = 0; k < n; ++k)
+        if (!window[static_cast<std::size_t>(k)]->followed || window[static_cast<std::size_t>(k)]->leader != first.leader)
+          return;
+    }
+    const auto fill = [&](auto lift, auto& w) {
+      const auto z = [&](const Seen* s) { return lift(s->x_leader) - lift(s->x); };
+      w.e = n > 1 ? lift(window[1]->time) - lift(first.time) : lift(first.time) - lift(first.time);
+      w.v0 = lift(first.v);
+      w.v1 = n > 1 ? lift(window[1]->v) : w.v0;
+      w.v2 = n > 2 ? lift(window[2]->v) : w.v1;
+      w.z0 = first.followed ? z(&first) : w.v0 - w.v0;
+      w.z1 = n > 1 && window[1]->followed ? z(window[1]) : w.z0;
+      w.vl0 = first.followed ? lift(first.v_leader) : w.v0 - w.v0;
+      w.vl1 = n > 1 && window[1]->followed ? lift(window[1]->v_leader) : w.vl0;
+    };
+    Window<Interval> wi;
+    fill([](const Recorded& r) { return r.value; }, wi);
+    const auto fast = margins(id, p, wi);
+    // The pair's audit: looked up once per vehicle, principle and leader.
+    const std::string& leader = led || first.followed ? first.leader : empty;
+    auto& slot = (*current_cache)[static_cast<std::size_t>(id)];
+    if (!slot.audit || slot.leader != leader) slot = {leader, &result.pairs[id][{*current_vehicle, leader}]};
+    PairAudit& audit = *slot.audit;
+    ++audit.checked;
+    // Intervals decide most steps; exact rationals the rest. The worst
+    // margin is found among the steps whose intervals may be the lowest,
+    // computed exactly at the end; the first violation exactly at once.
+    bool violated = false, undecided = false;
+    Interval lowest(HUGE_VAL);
+    for (const auto& m : fast) {
+      if (certainly_not(m.premise) || m.margin.inf() >= 0) continue;
+      if (certainly(m.premise) && m.margin.sup() < 0) violated = true;
+      else undecided = true;
+      if (m.margin.inf() < lowest.inf()) lowest = m.margin;
+    }
+    if (!violated && !undecided) return;
+    if (!violated) {
+      // The intervals could not tell: exactly, it may hold.
+      if (!exact_margin(id, window)) return;
+    }
+    ++audit.violations;
+    if (!audit.first) audit.first = AuditViolation{first.time.text, *exact_margin(id, window)};
+    auto& list = candidates[{id, {*current_vehicle, leader}}];
+    double ceiling = HUGE_VAL;  // the lowest sup among the candidates
+    for (const auto& c : list) {
+      ceiling = std::min(ceiling, c.margin.sup());
+      // The same numbers as an earlier candidate: the same margin, and the
+      // earliest step is the one reported.
+      if (same_numbers(c.window, window)) return;
+    }
+    if (lowest.inf() > ceiling) return;  // certainly not the worst
+    std::vector<Seen> copy;
+    for (const Seen* x : window) copy.push_back(*x);
+    list.push_back({lowest, std::move(copy)});
+    ceiling = std::min(ceiling, lowest.sup());
+    list.erase(std::remove_if(list.begin(), list.end(), [&](const Candidate& c) { return c.margin.inf() > ceiling; }),
+               list.end());
+  }
+
+  static bool same_numbers(const std::vector<Seen>& a, const std::vector<const Seen*>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const Seen& x = a[k];
+      const Seen& y = *b[k];
+      if (x.v.text != y.v.text || x.x.text != y.x.text || x.followed != y.followed) return false;
+      if (x.followed && (x.x_leader.text != y.x_leader.text || x.v_leader.text != y.v_leader.text)) return false;
+    }
+    // The step e between the window's times counts too.
+    if (a.size() > 1) {
+      const Rational ea = exact(a[1].time) - exact(a[0].time), eb = exact(b[1]->time) - exact(b[0]->time);
+      if (!(ea == eb)) return false;
+    }
+    return true;
+  }
+
+  // The exact margin of a window, if it violates (< 0, premises holding).
+  std::optional<Rational> exact_margin(PrincipleId id, const std::vector<const Seen*>& window) {
+    Window<RationalInterval> we;
+    const int n = span(id);
+    const Seen& first = *window.front();
+    const auto lift = [](const Recorded& r) { return RationalInterval(exact(r)); };
+    const auto z = [&](const Seen* s) { return lift(s->x_leader) - lift(s->x); };
+    we.e = n > 1 ? lift(window[1]->time) - lift(first.time) : RationalInterval(0);
+    we.v0 = lift(first.v);
+    we.v1 = n > 1 ? lift(window[1]->v) : we.v0;
+    we.v2 = n > 2 ? lift(window[2]->v) : we.v1;
+    we.z0 = first.followed ? z(&first) : RationalInterval(0);
+    we.z1 = n > 1 && window[1]->followed ? z(window[1]) : we.z0;
+    we.vl0 = first.followed ? lift(first.v_leader) : RationalInterval(0);
+    we.vl1 = n > 1 && window[1]->followed ? lift(window[1]->v_leader) : we.vl0;
+    ++result.exact_evaluations;
+    std::optional<Rational> worst;
+    for (const auto& m : margins(id, exact_p, we)) {
+      if (!certainly(m.premise)) continue;
+      const Rational q = m.margin.lower();  // a point: the data are exact decimals
+      if (q < Rational(0) && (!worst || q < *worst)) worst = q;
+    }
+    return worst;
+  }
+
+  struct Candidate {
+    Interval margin;
+    std::vector<Seen> window;
+  };
+  std::map<std::pair<PrincipleId, std::pair<std::string, std::string>>, std::vector<Candidate>> candidates;
+
+  void settle() {
+    for (auto& [key, list] : candidates) {
+      PairAudit& audit = result.pairs[key.first][key.second];
+      for (const Candidate& c : list) {
+        std::vector<const Seen*> ptrs;
+        for (const auto& x : c.window) ptrs.push_back(&x);
+        const auto m = exact_margin(key.first, ptrs);
+        if (m && (!audit.worst || *m < audit.worst->margin)) audit.worst = AuditViolation{c.window.front().time.text, *m};
+      }
+    }
+    candidates.clear();
+  }
+
+  // Per vehicle and principle, the pair audit last used.
+  struct Slot {
+    std::string leader;
+    PairAudit* audit = nullptr;
+  };
+  using Cache = std::array<Slot, 16>;
+  std::unordered_map<std::string, Cache> caches;
+  const std::string* current_vehicle = nullptr;
+  Cache* current_cache = nullptr;
+  const std::string empty;
+};
+
+Auditor::Auditor(const ParameterSet& parameters, std::vector<PrincipleId> principles) : impl_(new Impl) {
+  impl_->p = lift_params<Interval>(parameters);
+  impl_->exact_p = lift_params<RationalInterval>(parameters);
+  impl_->principles = principles.empty() ? audited_principles() : std::move(principles);
+}
+
+Auditor::~Auditor() { delete impl_; }
+
+void Auditor::step(const std::string& time, const std::vector<ObservedVehicle>& vehicles) {
+  Impl& m = *impl_;
+  const Recorded t = record(time);
+  if (m.last_time && !(exact(*m.last_time) < exact(t)))
+    throw std::invalid_argument("time " + time + " s is not after the previous step's " + m.last_time->text + " s");
+  std::unordered_map<std::string, std::size_t> index;
+  index.reserve(vehicles.size());
+  for (std::size_t i = 0; i < vehicles.size(); ++i) index.emplace(vehicles[i].id, i);
+  std::vector<Seen> now(vehicles.size());
+  for (std::size_t i = 0; i < vehicles.size(); ++i) {
+    const ObservedVehicle& o = vehicles[i];
+    Seen& s = now[i];
+    s.step = m.step;
+    s.time = t;
+    s.v = record(o.speed);
+    s.x = record(o.position);
+    s.leader = o.leader;
+    const auto it = o.leader.empty() ? index.end() : index.find(o.leader);
+    if (it != index.end()) {
+      s.followed = true;
+      s.x_leader = record(vehicles[it->second].position);
+      s.v_leader = record(vehicles[it->second].speed);
+    }
+  }
+  ++m.result.steps;
+  m.result.vehicle_steps += vehicles.size();
+  for (std::size_t i = 0; i < vehicles.size(); ++i) {
+    Seen& s = now[i];
+    if (s.followed) ++m.result.followed_steps;
+    auto& h = m.history[vehicles[i].id];
+    // Windows ending at this step: [this] for state principles, [prev,
+    // this] and [prev2, prev, this] when those steps are consecutive.
+    const Seen* prev = h.first && h.first->step + 1 == m.step ? &*h.first : nullptr;
+    const Seen* prev2 = prev && h.second && h.second->step + 2 == m.step ? &*h.second : nullptr;
+    m.current_vehicle = &vehicles[i].id;
+    m.current_cache = &m.caches[vehicles[i].id];
+    for (const PrincipleId id : m.principles) {
+      const int n = span(id);
+      if (n == 1) m.check(id, {&s});
+      else if (n == 2 && prev) m.check(id, {prev, &s});
+      else if (n == 3 && prev2) m.check(id, {prev2, prev, &s});
+    }
+    h.second = std::move(h.first);
+    h.first = std::move(s);
+  }
+  m.last_time = t;
+  ++m.step;
+}
+
+AuditResult Auditor::finish() {
+  impl_->settle();
+  return std::move(impl_->result);
+}
+
+}  // namespace cfcert
