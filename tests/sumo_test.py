@@ -159,6 +159,58 @@ def simulate_behind(work, tag, spec, leader_trace, follower_trace, step):
     return worst_v, worst_x
 
 
+def audit_against_certify(work, routes, spec, traces, step):
+    """`cfcert audit` of SUMO's output against what `certify` proves of the vType.
+
+    Every principle certified one step ahead over a domain holding each
+    recorded state must be kept in the recording; SUMO's IDM is certified
+    never to travel backward and is seen not to, and it undercuts minGap
+    (comfort jam spacing) at short steps, as certify's violation predicts.
+    """
+    tag = f"figure-2-{step}"
+    wide = dict(spec)
+    wide["domain"] = {"v": {"min": "0", "max": str(LANE_SPEED)}, "z": {"min": "0", "max": "3000"}}
+    spec_path = f"{work}/{tag}-certify.json"
+    with open(spec_path, "w") as f:
+        json.dump(wide, f)
+    principles = ["forward-travel", "speed-limit", "comfort-jam-spacing", "minimum-jam-spacing"]
+    r = subprocess.run([CFCERT, "certify", spec_path, "--json", f"{work}/{tag}-certify.out.json", "--no-progress"]
+                       + [w for p in principles for w in ("--principle", p)], capture_output=True, text=True)
+    check(r.returncode in (0, 1), f"{tag}: certify ran ({r.returncode}: {r.stderr})")
+    verdicts = {p["id"]: p["one_step"]["verdict"] for p in json.load(open(f"{work}/{tag}-certify.out.json"))["principles"]}
+    fcd = f"{work}/figure-2-{step}.fcd.xml"
+    r = subprocess.run([CFCERT, "audit", fcd, "--spec", spec_path, "--json", f"{work}/{tag}-audit.json"],
+                       capture_output=True, text=True)
+    check(r.returncode in (0, 1), f"{tag}: audit ran ({r.returncode}: {r.stderr})")
+    audit = {p["principle"]: p for p in json.load(open(f"{work}/{tag}-audit.json"))["principles"]}
+    # The recorded states lie in the domain (speeds up to the lane's, spacings below 3000 m).
+    for vid, trace in traces.items():
+        check(all(0 <= float(v) <= LANE_SPEED for _, _, v in trace), f"{tag}: {vid}'s speeds lie in the domain")
+    for p in principles:
+        if verdicts[p] == "certified":
+            check(audit[p]["verdict"] == "kept", f"{tag}: {p} certified, so the recording keeps it ({audit[p]['verdict']})")
+    check(verdicts["forward-travel"] == "certified", f"{tag}: SUMO's IDM is certified never to travel backward")
+    check(audit["forward-travel"]["verdict"] == "kept", f"{tag}: and the recording shows no backward travel")
+    check(verdicts["comfort-jam-spacing"] == "violated", f"{tag}: certify finds the IDM undercutting minGap")
+    check(audit["minimum-jam-spacing"]["verdict"] == "kept", f"{tag}: no collision in the recording")
+    if step < 1:
+        worst = audit["comfort-jam-spacing"]["violating_pairs"]
+        check(audit["comfort-jam-spacing"]["verdict"] == "violated" and worst[0]["follower"] == "f1",
+              f"{tag}: the recording undercuts minGap behind the stopped car")
+    # The same recording as a CSV (id,t,x,v,lane): the same audit.
+    csv_path = f"{work}/{tag}.csv"
+    with open(csv_path, "w") as f:
+        f.write("id,t,x,v,lane\n")
+        for ts in ET.parse(fcd).getroot():
+            for veh in ts:
+                f.write(f"{veh.get('id')},{ts.get('time')},{veh.get('pos')},{veh.get('speed')},{veh.get('lane')}\n")
+    r = subprocess.run([CFCERT, "audit", csv_path, "--spec", spec_path, "--json", f"{work}/{tag}-audit-csv.json"],
+                       capture_output=True, text=True)
+    again = {p["principle"]: p for p in json.load(open(f"{work}/{tag}-audit-csv.json"))["principles"]}
+    check(again == audit, f"{tag}: the CSV of the recording audits as its FCD")
+    print(f"{tag}: certify {verdicts}; audit " + ", ".join(f"{p} {audit[p]['verdict']}" for p in principles))
+
+
 def main():
     with tempfile.TemporaryDirectory() as work:
         write_net(work)
@@ -171,9 +223,7 @@ def main():
                     check(behind in traces and ahead in traces, f"{name}: SUMO ran {behind} and {ahead}")
                     simulate_behind(work, f"{name}-{step}-{behind}", spec, traces[ahead], traces[behind], step)
                 if name == "figure-2":
-                    # SUMO's IDM stops short of minGap but never travels backward.
-                    f1 = traces["f1"]
-                    check(min(float(v) for _, _, v in f1) >= 0, f"{name}-{step}: SUMO's IDM never goes backward")
+                    audit_against_certify(work, routes, spec, traces, step)
         # Round trip: the vType `cfcert sumo export` writes from the imported
         # spec makes SUMO drive as the original vType, to the last digit.
         routes, original = run_sumo(work, "figure-2", SCENARIOS["figure-2"], 1)
