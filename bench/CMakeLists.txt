@@ -30,3 +30,7 @@ add_executable(cfcert_bench_region bench_region.cpp)
 target_link_libraries(cfcert_bench_region PRIVATE cfcert_lib)
 target_compile_options(cfcert_bench_region PRIVATE -Wall -Wextra)
 target_compile_definitions(cfcert_bench_region PRIVATE CFCERT_SPECS_DIR="${PROJECT_SOURCE_DIR}/specs")
+# cfcert audit on SUMO's own FCD output (needs Debian's sumo at run time).
+configure_file(bench_audit.sh ${CMAKE_CURRENT_BINARY_DIR}/cfcert_bench_audit COPYONLY)
+file(CHMOD ${CMAKE_CURRENT_BINARY_DIR}/cfcert_bench_audit
+     PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -18,6 +18,7 @@ benches=(
   "cfcert_bench_grid|"
   "cfcert_bench_region|"
   "cfcert_bench_smt|specs 10 5"
+  "cfcert_bench_audit|"
 )
 if [ "${1:-}" = --check ]; then
   status=0

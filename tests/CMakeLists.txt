@@ -25,6 +25,7 @@ set(CFCERT_TEST_UNITS
   custom_model_test
   html_report_test
   regions_test
+  sumo_interop_test
 )
 set(sources main.cpp)
 foreach(unit ${CFCERT_TEST_UNITS})

@@ -570,5 +570,97 @@ expect 0 "a diagram certificate at one tau" -- "$CFCERT" diagram "$work/diagram-
 expect 2 "does not stand for a spec whose tau ranges" -- "$CFCERT" check --spec "$work/diagram-range.json" "$work/diagram-one.cert.json"
 has "$work/err" "/parameters/tau: expected one value"
 
+# SUMO interop (docs/sumo.md): import, export, certify --sumo, trajectory leaders, audit.
+expect 0 "sumo-idm is listed with SUMO's defaults" -- "$CFCERT" models
+has "$work/out" "^sumo-idm: SUMO 1.15's IDM"
+expect 0 "its formula is printed" -- "$CFCERT" models --formula sumo-idm
+has "$work/out" '"name": "sumo-idm"'
+expect 0 "the bundled vType imports" -- "$CFCERT" sumo import "$SPECS/sumo/default.rou.xml" --vtype idm --lane-speed 30 --out "$work/imported.json"
+if python3 - "$work/imported.json" "$SPECS/sumo-idm.json" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+sys.exit(0 if a["parameters"] == b["parameters"] and a["model"] == b["model"] == "sumo-idm" and a["dt"] == b["dt"] else 1)
+PY
+then ok; else bad "specs/sumo-idm.json holds what cfcert sumo import writes for specs/sumo/default.rou.xml"; fi
+cat >"$work/types.rou.xml" <<'XML'
+<routes>
+  <vType id="a" carFollowModel="IDM" sigma="0.5" color="red" speedDev="0"><param key="x" value="1"/></vType>
+  <vType id="krauss"/>
+  <vType id="delta3" carFollowModel="IDM" delta="3"/>
+  <vType id="fine" carFollowModel="IDM" stepping="0.1"/>
+  <vType id="action" carFollowModel="IDM" actionStepLength="0.5"/>
+  <vType id="word" carFollowModel="IDM" accel="fast"/>
+  <vType id="random" carFollowModel="IDM" speedFactor="normc(1,0.1,0.8,1.2)"/>
+</routes>
+XML
+expect 0 "an IDM vType imports, its unused attributes named" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype a
+has "$work/err" "warning: .*#a: sigma not used: SUMO's IDM does not dawdle"
+has "$work/err" "warning: .*#a: color not used"
+has "$work/err" "warning: .*#a: <param> not used"
+expect 2 "a vType the file does not have names those it has" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype b
+has "$work/err" "/vType\[@id='b'\]: expected a vType of that id (the file has a, krauss, delta3"
+expect 2 "SUMO's Krauss is not sumo-idm" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype krauss
+has "$work/err" "@carFollowModel: expected IDM"
+expect 2 "delta other than 4" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype delta3
+has "$work/err" "@delta: expected 4"
+expect 2 "more than 4 IDM sub-steps per step" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype fine
+has "$work/err" "@stepping: expected a stepping that gives SUMO's IDM at most 4 sub-steps"
+expect 0 "fine at a step of 0.1 s" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype fine --step-length 0.1
+expect 2 "an action step other than the step" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype action
+expect 2 "an attribute that is not a number" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype word
+has "$work/err" "/vType\[@id='word'\]/@accel: expected a decimal number, got \"fast\""
+expect 0 "a random speed factor makes mu a range" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype random --lane-speed 30 --out "$work/random.json"
+has "$work/random.json" '"min": "24"'
+has "$work/random.json" '"max": "36"'
+printf '<routes><vType id="x"' >"$work/broken.rou.xml"
+expect 2 "malformed XML" -- "$CFCERT" sumo import "$work/broken.rou.xml" --vtype x
+has "$work/err" "broken.rou.xml: byte"
+expect 4 "a missing file" -- "$CFCERT" sumo import "$work/none.rou.xml" --vtype x
+expect 2 "certify --sumo needs FILE#VTYPE" -- "$CFCERT" certify --sumo "$work/types.rou.xml"
+expect 2 "certify takes a spec or --sumo, not both" -- "$CFCERT" certify "$SPECS/idm.json" --sumo "$work/types.rou.xml#a"
+expect 1 "certify --sumo certifies the vType (forward travel certified, comfort jam spacing violated)" -- \
+  "$CFCERT" certify --no-progress --sumo "$work/types.rou.xml#a" --principle forward-travel --principle comfort-jam-spacing
+has "$work/out" "forward-travel  *certified"
+has "$work/out" "comfort-jam-spacing  *violated"
+expect 0 "a sumo-idm spec exports as a vType" -- "$CFCERT" sumo export "$SPECS/sumo-idm.json" --id car --out "$work/car.rou.xml"
+has "$work/car.rou.xml" '<vType id="car" carFollowModel="IDM" accel="2.6" decel="4.5" emergencyDecel="9" tau="1" minGap="2.5" length="5" maxSpeed="55.55"'
+expect 2 "a model that is not SUMO's does not export" -- "$CFCERT" sumo export "$SPECS/idm.json"
+expect 2 "nor does a spec whose parameters range" -- "$CFCERT" sumo export "$work/random.json"
+
+# A trajectory leader: simulate only, its rows at k dt.
+printf 't,x,v\n0,100,0\n1,100,0\n2,100,0\n' >"$work/lead.csv"
+cat >"$work/traj.json" <<'JSON'
+{"model": "sumo-idm", "dt": 1, "leader": {"type": "trajectory", "file": "lead.csv"}, "simulation": {"v0": 0, "z0": 50}}
+JSON
+expect 0 "behind a recorded leader" -- "$CFCERT" simulate "$work/traj.json" --csv "$work/traj.csv"
+[ "$(wc -l <"$work/traj.csv")" -eq 4 ] && ok || bad "the run ends with the leader's record (3 rows and the header)"
+expect 2 "rows not at k dt" -- "$CFCERT" simulate "$work/traj.json" --set dt=0.5
+has "$work/err" "lead.csv: row 2: expected t = 0.5 s"
+expect 2 "certify does not take a recorded leader" -- "$CFCERT" certify "$work/traj.json"
+printf 't,x,v\n0,100,0\n1,abc,0\n' >"$work/lead.csv"
+expect 2 "a leader's CSV with a bad number" -- "$CFCERT" simulate "$work/traj.json"
+has "$work/err" "lead.csv: line 3, column x: expected a decimal number"
+
+# audit: a CSV of two vehicles, one closing on the other.
+cat >"$work/rec.csv" <<'CSV'
+id,t,x,v,lane
+a,0,100,0,l0
+b,0,85,10,l0
+a,1,100,0,l0
+b,1,95,10,l0
+a,2,100,0,l0
+b,2,95,0,l0
+CSV
+expect 1 "an audit finds the violations in the recording" -- "$CFCERT" audit "$work/rec.csv" --spec "$SPECS/sumo-idm.json" --json "$work/audit.json"
+has "$work/out" "minimum-time-gap  *violated  *1 of 1"
+has "$work/out" "forward-travel  *kept"
+has "$work/audit.json" '"margin": "-2.5"'
+expect 0 "and a principle the recording keeps" -- "$CFCERT" audit "$work/rec.csv" --spec "$SPECS/sumo-idm.json" --principle forward-travel
+expect 2 "an audit needs the vehicles' parameters" -- "$CFCERT" audit "$work/rec.csv"
+expect 2 "an objective is not audited" -- "$CFCERT" audit "$work/rec.csv" --spec "$SPECS/sumo-idm.json" --principle maximum-speed
+printf 'id,t,x,v,lane\na,1,0,0,l\na,0,0,0,l\n' >"$work/back.csv"
+expect 2 "time going backward" -- "$CFCERT" audit "$work/back.csv" --spec "$SPECS/sumo-idm.json"
+has "$work/err" "back.csv: line 3"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -1,0 +1,166 @@
+// SUMO interop: sumo-idm's step against SUMO 1.15's recorded first steps and
+// a hand-run of MSCFModel_IDM::_v; the audit's margins against hand-derived
+// exact values, its exact path where doubles cannot tell, its pairing by
+// lane and position.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "cfcert/engine/audit.hpp"
+#include "cfcert/io/spec.hpp"
+#include "cfcert/model/models.hpp"
+#include "cfcert/model/sumo_models.hpp"
+
+using namespace cfcert;
+
+namespace {
+
+// MSCFModel_IDM::_v, written out as SUMO's C++ is, for one follow step
+// (respectMinGap), with finalizeSpeed's bounds: the reference the formula
+// must reproduce.
+double sumo_idm_step(double v, double spacing, double v_leader, double e) {
+  const double accel = 2.6, decel = 4.5, emergency = 9, tau = 1, min_gap = 2.5, length = 5, mu = 30, max_speed = 55.55;
+  const int n = std::max(1, int(e / 0.25 + 0.5));
+  const double two_sqrt = 2 * std::sqrt(accel * decel);
+  const auto run = [&](double gap, double lead, double extra) {
+    double speed = v;
+    for (int i = 0; i < n; ++i) {
+      const double s = std::max(0., speed * tau + speed * (speed - lead) / two_sqrt) + extra;
+      gap = std::max(0.001, gap);
+      const double a = accel * (1. - std::pow(speed / std::max(0.001, mu), 4) - (s * s) / (gap * gap));
+      speed = std::max(0.0, speed + a * e / n);
+      gap -= std::max(0., (speed - lead) * e / n);
+    }
+    return std::max(0., speed);
+  };
+  const double follow = run(spacing - length, v_leader, min_gap);
+  const double free = run(1e6, mu, 0);
+  const double v_pos = std::min(follow, free);
+  const double v_min = std::min(std::max(v - e * std::max(decel, std::min(emergency, 1.5)), 0.),
+                                std::max(v_pos, std::max(v - e * emergency, 0.)));
+  const double v_max = std::min({v_pos, v + e * accel, max_speed});
+  const double next = std::max(v_min, v_max);
+  return std::fabs(next) < 0.1 * 0.001 * e ? 0. : next;
+}
+
+double planned(const Spec& spec, double v, double z, double v_leader, double e) {
+  const Params<double> p = lift_params<double>(spec.parameters);
+  return evaluate(spec.model, p, State<double>{v, z, v_leader}, e, 0.0).v_next;
+}
+
+Spec sumo_idm() {
+  Spec spec = default_spec("sumo-idm");
+  apply_assignment(spec, "mu=30");
+  return spec;
+}
+
+}  // namespace
+
+TEST_CASE("sumo-idm: SUMO's defaults, and its first step from rest as SUMO 1.15 printed it") {
+  const Spec spec = sumo_idm();
+  CHECK(spec.parameters[ParameterId::zeta] == Rational(15, 2));
+  CHECK(spec.parameters[ParameterId::alpha] == Rational(13, 5));
+  CHECK(spec.parameters[ParameterId::beta] == Rational(9, 2));
+  CHECK(spec.parameters[ParameterId::tau] == Rational(1));
+  // SUMO 1.15, step 1 s, from rest 2495 m behind a stopped car: 2.599980
+  // after the first step, 5.199296 after the second (its --precision 6 FCD).
+  const double v1 = planned(spec, 0, 2500, 0, 1);
+  CHECK(std::fabs(v1 - 2.599980) < 5e-7);
+  CHECK(std::fabs(planned(spec, v1, 2500 - v1, 0, 1) - 5.199296) < 1e-6);
+}
+
+TEST_CASE("sumo-idm: the formula is MSCFModel_IDM::_v with finalizeSpeed's bounds, at 1, 2 and 4 sub-steps") {
+  const Spec spec = sumo_idm();
+  int checked = 0;
+  for (double e : {0.1, 0.5, 1.0})
+    for (double v : {0.0, 0.00005, 3.0, 14.0, 29.5})
+      for (double z : {5.5, 7.5, 9.0, 13.0, 40.0, 400.0})
+        for (double vl : {0.0, 10.0}) {
+          const double want = sumo_idm_step(v, z, vl, e), got = planned(spec, v, z, vl, e);
+          INFO("e = " << e << ", v = " << v << ", z = " << z << ", v_L = " << vl);
+          CHECK(std::fabs(got - want) <= 1e-12 * std::max(1.0, std::fabs(want)));
+          ++checked;
+        }
+  CHECK(checked == 180);
+  // Sub-steps: e = 0.5 runs 2 of them, which brake earlier than one would.
+  CHECK(std::fabs(sumo_idm_step(14, 13, 0, 0.5) - planned(spec, 14, 13, 0, 0.5)) < 1e-12);
+}
+
+TEST_CASE("sumo-idm: undefined above the lane's speed and past 4 sub-steps") {
+  const Spec spec = sumo_idm();
+  const Params<double> p = lift_params<double>(spec.parameters);
+  CHECK(certainly(evaluate(spec.model, p, State<double>{30, 100, 0}, 1.0, 0.0).defined));
+  CHECK(certainly_not(evaluate(spec.model, p, State<double>{30.5, 100, 0}, 1.0, 0.0).defined));
+  CHECK(certainly(evaluate(spec.model, p, State<double>{10, 100, 0}, 1.12, 0.0).defined));
+  CHECK(certainly_not(evaluate(spec.model, p, State<double>{10, 100, 0}, 1.125, 0.0).defined));
+}
+
+namespace {
+ObservedVehicle at(const char* id, const char* x, const char* v, const char* leader = "") {
+  return ObservedVehicle{id, "l0", x, v, leader};
+}
+}  // namespace
+
+TEST_CASE("audit: hand-derived margins, exact") {
+  ParameterSet ps;  // the paper's defaults: zeta 7, zeta' 5, tau 1.6, beta 1.67
+  Auditor a(ps, {PrincipleId::comfort_jam_spacing, PrincipleId::minimum_time_gap, PrincipleId::forward_travel});
+  // b 15 m behind a stationary a at 10 m/s, then 6.9 m behind it.
+  a.step("0", {at("a", "100", "0"), at("b", "85", "10", "a")});
+  a.step("0.5", {at("a", "100", "0"), at("b", "93.1", "10", "a")});
+  const AuditResult r = a.finish();
+  CHECK(r.steps == 2);
+  CHECK(r.vehicle_steps == 4);
+  const PairAudit& gap = r.pairs.at(PrincipleId::minimum_time_gap).at({"b", "a"});
+  // (15 - 7) / 1.6 - 10 = -5.
+  REQUIRE(gap.violations == 1);
+  CHECK(gap.first->margin == Rational(-5));
+  CHECK(gap.first->time == "0");
+  const PairAudit& jam = r.pairs.at(PrincipleId::comfort_jam_spacing).at({"b", "a"});
+  CHECK(jam.checked == 2);
+  REQUIRE(jam.violations == 1);
+  CHECK(jam.worst->margin == Rational(-1, 10));  // 6.9 - 7
+  CHECK(jam.worst->time == "0.5");
+  CHECK(r.pairs.at(PrincipleId::forward_travel).at({"b", "a"}).violations == 0);
+}
+
+TEST_CASE("audit: where doubles cannot tell, the decimals decide") {
+  ParameterSet ps;
+  ps.set(ParameterId::zeta, Rational(1, 5));
+  ps.set(ParameterId::zeta_min, Rational(1, 10));
+  // 0.3 - 0.1 is 0.19999999999999998 in doubles, 0.2 exactly: the spacing
+  // is exactly zeta, which keeps comfort jam spacing.
+  Auditor a(ps, {PrincipleId::comfort_jam_spacing});
+  a.step("0", {at("a", "0.3", "0"), at("b", "0.1", "0", "a")});
+  a.step("1", {at("a", "0.3", "0"), at("b", "0.1000001", "0", "a")});
+  const AuditResult r = a.finish();
+  CHECK(0.3 - 0.1 < 0.2);
+  const PairAudit& jam = r.pairs.at(PrincipleId::comfort_jam_spacing).at({"b", "a"});
+  CHECK(jam.checked == 2);
+  REQUIRE(jam.violations == 1);
+  CHECK(jam.first->time == "1");
+  CHECK(jam.first->margin == Rational(-1, 10000000));
+  CHECK(r.exact_evaluations >= 1);
+}
+
+TEST_CASE("audit: leaders by lane and position; a new leader starts a new pair") {
+  std::vector<ObservedVehicle> v = {
+      {"c", "l1", "50", "1", ""}, {"a", "l0", "10", "1", ""}, {"b", "l0", "30", "1", ""}, {"d", "l0", "20", "1", ""}};
+  assign_leaders(v);
+  CHECK(v[0].leader.empty());  // alone on l1
+  CHECK(v[1].leader == "d");   // a at 10 behind d at 20
+  CHECK(v[3].leader == "b");
+  CHECK(v[2].leader.empty());
+  ParameterSet ps;
+  Auditor a(ps, {PrincipleId::minimum_time_gap});
+  a.step("0", {at("a", "100", "0"), at("b", "50", "1", "a")});
+  a.step("1", {at("a", "100", "0"), at("c", "60", "0"), at("b", "51", "1", "c")});
+  a.step("2", {at("a", "100", "0"), at("c", "60", "0"), at("b", "52", "1", "c")});
+  const AuditResult r = a.finish();
+  // b -> a over 0..1 is no window (the leader changed); b -> c over 1..2 is.
+  CHECK(r.pairs.at(PrincipleId::minimum_time_gap).count({"b", "a"}) == 0);
+  CHECK(r.pairs.at(PrincipleId::minimum_time_gap).at({"b", "c"}).checked == 1);
+  Auditor bad(ps, {});
+  bad.step("1", {});
+  CHECK_THROWS_AS(bad.step("1", {}), std::invalid_argument);
+  CHECK_THROWS_AS(bad.step("2", {at("a", "x", "0")}), std::invalid_argument);
+}
