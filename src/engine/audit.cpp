@@ -41,7 +41,7 @@ namespace {
 // lies within one double either side).
 struct Recorded {
   std::string text;
-  Interval value{0};
+  FastInterval value{0};
 };
 
 Recorded record(const std::string& text) {
@@ -53,8 +53,8 @@ Recorded record(const std::string& text) {
   const auto point = text.find('.');
   const bool whole = text.find_first_of("eE") == std::string::npos && std::fabs(d) < 9007199254740992.0 &&
                      (point == std::string::npos || text.find_first_not_of('0', point + 1) == std::string::npos);
-  if (whole) return {text, Interval(d)};
-  return {text, Interval(std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL))};
+  if (whole) return {text, FastInterval(d)};
+  return {text, FastInterval(std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL))};
 }
 
 Rational exact(const Recorded& r) {
@@ -77,39 +77,59 @@ template <class N> struct Window {
   N e, v0, v1, v2;     // v at steps k, k+1, k+2 (k+2 for jerk only), m/s
   N z0, z1;            // spacing at k, k+1, m
   N vl0, vl1;          // leader speed at k, k+1, m/s
+  bool steady = false;  // v at k+1 recorded as at k: v1 - v0 is 0 exactly
 };
 
 // Margins (>= 0 where the principle holds) of one principle, and whether
 // each obligation's premises hold; `span` the steps it reads: 1 (the state
 // at k), 2 (k -> k+1) or 3 (k -> k+2).
 template <class N> struct Margin {
-  Tri premise;
-  N margin;
+  Tri premise{true};
+  N margin{0};
+};
+// At most two obligations per principle: no allocation per step.
+template <class N> struct Margins {
+  std::array<Margin<N>, 2> item;
+  std::size_t size = 0;
+  const Margin<N>* begin() const { return item.data(); }
+  const Margin<N>* end() const { return item.data() + size; }
 };
 
-template <class N> std::vector<Margin<N>> margins(PrincipleId id, const Params<N>& p, const Window<N>& w) {
+template <class N> Margins<N> margins(PrincipleId id, const Params<N>& p, const Window<N>& w) {
   using namespace principle_detail;
   const Tri yes(true);
+  const auto one = [](Tri t, N m) {
+    Margins<N> r;
+    r.item[0] = {t, m};
+    r.size = 1;
+    return r;
+  };
+  const auto two = [](Tri t, N m, Tri u, N n) {
+    Margins<N> r;
+    r.item[0] = {t, m};
+    r.item[1] = {u, n};
+    r.size = 2;
+    return r;
+  };
   switch (id) {
-    case PrincipleId::comfort_jam_spacing: return {{yes, w.z0 - p.zeta}};
-    case PrincipleId::minimum_jam_spacing: return {{yes, w.z0 - p.zeta_min}};
-    case PrincipleId::forward_travel: return {{yes, w.v0}};
-    case PrincipleId::speed_limit: return {{yes, p.mu - w.v0}};
-    case PrincipleId::minimum_time_gap: return {{yes, (w.z0 - p.zeta) / p.tau - w.v1}};
-    case PrincipleId::bounded_acceleration:
-      return {{yes, w.v0 + w.e * p.alpha * (N(1) - w.v0 / p.mu) - w.v1}};
-    case PrincipleId::bounded_deceleration: return {{yes, w.v1 - (w.v0 - w.e * p.beta)}};
+    case PrincipleId::comfort_jam_spacing: return one(yes, w.z0 - p.zeta);
+    case PrincipleId::minimum_jam_spacing: return one(yes, w.z0 - p.zeta_min);
+    case PrincipleId::forward_travel: return one(yes, w.v0);
+    case PrincipleId::speed_limit: return one(yes, p.mu - w.v0);
+    case PrincipleId::minimum_time_gap: return one(yes, (w.z0 - p.zeta) / p.tau - w.v1);
+    case PrincipleId::bounded_acceleration: return one(yes, w.v0 + w.e * p.alpha * (N(1) - w.v0 / p.mu) - w.v1);
+    case PrincipleId::bounded_deceleration: return one(yes, w.v1 - (w.v0 - w.e * p.beta));
     case PrincipleId::safe_stopping_distance: {
       const State<N> now{w.v0, w.z0, w.vl0}, next{w.v1, w.z1, w.vl1};
       const N c = clearance(p, now), b = stopping_distance(p, w.v0);
-      return {{Tri(c > b), w.v1 - w.v0},
-              {Tri(c >= b), clearance(p, next) - stopping_distance(p, w.v1)}};
+      return two(Tri(c > b), w.steady ? N(0) : w.v1 - w.v0, Tri(c >= b),
+                 clearance(p, next) - stopping_distance(p, w.v1));
     }
     case PrincipleId::bounded_jerk: {
       const N second = w.v2 - N(2) * w.v1 + w.v0, bound = w.e * w.e * p.jerk_max;
-      return {{yes, bound - second}, {yes, second + bound}};
+      return two(yes, bound - second, yes, second + bound);
     }
-    default: return {};
+    default: return Margins<N>{};
   }
 }
 
@@ -131,8 +151,16 @@ bool needs_leader(PrincipleId id) {
 
 }  // namespace
 
+// The steps a principle reads, oldest first.
+struct Span {
+  std::array<const Seen*, 3> at{};
+  std::size_t size = 0;
+  const Seen* operator[](std::size_t k) const { return at[k]; }
+  const Seen* front() const { return at[0]; }
+};
+
 struct Auditor::Impl {
-  Params<Interval> p;
+  Params<FastInterval> p;  // used under UpwardRounding only
   Params<RationalInterval> exact_p;
   std::vector<PrincipleId> principles;
   AuditResult result;
@@ -141,7 +169,7 @@ struct Auditor::Impl {
   // Per vehicle: its last two steps (newest first).
   std::unordered_map<std::string, std::pair<std::optional<Seen>, std::optional<Seen>>> history;
 
-  void check(PrincipleId id, const std::vector<const Seen*>& window) {
+  void check(PrincipleId id, const Span& window) {
     const Seen& first = *window.front();
     const int n = span(id);
     const bool led = needs_leader(id);
@@ -161,8 +189,9 @@ struct Auditor::Impl {
       w.z1 = n > 1 && window[1]->followed ? z(window[1]) : w.z0;
       w.vl0 = first.followed ? lift(first.v_leader) : w.v0 - w.v0;
       w.vl1 = n > 1 && window[1]->followed ? lift(window[1]->v_leader) : w.vl0;
+      w.steady = n > 1 && window[1]->v.text == first.v.text;
     };
-    Window<Interval> wi;
+    Window<FastInterval> wi;
     fill([](const Recorded& r) { return r.value; }, wi);
     const auto fast = margins(id, p, wi);
     // The pair's audit: looked up once per vehicle, principle and leader.
@@ -175,7 +204,7 @@ struct Auditor::Impl {
     // margin is found among the steps whose intervals may be the lowest,
     // computed exactly at the end; the first violation exactly at once.
     bool violated = false, undecided = false;
-    Interval lowest(HUGE_VAL);
+    FastInterval lowest(HUGE_VAL);
     for (const auto& m : fast) {
       if (certainly_not(m.premise) || m.margin.inf() >= 0) continue;
       if (certainly(m.premise) && m.margin.sup() < 0) violated = true;
@@ -199,15 +228,15 @@ struct Auditor::Impl {
     }
     if (lowest.inf() > ceiling) return;  // certainly not the worst
     std::vector<Seen> copy;
-    for (const Seen* x : window) copy.push_back(*x);
+    for (std::size_t k = 0; k < window.size; ++k) copy.push_back(*window[k]);
     list.push_back({lowest, std::move(copy)});
     ceiling = std::min(ceiling, lowest.sup());
     list.erase(std::remove_if(list.begin(), list.end(), [&](const Candidate& c) { return c.margin.inf() > ceiling; }),
                list.end());
   }
 
-  static bool same_numbers(const std::vector<Seen>& a, const std::vector<const Seen*>& b) {
-    if (a.size() != b.size()) return false;
+  static bool same_numbers(const std::vector<Seen>& a, const Span& b) {
+    if (a.size() != b.size) return false;
     for (std::size_t k = 0; k < a.size(); ++k) {
       const Seen& x = a[k];
       const Seen& y = *b[k];
@@ -223,7 +252,7 @@ struct Auditor::Impl {
   }
 
   // The exact margin of a window, if it violates (< 0, premises holding).
-  std::optional<Rational> exact_margin(PrincipleId id, const std::vector<const Seen*>& window) {
+  std::optional<Rational> exact_margin(PrincipleId id, const Span& window) {
     Window<RationalInterval> we;
     const int n = span(id);
     const Seen& first = *window.front();
@@ -248,7 +277,7 @@ struct Auditor::Impl {
   }
 
   struct Candidate {
-    Interval margin;
+    FastInterval margin;
     std::vector<Seen> window;
   };
   std::map<std::pair<PrincipleId, std::pair<std::string, std::string>>, std::vector<Candidate>> candidates;
@@ -257,8 +286,8 @@ struct Auditor::Impl {
     for (auto& [key, list] : candidates) {
       PairAudit& audit = result.pairs[key.first][key.second];
       for (const Candidate& c : list) {
-        std::vector<const Seen*> ptrs;
-        for (const auto& x : c.window) ptrs.push_back(&x);
+        Span ptrs;
+        for (const auto& x : c.window) ptrs.at[ptrs.size++] = &x;
         const auto m = exact_margin(key.first, ptrs);
         if (m && (!audit.worst || *m < audit.worst->margin)) audit.worst = AuditViolation{c.window.front().time.text, *m};
       }
@@ -279,7 +308,7 @@ struct Auditor::Impl {
 };
 
 Auditor::Auditor(const ParameterSet& parameters, std::vector<PrincipleId> principles) : impl_(new Impl) {
-  impl_->p = lift_params<Interval>(parameters);
+  impl_->p = lift_params<FastInterval>(parameters);
   impl_->exact_p = lift_params<RationalInterval>(parameters);
   impl_->principles = principles.empty() ? audited_principles() : std::move(principles);
 }
@@ -312,6 +341,7 @@ void Auditor::step(const std::string& time, const std::vector<ObservedVehicle>& 
   }
   ++m.result.steps;
   m.result.vehicle_steps += vehicles.size();
+  const UpwardRounding upward;  // for the FastInterval screens of this step
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     Seen& s = now[i];
     if (s.followed) ++m.result.followed_steps;
@@ -324,9 +354,9 @@ void Auditor::step(const std::string& time, const std::vector<ObservedVehicle>& 
     m.current_cache = &m.caches[vehicles[i].id];
     for (const PrincipleId id : m.principles) {
       const int n = span(id);
-      if (n == 1) m.check(id, {&s});
-      else if (n == 2 && prev) m.check(id, {prev, &s});
-      else if (n == 3 && prev2) m.check(id, {prev2, prev, &s});
+      if (n == 1) m.check(id, Span{{&s, nullptr, nullptr}, 1});
+      else if (n == 2 && prev) m.check(id, Span{{prev, &s, nullptr}, 2});
+      else if (n == 3 && prev2) m.check(id, Span{{prev2, prev, &s}, 3});
     }
     h.second = std::move(h.first);
     h.first = std::move(s);
