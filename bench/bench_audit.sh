@@ -9,6 +9,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 cfcert=${CFCERT:-$here/../cfcert}
 vehicles=${1:-1000}
 duration=${2:-3600}
+# SUMO warns on every run without SUMO_HOME; Debian installs it here.
+[ -z "${SUMO_HOME:-}" ] && [ -d /usr/share/sumo ] && export SUMO_HOME=/usr/share/sumo
 for tool in sumo netconvert; do
   command -v "$tool" >/dev/null || { echo "needs $tool (Debian package sumo)"; exit 0; }
 done

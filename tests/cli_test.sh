@@ -658,6 +658,42 @@ has "$work/audit.json" '"margin": "-2.5"'
 expect 0 "and a principle the recording keeps" -- "$CFCERT" audit "$work/rec.csv" --spec "$SPECS/sumo-idm.json" --principle forward-travel
 expect 2 "an audit needs the vehicles' parameters" -- "$CFCERT" audit "$work/rec.csv"
 expect 2 "an objective is not audited" -- "$CFCERT" audit "$work/rec.csv" --spec "$SPECS/sumo-idm.json" --principle maximum-speed
+printf '<fcd-export><timestep time="0"><vehicle id="F" pos="1" speed="1" lane="e_0"/><vehicle id="F" pos="2" speed="1" lane="e_0"/></timestep></fcd-export>' >"$work/dup.xml"
+expect 2 "a vehicle twice in one step" -- "$CFCERT" audit "$work/dup.xml" --spec "$SPECS/sumo-idm.json"
+has "$work/err" "dup.xml: /fcd-export/timestep\[1\]: .*vehicle F twice at t = 0 s"
+printf '<fcd-export><timestep time="0"><vehicle id="F" pos="0x10" speed="1" lane="e_0"/></timestep></fcd-export>' >"$work/hex.xml"
+expect 2 "a number that is not a plain decimal" -- "$CFCERT" audit "$work/hex.xml" --spec "$SPECS/sumo-idm.json"
+has "$work/err" "hex.xml: /fcd-export/timestep\[1\]/vehicle\[1\]/@pos: expected a decimal number such as 12.5, got \"0x10\""
+printf '<fcd-export></fcd-export>' >"$work/empty.xml"
+expect 2 "a recording without vehicles" -- "$CFCERT" audit "$work/empty.xml" --spec "$SPECS/sumo-idm.json"
+printf 'id,t,x,v,lane,leader\nL,0,20,0,a,\nF,0,12,0,a,F\n' >"$work/self.csv"
+expect 2 "a vehicle led by itself" -- "$CFCERT" audit "$work/self.csv" --spec "$SPECS/sumo-idm.json"
+has "$work/err" "F's leader F is itself"
+printf 'id,t,x,v,lane,leader\nL,0,20,0,a,\nF,0,12,0,a,ZZ\n' >"$work/ghost.csv"
+expect 2 "a leader not recorded" -- "$CFCERT" audit "$work/ghost.csv" --spec "$SPECS/sumo-idm.json"
+has "$work/err" "F's leader ZZ is not recorded at t = 0 s"
+printf 'id,t,x,v,lane,x\nL,0,20,0,a,1\n' >"$work/twice.csv"
+expect 2 "a column named twice" -- "$CFCERT" audit "$work/twice.csv" --spec "$SPECS/sumo-idm.json"
+printf 'id,t,x,v,lane\nL,0,20,0,a,9\n' >"$work/wide.csv"
+expect 2 "a row wider than its header" -- "$CFCERT" audit "$work/wide.csv" --spec "$SPECS/sumo-idm.json"
+printf '\xef\xbb\xbfid,t,x,v,lane\nL,0,20,0,a\n' >"$work/bom.csv"
+expect 0 "a byte-order mark is skipped" -- "$CFCERT" audit "$work/bom.csv" --spec "$SPECS/sumo-idm.json"
+cat >"$work/nested.rou.xml" <<'XML'
+<routes>
+  <vType id="c" speedDev="0"><carFollowing-IDM accel="1"/></vType>
+  <vType id="d" carFollowModel="IDM"/>
+  <vType id="d" carFollowModel="IDM" accel="2"/>
+</routes>
+XML
+expect 0 "SUMO's older car-following element names the model and its parameters" -- "$CFCERT" sumo import "$work/nested.rou.xml" --vtype c
+has "$work/out" '"alpha": "1"'
+has "$work/out" '"model": "sumo-idm"'
+expect 2 "two vTypes of one id" -- "$CFCERT" sumo import "$work/nested.rou.xml" --vtype d
+has "$work/err" "expected one vType of that id"
+printf '{"model": "sumo-idm", "dt": {"min": 0.2, "max": 0.4}, "parameters": {"stepping": 0.2}}' >"$work/steps-range.json"
+expect 2 "a dt range over two sub-step counts" -- "$CFCERT" certify "$work/steps-range.json"
+has "$work/err" "/dt: expected a step range within which SUMO runs one number of IDM sub-steps"
+expect 2 "the sub-step count is not set by hand" -- "$CFCERT" certify "$SPECS/sumo-idm.json" --set substeps=2
 printf 'id,t,x,v,lane\na,1,0,0,l\na,0,0,0,l\n' >"$work/back.csv"
 expect 2 "time going backward" -- "$CFCERT" audit "$work/back.csv" --spec "$SPECS/sumo-idm.json"
 has "$work/err" "back.csv: line 3"

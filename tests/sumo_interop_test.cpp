@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "cfcert/engine/audit.hpp"
+#include "cfcert/io/errors.hpp"
 #include "cfcert/io/spec.hpp"
 #include "cfcert/model/models.hpp"
 #include "cfcert/model/sumo_models.hpp"
@@ -35,7 +36,7 @@ double sumo_idm_step(double v, double spacing, double v_leader, double e) {
   };
   const double follow = run(spacing - length, v_leader, min_gap);
   const double free = run(1e6, mu, 0);
-  const double v_pos = std::min(follow, free);
+  const double v_pos = std::min({follow, free, mu});  // planMoveInternal: at most the lane's speed
   const double v_min = std::min(std::max(v - e * std::max(decel, std::min(emergency, 1.5)), 0.),
                                 std::max(v_pos, std::max(v - e * emergency, 0.)));
   const double v_max = std::min({v_pos, v + e * accel, max_speed});
@@ -64,35 +65,47 @@ TEST_CASE("sumo-idm: SUMO's defaults, and its first step from rest as SUMO 1.15 
   CHECK(spec.parameters[ParameterId::tau] == Rational(1));
   // SUMO 1.15, step 1 s, from rest 2495 m behind a stopped car: 2.599980
   // after the first step, 5.199296 after the second (its --precision 6 FCD).
-  const double v1 = planned(spec, 0, 2500, 0, 1);
+  Spec at_one = spec;
+  apply_assignment(at_one, "dt=1");
+  const double v1 = planned(at_one, 0, 2500, 0, 1);
   CHECK(std::fabs(v1 - 2.599980) < 5e-7);
-  CHECK(std::fabs(planned(spec, v1, 2500 - v1, 0, 1) - 5.199296) < 1e-6);
+  CHECK(std::fabs(planned(at_one, v1, 2500 - v1, 0, 1) - 5.199296) < 1e-6);
 }
 
 TEST_CASE("sumo-idm: the formula is MSCFModel_IDM::_v with finalizeSpeed's bounds, at 1, 2 and 4 sub-steps") {
-  const Spec spec = sumo_idm();
   int checked = 0;
   for (double e : {0.1, 0.5, 1.0})
     for (double v : {0.0, 0.00005, 3.0, 14.0, 29.5})
       for (double z : {5.5, 7.5, 9.0, 13.0, 40.0, 400.0})
         for (double vl : {0.0, 10.0}) {
+          Spec spec = sumo_idm();
+          apply_assignment(spec, e == 0.1 ? "dt=0.1" : e == 0.5 ? "dt=0.5" : "dt=1");
           const double want = sumo_idm_step(v, z, vl, e), got = planned(spec, v, z, vl, e);
           INFO("e = " << e << ", v = " << v << ", z = " << z << ", v_L = " << vl);
           CHECK(std::fabs(got - want) <= 1e-12 * std::max(1.0, std::fabs(want)));
           ++checked;
         }
   CHECK(checked == 180);
-  // Sub-steps: e = 0.5 runs 2 of them, which brake earlier than one would.
-  CHECK(std::fabs(sumo_idm_step(14, 13, 0, 0.5) - planned(spec, 14, 13, 0, 0.5)) < 1e-12);
+
 }
 
-TEST_CASE("sumo-idm: undefined above the lane's speed and past 4 sub-steps") {
-  const Spec spec = sumo_idm();
+TEST_CASE("sumo-idm: sub-steps counted in doubles as SUMO does; undefined above the lane's speed and past 4 of them") {
+  CHECK(sumo_idm_substeps(Rational(1), Rational(1, 4)) == 4);
+  CHECK(sumo_idm_substeps(Rational(1, 10), Rational(1, 4)) == 1);
+  // 0.3 / 0.2 + 0.5 is 1.9999999999999998 in doubles: one sub-step, where
+  // exact arithmetic would give two.
+  CHECK(sumo_idm_substeps(Rational(3, 10), Rational(1, 5)) == 1);
+  CHECK(sumo_idm_substeps(Rational(7, 10), Rational(1, 5)) == 3);
+  CHECK(sumo_idm_substeps(Rational(9, 8), Rational(1, 4)) == 5);
+  Spec spec = sumo_idm();
   const Params<double> p = lift_params<double>(spec.parameters);
   CHECK(certainly(evaluate(spec.model, p, State<double>{30, 100, 0}, 1.0, 0.0).defined));
   CHECK(certainly_not(evaluate(spec.model, p, State<double>{30.5, 100, 0}, 1.0, 0.0).defined));
-  CHECK(certainly(evaluate(spec.model, p, State<double>{10, 100, 0}, 1.12, 0.0).defined));
-  CHECK(certainly_not(evaluate(spec.model, p, State<double>{10, 100, 0}, 1.125, 0.0).defined));
+  apply_assignment(spec, "dt=1.12");
+  CHECK(certainly(evaluate(spec.model, lift_params<double>(spec.parameters), State<double>{10, 100, 0}, 1.12, 0.0).defined));
+  apply_assignment(spec, "dt=1.125");
+  CHECK(certainly_not(evaluate(spec.model, lift_params<double>(spec.parameters), State<double>{10, 100, 0}, 1.125, 0.0).defined));
+  CHECK_THROWS_AS(apply_assignment(spec, "substeps=2"), InputError);
 }
 
 namespace {

@@ -82,15 +82,15 @@ SCENARIOS = {
 }
 
 
-def write_net(work):
+def write_net(work, speed=LANE_SPEED, name="net"):
     with open(f"{work}/n.nod.xml", "w") as f:
         f.write(f'<nodes><node id="a" x="0" y="0"/><node id="b" x="{ROAD}" y="0"/></nodes>\n')
     with open(f"{work}/n.edg.xml", "w") as f:
-        f.write(f'<edges><edge id="r" from="a" to="b" numLanes="1" speed="{LANE_SPEED}"/></edges>\n')
-    run(["netconvert", "-n", f"{work}/n.nod.xml", "-e", f"{work}/n.edg.xml", "-o", f"{work}/net.xml"])
+        f.write(f'<edges><edge id="r" from="a" to="b" numLanes="1" speed="{speed}"/></edges>\n')
+    run(["netconvert", "-n", f"{work}/n.nod.xml", "-e", f"{work}/n.edg.xml", "-o", f"{work}/{name}.xml"])
 
 
-def run_sumo(work, name, scenario, step):
+def run_sumo(work, name, scenario, step, net="net"):
     routes = f"{work}/{name}.rou.xml"
     with open(routes, "w") as f:
         f.write("<routes>\n  " + IDM_TYPE + "\n  " + LEAD_TYPE.format(speed=scenario["lead_speed"]) + "\n")
@@ -100,7 +100,7 @@ def run_sumo(work, name, scenario, step):
                     f'departSpeed="{speed}">{inner}</vehicle>\n')
         f.write("</routes>\n")
     fcd = f"{work}/{name}-{step}.fcd.xml"
-    run(["sumo", "-n", f"{work}/net.xml", "-r", routes, "--step-length", str(step), "--end", str(scenario["end"]),
+    run(["sumo", "-n", f"{work}/{net}.xml", "-r", routes, "--step-length", str(step), "--end", str(scenario["end"]),
          "--fcd-output", fcd, "--precision", "6", "--no-step-log", "--no-warnings"])
     # vehicle -> [(time text, pos, speed)], in time order
     traces = {}
@@ -110,13 +110,13 @@ def run_sumo(work, name, scenario, step):
     return routes, traces
 
 
-def imported_spec(routes, step):
+def imported_spec(routes, step, lane_speed=LANE_SPEED):
     """The follower's vType as `cfcert sumo import` writes its spec."""
     r = run([CFCERT, "sumo", "import", routes, "--vtype", "idm", "--step-length", str(step),
-             "--lane-speed", str(LANE_SPEED)])
+             "--lane-speed", str(lane_speed)])
     spec = json.loads(r.stdout)
     check(spec["model"] == "sumo-idm", "import: the IDM vType is sumo-idm")
-    check(spec["parameters"]["mu"] == str(LANE_SPEED), "import: mu is the lane's speed (speedFactor 1, speedDev 0)")
+    check(spec["parameters"]["mu"] == str(lane_speed), "import: mu is the lane's speed (speedFactor 1, speedDev 0)")
     check(spec["parameters"]["zeta"] == "7.5" and spec["parameters"]["zeta_min"] == "5",
           "import: zeta = length + minGap, zeta_min = length")
     return spec
@@ -211,8 +211,35 @@ def audit_against_certify(work, routes, spec, traces, step):
     print(f"{tag}: certify {verdicts}; audit " + ", ".join(f"{p} {audit[p]['verdict']}" for p in principles))
 
 
+def edge_cases(work):
+    """Where SUMO's doubles and its lane cap decide: a step of 0.3 s at
+    stepping 0.2 s (0.3 / 0.2 + 0.5 < 2 in doubles: one sub-step, not two),
+    and a slow urban lane where a whole-step sub-step overshoots the lane's
+    speed and SUMO holds the vehicle at it."""
+    global IDM_TYPE
+    saved = IDM_TYPE
+    write_net(work, 25, "net25")
+    write_net(work, 8.33, "net-urban")
+    cases = [
+        ("stepping-0.2", 0.3, 25, "net25", 'stepping="0.2"',
+         [('leader', 'lead', 800, 10, ''), ('f1', 'idm', 600, 20, '')]),
+        ("urban", 1, 8.33, "net-urban", 'stepping="1"',
+         [('leader', 'lead', 1500, 0, '<stop lane="r_0" endPos="1500" duration="100000"/>'), ('f1', 'idm', 5, 0, '')]),
+    ]
+    for name, step, lane, net, extra, vehicles in cases:
+        IDM_TYPE = saved.replace('speedDev="0"', f'speedDev="0" {extra}')
+        scenario = {"lead_speed": 10, "vehicles": vehicles, "end": 200}
+        routes, traces = run_sumo(work, name, scenario, step, net)
+        spec = imported_spec(routes, step, lane)
+        simulate_behind(work, f"{name}-{step}-f1", spec, traces["leader"], traces["f1"], step)
+        if name == "urban":
+            check(max(float(v) for _, _, v in traces["f1"]) == lane, f"{name}: SUMO holds the vehicle at the lane's speed")
+    IDM_TYPE = saved
+
+
 def main():
     with tempfile.TemporaryDirectory() as work:
+        edge_cases(work)
         write_net(work)
         for name, scenario in SCENARIOS.items():
             for step in (0.01, 0.1, 1):

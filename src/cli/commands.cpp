@@ -326,6 +326,7 @@ int audit_command(const AuditOptions& o) {
   if (csv) read_trajectory_csv(o.file, step);
   else read_fcd(o.file, step);
   const AuditResult r = auditor.finish();
+  if (r.vehicle_steps == 0) throw InputError(o.file, csv ? "line 1" : "/fcd-export", "a recording of at least one vehicle", "none");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::ostream& text = o.json == "-" ? std::cerr : std::cout;
   text << "audit " << o.file << ": " << r.steps << " output steps, " << r.vehicle_steps << " vehicle-steps ("

@@ -34,6 +34,19 @@ void assign_leaders(std::vector<ObservedVehicle>& vehicles) {
   }
 }
 
+bool is_decimal_text(const std::string& text) {
+  std::size_t i = 0, digits = 0;
+  if (i < text.size() && (text[i] == '-' || text[i] == '+')) ++i;
+  bool point = false;
+  for (; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c >= '0' && c <= '9') ++digits;
+    else if (c == '.' && !point) point = true;
+    else return false;
+  }
+  return digits > 0;
+}
+
 namespace {
 
 // A recorded decimal: its text (for the exact path) and the tightest
@@ -45,10 +58,9 @@ struct Recorded {
 };
 
 Recorded record(const std::string& text) {
-  char* end = nullptr;
-  const double d = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(d))
-    throw std::invalid_argument("not a decimal number: \"" + text + "\"");
+  if (!is_decimal_text(text)) throw std::invalid_argument("not a decimal number such as 12.5: \"" + text + "\"");
+  const double d = std::strtod(text.c_str(), nullptr);
+  if (!std::isfinite(d)) throw std::invalid_argument("a number too large: \"" + text + "\"");
   // A whole number (SUMO's "0.000000" at rest) below 2^53 is a double exactly.
   const auto point = text.find('.');
   const bool whole = text.find_first_of("eE") == std::string::npos && std::fabs(d) < 9007199254740992.0 &&
@@ -322,7 +334,9 @@ void Auditor::step(const std::string& time, const std::vector<ObservedVehicle>& 
     throw std::invalid_argument("time " + time + " s is not after the previous step's " + m.last_time->text + " s");
   std::unordered_map<std::string, std::size_t> index;
   index.reserve(vehicles.size());
-  for (std::size_t i = 0; i < vehicles.size(); ++i) index.emplace(vehicles[i].id, i);
+  for (std::size_t i = 0; i < vehicles.size(); ++i)
+    if (!index.emplace(vehicles[i].id, i).second)
+      throw std::invalid_argument("vehicle " + vehicles[i].id + " twice at t = " + time + " s");
   std::vector<Seen> now(vehicles.size());
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const ObservedVehicle& o = vehicles[i];
@@ -333,6 +347,9 @@ void Auditor::step(const std::string& time, const std::vector<ObservedVehicle>& 
     s.x = record(o.position);
     s.leader = o.leader;
     const auto it = o.leader.empty() ? index.end() : index.find(o.leader);
+    if (!o.leader.empty() && (it == index.end() || o.leader == o.id))
+      throw std::invalid_argument("vehicle " + o.id + "'s leader " + o.leader +
+                                  (o.leader == o.id ? " is itself" : " is not recorded at t = " + time + " s"));
     if (it != index.end()) {
       s.followed = true;
       s.x_leader = record(vehicles[it->second].position);

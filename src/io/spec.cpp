@@ -336,6 +336,8 @@ std::shared_ptr<const CustomModel> read_custom_model(const ExactJson& doc, const
 
 namespace {
 
+void sync_sumo_substeps(Spec& spec);
+
 // A SUMO model (docs/sumo.md): its formula, and SUMO's defaults for the
 // table parameters it maps a vType onto. False for another name.
 bool use_sumo_model(Spec& spec, const std::string& name) {
@@ -346,7 +348,35 @@ bool use_sumo_model(Spec& spec, const std::string& name) {
   use_custom_model(spec.parameters, parse_custom_model(model_doc, model_doc.value, ""));
   for (const auto& [parameter, value] : sumo_table_defaults(name))
     spec.parameters.set(find_parameter(parameter)->id, *parse_rational(value));
+  sync_sumo_substeps(spec);
   return true;
+}
+
+// A SUMO model's sub-step count follows from dt and stepping as SUMO
+// computes it; a dt range must keep it one number.
+void sync_sumo_substeps(Spec& spec) {
+  const CustomModel* m = spec.parameters.custom();
+  if (!m || !sumo_model_text(m->source.name)) return;
+  std::optional<std::size_t> stepping, substeps;
+  for (std::size_t i = 0; i < m->source.parameters.size(); ++i) {
+    if (m->source.parameters[i].name == "stepping") stepping = i;
+    if (m->source.parameters[i].name == "substeps") substeps = i;
+  }
+  if (!stepping || !substeps) return;
+  const Rational st = spec.parameters.own()[*stepping];
+  const RationalRange dt = spec.dt ? *spec.dt : RationalRange{Rational(1, 1000), Rational(1, 1000)};
+  const long lo = dt.lo == Rational(0) ? 1 : sumo_idm_substeps(dt.lo, st), hi = sumo_idm_substeps(dt.hi, st);
+  if (lo != hi)
+    throw InputError(spec.source, "/dt",
+                     "a step range within which SUMO runs one number of IDM sub-steps (stepping " + to_exact_string(st) +
+                         " s: " + std::to_string(lo) + " at its min, " + std::to_string(hi) + " at its max)",
+                     "[" + to_exact_string(dt.lo) + ", " + to_exact_string(dt.hi) + "]");
+  spec.parameters.set_own(*substeps, Rational(std::min(hi, 1000000L)));
+}
+
+bool is_derived_sumo_parameter(const Spec& spec, const std::string& name) {
+  const CustomModel* m = spec.parameters.custom();
+  return m && sumo_model_text(m->source.name) && name == "substeps";
 }
 
 void parse_model(const ExactJson& doc, const json& node, Spec& spec) {
@@ -672,6 +702,8 @@ Spec parse_spec(const ExactJson& doc) {
     const json& params = require_object(doc, root["parameters"], "/parameters");
     for (const auto& item : params.items()) {
       const std::string path = child_pointer("/parameters", item.key());
+      if (is_derived_sumo_parameter(spec, item.key()))
+        throw InputError(doc.source, path, "no substeps: SUMO's sub-steps follow from dt and stepping", describe_json(item.value()));
       if (set_own_parameter(spec, item.key(), [&] { return exact_number(doc, item.value(), path); }, path)) continue;
       const ParameterInfo* info = find_parameter(item.key());
       if (!info) {
@@ -699,6 +731,7 @@ Spec parse_spec(const ExactJson& doc) {
       set_parameter(spec, *info, exact_number(doc, item.value(), path), path);
     }
   }
+  sync_sumo_substeps(spec);
 
   if (root.contains("resolution")) {
     const json& res = require_object(doc, root["resolution"], "/resolution");
@@ -732,6 +765,7 @@ Spec parse_spec(const ExactJson& doc) {
     }
   }
 
+  sync_sumo_substeps(spec);
   if (root.contains("leader")) {
     const json& leader = require_object(doc, root["leader"], "/leader");
     reject_unknown_keys(doc, leader, "/leader", {"type", "speed", "decel", "max_speed", "max_accel", "max_decel", "file"});
@@ -849,7 +883,10 @@ void apply_assignment(Spec& spec, const std::string& assignment) {
                          "\"" + text + "\"");
       return *q;
     };
+    if (is_derived_sumo_parameter(spec, name))
+      throw InputError("command line", where, "no substeps: SUMO's sub-steps follow from dt and stepping", text);
     if (!is_setting && !info && set_own_parameter(spec, name, exact, where)) {
+      sync_sumo_substeps(spec);
       spec.source = saved_source;
       return;
     }
@@ -872,6 +909,7 @@ void apply_assignment(Spec& spec, const std::string& assignment) {
     }
     else set_setting(spec, name, *q, where);
   }
+  sync_sumo_substeps(spec);
   spec.source = saved_source;
 }
 

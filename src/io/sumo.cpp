@@ -120,9 +120,26 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
     throw InputError(file, path, "a vType of that id" + (ids.empty() ? std::string(" (the file has none)") : " (the file has " + ids + ")"),
                      "none");
   }
+  std::size_t same_id = 0;
+  for (const pugi::xpath_node& n : doc.select_nodes("//vType"))
+    if (id == n.node().attribute("id").value()) ++same_id;
+  if (same_id > 1)
+    throw InputError(file, path, "one vType of that id (SUMO refuses a repeated id)", std::to_string(same_id) + " of them");
   SumoImport out;
   std::map<std::string, std::string> given;
   for (const pugi::xml_attribute& a : vtype.attributes()) given[a.name()] = a.value();
+  // SUMO's older form: <carFollowing-IDM .../> inside the vType names the
+  // model and carries its parameters, over the vType's own.
+  std::string nested_model;
+  for (const pugi::xml_node& child : vtype.children()) {
+    const std::string name = child.name();
+    if (child.type() != pugi::node_element || name.rfind("carFollowing-", 0) != 0) continue;
+    if (!nested_model.empty())
+      throw InputError(file, path + "/" + name, "one car-following element in the vType", "a second one");
+    nested_model = name.substr(std::string("carFollowing-").size());
+    for (const pugi::xml_attribute& a : child.attributes()) given[a.name()] = a.value();
+  }
+  if (!nested_model.empty()) given["carFollowModel"] = nested_model;
   const std::string cf = given.count("carFollowModel") ? given["carFollowModel"] : "Krauss";
   if (cf != "IDM")
     throw InputError(file, path + "/@carFollowModel",
@@ -149,11 +166,11 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
     throw InputError(file, path + "/@delta", "4 (sumo-idm writes SUMO's default exponent as ^4)", value("delta"));
   const Rational dev = number("speedDev", "0", "10", "");
   const Rational step = options.step_length;
-  if (!(step < Rational(sumo_idm_max_substeps * 2 + 1, 2) * stepping))
+  if (sumo_idm_substeps(step, stepping) > sumo_idm_max_substeps)
     throw InputError(file, path + "/@stepping",
                      "a stepping that gives SUMO's IDM at most " + std::to_string(sumo_idm_max_substeps) +
-                         " sub-steps per step (step length " + to_exact_string(step) + " s: stepping > " +
-                         to_exact_string(step / Rational(sumo_idm_max_substeps * 2 + 1, 2)) + " s)",
+                         " sub-steps per step (step length " + to_exact_string(step) + " s: " +
+                         std::to_string(sumo_idm_substeps(step, stepping)) + " sub-steps)",
                      value("stepping"));
   if (given.count("actionStepLength")) {
     const Rational action = attribute_number(file, path + "/@actionStepLength", given["actionStepLength"], Rational(0),
@@ -206,7 +223,7 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
     else out.warnings.push_back(key + " not used: cfcert does not know this attribute");
   }
   for (const pugi::xml_node& child : vtype.children())
-    if (child.type() == pugi::node_element)
+    if (child.type() == pugi::node_element && std::string(child.name()).rfind("carFollowing-", 0) != 0)
       out.warnings.push_back(std::string("<") + child.name() + "> not used: cfcert reads the vType's attributes only");
 
   nlohmann::json spec;
@@ -301,6 +318,8 @@ void read_fcd(const std::string& file,
     const std::string where = "/fcd-export/timestep[" + std::to_string(count) + "]";
     const pugi::xml_attribute time = ts.attribute("time");
     if (!time) throw InputError(file, where + "/@time", "the step's time", "nothing");
+    if (!is_decimal_text(time.value()))
+      throw InputError(file, where + "/@time", "a decimal number of seconds", std::string("\"") + time.value() + "\"");
     vehicles.clear();
     std::size_t k = 0;
     for (const pugi::xml_node& v : ts.children("vehicle")) {
@@ -315,13 +334,17 @@ void read_fcd(const std::string& file,
       o.position = v.attribute("pos").value();
       o.speed = v.attribute("speed").value();
       o.lane = v.attribute("lane").value();
+      for (const auto& [key, text] : {std::pair<const char*, const std::string*>{"pos", &o.position}, {"speed", &o.speed}})
+        if (!is_decimal_text(*text))
+          throw InputError(file, where + "/vehicle[" + std::to_string(k) + "]/@" + key, "a decimal number such as 12.5",
+                           "\"" + *text + "\"");
       vehicles.push_back(std::move(o));
     }
     assign_leaders(vehicles);
     try {
       step(time.value(), vehicles);
     } catch (const std::invalid_argument& e) {
-      throw InputError(file, where, "decimal numbers in time order", e.what());
+      throw InputError(file, where, "steps in time order, each vehicle once, leaders among the step's vehicles", e.what());
     }
   }
 }
@@ -341,9 +364,12 @@ void read_trajectory_csv(const std::string& file,
     return cells;
   };
   while (std::getline(in, header) && (++number, header.empty() || header[0] == '#')) {}
+  if (header.rfind("\xEF\xBB\xBF", 0) == 0) header = header.substr(3);  // a UTF-8 byte-order mark
   std::map<std::string, std::size_t> column;
   const auto names = split(header);
-  for (std::size_t i = 0; i < names.size(); ++i) column[names[i]] = i;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (!column.emplace(names[i], i).second)
+      throw InputError(file, "line " + std::to_string(number), "each column named once", "\"" + names[i] + "\" twice");
   for (const char* key : {"id", "t", "x", "v", "lane"})
     if (!column.count(key))
       throw InputError(file, "line " + std::to_string(number), "a header naming the columns id, t, x, v, lane (and leader)",
@@ -358,7 +384,8 @@ void read_trajectory_csv(const std::string& file,
     try {
       step(time, vehicles);
     } catch (const std::invalid_argument& e) {
-      throw InputError(file, "line " + std::to_string(first_line), "decimal numbers, rows in time order", e.what());
+      throw InputError(file, "line " + std::to_string(first_line),
+                       "rows grouped by t in time order, each vehicle once per t, leaders among that t's vehicles", e.what());
     }
     vehicles.clear();
   };
@@ -366,9 +393,13 @@ void read_trajectory_csv(const std::string& file,
     ++number;
     if (line.empty() || line[0] == '#') continue;
     const auto cells = split(line);
-    if (cells.size() < names.size())
-      throw InputError(file, "line " + std::to_string(number), std::to_string(names.size()) + " columns",
+    if (cells.size() != names.size())
+      throw InputError(file, "line " + std::to_string(number), std::to_string(names.size()) + " columns, as the header",
                        std::to_string(cells.size()));
+    for (const char* key : {"t", "x", "v"})
+      if (!is_decimal_text(cells[column[key]]))
+        throw InputError(file, "line " + std::to_string(number) + ", column " + key, "a decimal number such as 12.5",
+                         "\"" + cells[column[key]] + "\"");
     const std::string& t = cells[column["t"]];
     if (t != time) {
       flush();

@@ -1,5 +1,6 @@
 #include "cfcert/model/sumo_models.hpp"
 
+#include <algorithm>
 #include <map>
 
 namespace cfcert {
@@ -45,9 +46,9 @@ std::string sumo_idm_text() {
     idm_substeps(lets, "r" + N, n, "1000000", "mu", "0");
     const std::string fv = "f" + N + "_v" + N, rv = "r" + N + "_v" + N;
     if (n < sumo_idm_max_substeps) {
-      const std::string bound = std::to_string(n) + ".5 * stepping";
-      follow += "if(e < " + bound + ", " + fv + ", ";
-      free += "if(e < " + bound + ", " + rv + ", ";
+      const std::string bound = "substeps <= " + std::to_string(n);
+      follow += "if(" + bound + ", " + fv + ", ";
+      free += "if(" + bound + ", " + rv + ", ";
     } else {
       follow += fv + std::string(n - 1, ')');
       free += rv + std::string(n - 1, ')');
@@ -55,7 +56,8 @@ std::string sumo_idm_text() {
   }
   lets["follow"] = follow;                        // followSpeed
   lets["free"] = free;                            // freeSpeed, v <= mu
-  lets["v_pos"] = "min(follow, free)";
+  // MSVehicle::planMoveInternal: never above the lane's speed for the vehicle.
+  lets["v_pos"] = "min(follow, free, mu)";
   // MSCFModel::finalizeSpeed with MSCFModel_IDM::minNextSpeed.
   lets["v_min"] = "min(max(v - e * max(beta, min(emergency_decel, 1.5)), 0), max(v_pos, max(v - e * emergency_decel, 0)))";
   lets["v_max"] = "min(v_pos, v + e * alpha, max_speed)";
@@ -64,7 +66,8 @@ std::string sumo_idm_text() {
   "name": "sumo-idm",
   "description": "SUMO 1.15's IDM as SUMO runs it (MSCFModel_IDM): sub-steps, gap clamp, speed clamp at 0, finalizeSpeed's bounds and the stop at |v| < NUMERICAL_EPS_SPEED",
   "parameters": {
-    "stepping": {"default": 0.25, "unit": "s", "description": "SUMO's cf-attribute stepping: the IDM runs max(1, int(e / stepping + 0.5)) sub-steps", "range": {"min": 0.001, "max": 100}},
+    "stepping": {"default": 0.25, "unit": "s", "description": "SUMO's cf-attribute stepping", "range": {"min": 0.001, "max": 100}},
+    "substeps": {"default": 1, "unit": "1", "description": "the IDM's sub-steps per step, max(1, int(e / stepping + 0.5)) in doubles as SUMO computes it: set from dt and stepping, never by hand", "range": {"min": 1, "max": 1000000}},
     "emergency_decel": {"default": 9, "unit": "m/s^2", "description": "SUMO's emergencyDecel", "range": {"min": 0, "max": 100}},
     "max_speed": {"default": 55.55, "unit": "m/s", "description": "SUMO's vType maxSpeed (mu is the lane's speed for the vehicle, at most this)", "range": {"min": 0.001, "max": 1000}}
   },
@@ -77,7 +80,7 @@ std::string sumo_idm_text() {
   }
   out += R"j(
   },
-  "defined_when": "v <= mu and e < )j" + std::to_string(sumo_idm_max_substeps) + R"j(.5 * stepping",
+  "defined_when": "v <= mu and substeps <= )j" + std::to_string(sumo_idm_max_substeps) + R"j(",
   "update": "if(v_final < 0.0001 * e, 0, v_final)",
   "phases": [["stopped", "v_next <= 0"], ["accelerating", "v_next > v"], ["cruising", "v_next >= v"], ["decelerating", "v_next < v"]]
 }
@@ -86,6 +89,15 @@ std::string sumo_idm_text() {
 }
 
 }  // namespace
+
+long sumo_idm_substeps(const Rational& e, const Rational& stepping) {
+  // MSCFModel_IDM: myIterations = MAX2(1, int(TS / stepping + .5)), in
+  // doubles (TS and stepping the nearest doubles of their decimals).
+  const double ts = to_nearest_double(e), st = to_nearest_double(stepping);
+  const double n = ts / st + .5;
+  if (!(n < 1e9)) return 1000000000;
+  return std::max(1L, static_cast<long>(n));
+}
 
 const char* sumo_model_text(std::string_view name) {
   static const std::string idm = sumo_idm_text();

@@ -63,8 +63,9 @@ class Auditor {
 
   // The vehicles of one output step at `time` (decimal text, s), steps in
   // increasing time. A vehicle with an empty leader has none. Throws
-  // std::invalid_argument for a time not after the previous one, or a
-  // number that is not a decimal.
+  // std::invalid_argument for a time not after the previous one, a number
+  // that is not a decimal, a vehicle twice in the step, or a leader that is
+  // the vehicle itself or not in the step.
   void step(const std::string& time, const std::vector<ObservedVehicle>& vehicles);
   AuditResult finish();
 
@@ -72,6 +73,10 @@ class Auditor {
   struct Impl;
   Impl* impl_;
 };
+
+// A recorded number's text: an optional sign, digits and at most one
+// decimal point ("12.5", "-0.000001", ".5"); no exponent, hex or space.
+bool is_decimal_text(const std::string& text);
 
 // Fills each vehicle's leader: the nearest vehicle ahead on the same lane
 // (by position; ties by id).

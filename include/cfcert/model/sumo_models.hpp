@@ -6,14 +6,19 @@
 #include <string>
 #include <string_view>
 #include <utility>
+
+#include "cfcert/number/rational.hpp"
 #include <vector>
 
 namespace cfcert {
 
-// The most IDM sub-steps a sumo-idm formula carries: SUMO runs
-// max(1, int(e / stepping + 0.5)) of them, so e < 4.5 stepping (1.125 s at
-// SUMO's default stepping 0.25 s); beyond, the formula is undefined.
+// The most IDM sub-steps a sumo-idm formula carries (at SUMO's default
+// stepping 0.25 s, steps up to 1.125 s); beyond, the formula is undefined.
 inline constexpr int sumo_idm_max_substeps = 4;
+
+// SUMO's sub-step count for a step e and a stepping, computed as SUMO does
+// in doubles (0.3 / 0.2 + 0.5 is 1.9999999999999998 there: one sub-step).
+long sumo_idm_substeps(const Rational& e, const Rational& stepping);
 
 // The definition's JSON text of a SUMO model, or nullptr for another name.
 const char* sumo_model_text(std::string_view name);
