@@ -655,6 +655,10 @@ expect 1 "an audit finds the violations in the recording" -- "$CFCERT" audit "$w
 has "$work/out" "minimum-time-gap  *violated  *1 of 1"
 has "$work/out" "forward-travel  *kept"
 has "$work/audit.json" '"margin": "-2.5"'
+expect 1 "an audit's HTML report" -- "$CFCERT" audit "$work/rec.csv" --spec "$SPECS/sumo-idm.json" --report "$work/audit-report"
+has "$work/audit-report/index.html" '<h2 id="minimum-time-gap">minimum-time-gap: the worst pair, b behind a'
+has "$work/audit-report/index.html" 'worst margin -2.5 at t = 0 s'
+has "$work/audit-report/audit.json" '"pairs_violating": 1'
 expect 0 "and a principle the recording keeps" -- "$CFCERT" audit "$work/rec.csv" --spec "$SPECS/sumo-idm.json" --principle forward-travel
 expect 2 "an audit needs the vehicles' parameters" -- "$CFCERT" audit "$work/rec.csv"
 expect 2 "an objective is not audited" -- "$CFCERT" audit "$work/rec.csv" --spec "$SPECS/sumo-idm.json" --principle maximum-speed

@@ -297,7 +297,7 @@ int sumo_export_command(const SumoOptions& o) {
 }
 
 struct AuditOptions {
-  std::string file, spec_path, sumo, json;
+  std::string file, spec_path, sumo, json, report;
   std::vector<std::string> assignments, principles;
 };
 
@@ -319,6 +319,8 @@ int audit_command(const AuditOptions& o) {
     principles.push_back(id);
   }
   guard_outputs({o.file}, {{"--json", o.json}});
+  if (!o.report.empty() && std::filesystem::exists(o.report) && !std::filesystem::is_directory(o.report))
+    throw InputError("command line", "--report", "a folder for the report", o.report + ", a file");
   Auditor auditor(spec.parameters, principles);
   const auto step = [&](const std::string& time, std::vector<ObservedVehicle>& vehicles) { auditor.step(time, vehicles); };
   const auto started = std::chrono::steady_clock::now();
@@ -335,6 +337,13 @@ int audit_command(const AuditOptions& o) {
   text << std::left << std::setw(24) << "principle" << std::setw(10) << "verdict" << std::setw(16) << "pairs violating"
        << std::setw(12) << "violations" << "worst (margin, vehicle behind leader, t)\n";
   bool any = false;
+  std::vector<std::pair<PrincipleId, std::string>> report_lines;
+  struct Worst {
+    PrincipleId id;
+    std::pair<std::string, std::string> pair;
+    AuditViolation violation;
+  };
+  std::vector<Worst> worst_pairs;
   nlohmann::json out;
   out["file"] = o.file;
   out["parameters_from"] = o.sumo.empty() ? o.spec_path : o.sumo;
@@ -361,6 +370,12 @@ int audit_command(const AuditOptions& o) {
                         {"worst", {{"t", a.worst->time}, {"margin", to_exact_string(a.worst->margin)}}}});
       }
     any = any || violating > 0;
+    report_lines.push_back({id, std::string(violating ? "violated" : "kept") + ", " + std::to_string(violating) + " of " +
+                                    std::to_string(pairs) + " pairs, " + std::to_string(violations) + " steps" +
+                                    (worst ? ", worst " + readable(worst->margin) + " (" + worst_pair->first + " behind " +
+                                                 worst_pair->second + ", t = " + worst->time + " s)"
+                                           : std::string())});
+    if (worst) worst_pairs.push_back({id, *worst_pair, *worst});
     text << std::setw(24) << principle_info(id).name << std::setw(10) << (violating ? "violated" : "kept")
          << std::setw(16) << (std::to_string(violating) + " of " + std::to_string(pairs)) << std::setw(12) << violations
          << (worst ? readable(worst->margin) + ", " + worst_pair->first +
@@ -381,6 +396,47 @@ int audit_command(const AuditOptions& o) {
     const std::string body = out.dump(2) + "\n";
     if (o.json == "-") std::cout << body;
     else write_file_atomically(o.json, body);
+  }
+  if (!o.report.empty()) {
+    // A second pass keeps the worst pairs' trajectories (t, v, z) only.
+    std::map<std::pair<std::string, std::string>, std::vector<TracePoint>> kept;
+    for (const Worst& w : worst_pairs) kept[w.pair];
+    const auto collect = [&](const std::string& time, std::vector<ObservedVehicle>& vehicles) {
+      std::map<std::string, const ObservedVehicle*> by_id;
+      for (const auto& v : vehicles) by_id[v.id] = &v;
+      for (const auto& v : vehicles) {
+        const auto it = kept.find({v.id, v.leader});
+        if (it == kept.end()) continue;
+        const auto lead = by_id.find(v.leader);
+        const double z = lead == by_id.end() ? 0 : std::strtod(lead->second->position.c_str(), nullptr) -
+                                                      std::strtod(v.position.c_str(), nullptr);
+        it->second.push_back({std::strtod(time.c_str(), nullptr), std::strtod(v.speed.c_str(), nullptr), z, 0});
+      }
+    };
+    if (csv) read_trajectory_csv(o.file, collect);
+    else read_fcd(o.file, collect);
+    std::vector<AuditFigure> figures;
+    for (const Worst& w : worst_pairs) {
+      AuditFigure f;
+      f.principle = w.id;
+      f.follower = w.pair.first;
+      f.leader = w.pair.second;
+      auto& points = kept[w.pair];
+      for (std::size_t k = 0; k + 1 < points.size(); ++k)
+        if (points[k + 1].t > points[k].t) points[k].a = (points[k + 1].v - points[k].v) / (points[k + 1].t - points[k].t);
+      f.trace.points = points;
+      f.trace.narrow = !points.empty();
+      f.trace.note = "no recorded step of the pair";
+      const double t = std::strtod(w.violation.time.c_str(), nullptr);
+      f.worst.label = "worst step";
+      f.worst.t = t;
+      for (const TracePoint& p : points)
+        if (p.t == t) f.worst.v = p.v, f.worst.z = p.z, f.worst.a = p.a;
+      f.worst.detail = "worst margin " + to_exact_string(w.violation.margin) + " at t = " + w.violation.time + " s";
+      figures.push_back(std::move(f));
+    }
+    write_audit_report(o.report, o.file, o.sumo.empty() ? o.spec_path : o.sumo, spec.parameters, report_lines, figures,
+                       out.dump(2) + "\n");
   }
   return code(any ? ExitCode::violated : ExitCode::ok);
 }
@@ -1522,6 +1578,8 @@ int run(int argc, char** argv) {
   audit->add_option("--set", audit_options.assignments, "NAME=VALUE: override a parameter (repeatable)");
   audit->add_option("--principle", audit_options.principles, "Check only this principle (repeatable)");
   audit->add_option("--json", audit_options.json, "Write the JSON report to FILE ('-' for standard output)");
+  audit->add_option("--report", audit_options.report,
+                    "Write an HTML report to the folder DIR: the table and the worst pair's six panels per violated principle");
   audit->footer("Exit codes: 0 every principle kept, 1 some violated, 2 bad input, 4 cannot write.");
 
   SumoOptions sumo_options;

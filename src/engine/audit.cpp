@@ -20,6 +20,19 @@ const std::vector<PrincipleId>& audited_principles() {
   return ids;
 }
 
+const char* observed_formula(PrincipleId id) {
+  switch (id) {
+    case PrincipleId::comfort_jam_spacing: return "z(t) >= zeta at every output step";
+    case PrincipleId::minimum_jam_spacing: return "z(t) >= zeta' at every output step";
+    case PrincipleId::forward_travel: return "v(t) >= 0 at every output step";
+    case PrincipleId::speed_limit: return "v(t) <= mu at every output step";
+    case PrincipleId::safe_stopping_distance:
+      return "clearance(t) > B(v(t)) => v(t+e) >= v(t), and clearance(t) >= B(v(t)) => clearance(t+e) >= B(v(t+e)), "
+             "over consecutive steps";
+    default: return principle_info(id).formula;
+  }
+}
+
 void assign_leaders(std::vector<ObservedVehicle>& vehicles) {
   std::vector<std::pair<double, std::size_t>> order;
   std::unordered_map<std::string, std::vector<std::pair<double, std::size_t>>> lanes;

@@ -1,4 +1,6 @@
 #include "cfcert/io/html_report.hpp"
+
+#include "cfcert/engine/audit.hpp"
 #include "cfcert/io/region_report.hpp"
 
 #include <openssl/evp.h>
@@ -1641,6 +1643,37 @@ void write_region_report(const std::string& dir, const Spec& spec, const std::ve
   files.push_back({"regions.json", region_report(spec, principles).dump(2) + "\n"});
   files.push_back({"regions.csv", region_csv(principles)});
   files.push_back({"regions.svg", region_svg(principles)});
+  write_report_directory(dir, std::move(files));
+}
+
+void write_audit_report(const std::string& dir, const std::string& recording, const std::string& parameters_from,
+                        const ParameterSet& parameters, const std::vector<std::pair<PrincipleId, std::string>>& verdicts,
+                        const std::vector<AuditFigure>& figures, const std::string& json_report) {
+  bool violated = false;
+  for (const auto& [id, line] : verdicts) violated = violated || line.rfind("violated", 0) == 0;
+  const std::string word = violated ? "violated" : "kept";
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>cfcert audit: " << esc(recording)
+    << ": " << word << "</title>\n<style>" << style_sheet() << "</style>\n</head>\n<body>\n";
+  h << "<h1>cfcert audit: " << esc(recording) << ": <span class=\"" << (violated ? "violated" : "certified")
+    << "\" id=\"overall\">" << word << "</span></h1>\n<p class=\"headline\">Parameters of " << esc(parameters_from)
+    << ". Each principle in its observational form, at every output step of the recording (docs/sumo.md); every "
+       "margin reported is exact, computed from the decimals as recorded.</p>\n";
+  h << "<table class=\"facts\">\n<tr><th>principle</th><th>verdict, pairs violating, violations, worst</th></tr>\n";
+  for (const auto& [id, line] : verdicts)
+    h << "<tr><td>" << esc(principle_info(id).name) << "</td><td>" << esc(line) << "</td></tr>\n";
+  h << "</table>\n";
+  for (const AuditFigure& f : figures) {
+    const std::string name = principle_info(f.principle).name;
+    h << "<h2 id=\"" << esc(name) << "\">" << esc(name) << ": the worst pair, " << esc(f.follower) << " behind "
+      << esc(f.leader.empty() ? std::string("no leader") : f.leader) << "</h2>\n<p>" << esc(observed_formula(f.principle))
+      << "; " << esc(f.worst.detail) << ".</p>\n";
+    h << six_panels(f.trace, parameters, name + ": " + f.follower + " behind " + f.leader, {f.worst});
+  }
+  h << "</body>\n</html>\n";
+  std::vector<std::pair<std::string, std::string>> files;
+  files.push_back({"index.html", h.str()});
+  files.push_back({"audit.json", json_report});
   write_report_directory(dir, std::move(files));
 }
 

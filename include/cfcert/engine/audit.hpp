@@ -31,6 +31,9 @@ struct ObservedVehicle {
 // properties of a model, not of data).
 const std::vector<PrincipleId>& audited_principles();
 
+// What the audit checks of a principle, as a formula over the recording.
+const char* observed_formula(PrincipleId id);
+
 struct AuditViolation {
   std::string time;   // s, as recorded (the step t of the principle)
   Rational margin;    // exact; < 0

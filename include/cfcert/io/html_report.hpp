@@ -119,6 +119,20 @@ void write_report_directory(const std::string& dir, std::vector<std::pair<std::s
 // changes of verdict and each violated region's counterexample.
 struct PrincipleRegions;
 void write_region_report(const std::string& dir, const Spec& spec, const std::vector<PrincipleRegions>& principles);
+// `cfcert audit --report DIR` (docs/sumo.md): index.html with the
+// principles' table and, per violated principle, the six panels of its
+// worst pair's recorded trajectory with the worst step marked; audit.json.
+struct AuditFigure {
+  PrincipleId principle;
+  std::string follower, leader;
+  TraceData trace;      // the follower's recorded trajectory behind that leader
+  PanelMark worst;      // the worst violation
+};
+struct AuditResult;
+void write_audit_report(const std::string& dir, const std::string& recording, const std::string& parameters_from,
+                        const ParameterSet& parameters, const std::vector<std::pair<PrincipleId, std::string>>& verdicts,
+                        const std::vector<AuditFigure>& figures, const std::string& json_report);
+
 // SHA-256 of a string's bytes, in hex.
 std::string text_sha256(const std::string& text);
 
