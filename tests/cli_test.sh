@@ -697,6 +697,11 @@ has "$work/err" "expected one vType of that id"
 printf '{"model": "sumo-idm", "dt": {"min": 0.2, "max": 0.4}, "parameters": {"stepping": 0.2}}' >"$work/steps-range.json"
 expect 2 "a dt range over two sub-step counts" -- "$CFCERT" certify "$work/steps-range.json"
 has "$work/err" "/dt: expected a step range within which SUMO runs one number of IDM sub-steps"
+expect 2 "more than 4 sub-steps by --set is refused as by import" -- "$CFCERT" certify --no-progress --sumo "$SPECS/sumo/default.rou.xml#idm" --set stepping=0.1
+has "$work/err" "/dt: expected a step that SUMO's IDM runs in at most 4 sub-steps (stepping 0.1 s gives 10), got 1"
+expect 1 "and fits at the step --set dt= gives" -- "$CFCERT" certify --no-progress --sumo "$SPECS/sumo/default.rou.xml#idm" --set dt=0.1 --set stepping=0.1 --principle minimum-jam-spacing
+printf '<routes><vType id="e" carFollowModel="IDM" decel="4.5" emergencyDecel="3"/></routes>' >"$work/emergency.rou.xml"
+expect 2 "emergencyDecel below decel" -- "$CFCERT" sumo import "$work/emergency.rou.xml" --vtype e
 expect 2 "the sub-step count is not set by hand" -- "$CFCERT" certify "$SPECS/sumo-idm.json" --set substeps=2
 printf 'id,t,x,v,lane\na,1,0,0,l\na,0,0,0,l\n' >"$work/back.csv"
 expect 2 "time going backward" -- "$CFCERT" audit "$work/back.csv" --spec "$SPECS/sumo-idm.json"

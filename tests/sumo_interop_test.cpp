@@ -36,7 +36,8 @@ double sumo_idm_step(double v, double spacing, double v_leader, double e) {
   };
   const double follow = run(spacing - length, v_leader, min_gap);
   const double free = run(1e6, mu, 0);
-  const double v_pos = std::min({follow, free, mu});  // planMoveInternal: at most the lane's speed
+  // planMoveInternal: the free speed at least NUMERICAL_EPS, the plan at most the lane's speed.
+  const double v_pos = std::min({follow, std::max(0.001, free), mu});
   const double v_min = std::min(std::max(v - e * std::max(decel, std::min(emergency, 1.5)), 0.),
                                 std::max(v_pos, std::max(v - e * emergency, 0.)));
   const double v_max = std::min({v_pos, v + e * accel, max_speed});
@@ -87,6 +88,15 @@ TEST_CASE("sumo-idm: the formula is MSCFModel_IDM::_v with finalizeSpeed's bound
         }
   CHECK(checked == 180);
 
+}
+
+TEST_CASE("sumo-idm: the free speed is at least NUMERICAL_EPS, as planMoveInternal keeps it") {
+  // accel 8, decel 2, tau 0.5, minGap 0.1, maxSpeed 2 at step 0.5 s: the
+  // first sub-step overshoots mu, the second brakes the free speed to 0;
+  // SUMO 1.15 printed 0.001000 after this step (behind a stopped car).
+  Spec spec = sumo_idm();
+  for (const char* a : {"alpha=8", "beta=2", "tau=0.5", "zeta=5.1", "mu=2", "max_speed=2", "dt=0.5"}) apply_assignment(spec, a);
+  CHECK(std::fabs(planned(spec, 1.371932, 5.100355, 0, 0.5) - 0.001) < 1e-12);
 }
 
 TEST_CASE("sumo-idm: sub-steps counted in doubles as SUMO does; undefined above the lane's speed and past 4 of them") {

@@ -254,8 +254,15 @@ std::vector<std::string> computing_options(int argc, char** argv, const std::vec
 
 // One spec (or --model); its JUnit test cases go to *suite.
 // The spec of a SUMO vType (FILE#VTYPE), its warnings on standard error.
-Spec sumo_spec(const std::string& reference, const std::string& option) {
-  const SumoImport imported = import_sumo_vtype(parse_sumo_reference(reference, option));
+Spec sumo_spec(const std::string& reference, const std::string& option, const std::vector<std::string>& assignments) {
+  SumoImportOptions options = parse_sumo_reference(reference, option);
+  // The step: a --set dt= is SUMO's --step-length (validate_spec then asks
+  // whether the IDM's sub-steps fit it).
+  options.check_substeps = false;
+  for (const auto& a : assignments)
+    if (a.rfind("dt=", 0) == 0)
+      if (const auto q = parse_rational(a.substr(3)); q && Rational(0) < *q) options.step_length = *q;
+  const SumoImport imported = import_sumo_vtype(options);
   for (const auto& w : imported.warnings) std::cerr << "cfcert: warning: " << reference << ": " << w << "\n";
   return parse_spec(parse_exact_json(imported.spec.dump(), reference));
 }
@@ -304,7 +311,7 @@ struct AuditOptions {
 int audit_command(const AuditOptions& o) {
   if (o.spec_path.empty() == o.sumo.empty())
     throw InputError("command line", "audit", "the vehicles' parameters: --spec SPEC or --sumo FILE#VTYPE (exactly one)");
-  Spec spec = o.sumo.empty() ? read_spec_file(o.spec_path) : sumo_spec(o.sumo, "--sumo");
+  Spec spec = o.sumo.empty() ? read_spec_file(o.spec_path) : sumo_spec(o.sumo, "--sumo", o.assignments);
   for (const auto& a : o.assignments) apply_assignment(spec, a);
   validate_spec(spec);
   if (!spec.parameter_ranges.empty())
@@ -445,7 +452,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   const std::string started = junit_timestamp();
   if (int(!o.spec_path.empty()) + int(!o.model.empty()) + int(!o.sumo.empty()) != 1)
     throw InputError("command line", "certify", "either a spec file, --model NAME or --sumo FILE#VTYPE (exactly one)");
-  Spec spec = !o.sumo.empty() ? sumo_spec(o.sumo, "--sumo")
+  Spec spec = !o.sumo.empty() ? sumo_spec(o.sumo, "--sumo", o.assignments)
               : o.spec_path.empty() ? default_spec(o.model) : read_spec_file(o.spec_path);
   for (const auto& a : o.assignments) apply_assignment(spec, a);
   validate_spec(spec);

@@ -365,13 +365,35 @@ void sync_sumo_substeps(Spec& spec) {
   if (!stepping || !substeps) return;
   const Rational st = spec.parameters.own()[*stepping];
   const RationalRange dt = spec.dt ? *spec.dt : RationalRange{Rational(1, 1000), Rational(1, 1000)};
+  // Whether the count is one number within its bounds is validate_spec's
+  // question, asked once every --set is in.
+  spec.parameters.set_own(*substeps, Rational(std::min(sumo_idm_substeps(dt.hi, st), 1000000L)));
+}
+
+// SUMO's IDM runs one number of sub-steps over the spec's dt, at most as
+// many as the formula carries.
+void check_sumo_substeps(const Spec& spec) {
+  const CustomModel* m = spec.parameters.custom();
+  if (!m || !sumo_model_text(m->source.name)) return;
+  std::optional<std::size_t> stepping;
+  for (std::size_t i = 0; i < m->source.parameters.size(); ++i)
+    if (m->source.parameters[i].name == "stepping") stepping = i;
+  if (!stepping) return;
+  const Rational st = spec.parameters.own()[*stepping];
+  const RationalRange dt = spec.dt ? *spec.dt : RationalRange{Rational(1, 1000), Rational(1, 1000)};
   const long lo = dt.lo == Rational(0) ? 1 : sumo_idm_substeps(dt.lo, st), hi = sumo_idm_substeps(dt.hi, st);
+  const std::string dt_text =
+      dt.is_value() ? to_exact_string(dt.lo) : "[" + to_exact_string(dt.lo) + ", " + to_exact_string(dt.hi) + "]";
   if (lo != hi)
     throw InputError(spec.source, "/dt",
                      "a step range within which SUMO runs one number of IDM sub-steps (stepping " + to_exact_string(st) +
                          " s: " + std::to_string(lo) + " at its min, " + std::to_string(hi) + " at its max)",
-                     "[" + to_exact_string(dt.lo) + ", " + to_exact_string(dt.hi) + "]");
-  spec.parameters.set_own(*substeps, Rational(std::min(hi, 1000000L)));
+                     dt_text);
+  if (hi > sumo_idm_max_substeps)
+    throw InputError(spec.source, "/dt",
+                     "a step that SUMO's IDM runs in at most " + std::to_string(sumo_idm_max_substeps) + " sub-steps (stepping " +
+                         to_exact_string(st) + " s gives " + std::to_string(hi) + ")",
+                     dt_text);
 }
 
 bool is_derived_sumo_parameter(const Spec& spec, const std::string& name) {
@@ -914,6 +936,7 @@ void apply_assignment(Spec& spec, const std::string& assignment) {
 }
 
 void validate_spec(const Spec& spec) {
+  check_sumo_substeps(spec);
   const ModelInfo& m = model_info(spec.model, spec.parameters);
   const auto lowest = [&](ParameterId id) {
     const auto r = spec.parameter_ranges.find(id);

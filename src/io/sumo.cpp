@@ -166,7 +166,10 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
     throw InputError(file, path + "/@delta", "4 (sumo-idm writes SUMO's default exponent as ^4)", value("delta"));
   const Rational dev = number("speedDev", "0", "10", "");
   const Rational step = options.step_length;
-  if (sumo_idm_substeps(step, stepping) > sumo_idm_max_substeps)
+  if (emergency < decel)
+    throw InputError(file, path + "/@emergencyDecel",
+                     "at least decel (" + value("decel") + " m/s^2): SUMO 1.15 stops on an assertion otherwise", value("emergencyDecel"));
+  if (options.check_substeps && sumo_idm_substeps(step, stepping) > sumo_idm_max_substeps)
     throw InputError(file, path + "/@stepping",
                      "a stepping that gives SUMO's IDM at most " + std::to_string(sumo_idm_max_substeps) +
                          " sub-steps per step (step length " + to_exact_string(step) + " s: " +

@@ -56,8 +56,9 @@ std::string sumo_idm_text() {
   }
   lets["follow"] = follow;                        // followSpeed
   lets["free"] = free;                            // freeSpeed, v <= mu
-  // MSVehicle::planMoveInternal: never above the lane's speed for the vehicle.
-  lets["v_pos"] = "min(follow, free, mu)";
+  // MSVehicle::planMoveInternal: the free speed at least NUMERICAL_EPS
+  // (MAX2(NUMERICAL_EPS, freeSpeed(...))), never above the lane's speed.
+  lets["v_pos"] = "min(follow, max(0.001, free), mu)";
   // MSCFModel::finalizeSpeed with MSCFModel_IDM::minNextSpeed.
   lets["v_min"] = "min(max(v - e * max(beta, min(emergency_decel, 1.5)), 0), max(v_pos, max(v - e * emergency_decel, 0)))";
   lets["v_max"] = "min(v_pos, v + e * alpha, max_speed)";

@@ -19,6 +19,9 @@ struct SumoImportOptions {
   std::string vtype_id;
   Rational step_length{1};             // SUMO's --step-length, s (its default 1 s)
   std::optional<Rational> lane_speed;  // the lane's speed limit, m/s: with it, the speed factor counts
+  // Refuse a vType whose IDM would run more sub-steps at step_length than
+  // sumo-idm carries (off where a later --set dt decides the step).
+  bool check_substeps = true;
 };
 
 struct SumoImport {
