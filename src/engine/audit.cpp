@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <type_traits>
 #include <unordered_map>
 
 #include "cfcert/number/interval.hpp"
@@ -184,6 +185,29 @@ struct Span {
   const Seen* front() const { return at[0]; }
 };
 
+// The window's numbers on one number type: FastInterval from each
+// recorded value's enclosure, RationalInterval from its decimal exactly.
+template <class N> Window<N> window_of(const Span& window) {
+  const auto lift = [](const Recorded& r) {
+    if constexpr (std::is_same_v<N, RationalInterval>) return RationalInterval(exact(r));
+    else return r.value;
+  };
+  const Seen& first = *window.front();
+  const std::size_t n = window.size;
+  const auto z = [&](const Seen* s) { return lift(s->x_leader) - lift(s->x); };
+  Window<N> w;
+  w.e = n > 1 ? lift(window[1]->time) - lift(first.time) : N(0);
+  w.v0 = lift(first.v);
+  w.v1 = n > 1 ? lift(window[1]->v) : w.v0;
+  w.v2 = n > 2 ? lift(window[2]->v) : w.v1;
+  w.z0 = first.followed ? z(&first) : N(0);
+  w.z1 = n > 1 && window[1]->followed ? z(window[1]) : w.z0;
+  w.vl0 = first.followed ? lift(first.v_leader) : N(0);
+  w.vl1 = n > 1 && window[1]->followed ? lift(window[1]->v_leader) : w.vl0;
+  w.steady = n > 1 && window[1]->v.text == first.v.text;
+  return w;
+}
+
 struct Auditor::Impl {
   Params<FastInterval> p;  // used under UpwardRounding only
   Params<RationalInterval> exact_p;
@@ -191,8 +215,18 @@ struct Auditor::Impl {
   AuditResult result;
   std::size_t step = 0;
   std::optional<Recorded> last_time;
-  // Per vehicle: its last two steps (newest first).
-  std::unordered_map<std::string, std::pair<std::optional<Seen>, std::optional<Seen>>> history;
+  // Per vehicle and principle, the pair audit last used.
+  struct Slot {
+    std::string leader;
+    PairAudit* audit = nullptr;
+  };
+  using Cache = std::array<Slot, 16>;
+  // Per vehicle: its last two steps (newest first) and its pair audits.
+  struct History {
+    std::optional<Seen> last, before;
+    Cache cache;
+  };
+  std::unordered_map<std::string, History> history;
 
   void check(PrincipleId id, const Span& window) {
     const Seen& first = *window.front();
@@ -204,21 +238,7 @@ struct Auditor::Impl {
         if (!window[static_cast<std::size_t>(k)]->followed || window[static_cast<std::size_t>(k)]->leader != first.leader)
           return;
     }
-    const auto fill = [&](auto lift, auto& w) {
-      const auto z = [&](const Seen* s) { return lift(s->x_leader) - lift(s->x); };
-      w.e = n > 1 ? lift(window[1]->time) - lift(first.time) : lift(first.time) - lift(first.time);
-      w.v0 = lift(first.v);
-      w.v1 = n > 1 ? lift(window[1]->v) : w.v0;
-      w.v2 = n > 2 ? lift(window[2]->v) : w.v1;
-      w.z0 = first.followed ? z(&first) : w.v0 - w.v0;
-      w.z1 = n > 1 && window[1]->followed ? z(window[1]) : w.z0;
-      w.vl0 = first.followed ? lift(first.v_leader) : w.v0 - w.v0;
-      w.vl1 = n > 1 && window[1]->followed ? lift(window[1]->v_leader) : w.vl0;
-      w.steady = n > 1 && window[1]->v.text == first.v.text;
-    };
-    Window<FastInterval> wi;
-    fill([](const Recorded& r) { return r.value; }, wi);
-    const auto fast = margins(id, p, wi);
+    const auto fast = margins(id, p, window_of<FastInterval>(window));
     // The pair's audit: looked up once per vehicle, principle and leader.
     const std::string& leader = led || first.followed ? first.leader : empty;
     auto& slot = (*current_cache)[static_cast<std::size_t>(id)];
@@ -278,22 +298,9 @@ struct Auditor::Impl {
 
   // The exact margin of a window, if it violates (< 0, premises holding).
   std::optional<Rational> exact_margin(PrincipleId id, const Span& window) {
-    Window<RationalInterval> we;
-    const int n = span(id);
-    const Seen& first = *window.front();
-    const auto lift = [](const Recorded& r) { return RationalInterval(exact(r)); };
-    const auto z = [&](const Seen* s) { return lift(s->x_leader) - lift(s->x); };
-    we.e = n > 1 ? lift(window[1]->time) - lift(first.time) : RationalInterval(0);
-    we.v0 = lift(first.v);
-    we.v1 = n > 1 ? lift(window[1]->v) : we.v0;
-    we.v2 = n > 2 ? lift(window[2]->v) : we.v1;
-    we.z0 = first.followed ? z(&first) : RationalInterval(0);
-    we.z1 = n > 1 && window[1]->followed ? z(window[1]) : we.z0;
-    we.vl0 = first.followed ? lift(first.v_leader) : RationalInterval(0);
-    we.vl1 = n > 1 && window[1]->followed ? lift(window[1]->v_leader) : we.vl0;
     ++result.exact_evaluations;
     std::optional<Rational> worst;
-    for (const auto& m : margins(id, exact_p, we)) {
+    for (const auto& m : margins(id, exact_p, window_of<RationalInterval>(window))) {
       if (!certainly(m.premise)) continue;
       const Rational q = m.margin.lower();  // a point: the data are exact decimals
       if (q < Rational(0) && (!worst || q < *worst)) worst = q;
@@ -320,13 +327,6 @@ struct Auditor::Impl {
     candidates.clear();
   }
 
-  // Per vehicle and principle, the pair audit last used.
-  struct Slot {
-    std::string leader;
-    PairAudit* audit = nullptr;
-  };
-  using Cache = std::array<Slot, 16>;
-  std::unordered_map<std::string, Cache> caches;
   const std::string* current_vehicle = nullptr;
   Cache* current_cache = nullptr;
   const std::string empty;
@@ -378,18 +378,18 @@ void Auditor::step(const std::string& time, const std::vector<ObservedVehicle>& 
     auto& h = m.history[vehicles[i].id];
     // Windows ending at this step: [this] for state principles, [prev,
     // this] and [prev2, prev, this] when those steps are consecutive.
-    const Seen* prev = h.first && h.first->step + 1 == m.step ? &*h.first : nullptr;
-    const Seen* prev2 = prev && h.second && h.second->step + 2 == m.step ? &*h.second : nullptr;
+    const Seen* prev = h.last && h.last->step + 1 == m.step ? &*h.last : nullptr;
+    const Seen* prev2 = prev && h.before && h.before->step + 2 == m.step ? &*h.before : nullptr;
     m.current_vehicle = &vehicles[i].id;
-    m.current_cache = &m.caches[vehicles[i].id];
+    m.current_cache = &h.cache;
     for (const PrincipleId id : m.principles) {
       const int n = span(id);
       if (n == 1) m.check(id, Span{{&s, nullptr, nullptr}, 1});
       else if (n == 2 && prev) m.check(id, Span{{prev, &s, nullptr}, 2});
       else if (n == 3 && prev2) m.check(id, Span{{prev2, prev, &s}, 3});
     }
-    h.second = std::move(h.first);
-    h.first = std::move(s);
+    h.before = std::move(h.last);
+    h.last = std::move(s);
   }
   m.last_time = t;
   ++m.step;

@@ -1,5 +1,6 @@
 #include "cfcert/io/spec.hpp"
 
+#include "cfcert/io/csv.hpp"
 #include "cfcert/model/sumo_models.hpp"
 #include "cfcert/io/simulation_report.hpp"
 
@@ -69,21 +70,11 @@ std::vector<LeaderScript::Sample> read_leader_trajectory(const std::string& file
   if (!in) throw IoError("cannot read " + file);
   std::string line;
   std::size_t line_number = 0;
-  const auto split = [](const std::string& text) {
-    std::vector<std::string> cells;
-    std::string cell;
-    for (char c : text) {
-      if (c == ',') cells.push_back(cell), cell.clear();
-      else if (c != '\r') cell += c;
-    }
-    cells.push_back(cell);
-    return cells;
-  };
   int t_col = -1, x_col = -1, v_col = -1;
   while (std::getline(in, line)) {
     ++line_number;
     if (line.empty() || line[0] == '#') continue;
-    const auto cells = split(line);
+    const auto cells = csv_cells(line);
     for (std::size_t i = 0; i < cells.size(); ++i) {
       if (cells[i] == "t") t_col = static_cast<int>(i);
       if (cells[i] == "x") x_col = static_cast<int>(i);
@@ -98,7 +89,7 @@ std::vector<LeaderScript::Sample> read_leader_trajectory(const std::string& file
   while (std::getline(in, line)) {
     ++line_number;
     if (line.empty() || line[0] == '#') continue;
-    const auto cells = split(line);
+    const auto cells = csv_cells(line);
     const std::string where = "line " + std::to_string(line_number);
     LeaderScript::Sample s;
     for (auto [col, name, target] : {std::tuple{t_col, "t", &s.t}, std::tuple{x_col, "x", &s.x}, std::tuple{v_col, "v", &s.v}}) {
@@ -357,11 +348,7 @@ bool use_sumo_model(Spec& spec, const std::string& name) {
 void sync_sumo_substeps(Spec& spec) {
   const CustomModel* m = spec.parameters.custom();
   if (!m || !sumo_model_text(m->source.name)) return;
-  std::optional<std::size_t> stepping, substeps;
-  for (std::size_t i = 0; i < m->source.parameters.size(); ++i) {
-    if (m->source.parameters[i].name == "stepping") stepping = i;
-    if (m->source.parameters[i].name == "substeps") substeps = i;
-  }
+  const auto stepping = own_parameter_index(*m, "stepping"), substeps = own_parameter_index(*m, "substeps");
   if (!stepping || !substeps) return;
   const Rational st = spec.parameters.own()[*stepping];
   const RationalRange dt = spec.dt ? *spec.dt : RationalRange{Rational(1, 1000), Rational(1, 1000)};
@@ -375,9 +362,7 @@ void sync_sumo_substeps(Spec& spec) {
 void check_sumo_substeps(const Spec& spec) {
   const CustomModel* m = spec.parameters.custom();
   if (!m || !sumo_model_text(m->source.name)) return;
-  std::optional<std::size_t> stepping;
-  for (std::size_t i = 0; i < m->source.parameters.size(); ++i)
-    if (m->source.parameters[i].name == "stepping") stepping = i;
+  const auto stepping = own_parameter_index(*m, "stepping");
   if (!stepping) return;
   const Rational st = spec.parameters.own()[*stepping];
   const RationalRange dt = spec.dt ? *spec.dt : RationalRange{Rational(1, 1000), Rational(1, 1000)};

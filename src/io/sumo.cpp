@@ -8,6 +8,7 @@
 
 #include <pugixml.hpp>
 
+#include "cfcert/io/csv.hpp"
 #include "cfcert/io/errors.hpp"
 #include "cfcert/model/custom.hpp"
 #include "cfcert/model/sumo_models.hpp"
@@ -255,19 +256,17 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
     throw InputError(spec.source, "/model", "a SUMO model (sumo-idm) to export as a vType",
                      std::string("\"") + model_info(spec.model, spec.parameters).name + "\"");
   // The definition must be cfcert's own: an edited formula of the same name is not SUMO's model.
-  const ExactJson generated = parse_exact_json(text, "model " + cm->source.name);
   const Spec reference = default_spec(cm->source.name);
   if (reference.parameters.custom()->hash != cm->hash)
     throw InputError(spec.source, "/model", "sumo-idm as cfcert defines it (cfcert models --formula sumo-idm)",
                      "a model of that name with another definition");
-  (void)generated;
   for (const auto& [pid, range] : spec.parameter_ranges)
     throw InputError(spec.source, std::string("/parameters/") + parameter_info(pid).name,
                      "one value (a vType holds one value per attribute)", "a range");
   const auto own = [&](const std::string& name) {
-    for (std::size_t i = 0; i < cm->source.parameters.size(); ++i)
-      if (cm->source.parameters[i].name == name) return spec.parameters.own()[i];
-    throw std::logic_error("export_sumo_vtype: no parameter " + name);
+    const auto i = own_parameter_index(*cm, name);
+    if (!i) throw std::logic_error("export_sumo_vtype: no parameter " + name);
+    return spec.parameters.own()[*i];
   };
   const ParameterSet& p = spec.parameters;
   pugi::xml_document doc;
@@ -358,18 +357,10 @@ void read_trajectory_csv(const std::string& file,
   if (!in) throw IoError("cannot read " + file);
   std::string line, header;
   std::size_t number = 0;
-  const auto split = [](const std::string& text) {
-    std::vector<std::string> cells(1);
-    for (char c : text) {
-      if (c == ',') cells.emplace_back();
-      else if (c != '\r') cells.back() += c;
-    }
-    return cells;
-  };
   while (std::getline(in, header) && (++number, header.empty() || header[0] == '#')) {}
   if (header.rfind("\xEF\xBB\xBF", 0) == 0) header = header.substr(3);  // a UTF-8 byte-order mark
   std::map<std::string, std::size_t> column;
-  const auto names = split(header);
+  const auto names = csv_cells(header);
   for (std::size_t i = 0; i < names.size(); ++i)
     if (!column.emplace(names[i], i).second)
       throw InputError(file, "line " + std::to_string(number), "each column named once", "\"" + names[i] + "\" twice");
@@ -395,7 +386,7 @@ void read_trajectory_csv(const std::string& file,
   while (std::getline(in, line)) {
     ++number;
     if (line.empty() || line[0] == '#') continue;
-    const auto cells = split(line);
+    const auto cells = csv_cells(line);
     if (cells.size() != names.size())
       throw InputError(file, "line " + std::to_string(number), std::to_string(names.size()) + " columns, as the header",
                        std::to_string(cells.size()));

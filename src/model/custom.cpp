@@ -227,6 +227,12 @@ std::pair<Rational, Rational> custom_input_range(const CustomModel& m) {
   return {m.source.input->min, m.source.input->max};
 }
 
+std::optional<std::size_t> own_parameter_index(const CustomModel& model, std::string_view name) {
+  for (std::size_t i = 0; i < model.source.parameters.size(); ++i)
+    if (model.source.parameters[i].name == name) return i;
+  return std::nullopt;
+}
+
 void use_custom_model(ParameterSet& parameters, std::shared_ptr<const CustomModel> model) {
   std::vector<Rational> defaults;
   for (const auto& p : model->source.parameters) defaults.push_back(p.default_value);

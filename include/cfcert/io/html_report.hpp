@@ -128,7 +128,6 @@ struct AuditFigure {
   TraceData trace;      // the follower's recorded trajectory behind that leader
   PanelMark worst;      // the worst violation
 };
-struct AuditResult;
 void write_audit_report(const std::string& dir, const std::string& recording, const std::string& parameters_from,
                         const ParameterSet& parameters, const std::vector<std::pair<PrincipleId, std::string>>& verdicts,
                         const std::vector<AuditFigure>& figures, const std::string& json_report);

@@ -22,6 +22,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -147,6 +148,10 @@ struct CustomModel {
 
 // Parses every formula; throws CustomModelError.
 std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source);
+
+// The index of the model's own parameter `name` (in source.parameters and
+// ParameterSet::own()), if it has one.
+std::optional<std::size_t> own_parameter_index(const CustomModel& model, std::string_view name);
 
 // Makes `model` the parameter set's, its own parameters at their defaults.
 void use_custom_model(ParameterSet& parameters, std::shared_ptr<const CustomModel> model);
