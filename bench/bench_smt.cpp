@@ -79,6 +79,7 @@ std::vector<z3::expr> translate(z3::context& c, const sym::Program& p, std::vect
       case sym::Op::exp:
       case sym::Op::log:
       case sym::Op::tanh: throw std::domain_error("exp, log and tanh are outside Z3's nonlinear real arithmetic");
+      case sym::Op::floor: throw std::domain_error("floor is outside Z3's nonlinear real arithmetic");
     }
   }
   return e;

@@ -244,7 +244,8 @@ TEST_CASE_TEMPLATE("definedness is lazy: the branch not taken does not count", N
   CHECK(certainly(at(N(8)).defined));
   CHECK(certainly(at(N(3)).defined));   // log(4) > 0
   if constexpr (!std::is_same_v<N, double>) {
-    // z in [6, 8]: the condition is undecided and a branch may divide by 0.
+    // z in [6, 8]: the condition is undecided and the other if's log may
+    // take a number <= 0.
     const Update<N> u = at(range<N>(6, 8));
     CHECK(!certainly(u.defined));
     CHECK(!certainly_not(u.defined));
@@ -311,4 +312,65 @@ TEST_CASE("on doubles the tape gives the evaluator's update bit for bit: value, 
       REQUIRE(tape.phases.bits() == evaluated.phases.bits());
     }
   }
+}
+
+TEST_CASE_TEMPLATE("a division counts as defined where its divisor reaches 0 only in a branch kept off that 0", N, Interval,
+                   RationalInterval) {
+  const N e = num::lift<N>(Rational(1, 10)), zero(0);
+  const auto defined = [&](const std::string& update, const N& z) {
+    const ParameterSet ps = with_model(R"j({"name": "t", "let": {"gap": "z - 7"}, "update": ")j" + update + R"j("})j");
+    const Params<N> p = lift_params<N>(ps);
+    return evaluate(ModelId::custom, p, State<N>{N(5), z, zero}, e, zero).defined;
+  };
+  // Intervals reach the divisor's 0 at their edge or inside; the branch is
+  // taken only where it is not 0, so every point of the box is defined.
+  // (Exact enclosures cannot hold the unbounded quotient there: points only.)
+  std::vector<N> boxes = {N(7), N(8)};
+  if constexpr (std::is_same_v<N, Interval>) boxes = {range<N>(7, 8), range<N>(6, 8), N(7)};
+  for (const N& z : boxes) {
+    CHECK(certainly(defined("if(gap <= 0, 0, v / gap)", z)));
+    CHECK(certainly(defined("if(gap > 0, v / gap, 0)", z)));
+    CHECK(certainly(defined("if(z > 7, v / (z - 7), 0)", z)));          // z > 7 for z - 7
+    CHECK(certainly(defined("if(not (gap >= 0) or gap > 0, v / gap, 0)", z)));
+    CHECK(certainly(defined("if(gap < 0 or (gap > 0 and v > 1), v / gap, 0)", z)));
+  }
+  // Branches that can be taken at gap = 0, or do not name the divisor.
+  for (const std::string& update : {std::string("if(gap < 0, 0, v / gap)"), std::string("if(gap >= 0, v / gap, 0)"),
+                                    std::string("if(gap > 0 or v > 1, v / gap, 0)"), std::string("if(z > 6, v / gap, 0)"),
+                                    std::string("if(gap > 0, 0, v / gap)")}) {
+    INFO(update);
+    CHECK(!certainly(defined(update, range<N>(6, 8))));
+    CHECK(certainly_not(defined(update, N(7))));
+  }
+  // A definition used both in a kept branch and outside it is not kept.
+  CHECK(!certainly(defined("if(gap > 0, v / gap, 0) + 0 * (v / gap)", range<N>(6, 8))));
+}
+
+TEST_CASE("floor: exact on every number type, no slope across a step, folded on constants") {
+  CHECK(num::floor(2.5) == 2);
+  CHECK(num::floor(-0.5) == -1);
+  const Interval i = num::floor(Interval(-0.5, 2.5));
+  CHECK(i.inf() == -1);
+  CHECK(i.sup() == 2);
+  const RationalInterval q = num::floor(RationalInterval(Rational(7, 3), Rational(10, 3)));
+  CHECK(q.lower() == Rational(2));
+  CHECK(q.upper() == Rational(3));
+  CHECK(floor_of(Rational(-7, 2)) == Rational(-4));
+  CHECK(floor_of(*parse_rational("1e40")) == *parse_rational("1e40"));
+  const Grad<Interval> flat = num::floor(Grad<Interval>::variable(Interval(2.1, 2.9), 0, 1));
+  CHECK(flat.v.inf() == 2);
+  CHECK(num::approx(flat.partial(0)) == 0);
+  CHECK_THROWS_AS(num::floor(Grad<Interval>::variable(Interval(1.9, 2.1), 0, 1)), std::domain_error);
+  sym::Program program;
+  sym::ScopedProgram scope(program);
+  const sym::Expr folded = num::floor(sym::Expr::constant(Rational(-7, 2)));
+  REQUIRE(program.node(folded.id).op == sym::Op::constant);
+  CHECK(program.node(folded.id).value == Rational(-4));
+  // In a formula: whole braking steps from v = 10 m/s at beta per 1 s step.
+  const ParameterSet ps = with_model(R"j({"name": "t", "update": "floor(v / (e * beta))"})j");
+  const Params<RationalInterval> p = lift_params<RationalInterval>(ps);
+  const auto u = evaluate(ModelId::custom, p, State<RationalInterval>{RationalInterval(10), RationalInterval(50), RationalInterval(0)},
+                          RationalInterval(1), RationalInterval(0));
+  CHECK(u.v_next.lower() == Rational(5));  // 10 / 1.67 = 5.99 (the paper's beta)
+  CHECK(u.v_next.upper() == Rational(5));
 }

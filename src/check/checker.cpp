@@ -193,7 +193,7 @@ class LeafChecker {
  public:
   LeafChecker(const CertifyProblem& pr, const Statement& st)
       : pr_(pr), st_(st), free_(free_variables(pr)), values_(st.program), doubles_(st.program), grads_(st.program), seconds_(st.program),
-        params_(lift_params<RI>(pr.parameters)) {}
+        params_(lift_params<RI>(pr.parameters)), wide_params_(lift_params<Interval>(pr.parameters)) {}
 
   // Empty when the leaf is decided as it says; else why not.
   std::string check(const CoverNode& node, const Box& box) {
@@ -269,11 +269,22 @@ class LeafChecker {
 
  private:
   Tri defined(const std::vector<RI>& x) const {
+    Tri exact = tri_unknown();
     try {
-      return problem::build(pr_, pr_.ranged.empty() ? params_ : problem::params_at(pr_, x), x).defined;
+      exact = problem::build(pr_, pr_.ranged.empty() ? params_ : problem::params_at(pr_, x), x).defined;
     } catch (const std::domain_error&) {
-      return tri_unknown();
     }
+    if (certainly(exact) || certainly_not(exact)) return exact;
+    // An exact enclosure cannot hold an unbounded quotient (a division kept
+    // off its divisor's 0 by an if): outward intervals over a box holding x can.
+    std::vector<Interval> xi;
+    for (const RI& r : x) xi.push_back(Interval(num::lower(r), num::upper(r)));
+    try {
+      const Tri wide = problem::build(pr_, pr_.ranged.empty() ? wide_params_ : problem::params_at(pr_, xi), xi).defined;
+      if (certainly(wide) || certainly_not(wide)) return wide;
+    } catch (const std::domain_error&) {
+    }
+    return exact;
   }
 
   // node >= 0 on the box: where a partial derivative has a certain sign
@@ -440,6 +451,7 @@ class LeafChecker {
   sym::Evaluator<Grad<RI>> grads_;
   sym::Evaluator<Grad<Grad<RI>>> seconds_;
   Params<RI> params_;
+  Params<Interval> wide_params_;
 };
 
 }  // namespace

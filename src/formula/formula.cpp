@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <optional>
 #include <set>
 
 namespace cfcert::formula {
@@ -29,7 +30,7 @@ struct FunctionInfo {
 };
 const FunctionInfo functions[] = {
     {"sqrt", Op::sqrt, 1, 1}, {"abs", Op::abs, 1, 1},   {"exp", Op::exp, 1, 1},
-    {"log", Op::log, 1, 1},   {"tanh", Op::tanh, 1, 1}, {"min", Op::min, 2, -1},
+    {"log", Op::log, 1, 1},   {"tanh", Op::tanh, 1, 1}, {"floor", Op::floor, 1, 1}, {"min", Op::min, 2, -1},
     {"max", Op::max, 2, -1},  {"if", Op::if_then_else, 3, 3},
 };
 
@@ -274,7 +275,7 @@ class Parser {
       for (const auto& f : functions)
         if (nearest.empty() || edit_distance(name.text, f.name) < edit_distance(name.text, nearest)) nearest = f.name;
       throw FormulaError(text_, name.column,
-                         "a function (sqrt, abs, exp, log, tanh, min, max, if)" +
+                         "a function (sqrt, abs, exp, log, tanh, floor, min, max, if)" +
                              (edit_distance(name.text, nearest) <= 2 ? "; did you mean " + nearest + "?" : std::string()),
                          quoted(name.text));
     }
@@ -346,6 +347,7 @@ const char* to_string(Op op) {
     case Op::exp: return "exp";
     case Op::log: return "log";
     case Op::tanh: return "tanh";
+    case Op::floor: return "floor";
     case Op::min: return "min";
     case Op::max: return "max";
     case Op::if_then_else: return "if";
@@ -358,6 +360,99 @@ const char* to_string(Op op) {
     case Op::logical_not: return "not";
   }
   return "?";
+}
+
+namespace {
+
+int resolved(const Formula& f, int i) {
+  while (f.nodes[static_cast<std::size_t>(i)].op == Op::name && f.nodes[static_cast<std::size_t>(i)].slot < 0)
+    i = -1 - f.nodes[static_cast<std::size_t>(i)].slot;
+  return i;
+}
+
+bool same_expression(const Formula& f, int a, int b) {
+  a = resolved(f, a), b = resolved(f, b);
+  if (a == b) return true;
+  const Node &x = f.nodes[static_cast<std::size_t>(a)], &y = f.nodes[static_cast<std::size_t>(b)];
+  if (x.op != y.op || x.args.size() != y.args.size() || x.exponent != y.exponent) return false;
+  if (x.op == Op::number) return x.value == y.value;
+  if (x.op == Op::name) return x.slot == y.slot;
+  for (std::size_t k = 0; k < x.args.size(); ++k)
+    if (!same_expression(f, x.args[k], y.args[k])) return false;
+  return true;
+}
+
+// Does the condition, holding (holds) or failing (!holds), imply den != 0?
+bool keeps_off_zero(const Formula& f, int condition, bool holds, int den) {
+  const Node& c = f.nodes[static_cast<std::size_t>(resolved(f, condition))];
+  switch (c.op) {
+    case Op::logical_not: return keeps_off_zero(f, c.args[0], !holds, den);
+    case Op::logical_and:
+    case Op::logical_or: {
+      const bool a = keeps_off_zero(f, c.args[0], holds, den), b = keeps_off_zero(f, c.args[1], holds, den);
+      return (c.op == Op::logical_and) == holds ? a || b : a && b;
+    }
+    case Op::less: case Op::less_equal: case Op::greater: case Op::greater_equal: {
+      // As "den OP k" with k a number; failing, the opposite comparison.
+      // den may be compared itself (d > 0), or, when it is a - b, as a
+      // against b (z > 7 for z - 7, x > y for x - y).
+      bool below = c.op == Op::less || c.op == Op::less_equal, strict = c.op == Op::less || c.op == Op::greater;
+      const int l = resolved(f, c.args[0]), r = resolved(f, c.args[1]);
+      const Node& d = f.nodes[static_cast<std::size_t>(resolved(f, den))];
+      const bool difference = d.op == Op::sub;
+      const auto part = [&](int k) { return resolved(f, d.args[static_cast<std::size_t>(k)]); };
+      std::optional<Rational> k;
+      const auto as_den = [&](int side, int other, bool swapped) {
+        const Node& o = f.nodes[static_cast<std::size_t>(other)];
+        std::optional<Rational> bound;
+        if (o.op == Op::number && same_expression(f, side, den)) bound = o.value;
+        else if (difference && same_expression(f, side, part(0)) && same_expression(f, other, part(1))) bound = Rational(0);
+        else if (difference && o.op == Op::number && same_expression(f, side, part(0)) &&
+                 f.nodes[static_cast<std::size_t>(part(1))].op == Op::number)
+          bound = o.value - f.nodes[static_cast<std::size_t>(part(1))].value;
+        if (bound) k = bound, below = swapped ? !below : below;
+        return bound.has_value();
+      };
+      if (!as_den(l, r, false) && !as_den(r, l, true)) return false;
+      if (!holds) below = !below, strict = !strict;
+      const Rational zero(0);
+      // den < k or den <= k keeps off 0 when 0 is above; den > k, den >= k when below.
+      return below ? (strict ? !(zero < *k) : *k < zero) : (strict ? !(*k < zero) : zero < *k);
+    }
+    default: return false;
+  }
+}
+
+}  // namespace
+
+void mark_guarded_divisions(Formula& f, const std::vector<int>& roots) {
+  for (std::size_t d = 0; d < f.nodes.size(); ++d) {
+    if (f.nodes[d].op != Op::div) continue;
+    const int den = f.nodes[d].args[1];
+    std::vector<char> seen(f.nodes.size(), 0);
+    std::vector<int> stack;
+    for (const int r : roots)
+      if (r >= 0) stack.push_back(r);
+    bool reached = false;
+    while (!stack.empty() && !reached) {
+      const int i = stack.back();
+      stack.pop_back();
+      if (seen[static_cast<std::size_t>(i)]) continue;
+      seen[static_cast<std::size_t>(i)] = 1;
+      if (static_cast<std::size_t>(i) == d) reached = true;
+      const Node& n = f.nodes[static_cast<std::size_t>(i)];
+      if (n.op == Op::name && n.slot < 0) {
+        stack.push_back(-1 - n.slot);
+      } else if (n.op == Op::if_then_else) {
+        stack.push_back(n.args[0]);
+        if (!keeps_off_zero(f, n.args[0], true, den)) stack.push_back(n.args[1]);
+        if (!keeps_off_zero(f, n.args[0], false, den)) stack.push_back(n.args[2]);
+      } else {
+        for (const int a : n.args) stack.push_back(a);
+      }
+    }
+    f.nodes[d].guarded = !reached;
+  }
 }
 
 bool Formula::is_condition() const { return !nodes.empty() && is_condition_op(nodes.back().op); }

@@ -15,7 +15,7 @@ bool identifier(const std::string& s) {
 }
 
 // Names a formula cannot redefine: functions and words of the grammar.
-const std::vector<std::string> reserved = {"sqrt", "abs", "exp", "log", "tanh", "min", "max", "if",
+const std::vector<std::string> reserved = {"sqrt", "abs", "exp", "log", "tanh", "floor", "min", "max", "if",
                                            "and",  "or",  "not", "v_next"};
 
 void check_new_name(const std::string& pointer, const std::string& name, const std::vector<std::string>& taken) {
@@ -152,6 +152,7 @@ void build_tape(CustomModel& m) {
       case formula::Op::exp: t.op = Op::exp; break;
       case formula::Op::log: t.op = Op::log; break;
       case formula::Op::tanh: t.op = Op::tanh; break;
+      case formula::Op::floor: t.op = Op::floor; break;
       case formula::Op::min:
       case formula::Op::max:
         t.op = n.op == formula::Op::min ? Op::min : Op::max;
@@ -354,6 +355,12 @@ std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source) {
   m->update_root = append(m->update);
   m->update_end = m->program.nodes.size();
   for (const auto& f : m->phase_conditions) m->phase_roots.push_back(append(f));
+  {
+    std::vector<int> roots = m->phase_roots;
+    roots.push_back(m->domain_root);
+    roots.push_back(m->update_root);
+    formula::mark_guarded_divisions(m->program, roots);
+  }
   const formula::Op root_op = m->update.nodes.back().op;
   if ((root_op == formula::Op::min || root_op == formula::Op::max) &&
       !collect_cases(m->update, m->update.root(), {}, m->cases))
@@ -474,6 +481,7 @@ bool run_tape(const CustomModel& m, double* value, std::uint8_t* flags, std::siz
       case Op::abs: x = num::abs(a); break;
       case Op::exp: x = num::increasing(num::Increasing::exp, a); break;
       case Op::tanh: x = num::increasing(num::Increasing::tanh, a); break;
+      case Op::floor: x = num::floor(a); break;
       case Op::log:
         partial = a > 0;
         x = a > 0 ? num::increasing(num::Increasing::log, a) : 0.0;

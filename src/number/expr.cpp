@@ -28,6 +28,7 @@ const char* op_key(Op op) {
     case Op::exp: return "exp";
     case Op::log: return "log";
     case Op::tanh: return "tanh";
+    case Op::floor: return "floor";
     case Op::less: return "<";
     case Op::less_equal: return "<=";
     case Op::logical_and: return "and";
@@ -322,7 +323,12 @@ int Program::pow_int(int a, unsigned n) {
 }
 
 int Program::unary(Op op, int a) {
-  if (op != Op::exp && op != Op::log && op != Op::tanh) throw std::logic_error("Program::unary: not exp, log or tanh");
+  if (op != Op::exp && op != Op::log && op != Op::tanh && op != Op::floor)
+    throw std::logic_error("Program::unary: not exp, log, tanh or floor");
+  if (op == Op::floor && node(a).op == Op::constant) {
+    const Rational q = node(a).value;
+    return constant(Rational(floor_of(q)));
+  }
   return intern(Node{op, {a}, 0, Rational(0)});
 }
 
@@ -370,6 +376,7 @@ std::string Program::to_string(int id, const std::vector<std::string>& names) co
     case Op::exp: return "exp(" + arg(0) + ")";
     case Op::log: return "log(" + arg(0) + ")";
     case Op::tanh: return "tanh(" + arg(0) + ")";
+    case Op::floor: return "floor(" + arg(0) + ")";
     case Op::less: return "(" + arg(0) + " < " + arg(1) + ")";
     case Op::less_equal: return "(" + arg(0) + " <= " + arg(1) + ")";
     case Op::logical_and: return "(" + arg(0) + " and " + arg(1) + ")";

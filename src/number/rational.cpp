@@ -172,6 +172,16 @@ double to_nearest_double(const Rational& q) {
 
 Rational rational_from_double(double d) { return Rational(d); }
 
+Rational floor_of(const Rational& q) {
+  mpz_t f;
+  mpz_init(f);
+  mpz_fdiv_q(f, mpq_numref(q.mpq()), mpq_denref(q.mpq()));
+  Rational r;
+  mpq_set_z(r.mpq(), f);
+  mpz_clear(f);
+  return r;
+}
+
 long floor_to_long(const Rational& q) {
   mpz_t f;
   mpz_init(f);

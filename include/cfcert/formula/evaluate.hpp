@@ -166,8 +166,9 @@ void evaluate_into(const Formula& f, const std::vector<N>& slots, NodeValues<N>&
         // Undefined where the divisor is 0: certainly when it is 0, possibly
         // when an enclosure reaches it (whose quotient is then unbounded:
         // the whole line for intervals, an error for exact rationals).
+        // A guarded division is never evaluated where its divisor is 0.
         const Tri z = detail::is_zero(v(1));
-        defined = defined & !z;
+        if (!n.guarded) defined = defined & !z;
         value[i] = certainly(z) ? zero : v(0) / v(1);
         break;
       }
@@ -192,6 +193,13 @@ void evaluate_into(const Formula& f, const std::vector<N>& slots, NodeValues<N>&
       case Op::abs: value[i] = num::abs(v(0)); break;
       case Op::exp: value[i] = detail::increasing(num::Increasing::exp, v(0)); break;
       case Op::tanh: value[i] = detail::increasing(num::Increasing::tanh, v(0)); break;
+      case Op::floor:
+        if constexpr (detail::is_symbolic<N>) {
+          value[i] = sym::Expr::of(sym::current_program().unary(sym::Op::floor, v(0).id));
+        } else {
+          value[i] = num::floor(v(0));
+        }
+        break;
       case Op::log: {
         const Tri positive = detail::is_positive(v(0), true);
         defined = defined & positive;

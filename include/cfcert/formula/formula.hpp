@@ -31,7 +31,7 @@ inline constexpr std::size_t max_let_definitions = 64;
 enum class Op {
   number, name,                      // leaves
   neg, add, sub, mul, div, pow_int,  // arithmetic
-  sqrt, abs, exp, log, tanh, min, max,
+  sqrt, abs, exp, log, tanh, floor, min, max,
   if_then_else,                      // if(condition, then, else)
   less, less_equal, greater, greater_equal, logical_and, logical_or, logical_not,
 };
@@ -44,6 +44,10 @@ struct Node {
   long exponent = 0;      // pow_int
   int slot = -1;          // name: its index in the names the formula was parsed against
   std::size_t column = 0; // 1-based, where the node starts in its text
+  // div: every way to it from a root passes an if() branch whose condition
+  // keeps the divisor off 0 (mark_guarded_divisions), so the division is
+  // never evaluated where its divisor is 0.
+  bool guarded = false;
 };
 
 struct Formula {
@@ -73,6 +77,14 @@ class FormulaError : public std::runtime_error {
 Formula parse(const std::string& text, const std::vector<std::string>& names);
 // The same for a condition (a comparison, and, or, not at the root).
 Formula parse_condition(const std::string& text, const std::vector<std::string>& names);
+
+// Marks the divisions of a node array that no root reaches but through an
+// if() branch taken only where the divisor is not 0: `if(d > 0, x / d, 0)`,
+// `if(d <= 0, 0, x / d)`, with and, or and not of such comparisons (d the
+// same expression, a number on the other side). Name nodes with slot -1 - k
+// stand for node k. An enclosure evaluation may then count such a division
+// defined where its divisor reaches 0, as the branch is not taken there.
+void mark_guarded_divisions(Formula& f, const std::vector<int>& roots);
 
 // `let` definitions: each may use `names` and the definitions before or
 // after it, but not itself through any chain. Returns them in an order

@@ -112,7 +112,7 @@ struct CustomModel {
   // operations only, arguments inline (places in one value array: slots,
   // constants, then results), definedness and truth as flags.
   enum class TapeOp : std::uint8_t {
-    neg, add, sub, mul, div, square, pow_int, sqrt, abs, exp, log, tanh, min, max,
+    neg, add, sub, mul, div, square, pow_int, sqrt, abs, exp, log, tanh, floor, min, max,
     if_then_else, less, less_equal, logical_and, logical_or, logical_not,
   };
   struct TapeNode {

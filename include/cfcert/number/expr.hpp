@@ -31,6 +31,7 @@ namespace cfcert::sym {
 enum class Op : std::uint8_t {
   constant, variable, add, sub, mul, div, neg, min, max, sqrt, square, pow_int,
   exp, log, tanh,                            // rigorous enclosures (number/transcendental.hpp)
+  floor,                                     // exact on every number type (number/ops.hpp)
   less, less_equal, logical_and, logical_or, logical_not,  // conditions: truth values, not numbers
   select,                                    // args {condition, then, else}
 };
@@ -60,7 +61,7 @@ class Program {
   int sqrt(int a);
   int square(int a);
   int pow_int(int a, unsigned n);
-  int unary(Op op, int a);  // exp, log, tanh
+  int unary(Op op, int a);  // exp, log, tanh, floor
   // Conditions: a < b (strict) or a <= b; and, or, not of conditions.
   int less(int a, int b, bool strict);
   int logical(Op op, std::vector<int> args);
@@ -147,6 +148,9 @@ template <> inline sym::Expr pow_int<sym::Expr>(const sym::Expr& x, unsigned n) 
 // |x| = max(x, -x): a lattice node, so that its slopes stay sound.
 inline sym::Expr abs(const sym::Expr& x) {
   return sym::Expr::of(sym::current_program().max({x.id, sym::current_program().neg(x.id)}));
+}
+inline sym::Expr floor(const sym::Expr& x) {
+  return sym::Expr::of(sym::current_program().unary(sym::Op::floor, x.id));
 }
 inline CheckedRoot<sym::Expr> sqrt_checked(const sym::Expr& x) {
   return {sym::Expr::of(sym::current_program().sqrt(x.id)), tri_unknown()};

@@ -169,6 +169,7 @@ template <class N> class Evaluator {
           case Op::pow_int: values[i] = num::pow_int(at(0), static_cast<unsigned>(n.index)); break;
           case Op::exp: values[i] = num::increasing(num::Increasing::exp, at(0)); break;
           case Op::tanh: values[i] = num::increasing(num::Increasing::tanh, at(0)); break;
+          case Op::floor: values[i] = num::floor(at(0)); break;
           case Op::log: {
             const Tri positive(compared(at(0)) > compared(N(0)));
             if (certainly_not(positive)) {

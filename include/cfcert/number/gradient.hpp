@@ -130,6 +130,13 @@ template <class C> Grad<C> increasing(Increasing f, const Grad<C>& a) {
   for (const C& x : a.d) r.d.push_back(slope * x);
   return r;
 }
+// floor: a step function, its slope 0 where it is constant on the box and
+// unbounded where the box holds a step.
+template <class C> Grad<C> floor(const Grad<C>& a) {
+  const C f = num::floor(a.v);
+  if (!certainly(f <= f)) throw std::domain_error("gradient: floor of an enclosure holding a step");  // not one point
+  return {f, std::vector<C>(a.d.size(), C(0))};
+}
 // An undecided if(): the branches may disagree at the boundary, so no
 // derivative bound holds across it.
 template <class C> Grad<C> hull(const Grad<C>&, const Grad<C>&) {

@@ -98,6 +98,17 @@ inline CheckedRoot<RationalInterval> sqrt_checked(const RationalInterval& x) {
   return {cfcert::sqrt(x), Tri(true)};
 }
 
+// ---- floor ------------------------------------------------------------------
+// Non-decreasing and exact on every type: floor of a double is a double, so
+// an interval's image is [floor(lo), floor(hi)] with no rounding.
+inline double floor(double x) { return std::floor(x); }
+template <bool P> CGAL::Interval_nt<P> floor(const CGAL::Interval_nt<P>& x) {
+  return CGAL::Interval_nt<P>(std::floor(x.inf()), std::floor(x.sup()));
+}
+inline RationalInterval floor(const RationalInterval& x) {
+  return RationalInterval(floor_of(x.lower()), floor_of(x.upper()));
+}
+
 // ---- reading values back as doubles ---------------------------------------
 inline double lower(double x) { return x; }
 inline double upper(double x) { return x; }

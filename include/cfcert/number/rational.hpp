@@ -35,6 +35,9 @@ std::pair<double, double> enclosing_doubles(const Rational& q);
 // rational).
 Rational rational_from_double(double d);
 
+// floor(q), exactly (the greatest integer <= q).
+Rational floor_of(const Rational& q);
+
 // floor(q) as a long; q must fit.
 long floor_to_long(const Rational& q);
 
