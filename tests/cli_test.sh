@@ -573,24 +573,32 @@ has "$work/err" "/parameters/tau: expected one value"
 # SUMO interop (docs/sumo.md): import, export, certify --sumo, trajectory leaders, audit.
 expect 0 "sumo-idm is listed with SUMO's defaults" -- "$CFCERT" models
 has "$work/out" "^sumo-idm: SUMO 1.15's IDM"
+has "$work/out" "^sumo-krauss: SUMO 1.15's Krauss"
 expect 0 "its formula is printed" -- "$CFCERT" models --formula sumo-idm
 has "$work/out" '"name": "sumo-idm"'
-expect 0 "the bundled vType imports" -- "$CFCERT" sumo import "$SPECS/sumo/default.rou.xml" --vtype idm --lane-speed 30 --out "$work/imported.json"
-if python3 - "$work/imported.json" "$SPECS/sumo-idm.json" <<'PY'
+for m in idm krauss; do
+  expect 0 "the bundled $m vType imports" -- "$CFCERT" sumo import "$SPECS/sumo/default.rou.xml" --vtype $m --lane-speed 30 --out "$work/imported-$m.json"
+  if python3 - "$work/imported-$m.json" "$SPECS/sumo-$m.json" "sumo-$m" <<'PY'
 import json, sys
-a, b = (json.load(open(f)) for f in sys.argv[1:])
-sys.exit(0 if a["parameters"] == b["parameters"] and a["model"] == b["model"] == "sumo-idm" and a["dt"] == b["dt"] else 1)
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+sys.exit(0 if a["parameters"] == b["parameters"] and a["model"] == b["model"] == sys.argv[3] and a["dt"] == b["dt"] else 1)
 PY
-then ok; else bad "specs/sumo-idm.json holds what cfcert sumo import writes for specs/sumo/default.rou.xml"; fi
+  then ok; else bad "specs/sumo-$m.json holds what cfcert sumo import writes for specs/sumo/default.rou.xml"; fi
+done
+has "$work/imported-krauss.json" '"sigma": "0.5"'
+expect 0 "sumo-krauss: well-defined, forward travel and the speed limit certified one step ahead, dawdling included" -- \
+  "$CFCERT" certify --no-progress "$SPECS/sumo-krauss.json" --principle well-defined --principle forward-travel --principle speed-limit --certificate "$work/krauss.cert.json"
+expect 0 "and checked, SUMO's guarded divisions included" -- "$CFCERT" check "$work/krauss.cert.json"
 cat >"$work/types.rou.xml" <<'XML'
 <routes>
   <vType id="a" carFollowModel="IDM" sigma="0.5" color="red" speedDev="0"><param key="x" value="1"/></vType>
-  <vType id="krauss"/>
+  <vType id="krauss" stepping="0.1" apparentDecel="3"/>
   <vType id="delta3" carFollowModel="IDM" delta="3"/>
   <vType id="fine" carFollowModel="IDM" stepping="0.1"/>
   <vType id="action" carFollowModel="IDM" actionStepLength="0.5"/>
   <vType id="word" carFollowModel="IDM" accel="fast"/>
   <vType id="random" carFollowModel="IDM" speedFactor="normc(1,0.1,0.8,1.2)"/>
+  <vType id="w99" carFollowModel="W99"/>
 </routes>
 XML
 expect 0 "an IDM vType imports, its unused attributes named" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype a
@@ -599,8 +607,12 @@ has "$work/err" "warning: .*#a: color not used"
 has "$work/err" "warning: .*#a: <param> not used"
 expect 2 "a vType the file does not have names those it has" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype b
 has "$work/err" "/vType\[@id='b'\]: expected a vType of that id (the file has a, krauss, delta3"
-expect 2 "SUMO's Krauss is not sumo-idm" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype krauss
-has "$work/err" "@carFollowModel: expected IDM"
+expect 0 "SUMO's default model, Krauss, is sumo-krauss" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype krauss
+has "$work/out" '"model": "sumo-krauss"'
+has "$work/err" "warning: .*#krauss: stepping not used: SUMO's Krauss does not use it"
+has "$work/err" "warning: .*#krauss: apparentDecel not used: .*sumo-krauss takes its leader's to be its own decel"
+expect 2 "a model cfcert does not run" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype w99
+has "$work/err" "@carFollowModel: expected IDM or Krauss"
 expect 2 "delta other than 4" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype delta3
 has "$work/err" "@delta: expected 4"
 expect 2 "more than 4 IDM sub-steps per step" -- "$CFCERT" sumo import "$work/types.rou.xml" --vtype fine
@@ -624,6 +636,8 @@ has "$work/out" "forward-travel  *certified"
 has "$work/out" "comfort-jam-spacing  *violated"
 expect 0 "a sumo-idm spec exports as a vType" -- "$CFCERT" sumo export "$SPECS/sumo-idm.json" --id car --out "$work/car.rou.xml"
 has "$work/car.rou.xml" '<vType id="car" carFollowModel="IDM" accel="2.6" decel="4.5" emergencyDecel="9" tau="1" minGap="2.5" length="5" maxSpeed="55.55"'
+expect 0 "a sumo-krauss spec exports as a Krauss vType with its sigma" -- "$CFCERT" sumo export "$SPECS/sumo-krauss.json" --id k
+has "$work/out" '<vType id="k" carFollowModel="Krauss" accel="2.6" decel="4.5" emergencyDecel="9" tau="1" minGap="2.5" length="5" maxSpeed="55.55" sigma="0.5"'
 expect 2 "a model that is not SUMO's does not export" -- "$CFCERT" sumo export "$SPECS/idm.json"
 expect 2 "nor does a spec whose parameters range" -- "$CFCERT" sumo export "$work/random.json"
 

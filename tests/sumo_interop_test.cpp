@@ -119,6 +119,93 @@ TEST_CASE("sumo-idm: sub-steps counted in doubles as SUMO does; undefined above 
 }
 
 namespace {
+
+// SUMO 1.15's Krauss step as its C++ reads (MSCFModel::maximumSafeFollowSpeed,
+// brakeGap, maximumSafeStopSpeedEuler, calculateEmergencyDeceleration,
+// finalizeSpeed, MSCFModel_Krauss::dawdle2), behind a leader of the same
+// decel, random draw r: the reference the formula must reproduce.
+double sumo_krauss_step(double v, double spacing, double v_leader, double e, double r) {
+  const double accel = 2.6, decel = 4.5, emergency = 9, tau = 1, min_gap = 2.5, length = 5, mu = 30, max_speed = 55.55;
+  const double sigma = 0.5;
+  const double gap = spacing - length - min_gap;
+  const auto brake_gap = [&](double speed) {
+    const double reduction = e * decel;
+    const int steps = int(speed / reduction);
+    return e * (steps * speed - reduction * steps * (steps + 1) / 2);
+  };
+  const auto stop_speed = [&](double g) {
+    g -= 0.001;
+    if (g <= 0) return 0.0;
+    const double b = e * decel, t = tau, s = e;
+    const double n = std::floor(.5 - ((t + (std::sqrt(((s * s) + (4.0 * ((s * (2.0 * g / b - t)) + (t * t))))) * -0.5)) / s));
+    const double h = 0.5 * n * (n - 1) * b * s + n * b * t;
+    return n * b + (g - h) / (n * s + t);
+  };
+  double x = gap >= 0 ? stop_speed(gap + brake_gap(v_leader)) : std::max(v - e * emergency, 0.);
+  const double orig = (v - x) / e;
+  if (orig > decel + 0.001) {
+    const double b1 = 0.5 * v * v / (gap + 0.5 * v_leader * v_leader / decel);
+    double safe = b1 <= decel ? b1 : gap <= 0 ? -e * emergency : 0.5 * (v * v - v_leader * v_leader) / gap;
+    safe = std::min(std::max(1.2 * safe, decel), orig);
+    x = std::max(v - e * safe, 0.);
+  }
+  const double v_pos = std::min({x, v + e * accel, max_speed, mu});
+  const double v_min = std::min(std::max(v - e * decel, 0.), std::max(v_pos, std::max(v - e * emergency, 0.)));
+  const double v_max = std::max(v_min, std::min({v_pos, v + e * accel, max_speed}));
+  const double dawdled = std::max(0., v_max < accel ? v_max - e * sigma * v_max * r : v_max - e * sigma * accel * r);
+  const double next = std::max(v_min, dawdled);
+  return std::fabs(next) < 0.1 * 0.001 * e ? 0. : next;
+}
+
+double planned_with(const Spec& spec, double v, double z, double v_leader, double e, double dawdle) {
+  const Params<double> p = lift_params<double>(spec.parameters);
+  return evaluate(spec.model, p, State<double>{v, z, v_leader}, e, dawdle).v_next;
+}
+
+}  // namespace
+
+TEST_CASE("sumo-krauss: the formula is SUMO's Krauss step, emergency braking and dawdling included") {
+  int checked = 0, emergencies = 0;
+  for (double e : {0.01, 0.1, 1.0})
+    for (double v : {0.0, 0.02, 2.0, 14.0, 29.5})
+      for (double z : {3.0, 7.5, 7.6, 9.0, 13.0, 40.0, 400.0})
+        for (double vl : {0.0, 10.0, 14.0})
+          for (double r : {0.0, 0.37, 1.0}) {
+            Spec spec = default_spec("sumo-krauss");
+            apply_assignment(spec, "mu=30");
+            apply_assignment(spec, e == 0.01 ? "dt=0.01" : e == 0.1 ? "dt=0.1" : "dt=1");
+            const double want = sumo_krauss_step(v, z, vl, e, r), got = planned_with(spec, v, z, vl, e, r);
+            INFO("e = " << e << ", v = " << v << ", z = " << z << ", v_L = " << vl << ", r = " << r);
+            CHECK(std::fabs(got - want) <= 1e-9 * std::max(1.0, std::fabs(want)));
+            emergencies += want < v - e * 4.5 - 1e-9;
+            ++checked;
+          }
+  CHECK(checked == 945);
+  CHECK(emergencies > 20);  // the emergency branch is exercised
+}
+
+TEST_CASE("sumo-krauss: hand-derived steps, exact") {
+  Spec spec = default_spec("sumo-krauss");
+  apply_assignment(spec, "mu=30");
+  apply_assignment(spec, "dt=1");
+  const Params<RationalInterval> p = lift_params<RationalInterval>(spec.parameters);
+  const auto step = [&](int v, const char* z, int dawdle) {
+    return evaluate(spec.model, p, State<RationalInterval>{RationalInterval(v), RationalInterval(*parse_rational(z)), RationalInterval(0)},
+                    RationalInterval(1), RationalInterval(dawdle)).v_next;
+  };
+  // 10 m/s, 20 m of gap to a stopped car: n = 2 whole braking steps (h =
+  // 13.5 m), the rest 6.499 m spread over n + tau = 3 s: 9 + 6.499 / 3.
+  CHECK(step(10, "27.5", 0).lower() == Rational(33499, 3000));
+  CHECK(step(10, "27.5", 0).upper() == Rational(33499, 3000));
+  // Free road: 10 + 2.6, then dawdling takes e sigma accel = 1.3 at eta = 1.
+  CHECK(step(10, "1000", 1).lower() == Rational(113, 10));
+  // 15 m/s, 5.5 m from the stopped car: the safe speed asks for 10 m/s^2,
+  // emergencyDecel 9 allows 9: 6 m/s, and 7 m of spacing after the step.
+  CHECK(step(15, "13", 0).lower() == Rational(6));
+  CHECK(step(15, "13", 1).lower() == Rational(6));
+}
+
+namespace {
 ObservedVehicle at(const char* id, const char* x, const char* v, const char* leader = "") {
   return ObservedVehicle{id, "l0", x, v, leader};
 }

@@ -4,10 +4,14 @@
 A straight one-lane road built with netconvert, three scenarios (the
 paper's Figure-2 lead-vehicle problem behind a stopped car, an approach to
 a slower leader, a platoon of 5 behind a leader braking to a stop), each at
-step lengths 0.01, 0.1 and 1 s. SUMO writes its FCD with --precision 6;
-`cfcert simulate` runs each follower behind its SUMO leader's recorded
-trajectory, free, from SUMO's first state, and must give SUMO's speed and
-position at every step to the output's precision.
+step lengths 0.01, 0.1 and 1 s, for SUMO's IDM (sumo-idm) and its Krauss
+without dawdling (sumo-krauss, sigma 0). SUMO writes its FCD with
+--precision 6; `cfcert simulate` runs each follower behind its SUMO
+leader's recorded trajectory, free, from SUMO's first state, and must give
+SUMO's speed and position at every step to the output's precision. Krauss
+also brakes past decel behind a leader that stops harder than it shows
+(emergency braking), and with sigma 0.5 every dawdled speed SUMO draws lies
+between cfcert's update at eta = 1 and at eta = 0 from SUMO's state.
 
 Environment: CFCERT (the binary); sumo and netconvert on PATH.
 """
@@ -24,7 +28,7 @@ CFCERT = os.environ["CFCERT"]
 # SUMO prints 6 decimals, each within half a unit (5e-7) of its double:
 # the value compared, the first state the run starts from and the leader's
 # record are each rounded so, three half units at most between them.
-TOLERANCE = 1.5e-6
+TOLERANCE = 1.5e-6 + 1e-9  # and the test's own double arithmetic
 failures = []
 
 
@@ -45,7 +49,13 @@ ROAD = 5000  # m
 LANE_SPEED = 25  # m/s
 IDM_TYPE = ('<vType id="idm" carFollowModel="IDM" accel="2.6" decel="4.5" emergencyDecel="9" tau="1" '
             'minGap="2.5" length="5" maxSpeed="30" speedFactor="1" speedDev="0"/>')
-LEAD_TYPE = '<vType id="lead" carFollowModel="IDM" maxSpeed="{speed}" speedFactor="1" speedDev="0"/>'
+KRAUSS_TYPE = ('<vType id="idm" carFollowModel="Krauss" accel="2.6" decel="4.5" emergencyDecel="9" tau="1" sigma="0" '
+               'minGap="2.5" length="5" maxSpeed="30" speedFactor="1" speedDev="0"/>')
+# The followers' vType, "idm" by id whatever its model (the scenarios name it so).
+FOLLOWER_TYPE = IDM_TYPE
+# Krauss reads its leader's apparent deceleration; sumo-krauss takes it to
+# be its own decel (4.5 m/s^2), as here.
+LEAD_TYPE = '<vType id="lead" carFollowModel="IDM" decel="4.5" maxSpeed="{speed}" speedFactor="1" speedDev="0"/>'
 
 SCENARIOS = {
     # The paper's Figure 2: from rest, 2500 m behind a stopped car.
@@ -93,7 +103,8 @@ def write_net(work, speed=LANE_SPEED, name="net"):
 def run_sumo(work, name, scenario, step, net="net"):
     routes = f"{work}/{name}.rou.xml"
     with open(routes, "w") as f:
-        f.write("<routes>\n  " + IDM_TYPE + "\n  " + LEAD_TYPE.format(speed=scenario["lead_speed"]) + "\n")
+        lead = scenario.get("lead_type", LEAD_TYPE)
+        f.write("<routes>\n  " + FOLLOWER_TYPE + "\n  " + lead.format(speed=scenario["lead_speed"]) + "\n")
         f.write('  <route id="rt" edges="r"/>\n')
         for vid, vtype, pos, speed, inner in scenario["vehicles"]:
             f.write(f'  <vehicle id="{vid}" type="{vtype}" route="rt" depart="0" departPos="{pos}" '
@@ -110,12 +121,16 @@ def run_sumo(work, name, scenario, step, net="net"):
     return routes, traces
 
 
+def follower_model():
+    return "sumo-krauss" if 'carFollowModel="Krauss"' in FOLLOWER_TYPE else "sumo-idm"
+
+
 def imported_spec(routes, step, lane_speed=LANE_SPEED):
     """The follower's vType as `cfcert sumo import` writes its spec."""
     r = run([CFCERT, "sumo", "import", routes, "--vtype", "idm", "--step-length", str(step),
              "--lane-speed", str(lane_speed)])
     spec = json.loads(r.stdout)
-    check(spec["model"] == "sumo-idm", "import: the IDM vType is sumo-idm")
+    check(spec["model"] == follower_model(), f"import: the vType is {follower_model()}")
     check(spec["parameters"]["mu"] == str(lane_speed), "import: mu is the lane's speed (speedFactor 1, speedDev 0)")
     check(spec["parameters"]["zeta"] == "7.5" and spec["parameters"]["zeta_min"] == "5",
           "import: zeta = length + minGap, zeta_min = length")
@@ -163,11 +178,12 @@ def audit_against_certify(work, routes, spec, traces, step):
     """`cfcert audit` of SUMO's output against what `certify` proves of the vType.
 
     Every principle certified one step ahead over a domain holding each
-    recorded state must be kept in the recording; SUMO's IDM is certified
-    never to travel backward and is seen not to, and it undercuts minGap
-    (comfort jam spacing) at short steps, as certify's violation predicts.
+    recorded state must be kept in the recording; SUMO's IDM and Krauss are
+    certified never to travel backward and are seen not to. The IDM
+    undercuts minGap (comfort jam spacing) at short steps, as certify's
+    violation predicts; Krauss stops at minGap.
     """
-    tag = f"figure-2-{step}"
+    tag = f"figure-2-{step}-{follower_model()}"
     wide = dict(spec)
     wide["domain"] = {"v": {"min": "0", "max": str(LANE_SPEED)}, "z": {"min": "0", "max": "3000"}}
     spec_path = f"{work}/{tag}-certify.json"
@@ -189,11 +205,13 @@ def audit_against_certify(work, routes, spec, traces, step):
     for p in principles:
         if verdicts[p] == "certified":
             check(audit[p]["verdict"] == "kept", f"{tag}: {p} certified, so the recording keeps it ({audit[p]['verdict']})")
-    check(verdicts["forward-travel"] == "certified", f"{tag}: SUMO's IDM is certified never to travel backward")
+    check(verdicts["forward-travel"] == "certified", f"{tag}: SUMO's model is certified never to travel backward")
     check(audit["forward-travel"]["verdict"] == "kept", f"{tag}: and the recording shows no backward travel")
-    check(verdicts["comfort-jam-spacing"] == "violated", f"{tag}: certify finds the IDM undercutting minGap")
+    check(verdicts["comfort-jam-spacing"] == "violated", f"{tag}: certify finds minGap undercut (from states the recording never reaches for Krauss)")
     check(audit["minimum-jam-spacing"]["verdict"] == "kept", f"{tag}: no collision in the recording")
-    if step < 1:
+    if follower_model() == "sumo-krauss":
+        check(audit["comfort-jam-spacing"]["verdict"] == "kept", f"{tag}: Krauss stops at minGap behind the stopped car")
+    elif step < 1:
         worst = audit["comfort-jam-spacing"]["violating_pairs"]
         check(audit["comfort-jam-spacing"]["verdict"] == "violated" and worst[0]["follower"] == "f1",
               f"{tag}: the recording undercuts minGap behind the stopped car")
@@ -216,8 +234,8 @@ def edge_cases(work):
     stepping 0.2 s (0.3 / 0.2 + 0.5 < 2 in doubles: one sub-step, not two),
     and a slow urban lane where a whole-step sub-step overshoots the lane's
     speed and SUMO holds the vehicle at it."""
-    global IDM_TYPE
-    saved = IDM_TYPE
+    global FOLLOWER_TYPE
+    saved = FOLLOWER_TYPE
     write_net(work, 25, "net25")
     write_net(work, 8.33, "net-urban")
     cases = [
@@ -227,44 +245,116 @@ def edge_cases(work):
          [('leader', 'lead', 1500, 0, '<stop lane="r_0" endPos="1500" duration="100000"/>'), ('f1', 'idm', 5, 0, '')]),
     ]
     for name, step, lane, net, extra, vehicles in cases:
-        IDM_TYPE = saved.replace('speedDev="0"', f'speedDev="0" {extra}')
+        FOLLOWER_TYPE = saved.replace('speedDev="0"', f'speedDev="0" {extra}')
         scenario = {"lead_speed": 10, "vehicles": vehicles, "end": 200}
         routes, traces = run_sumo(work, name, scenario, step, net)
         spec = imported_spec(routes, step, lane)
         simulate_behind(work, f"{name}-{step}-f1", spec, traces["leader"], traces["f1"], step)
         if name == "urban":
             check(max(float(v) for _, _, v in traces["f1"]) == lane, f"{name}: SUMO holds the vehicle at the lane's speed")
-    IDM_TYPE = saved
+    FOLLOWER_TYPE = saved
+
+
+def krauss_emergency(work):
+    """A leader braking at 8 m/s^2 to a stop 35 m ahead while it shows 4.5
+    (apparentDecel): Krauss behind it must brake past its decel, through
+    calculateEmergencyDeceleration, and cfcert follows it step by step."""
+    lead = ('<vType id="lead" carFollowModel="Krauss" sigma="0" decel="8" apparentDecel="4.5" emergencyDecel="9" '
+            'maxSpeed="{speed}" speedFactor="1" speedDev="0"/>')
+    scenario = {"lead_speed": 20, "lead_type": lead, "end": 60, "vehicles": [
+        ('leader', 'lead', 300, 20, '<stop lane="r_0" endPos="335" duration="100000"/>'),
+        ('f1', 'idm', 255, 20, ''), ('f2', 'idm', 215, 20, '')]}
+    for step in (0.01, 0.1):
+        routes, traces = run_sumo(work, "emergency", scenario, step)
+        spec = imported_spec(routes, step)
+        for ahead, behind in (("leader", "f1"), ("f1", "f2")):
+            simulate_behind(work, f"emergency-{step}-{behind}", spec, traces[ahead], traces[behind], step)
+        decel = max((float(a[2]) - float(b[2])) / step for a, b in zip(traces["f1"], traces["f1"][1:]))
+        if step == 0.1:
+            check(decel > 4.5 + 0.01, f"emergency-{step}: f1 brakes past decel ({decel:.4f} m/s^2)")
+
+
+def krauss_dawdling(work):
+    """sigma 0.5: from SUMO's state at sampled steps, one cfcert step at
+    eta = 1 and at eta = 0 brackets SUMO's dawdled speed, and SUMO does
+    dawdle (below eta = 0's speed) at some of them."""
+    global FOLLOWER_TYPE
+    saved, FOLLOWER_TYPE = FOLLOWER_TYPE, KRAUSS_TYPE.replace('sigma="0"', 'sigma="0.5"')
+    for step in (0.1, 1):
+        routes, traces = run_sumo(work, "dawdle", SCENARIOS["platoon"], step)
+        spec = imported_spec(routes, step)
+        check(spec["parameters"]["sigma"] == "0.5", "import: sigma is Krauss's dawdling")
+        lead = {t: (x, v) for t, x, v in traces["leader"]}
+        trace = traces["f1"]
+        inside = dawdled = 0
+        samples = range(0, len(trace) - 1, max(1, (len(trace) - 1) // 40))
+        for k in samples:
+            (t0, x0, v0), (t1, _, v1) = trace[k], trace[k + 1]
+            with open(f"{work}/dawdle-leader.csv", "w") as f:
+                f.write(f"t,x,v\n0,{lead[t0][0]},{lead[t0][1]}\n{step},{lead[t1][0]},{lead[t1][1]}\n")
+            one = dict(spec)
+            one["leader"] = {"type": "trajectory", "file": "dawdle-leader.csv"}
+            one["simulation"] = {"v0": v0, "z0": f"{float(lead[t0][0]) - float(x0):.6f}", "T": str(step)}
+            with open(f"{work}/dawdle.json", "w") as f:
+                json.dump(one, f)
+            ends = []
+            for d in ("0", "1"):
+                run([CFCERT, "simulate", f"{work}/dawdle.json", "--set", f"dawdle={d}", "--csv", f"{work}/dawdle.csv"])
+                ends.append(float(list(csv.DictReader(open(f"{work}/dawdle.csv")))[1]["v"]))
+            fastest, slowest = ends
+            ok = slowest - TOLERANCE <= float(v1) <= fastest + TOLERANCE
+            check(ok, f"dawdle-{step}: step {k}: SUMO's {v1} outside [{slowest}, {fastest}]")
+            inside += ok
+            dawdled += float(v1) < fastest - 1e-4
+        check(dawdled > 0, f"dawdle-{step}: SUMO dawdles at some sampled step")
+        print(f"dawdle-{step}: {inside} of {len(samples)} sampled steps inside cfcert's range, {dawdled} dawdled")
+    FOLLOWER_TYPE = saved
+
+
+def round_trip(work, scenario_name):
+    """The vType `cfcert sumo export` writes from the imported spec makes
+    SUMO drive as the original vType, to the last digit (with Krauss's
+    sigma 0.5, SUMO's seeded draws included)."""
+    global FOLLOWER_TYPE
+    routes, original = run_sumo(work, scenario_name, SCENARIOS[scenario_name], 1)
+    spec_path = f"{work}/imported.json"
+    with open(spec_path, "w") as f:
+        json.dump(imported_spec(routes, 1), f)
+    exported = run([CFCERT, "sumo", "export", spec_path, "--id", "idm"]).stdout
+    vtype = ET.fromstring(exported).find("vType")
+    model = "Krauss" if follower_model() == "sumo-krauss" else "IDM"
+    check(vtype is not None and vtype.get("carFollowModel") == model, f"export: a {model} vType")
+    saved, FOLLOWER_TYPE = FOLLOWER_TYPE, ET.tostring(vtype, encoding="unicode")
+    _, again = run_sumo(work, f"{scenario_name}-exported", SCENARIOS[scenario_name], 1)
+    FOLLOWER_TYPE = saved
+    check(again["f1"] == original["f1"], f"export: SUMO runs the exported {model} vType exactly as the original")
 
 
 def main():
+    global FOLLOWER_TYPE
     with tempfile.TemporaryDirectory() as work:
         edge_cases(work)
         write_net(work)
-        for name, scenario in SCENARIOS.items():
-            for step in (0.01, 0.1, 1):
-                routes, traces = run_sumo(work, name, scenario, step)
-                spec = imported_spec(routes, step)
-                ids = [vid for vid, *_ in scenario["vehicles"]]
-                for ahead, behind in zip(ids, ids[1:]):
-                    check(behind in traces and ahead in traces, f"{name}: SUMO ran {behind} and {ahead}")
-                    simulate_behind(work, f"{name}-{step}-{behind}", spec, traces[ahead], traces[behind], step)
-                if name == "figure-2":
-                    audit_against_certify(work, routes, spec, traces, step)
-        # Round trip: the vType `cfcert sumo export` writes from the imported
-        # spec makes SUMO drive as the original vType, to the last digit.
-        routes, original = run_sumo(work, "figure-2", SCENARIOS["figure-2"], 1)
-        spec_path = f"{work}/imported.json"
-        with open(spec_path, "w") as f:
-            json.dump(imported_spec(routes, 1), f)
-        exported = run([CFCERT, "sumo", "export", spec_path, "--id", "idm"]).stdout
-        vtype = ET.fromstring(exported).find("vType")
-        check(vtype is not None and vtype.get("carFollowModel") == "IDM", "export: an IDM vType")
-        global IDM_TYPE
-        saved, IDM_TYPE = IDM_TYPE, ET.tostring(vtype, encoding="unicode")
-        _, again = run_sumo(work, "figure-2-exported", SCENARIOS["figure-2"], 1)
-        IDM_TYPE = saved
-        check(again["f1"] == original["f1"], "export: SUMO runs the exported vType exactly as the original")
+        for follower in (IDM_TYPE, KRAUSS_TYPE):
+            FOLLOWER_TYPE = follower
+            for name, scenario in SCENARIOS.items():
+                for step in (0.01, 0.1, 1):
+                    routes, traces = run_sumo(work, name, scenario, step)
+                    spec = imported_spec(routes, step)
+                    ids = [vid for vid, *_ in scenario["vehicles"]]
+                    for ahead, behind in zip(ids, ids[1:]):
+                        check(behind in traces and ahead in traces, f"{name}: SUMO ran {behind} and {ahead}")
+                        simulate_behind(work, f"{follower_model()}-{name}-{step}-{behind}", spec, traces[ahead],
+                                        traces[behind], step)
+                    if name == "figure-2":
+                        audit_against_certify(work, routes, spec, traces, step)
+            round_trip(work, "figure-2")
+        FOLLOWER_TYPE = KRAUSS_TYPE
+        krauss_emergency(work)
+        krauss_dawdling(work)
+        FOLLOWER_TYPE = KRAUSS_TYPE.replace('sigma="0"', 'sigma="0.5"')
+        round_trip(work, "platoon")
+        FOLLOWER_TYPE = IDM_TYPE
     if failures:
         print(f"{len(failures)} failure(s)")
         sys.exit(1)

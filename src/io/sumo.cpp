@@ -142,9 +142,11 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
   }
   if (!nested_model.empty()) given["carFollowModel"] = nested_model;
   const std::string cf = given.count("carFollowModel") ? given["carFollowModel"] : "Krauss";
-  if (cf != "IDM")
+  if (cf != "IDM" && cf != "Krauss")
     throw InputError(file, path + "/@carFollowModel",
-                     "IDM (cfcert runs SUMO's IDM as sumo-idm; docs/sumo.md lists what it supports)", "\"" + cf + "\"");
+                     "IDM or Krauss (cfcert runs them as sumo-idm and sumo-krauss; docs/sumo.md lists what it supports)",
+                     "\"" + cf + "\"");
+  const bool idm = cf == "IDM";
   if (given.count("vClass") && given["vClass"] != "passenger")
     for (const char* key : {"accel", "decel", "emergencyDecel", "minGap", "length", "maxSpeed", "speedDev"})
       if (!given.count(key))
@@ -161,16 +163,16 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
   const Rational emergency = number("emergencyDecel", "0", "100", "m/s^2");
   const Rational tau = number("tau", "0.001", "20", "s"), min_gap = number("minGap", "0", "100", "m");
   const Rational length = number("length", "0.001", "1000", "m"), max_speed = number("maxSpeed", "0.001", "1000", "m/s");
-  const Rational stepping = number("stepping", "0.001", "100", "s");
-  const Rational delta = number("delta", "0", "100", "");
-  if (!(delta == Rational(4)))
+  const Rational stepping = idm ? number("stepping", "0.001", "100", "s") : Rational(0);
+  if (idm && !(number("delta", "0", "100", "") == Rational(4)))
     throw InputError(file, path + "/@delta", "4 (sumo-idm writes SUMO's default exponent as ^4)", value("delta"));
+  const Rational sigma = idm ? Rational(0) : number("sigma", "0", "1", "");
   const Rational dev = number("speedDev", "0", "10", "");
   const Rational step = options.step_length;
   if (emergency < decel)
     throw InputError(file, path + "/@emergencyDecel",
                      "at least decel (" + value("decel") + " m/s^2): SUMO 1.15 stops on an assertion otherwise", value("emergencyDecel"));
-  if (options.check_substeps && sumo_idm_substeps(step, stepping) > sumo_idm_max_substeps)
+  if (idm && options.check_substeps && sumo_idm_substeps(step, stepping) > sumo_idm_max_substeps)
     throw InputError(file, path + "/@stepping",
                      "a stepping that gives SUMO's IDM at most " + std::to_string(sumo_idm_max_substeps) +
                          " sub-steps per step (step length " + to_exact_string(step) + " s: " +
@@ -212,7 +214,8 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
   parameters["beta"] = to_exact_string(decel);
   if (mu_range) parameters["mu"] = {{"min", to_exact_string(mu_range->first)}, {"max", to_exact_string(mu_range->second)}};
   else parameters["mu"] = to_exact_string(mu);
-  parameters["stepping"] = to_exact_string(stepping);
+  if (idm) parameters["stepping"] = to_exact_string(stepping);
+  else parameters["sigma"] = to_exact_string(sigma);
   parameters["emergency_decel"] = to_exact_string(emergency);
   parameters["max_speed"] = to_exact_string(max_speed);
 
@@ -220,9 +223,14 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
                                                "tau", "minGap", "length", "maxSpeed", "speedFactor", "speedDev",
                                                "stepping", "delta", "actionStepLength"};
   for (const auto& [key, text] : given) {
-    if (mapped.count(key)) continue;
-    if (key == "sigma") out.warnings.push_back("sigma not used: SUMO's IDM does not dawdle");
-    else if (key == "apparentDecel") out.warnings.push_back("apparentDecel not used: SUMO's IDM does not read its leader's deceleration");
+    if (mapped.count(key) && (idm || (key != "stepping" && key != "delta"))) continue;
+    if (key == "sigma" && idm) out.warnings.push_back("sigma not used: SUMO's IDM does not dawdle");
+    else if (key == "sigma") continue;
+    else if (key == "stepping" || key == "delta") out.warnings.push_back(key + " not used: SUMO's Krauss does not use it");
+    else if (key == "apparentDecel" && idm) out.warnings.push_back("apparentDecel not used: SUMO's IDM does not read its leader's deceleration");
+    else if (key == "apparentDecel")
+      out.warnings.push_back("apparentDecel not used: it is what this vType's followers read; sumo-krauss takes its leader's "
+                             "to be its own decel (a leader of the same vType)");
     else if (display_only.count(key)) out.warnings.push_back(key + " not used: it does not change car following on one lane");
     else out.warnings.push_back(key + " not used: cfcert does not know this attribute");
   }
@@ -234,7 +242,7 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
   spec["description"] = "SUMO vType " + id + " of " + std::filesystem::path(file).filename().string() +
                         " (carFollowModel " + cf + "), step length " + to_exact_string(step) + " s" +
                         (options.lane_speed ? ", lane speed " + to_exact_string(*options.lane_speed) + " m/s" : "");
-  spec["model"] = "sumo-idm";
+  spec["model"] = idm ? "sumo-idm" : "sumo-krauss";
   spec["parameters"] = parameters;
   spec["dt"] = to_exact_string(step);
   spec["leader"] = {{"type", "stationary"}};
@@ -253,12 +261,13 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
   const CustomModel* cm = spec.parameters.custom();
   const char* text = cm ? sumo_model_text(cm->source.name) : nullptr;
   if (!text)
-    throw InputError(spec.source, "/model", "a SUMO model (sumo-idm) to export as a vType",
+    throw InputError(spec.source, "/model", "a SUMO model (sumo-idm or sumo-krauss) to export as a vType",
                      std::string("\"") + model_info(spec.model, spec.parameters).name + "\"");
   // The definition must be cfcert's own: an edited formula of the same name is not SUMO's model.
   const Spec reference = default_spec(cm->source.name);
   if (reference.parameters.custom()->hash != cm->hash)
-    throw InputError(spec.source, "/model", "sumo-idm as cfcert defines it (cfcert models --formula sumo-idm)",
+    throw InputError(spec.source, "/model",
+                     cm->source.name + " as cfcert defines it (cfcert models --formula " + cm->source.name + ")",
                      "a model of that name with another definition");
   for (const auto& [pid, range] : spec.parameter_ranges)
     throw InputError(spec.source, std::string("/parameters/") + parameter_info(pid).name,
@@ -288,7 +297,8 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
   };
   const auto set = [&](const char* key, const std::string& value) { v.append_attribute(key).set_value(value.c_str()); };
   set("id", id);
-  set("carFollowModel", "IDM");
+  const bool idm = cm->source.name == "sumo-idm";
+  set("carFollowModel", idm ? "IDM" : "Krauss");
   set("accel", decimal(p[ParameterId::alpha]));
   set("decel", decimal(p[ParameterId::beta]));
   set("emergencyDecel", decimal(own("emergency_decel")));
@@ -296,8 +306,12 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
   set("minGap", decimal(p[ParameterId::zeta] - p[ParameterId::zeta_min]));
   set("length", decimal(p[ParameterId::zeta_min]));
   set("maxSpeed", decimal(max_speed));
-  set("delta", "4");
-  set("stepping", decimal(own("stepping")));
+  if (idm) {
+    set("delta", "4");
+    set("stepping", decimal(own("stepping")));
+  } else {
+    set("sigma", decimal(p[ParameterId::sigma]));
+  }
   set("speedFactor", "1");
   set("speedDev", "0");
   std::ostringstream out;

@@ -89,6 +89,81 @@ std::string sumo_idm_text() {
   return out;
 }
 
+std::string model_json(const std::string& head, const std::map<std::string, std::string>& lets, const std::string& tail) {
+  std::string out = head;
+  bool first = true;
+  for (const auto& [name, text] : lets) {
+    out += std::string(first ? "" : ",\n") + "    " + json_string(name) + ": " + json_string(text);
+    first = false;
+  }
+  return out + tail;
+}
+
+// SUMO 1.15's default model, Krauss (MSCFModel_Krauss), under SUMO's
+// default semi-implicit Euler update, behind a leader of the same vType
+// (its apparent deceleration is beta). Names follow SUMO's.
+std::string sumo_krauss_text() {
+  std::map<std::string, std::string> lets;
+  lets["gap"] = "z - zeta";  // gap2pred: bumper to bumper, minGap taken off, m
+  // MSCFModel::brakeGap (Euler), the leader braking at beta from v_L:
+  // steps = int(speed / speedReduction), headway 0.
+  lets["sr"] = "e * beta";   // ACCEL2SPEED(decel), m/s
+  lets["lead_steps"] = "floor(v_L / sr)";
+  lets["lead_gap"] = "e * (lead_steps * v_L - sr * lead_steps * (lead_steps + 1) / 2)";
+  // MSCFModel::maximumSafeStopSpeedEuler(gap + brakeGap, decel, headway = tau):
+  // the gap less NUMERICAL_EPS, n whole steps of braking at b = e beta.
+  // SUMO's root sqrt(s^2 + 4 (s (2 g / b - t) + t^2)) is written as the
+  // equal sqrt((2 t - s)^2 + 8 s g / b), visibly >= 0; past g <= 0 the
+  // branch is not taken, so g is held at 0 there and n at >= 0 (as it is).
+  lets["stop_gap"] = "gap + lead_gap - 0.001";
+  lets["stop_room"] = "max(stop_gap, 0)";
+  lets["stop_n"] = "max(0, floor(0.5 - (tau - 0.5 * sqrt((2 * tau - e)^2 + 8 * e * stop_room / sr)) / e))";
+  lets["stop_h"] = "0.5 * stop_n * (stop_n - 1) * sr * e + stop_n * sr * tau";
+  lets["stop_speed"] = "if(stop_gap <= 0, 0, stop_n * sr + (stop_room - stop_h) / (stop_n * e + tau))";
+  // MSCFModel::maximumSafeFollowSpeed: a negative gap brakes at emergencyDecel.
+  lets["x0"] = "if(gap >= 0, stop_speed, max(v - e * emergency_decel, 0))";
+  lets["orig_decel"] = "(v - x0) / e";
+  // MSCFModel::calculateEmergencyDeceleration, predMaxDecel = beta. b1 <= decel
+  // is tested without dividing (a zero lead_room makes b1 inf or NaN in
+  // doubles, which fails the test); each division sits in a branch taken
+  // only off its divisor's zero.
+  lets["lead_brake"] = "0.5 * v_L^2 / beta";
+  lets["lead_room"] = "gap + lead_brake";
+  lets["b1"] = "0.5 * v^2 / lead_room";
+  lets["b2"] = "0.5 * (v^2 - v_L^2) / gap";
+  lets["emergency"] =
+      "if(lead_room < 0 or (lead_room > 0 and 0.5 * v^2 <= beta * lead_room), b1, if(gap <= 0, -e * emergency_decel, b2))";
+  // EMERGENCY_DECEL_AMPLIFIER = 1.2; not below decel, not above the first plan.
+  lets["safe_decel"] = "min(max(1.2 * emergency, beta), orig_decel)";
+  lets["v_safe"] =
+      "if((emergency_decel < beta or emergency_decel > beta) and orig_decel > beta + 0.001, max(v - e * safe_decel, 0), x0)";
+  // MSCFModel_Krauss::followSpeed (min with maxNextSpeed) and the lane's speed
+  // from MSVehicle::planMoveInternal.
+  lets["v_pos"] = "min(v_safe, v + e * alpha, max_speed, mu)";
+  // MSCFModel::finalizeSpeed with MSCFModel::minNextSpeed(Emergency).
+  lets["v_min"] = "min(max(v - e * beta, 0), max(v_pos, max(v - e * emergency_decel, 0)))";
+  lets["v_max"] = "max(v_min, min(v_pos, v + e * alpha, max_speed))";
+  // MSCFModel_Krauss::patchSpeedBeforeLC and dawdle2, eta SUMO's random draw.
+  lets["dawdled"] = "max(0, if(v_max < alpha, v_max - e * sigma * v_max * eta, v_max - e * sigma * alpha * eta))";
+  lets["v_final"] = "max(v_min, dawdled)";
+  return model_json(R"j({
+  "name": "sumo-krauss",
+  "description": "SUMO 1.15's Krauss as SUMO runs it (MSCFModel_Krauss, Euler update): the safe speed in whole braking steps, emergency braking, finalizeSpeed's bounds, dawdling eta in [0, 1] and the stop at |v| < NUMERICAL_EPS_SPEED",
+  "parameters": {
+    "emergency_decel": {"default": 9, "unit": "m/s^2", "description": "SUMO's emergencyDecel", "range": {"min": 0, "max": 100}},
+    "max_speed": {"default": 55.55, "unit": "m/s", "description": "SUMO's vType maxSpeed (mu is the lane's speed for the vehicle, at most this)", "range": {"min": 0.001, "max": 1000}}
+  },
+  "inputs": {"eta": {"min": 0, "max": 1}},
+  "let": {
+)j",
+                    lets, R"j(
+  },
+  "update": "if(v_final < 0.0001 * e, 0, v_final)",
+  "phases": [["stopped", "v_next <= 0"], ["emergency-braking", "v_safe < x0"], ["accelerating", "v_next > v"], ["cruising", "v_next >= v"], ["decelerating", "v_next < v"]]
+}
+)j");
+}
+
 }  // namespace
 
 long sumo_idm_substeps(const Rational& e, const Rational& stepping) {
@@ -101,13 +176,14 @@ long sumo_idm_substeps(const Rational& e, const Rational& stepping) {
 }
 
 const char* sumo_model_text(std::string_view name) {
-  static const std::string idm = sumo_idm_text();
+  static const std::string idm = sumo_idm_text(), krauss = sumo_krauss_text();
   if (name == "sumo-idm") return idm.c_str();
+  if (name == "sumo-krauss") return krauss.c_str();
   return nullptr;
 }
 
 const std::vector<std::string>& sumo_model_names() {
-  static const std::vector<std::string> names = {"sumo-idm"};
+  static const std::vector<std::string> names = {"sumo-idm", "sumo-krauss"};
   return names;
 }
 
@@ -116,8 +192,10 @@ const std::vector<std::pair<std::string, std::string>>& sumo_table_defaults(std:
   // 2.6 m/s^2, decel 4.5 m/s^2 (src/utils/vehicle/SUMOVTypeParameter.cpp).
   static const std::vector<std::pair<std::string, std::string>> idm = {
       {"zeta", "7.5"}, {"zeta_min", "5"}, {"tau", "1"}, {"alpha", "2.6"}, {"beta", "4.5"}};
+  static const std::vector<std::pair<std::string, std::string>> krauss = {
+      {"zeta", "7.5"}, {"zeta_min", "5"}, {"tau", "1"}, {"alpha", "2.6"}, {"beta", "4.5"}, {"sigma", "0.5"}};
   static const std::vector<std::pair<std::string, std::string>> none;
-  return name == "sumo-idm" ? idm : none;
+  return name == "sumo-idm" ? idm : name == "sumo-krauss" ? krauss : none;
 }
 
 }  // namespace cfcert
