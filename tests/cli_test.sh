@@ -589,6 +589,11 @@ has "$work/imported-krauss.json" '"sigma": "0.5"'
 expect 0 "sumo-krauss: well-defined, forward travel and the speed limit certified one step ahead, dawdling included" -- \
   "$CFCERT" certify --no-progress "$SPECS/sumo-krauss.json" --principle well-defined --principle forward-travel --principle speed-limit --certificate "$work/krauss.cert.json"
 expect 0 "and checked, SUMO's guarded divisions included" -- "$CFCERT" check "$work/krauss.cert.json"
+# At 0.01 s Krauss undercuts minGap only within 0.01 v of it: a sliver along
+# the box's face z = zeta, where floor() and if() give no derivatives; the
+# box's lowest corner finds it (the middle did not in 200000 boxes).
+expect 1 "a violation on a sliver along a face is found at a corner" -- "$CFCERT" certify --no-progress --sumo "$SPECS/sumo/default.rou.xml#krauss" --set dt=0.01 --principle comfort-jam-spacing
+has "$work/out" "comfort-jam-spacing  *violated  *[0-9] .*z = 7.5 m, e = 0.01 s"
 cat >"$work/types.rou.xml" <<'XML'
 <routes>
   <vType id="a" carFollowModel="IDM" sigma="0.5" color="red" speedDev="0"><param key="x" value="1"/></vType>
@@ -640,6 +645,17 @@ expect 0 "a sumo-krauss spec exports as a Krauss vType with its sigma" -- "$CFCE
 has "$work/out" '<vType id="k" carFollowModel="Krauss" accel="2.6" decel="4.5" emergencyDecel="9" tau="1" minGap="2.5" length="5" maxSpeed="55.55" sigma="0.5"'
 expect 2 "a model that is not SUMO's does not export" -- "$CFCERT" sumo export "$SPECS/idm.json"
 expect 2 "nor does a spec whose parameters range" -- "$CFCERT" sumo export "$work/random.json"
+has "$work/err" "/parameters/mu: expected one value, or --lane-speed L"
+expect 0 "a certified mu range on a lane exports as the speed factor's cut-offs" -- "$CFCERT" sumo export "$work/random.json" --id r --lane-speed 30 --out "$work/random.rou.xml"
+has "$work/random.rou.xml" 'speedFactor="normc(1,0.1,0.8,1.2)" speedDev="0.1"'
+expect 0 "which imports back to the same range" -- "$CFCERT" sumo import "$work/random.rou.xml" --vtype r --lane-speed 30
+has "$work/out" '"min": "24"'
+has "$work/out" '"max": "36"'
+expect 2 "cut-offs that are not decimals on that lane" -- "$CFCERT" sumo export "$work/random.json" --lane-speed 7
+has "$work/err" "/parameters/mu: expected a range whose ends over the lane speed 7 m/s are terminating decimals"
+printf '{"model": "sumo-krauss", "parameters": {"alpha": {"min": 2, "max": 3}}}' >"$work/alpha-range.json"
+expect 2 "another parameter's range does not export" -- "$CFCERT" sumo export "$work/alpha-range.json" --lane-speed 30
+has "$work/err" "/parameters/alpha: expected one value (SUMO draws only the speed factor"
 
 # A trajectory leader: simulate only, its rows at k dt.
 printf 't,x,v\n0,100,0\n1,100,0\n2,100,0\n' >"$work/lead.csv"

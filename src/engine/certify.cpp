@@ -302,12 +302,21 @@ class BoxProcessor {
       }
     }
     // Look for a confirmed violation at the worst corner the derivatives
-    // point to, and at the middle.
+    // point to, and at the middle; without derivatives (a step or an
+    // undecided if() in the box), at its lowest and highest corners too:
+    // a violation on a thin sliver along a face (a spacing just above a
+    // jam spacing) is found there long before the middle reaches it.
     std::vector<Point> candidates;
     if (corner) candidates.push_back(*corner);
     Point centre;
     for (int i = 0; i < var_count; ++i) centre[i] = mid(box[i]);
     candidates.push_back(centre);
+    if (!corner && !c_.definedness) {
+      Point low, high;
+      for (int i = 0; i < var_count; ++i) low[i] = box[i].lo, high[i] = box[i].hi;
+      candidates.push_back(low);
+      candidates.push_back(high);
+    }
     for (const Point& pt : candidates) {
       ++r.exact_checks;
       PointCheck check = check_point_tight(pr_, k_, pt);
