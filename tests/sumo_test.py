@@ -330,6 +330,30 @@ def round_trip(work, scenario_name):
     check(again["f1"] == original["f1"], f"export: SUMO runs the exported {model} vType exactly as the original")
 
 
+def range_export(work):
+    """A random speed factor imports as a certified mu range; exported on the
+    same lane, SUMO reads the cut-offs back and keeps every vehicle's desired
+    speed inside the range, whatever it draws."""
+    global FOLLOWER_TYPE
+    saved = FOLLOWER_TYPE
+    FOLLOWER_TYPE = KRAUSS_TYPE.replace('speedFactor="1" speedDev="0"', 'speedFactor="normc(1,0.1,0.8,1.2)"')
+    scenario = {"lead_speed": 30, "end": 150, "vehicles": [
+        (f'v{k}', 'idm', 4000 - 400 * k, 0, '') for k in range(8)]}
+    routes, _ = run_sumo(work, "range", scenario, 1)
+    spec = json.loads(run([CFCERT, "sumo", "import", routes, "--vtype", "idm", "--lane-speed", "25"]).stdout)
+    check(spec["parameters"]["mu"] == {"min": "20", "max": "30"}, f"range: mu is a range ({spec['parameters']['mu']})")
+    spec_path = f"{work}/range.json"
+    with open(spec_path, "w") as f:
+        json.dump(spec, f)
+    exported = run([CFCERT, "sumo", "export", spec_path, "--id", "idm", "--lane-speed", "25"]).stdout
+    FOLLOWER_TYPE = ET.tostring(ET.fromstring(exported).find("vType"), encoding="unicode")
+    _, traces = run_sumo(work, "range-exported", scenario, 1)
+    peaks = [max(float(v) for _, _, v in trace) for trace in traces.values()]
+    check(all(20 - TOLERANCE <= p <= 30 + TOLERANCE for p in peaks), f"range: every desired speed within [20, 30] m/s ({peaks})")
+    check(len({round(p, 3) for p in peaks}) > 1, "range: SUMO draws different speed factors")
+    FOLLOWER_TYPE = saved
+
+
 def main():
     global FOLLOWER_TYPE
     with tempfile.TemporaryDirectory() as work:
@@ -354,6 +378,7 @@ def main():
         krauss_dawdling(work)
         FOLLOWER_TYPE = KRAUSS_TYPE.replace('sigma="0"', 'sigma="0.5"')
         round_trip(work, "platoon")
+        range_export(work)
         FOLLOWER_TYPE = IDM_TYPE
     if failures:
         print(f"{len(failures)} failure(s)")

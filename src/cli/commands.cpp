@@ -297,7 +297,13 @@ int sumo_import_command(const SumoOptions& o) {
 int sumo_export_command(const SumoOptions& o) {
   const Spec spec = read_spec_file(o.spec_path);
   validate_spec(spec);
-  const std::string xml = export_sumo_vtype(spec, o.id);
+  std::optional<Rational> lane_speed;
+  if (!o.lane_speed.empty()) {
+    lane_speed = parse_rational(o.lane_speed);
+    if (!lane_speed || !(Rational(0) < *lane_speed) || Rational(1000) < *lane_speed)
+      throw InputError("command line", "--lane-speed", "a decimal number in (0, 1000]", "\"" + o.lane_speed + "\"");
+  }
+  const std::string xml = export_sumo_vtype(spec, o.id, lane_speed);
   if (o.out.empty() || o.out == "-") std::cout << xml;
   else write_file_atomically(o.out, xml);
   return code(ExitCode::ok);
@@ -1601,7 +1607,9 @@ int run(int argc, char** argv) {
   sumo_import->add_option("--out", sumo_options.out, "Write the spec to FILE");
   sumo_import->footer("Exit codes: 0 written, 2 bad input (file, vType or attribute named), 4 cannot write.");
   CLI::App* sumo_export = sumo->add_subcommand("export", "Write a SUMO route file with the vType of a spec's SUMO model");
-  sumo_export->add_option("spec", sumo_options.spec_path, "Spec file of a SUMO model (sumo-idm)")->required();
+  sumo_export->add_option("spec", sumo_options.spec_path, "Spec file of a SUMO model (sumo-idm, sumo-krauss)")->required();
+  sumo_export->add_option("--lane-speed", sumo_options.lane_speed,
+                          "The lane's speed limit, m/s: a mu range becomes the speed factor's cut-offs on it");
   sumo_export->add_option("--id", sumo_options.id, "The vType's id (default cfcert)");
   sumo_export->add_option("--out", sumo_options.out, "Write the route file to FILE");
   sumo_export->footer("Exit codes: 0 written, 2 bad input (not a SUMO model, a parameter that ranges), 4 cannot write.");

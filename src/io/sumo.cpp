@@ -257,7 +257,7 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
   return out;
 }
 
-std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
+std::string export_sumo_vtype(const Spec& spec, const std::string& id, const std::optional<Rational>& lane_speed) {
   const CustomModel* cm = spec.parameters.custom();
   const char* text = cm ? sumo_model_text(cm->source.name) : nullptr;
   if (!text)
@@ -269,9 +269,20 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
     throw InputError(spec.source, "/model",
                      cm->source.name + " as cfcert defines it (cfcert models --formula " + cm->source.name + ")",
                      "a model of that name with another definition");
-  for (const auto& [pid, range] : spec.parameter_ranges)
-    throw InputError(spec.source, std::string("/parameters/") + parameter_info(pid).name,
-                     "one value (a vType holds one value per attribute)", "a range");
+  // SUMO draws the speed factor from a distribution, nothing else: a
+  // certified mu range becomes its cut-offs on the lane given.
+  std::optional<RationalRange> mu_range;
+  for (const auto& [pid, range] : spec.parameter_ranges) {
+    const std::string where = std::string("/parameters/") + parameter_info(pid).name;
+    if (pid != ParameterId::mu)
+      throw InputError(spec.source, where,
+                       "one value (SUMO draws only the speed factor from a distribution; a vType holds one value of every other attribute)",
+                       "a range");
+    if (!lane_speed)
+      throw InputError(spec.source, where, "one value, or --lane-speed L to export the range as speedFactor's cut-offs on that lane",
+                       "a range");
+    mu_range = range;
+  }
   const auto own = [&](const std::string& name) {
     const auto i = own_parameter_index(*cm, name);
     if (!i) throw std::logic_error("export_sumo_vtype: no parameter " + name);
@@ -281,20 +292,40 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
   pugi::xml_document doc;
   pugi::xml_node routes = doc.append_child("routes");
   const Rational mu = p[ParameterId::mu], max_speed = own("max_speed");
-  routes.append_child(pugi::node_comment)
-      .set_value((" cfcert sumo export: " + (spec.source.empty() ? std::string("spec") : spec.source) +
-                  ". The vehicle's desired speed mu = " + to_exact_string(mu) +
-                  " m/s is SUMO's min(maxSpeed, lane speed x speedFactor): " +
-                  (mu == max_speed ? std::string("a lane at least this fast") : "a lane of " + to_exact_string(mu) + " m/s") +
-                  " with speedFactor 1 and speedDev 0 gives it. ")
-                     .c_str());
-  pugi::xml_node v = routes.append_child("vType");
   const auto decimal = [&](const Rational& q) {
     const std::string t = to_exact_string(q);
     if (t.find('/') != std::string::npos)
       throw InputError(spec.source, "/parameters", "values with a terminating decimal (SUMO reads decimals)", t);
     return t;
   };
+  std::string speed_factor = "1", speed_dev = "0", comment;
+  if (mu_range) {
+    // SUMO's desired speed min(maxSpeed, L f) for f in [lo, hi] lies in the
+    // range when maxSpeed reaches its min.
+    if (max_speed < mu_range->lo)
+      throw InputError(spec.source, "/parameters/max_speed",
+                       "at least mu's min " + to_exact_string(mu_range->lo) + " m/s (SUMO's desired speed is at most maxSpeed)",
+                       to_exact_string(max_speed));
+    const Rational lo = mu_range->lo / *lane_speed, hi = mu_range->hi / *lane_speed;
+    const std::string lo_text = to_exact_string(lo), hi_text = to_exact_string(hi);
+    if (lo_text.find('/') != std::string::npos || hi_text.find('/') != std::string::npos)
+      throw InputError(spec.source, "/parameters/mu",
+                       "a range whose ends over the lane speed " + to_exact_string(*lane_speed) + " m/s are terminating decimals",
+                       lo_text + " to " + hi_text);
+    speed_factor = "normc(" + decimal((lo + hi) / Rational(2)) + ",0.1," + lo_text + "," + hi_text + ")";
+    speed_dev = "0.1";
+    comment = "The vehicle's desired speed is SUMO's min(maxSpeed, lane speed x speedFactor): on a lane of " +
+              to_exact_string(*lane_speed) + " m/s the speed factor's cut-offs keep it in the certified range [" +
+              to_exact_string(mu_range->lo) + ", " + to_exact_string(mu_range->hi) + "] m/s, whatever SUMO draws. ";
+  } else {
+    comment = "The vehicle's desired speed mu = " + to_exact_string(mu) +
+              " m/s is SUMO's min(maxSpeed, lane speed x speedFactor): " +
+              (mu == max_speed ? std::string("a lane at least this fast") : "a lane of " + to_exact_string(mu) + " m/s") +
+              " with speedFactor 1 and speedDev 0 gives it. ";
+  }
+  routes.append_child(pugi::node_comment)
+      .set_value((" cfcert sumo export: " + (spec.source.empty() ? std::string("spec") : spec.source) + ". " + comment).c_str());
+  pugi::xml_node v = routes.append_child("vType");
   const auto set = [&](const char* key, const std::string& value) { v.append_attribute(key).set_value(value.c_str()); };
   set("id", id);
   const bool idm = cm->source.name == "sumo-idm";
@@ -312,8 +343,8 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id) {
   } else {
     set("sigma", decimal(p[ParameterId::sigma]));
   }
-  set("speedFactor", "1");
-  set("speedDev", "0");
+  set("speedFactor", speed_factor);
+  set("speedDev", speed_dev);
   std::ostringstream out;
   doc.save(out, "  ");
   return out.str();

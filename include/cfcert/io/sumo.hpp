@@ -42,10 +42,12 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options);
 SumoImportOptions parse_sumo_reference(const std::string& reference, const std::string& option);
 
 // A SUMO route file holding the spec's model as a vType `id`: its
-// attributes from the spec's parameters (docs/sumo.md). Throws InputError
-// for a spec whose model is not a SUMO model, or whose parameters range
-// where SUMO's vType holds one value.
-std::string export_sumo_vtype(const Spec& spec, const std::string& id);
+// attributes from the spec's parameters (docs/sumo.md); a mu range, with a
+// lane speed, as the speed factor's cut-offs (normc). Throws InputError for
+// a spec whose model is not a SUMO model, or whose parameters range where
+// SUMO's vType holds one value.
+std::string export_sumo_vtype(const Spec& spec, const std::string& id,
+                              const std::optional<Rational>& lane_speed = std::nullopt);
 
 // Recorded trajectories for `cfcert audit`: SUMO's FCD output
 // (--fcd-output; each vehicle's leader is the nearest vehicle ahead on its
