@@ -121,6 +121,7 @@ TEST_CASE("sumo-idm: sub-steps counted in doubles as SUMO does; undefined above 
 namespace {
 
 // SUMO 1.15's Krauss step as its C++ reads (MSCFModel::maximumSafeFollowSpeed,
+// calculateEmergencyDeceleration returning emergencyDecel at a gap <= 0,
 // brakeGap, maximumSafeStopSpeedEuler, calculateEmergencyDeceleration,
 // finalizeSpeed, MSCFModel_Krauss::dawdle2), behind a leader of the same
 // decel, random draw r: the reference the formula must reproduce.
@@ -144,8 +145,11 @@ double sumo_krauss_step(double v, double spacing, double v_leader, double e, dou
   double x = gap >= 0 ? stop_speed(gap + brake_gap(v_leader)) : std::max(v - e * emergency, 0.);
   const double orig = (v - x) / e;
   if (orig > decel + 0.001) {
-    const double b1 = 0.5 * v * v / (gap + 0.5 * v_leader * v_leader / decel);
-    double safe = b1 <= decel ? b1 : gap <= 0 ? -e * emergency : 0.5 * (v * v - v_leader * v_leader) / gap;
+    double safe = emergency;
+    if (gap > 0) {
+      const double b1 = 0.5 * v * v / (gap + 0.5 * v_leader * v_leader / decel);
+      safe = b1 <= decel ? b1 : 0.5 * (v * v - v_leader * v_leader) / gap;
+    }
     safe = std::min(std::max(1.2 * safe, decel), orig);
     x = std::max(v - e * safe, 0.);
   }

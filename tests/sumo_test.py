@@ -106,9 +106,9 @@ def run_sumo(work, name, scenario, step, net="net"):
         lead = scenario.get("lead_type", LEAD_TYPE)
         f.write("<routes>\n  " + FOLLOWER_TYPE + "\n  " + lead.format(speed=scenario["lead_speed"]) + "\n")
         f.write('  <route id="rt" edges="r"/>\n')
-        for vid, vtype, pos, speed, inner in scenario["vehicles"]:
+        for vid, vtype, pos, speed, inner, *extra in scenario["vehicles"]:
             f.write(f'  <vehicle id="{vid}" type="{vtype}" route="rt" depart="0" departPos="{pos}" '
-                    f'departSpeed="{speed}">{inner}</vehicle>\n')
+                    f'departSpeed="{speed}"{"".join(" " + x for x in extra)}>{inner}</vehicle>\n')
         f.write("</routes>\n")
     fcd = f"{work}/{name}-{step}.fcd.xml"
     run(["sumo", "-n", f"{work}/{net}.xml", "-r", routes, "--step-length", str(step), "--end", str(scenario["end"]),
@@ -274,6 +274,26 @@ def krauss_emergency(work):
             check(decel > 4.5 + 0.01, f"emergency-{step}: f1 brakes past decel ({decel:.4f} m/s^2)")
 
 
+def krauss_no_gap(work):
+    """Inserted at minGap (gap 0) and inside it (gap -1 m, collisions not
+    counted), behind a stopped car: SUMO 1.15's calculateEmergencyDeceleration
+    returns emergencyDecel at a gap <= 0, and cfcert brakes so too."""
+    global FOLLOWER_TYPE
+    saved = FOLLOWER_TYPE
+    FOLLOWER_TYPE = KRAUSS_TYPE.replace('speedDev="0"', 'speedDev="0" collisionMinGapFactor="0"')
+    stop = '<stop lane="r_0" endPos="100" duration="100000"/>'
+    for name, follower_pos, step in (("gap-0", 92.5, 1), ("gap-0", 92.5, 0.2), ("gap-below-0", 94, 0.2), ("gap-below-0", 94, 1)):
+        scenario = {"lead_speed": 10, "end": 10, "vehicles": [
+            ('leader', 'lead', 100, 0, stop, 'insertionChecks="none"'),
+            ('f1', 'idm', follower_pos, 5, '', 'insertionChecks="none"')]}
+        routes, traces = run_sumo(work, name, scenario, step)
+        spec = imported_spec(routes, step)
+        simulate_behind(work, f"{name}-{step}-f1", spec, traces["leader"], traces["f1"], step)
+        first = (float(traces["f1"][0][2]) - float(traces["f1"][1][2])) / step
+        check(first > 4.5 + 0.01, f"{name}-{step}: SUMO brakes past decel at once ({first:.4f} m/s^2)")
+    FOLLOWER_TYPE = saved
+
+
 def krauss_dawdling(work):
     """sigma 0.5: from SUMO's state at sampled steps, one cfcert step at
     eta = 1 and at eta = 0 brackets SUMO's dawdled speed, and SUMO does
@@ -375,6 +395,7 @@ def main():
             round_trip(work, "figure-2")
         FOLLOWER_TYPE = KRAUSS_TYPE
         krauss_emergency(work)
+        krauss_no_gap(work)
         krauss_dawdling(work)
         FOLLOWER_TYPE = KRAUSS_TYPE.replace('sigma="0"', 'sigma="0.5"')
         round_trip(work, "platoon")

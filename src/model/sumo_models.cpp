@@ -123,16 +123,15 @@ std::string sumo_krauss_text() {
   // MSCFModel::maximumSafeFollowSpeed: a negative gap brakes at emergencyDecel.
   lets["x0"] = "if(gap >= 0, stop_speed, max(v - e * emergency_decel, 0))";
   lets["orig_decel"] = "(v - x0) / e";
-  // MSCFModel::calculateEmergencyDeceleration, predMaxDecel = beta. b1 <= decel
-  // is tested without dividing (a zero lead_room makes b1 inf or NaN in
-  // doubles, which fails the test); each division sits in a branch taken
-  // only off its divisor's zero.
+  // MSCFModel::calculateEmergencyDeceleration, predMaxDecel = beta: at a gap
+  // <= 0, emergencyDecel; else b1 if at most decel (tested without
+  // dividing; lead_room >= gap > 0 there), else b2. Each division sits in a
+  // branch taken only off its divisor's zero.
   lets["lead_brake"] = "0.5 * v_L^2 / beta";
   lets["lead_room"] = "gap + lead_brake";
   lets["b1"] = "0.5 * v^2 / lead_room";
   lets["b2"] = "0.5 * (v^2 - v_L^2) / gap";
-  lets["emergency"] =
-      "if(lead_room < 0 or (lead_room > 0 and 0.5 * v^2 <= beta * lead_room), b1, if(gap <= 0, -e * emergency_decel, b2))";
+  lets["emergency"] = "if(gap <= 0, emergency_decel, if(lead_room > 0 and 0.5 * v^2 <= beta * lead_room, b1, b2))";
   // EMERGENCY_DECEL_AMPLIFIER = 1.2; not below decel, not above the first plan.
   lets["safe_decel"] = "min(max(1.2 * emergency, beta), orig_decel)";
   lets["v_safe"] =
