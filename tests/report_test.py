@@ -317,8 +317,9 @@ try:
         check(len(shown(td)) <= 40, f"long values: {k} reads {shown(td)[:60]}...")
     exact = [c.text for c in long_root.iter("code") if c.get("class") == "exact"]
     check(exact and max(len(e) for e in exact) > 1000, "long values: the exact values are kept, folded")
-    check(text_of(cells.get("what holds instead", ET.Element("x"))).startswith("left ~6.000139e-6 > right 0.0000025"),
-          "long values: what holds instead, readable")
+    instead = text_of(cells.get("what holds instead", ET.Element("x")))
+    check(re.match(r"left ~\d\.\d{6}e-6 > right 0\.0000025 ", instead) is not None,
+          f"long values: what holds instead, readable ({instead[:80]})")
 
     # A grid invariant is drawn over its region with the initial set and a legend.
     grid_dir = os.path.join(work, "grid")

@@ -356,6 +356,36 @@ class BoxProcessor {
         have_premise_smear = true;
       }
     }
+    // A box partly undefined (the IDM across z = zeta'): per variable, the
+    // halves wholly defined, wholly undefined or outside the premises.
+    // Splitting where the most are cuts the edge of the model's domain off
+    // in a few cuts, where the widest side would cut along it for ever.
+    // Only while the side is wider than 2^-20 of the domain's: beside a
+    // boundary point of the domain (z = zeta') every cut leaves a half
+    // wholly defined, and the margin may need the other sides cut.
+    std::array<int, var_count> settled{};
+    bool any_settled = false;
+    if (!certainly(defined)) {
+      for (int i = 0; i < var_count; ++i) {
+        if (!free_[static_cast<std::size_t>(i)] || !(box[i].lo < box[i].hi)) continue;
+        const Rational side = box[i].hi - box[i].lo, whole = initial_[i].hi - initial_[i].lo;
+        if (side * Rational(1 << 20) < whole) continue;
+        const Rational cut = mid(box[i]);
+        for (const bool upper : {false, true}) {
+          std::vector<Interval> half = x;
+          half[static_cast<std::size_t>(i)] = enclosing_interval(upper ? Range{cut, box[i].hi} : Range{box[i].lo, cut});
+          const Tri d = build(pr_, pr_.ranged.empty() ? p_interval_ : problem::params_at(pr_, half), half).defined;
+          bool discarded = false;  // a premise certainly fails: the half is out of the question
+          std::vector<Interval> half_values;
+          if (!certainly(premises) && interval_.run(half, half_values) != sym::EvalStatus::failed)
+            for (const auto& cond : c_.premises) {
+              const Interval& m = half_values[static_cast<std::size_t>(cond.margin)];
+              discarded = discarded || certainly_not(cond.strict ? Tri(m > Interval(0)) : Tri(m >= Interval(0)));
+            }
+          if (certainly(d) || certainly_not(d) || discarded) ++settled[static_cast<std::size_t>(i)], any_settled = true;
+        }
+      }
+    }
     int best = -1;
     double best_score = -1;
     for (int i = 0; i < var_count; ++i) {
@@ -367,6 +397,7 @@ class BoxProcessor {
       // are what is undecided: then the widest scaled side.
       if (have_smear && certainly(premises)) score = smear[static_cast<std::size_t>(i)] + 1e-12 * score;
       else if (have_premise_smear) score = premise_smear[static_cast<std::size_t>(i)] + 1e-12 * score;
+      if (any_settled) score = settled[static_cast<std::size_t>(i)] + 1e-3 * std::min(1.0, score);
       if (score > best_score) best_score = score, best = i;
     }
     if (best < 0) {
