@@ -657,6 +657,13 @@ printf '{"model": "sumo-krauss", "parameters": {"alpha": {"min": 2, "max": 3}}}'
 expect 2 "another parameter's range does not export" -- "$CFCERT" sumo export "$work/alpha-range.json" --lane-speed 30
 has "$work/err" "/parameters/alpha: expected one value (SUMO draws only the speed factor"
 
+# Doubles overflow where the model is defined: the run stops, no NaN printed.
+printf '{"model": {"name": "t", "update": "v + 0 * exp(1000 * z)"}, "dt": 0.5, "leader": {"type": "stationary"}, "simulation": {"v0": 20, "z0": 9.5, "T": 2}}' >"$work/nan.json"
+expect 5 "a next speed that is not a finite double stops the run" -- "$CFCERT" simulate "$work/nan.json" --csv "$work/nan.csv" --json "$work/nan.out.json"
+has "$work/out" "the next speed is not a finite double"
+if grep -qi nan "$work/nan.csv"; then bad "no NaN in the CSV"; else ok; fi
+has "$work/nan.out.json" '"reason": "overflow"'
+
 # A trajectory leader: simulate only, its rows at k dt.
 printf 't,x,v\n0,100,0\n1,100,0\n2,100,0\n' >"$work/lead.csv"
 cat >"$work/traj.json" <<'JSON'

@@ -173,6 +173,20 @@ SimulationSummary run(const SimulationSetup& setup, const SimulationCallbacks& c
     while (next_change < setup.dawdle_changes.size() && setup.dawdle_changes[next_change].step <= k)
       dawdle = num::lift<N>(setup.dawdle_changes[next_change++].dawdle);
     const Update<N> u = evaluate(setup.model, p, s, e, dawdle);
+    if constexpr (std::is_same_v<N, double>) {
+      if (certainly(u.defined) && !std::isfinite(u.v_next)) {
+        auto& out = summary.summary();
+        out.completed = false;
+        out.overflowed = true;
+        out.undefined_step = k;
+        out.undefined_time = t;
+        if (cb.row) {
+          const Bounds none{0, 0};
+          cb.row(TraceRow{k, t, bounds_of(v), bounds_of(z), bounds_of(v_leader), none, PhaseSet{}, true, true});
+        }
+        break;
+      }
+    }
     // The enclosure stopped here (the model possibly undefined on its box).
     const bool enclosure_ends = from && k + 1 >= from->states.size() &&
                                 (from->end == EnclosureEnd::lost || from->end == EnclosureEnd::undefined);

@@ -100,7 +100,7 @@ json simulation_report(const Spec& spec, const SimulationSetup& setup, Arithmeti
   if (!summary.completed) {
     status["undefined_step"] = *summary.undefined_step;
     status["undefined_time"] = summary.undefined_time;
-    status["reason"] = summary.diverged ? "diverged" : to_string(summary.undefined_issue);
+    status["reason"] = summary.diverged ? "diverged" : summary.overflowed ? "overflow" : to_string(summary.undefined_issue);
     status["certain"] = summary.undefined_certain;
   }
   json used = spec_to_json(spec);
@@ -138,6 +138,10 @@ std::string summary_line(const SimulationSummary& s) {
     line += " | stopped at step " + std::to_string(*s.undefined_step) + " (t=" + fixed(s.undefined_time) + " s): " +
             (s.undefined_certain ? "the state left |v| <= 1e4 m/s, |z| <= 1e7 m (a discrete-time blow-up)"
                                  : "the enclosure grew past |v| <= 1e4 m/s, |z| <= 1e7 m (try --arithmetic qr)");
+  else if (s.overflowed)
+    line += " | stopped at step " + std::to_string(*s.undefined_step) + " (t=" + fixed(s.undefined_time) +
+            " s): the next speed is not a finite double (an overflow in double arithmetic; --arithmetic interval or exact "
+            "may evaluate it)";
   else if (!s.completed)
     line += " | stopped at step " + std::to_string(*s.undefined_step) + " (t=" + fixed(s.undefined_time) +
             " s): model " + (s.undefined_certain ? "undefined" : "possibly undefined") + ": " +

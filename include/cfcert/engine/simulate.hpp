@@ -94,6 +94,10 @@ struct SimulationSummary {
   // numbers would grow without bound); the model itself was defined.
   // undefined_certain then says whether the whole enclosure left them.
   bool diverged = false;
+  // Stopped at undefined_step because double arithmetic gave a next speed
+  // that is not a finite number (0 * exp(1000) is NaN in doubles, though the
+  // model is defined there): intervals or exact arithmetic evaluate it.
+  bool overflowed = false;
 
   double peak_speed = 0, peak_speed_time = 0;
   double min_speed = 0, min_speed_time = 0;
