@@ -383,7 +383,7 @@ void check_sumo_substeps(const Spec& spec) {
 
 bool is_derived_sumo_parameter(const Spec& spec, const std::string& name) {
   const CustomModel* m = spec.parameters.custom();
-  return m && sumo_model_text(m->source.name) && name == "substeps";
+  return m && sumo_model_text(m->source.name) && name == "substeps" && own_parameter_index(*m, "substeps");
 }
 
 void parse_model(const ExactJson& doc, const json& node, Spec& spec) {
