@@ -1004,7 +1004,9 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
   bool first = true;
   for (int i = 0; i < var_count; ++i) {
     if (!free[static_cast<std::size_t>(i)]) continue;
-    out << (first ? " " : ", ") << variable_name(p, i) << " in " << range_or_value(p.domain[i]) << " " << variable_unit(p, i);
+    const std::string unit = variable_unit(p, i);  // "1" for the dawdling: no unit shown
+    out << (first ? " " : ", ") << variable_name(p, i) << " in " << range_or_value(p.domain[i])
+        << (unit.empty() || unit == "1" ? std::string() : " " + unit);
     first = false;
   }
   out << "\n    where";
