@@ -651,8 +651,30 @@ has "$work/random.rou.xml" 'speedFactor="normc(1,0.1,0.8,1.2)" speedDev="0.1"'
 expect 0 "which imports back to the same range" -- "$CFCERT" sumo import "$work/random.rou.xml" --vtype r --lane-speed 30
 has "$work/out" '"min": "24"'
 has "$work/out" '"max": "36"'
-expect 2 "cut-offs that are not decimals on that lane" -- "$CFCERT" sumo export "$work/random.json" --lane-speed 7
-has "$work/err" "/parameters/mu: expected a range whose ends over the lane speed 7 m/s are terminating decimals"
+expect 0 "cut-offs of 4 decimals inside the range on another lane" -- "$CFCERT" sumo export "$work/random.json" --lane-speed 35
+has "$work/out" 'speedFactor="normc(0.85715,0.1,0.6858,1.0285)"'
+cat >"$work/factors.rou.xml" <<'XML'
+<routes>
+  <vType id="t" carFollowModel="Krauss" speedFactor="0.801875" speedDev="0"/>
+  <vType id="d" carFollowModel="Krauss" speedFactor="normc(1,0,0.5,1.5)" speedDev="0.1"/>
+  <vType id="n" carFollowModel="Krauss" speedFactor="norm(1,0.6)"/>
+</routes>
+XML
+expect 0 "SUMO rounds a speed factor to 4 decimals, and so does import" -- "$CFCERT" sumo import "$work/factors.rou.xml" --vtype t --lane-speed 25
+has "$work/out" '"mu": "20.0475"'
+expect 0 "a given speedDev is the distribution's deviation" -- "$CFCERT" sumo import "$work/factors.rou.xml" --vtype d --lane-speed 30
+has "$work/out" '"min": "15"'
+expect 2 "norm() has no cut-offs" -- "$CFCERT" sumo import "$work/factors.rou.xml" --vtype n --lane-speed 30
+has "$work/err" "SUMO's norm has no cut-offs"
+printf '{"model": "sumo-krauss", "parameters": {"mu": {"min": "25.00023", "max": "25.00047"}}}' >"$work/narrow.json"
+expect 2 "a range holding no 4-decimal factor on the lane" -- "$CFCERT" sumo export "$work/narrow.json" --lane-speed 30
+printf '{"model": "sumo-krauss", "parameters": {"mu": "25"}}' >"$work/mu25.json"
+expect 0 "one mu on a lane: its factor" -- "$CFCERT" sumo export "$work/mu25.json" --lane-speed 25
+has "$work/out" 'speedFactor="1" speedDev="0"'
+expect 2 "whose factor SUMO would round" -- "$CFCERT" sumo export "$work/mu25.json" --lane-speed 30
+printf '{"model": "sumo-krauss", "parameters": {"emergency_decel": "2"}}' >"$work/ed.json"
+expect 2 "emergencyDecel below decel does not export" -- "$CFCERT" sumo export "$work/ed.json"
+expect 2 "nor an empty id" -- "$CFCERT" sumo export "$SPECS/sumo-krauss.json" --id ""
 printf '{"model": "sumo-krauss", "parameters": {"alpha": {"min": 2, "max": 3}}}' >"$work/alpha-range.json"
 expect 2 "another parameter's range does not export" -- "$CFCERT" sumo export "$work/alpha-range.json" --lane-speed 30
 has "$work/err" "/parameters/alpha: expected one value (SUMO draws only the speed factor"

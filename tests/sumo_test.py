@@ -371,6 +371,13 @@ def range_export(work):
     peaks = [max(float(v) for _, _, v in trace) for trace in traces.values()]
     check(all(20 - TOLERANCE <= p <= 30 + TOLERANCE for p in peaks), f"range: every desired speed within [20, 30] m/s ({peaks})")
     check(len({round(p, 3) for p in peaks}) > 1, "range: SUMO draws different speed factors")
+    # SUMO rounds a speed factor to 4 decimals: 0.801875 drives at 0.8019 x 25.
+    FOLLOWER_TYPE = KRAUSS_TYPE.replace('speedFactor="1"', 'speedFactor="0.801875"')
+    routes, traces = run_sumo(work, "factor", scenario, 1)
+    spec = json.loads(run([CFCERT, "sumo", "import", routes, "--vtype", "idm", "--lane-speed", "25"]).stdout)
+    check(spec["parameters"]["mu"] == "20.0475", f"factor: mu is the rounded factor's ({spec['parameters']['mu']})")
+    peak = max(float(v) for trace in traces.values() for _, _, v in trace)
+    check(abs(peak - 20.0475) < TOLERANCE, f"factor: SUMO drives at 20.0475 m/s ({peak})")
     FOLLOWER_TYPE = saved
 
 

@@ -56,14 +56,25 @@ Rational attribute_number(const std::string& file, const std::string& path, cons
   return *q;
 }
 
-// [lo, hi] of a speedFactor: a number, or normc(mean, dev, min, max) / norm(mean, dev).
+// SUMO 1.15 rounds each vehicle's drawn speed factor to 4 decimals
+// (MSVehicleType::computeChosenSpeedDeviation). The values a factor in
+// [lo, hi] can become, ties and a double's error either way included.
+std::pair<Rational, Rational> rounded_by_sumo(const Rational& lo, const Rational& hi) {
+  const Rational scale(10000), slack(1, 1000000000), half(1, 2), zero(0);
+  const Rational lower = (zero - floor_of(zero - (lo * scale - half - slack))) / scale;  // ceil
+  const Rational upper = floor_of(hi * scale + half + slack) / scale;
+  return {lower, upper};
+}
+
+// [lo, hi] of a speedFactor as SUMO draws and rounds it: a number, or
+// normc(mean, dev, min, max); norm(mean, dev) has no cut-offs.
 std::pair<Rational, Rational> speed_factor_range(const std::string& file, const std::string& path,
-                                                 const std::string& factor, const Rational& dev) {
+                                                 const std::string& factor, const Rational& dev, bool dev_given) {
   const auto number = parse_rational(factor);
   if (number) {
     if (!(Rational(0) < *number)) throw InputError(file, path + "/@speedFactor", "a factor > 0", factor);
-    if (dev == Rational(0)) return {*number, *number};
-    return {*parse_rational(speed_factor_min), *parse_rational(speed_factor_max)};
+    if (dev == Rational(0)) return rounded_by_sumo(*number, *number);
+    return rounded_by_sumo(*parse_rational(speed_factor_min), *parse_rational(speed_factor_max));
   }
   const auto open = factor.find('(');
   const std::string kind = factor.substr(0, open);
@@ -79,11 +90,15 @@ std::pair<Rational, Rational> speed_factor_range(const std::string& file, const 
   }
   if ((kind == "norm" && args.size() != 2) || (kind == "normc" && args.size() != 4))
     throw InputError(file, path + "/@speedFactor", kind == "norm" ? "norm(mean, dev)" : "normc(mean, dev, min, max)", factor);
-  if (args[1] == Rational(0)) return {args[0], args[0]};
-  if (kind == "norm") return {*parse_rational(speed_factor_min), *parse_rational(speed_factor_max)};
+  // SUMO's speedDev, when given, is the distribution's deviation.
+  const Rational spread = dev_given ? dev : args[1];
+  if (spread == Rational(0)) return rounded_by_sumo(args[0], args[0]);
+  if (kind == "norm")
+    throw InputError(file, path + "/@speedFactor",
+                     "a number or normc(mean, dev, min, max) (SUMO's norm has no cut-offs: its factors are unbounded)", factor);
   if (args[3] < args[2] || !(Rational(0) < args[2]))
     throw InputError(file, path + "/@speedFactor", "0 < min <= max", factor);
-  return {args[2], args[3]};
+  return rounded_by_sumo(args[2], args[3]);
 }
 
 }  // namespace
@@ -194,7 +209,7 @@ SumoImport import_sumo_vtype(const SumoImportOptions& options) {
   std::optional<std::pair<Rational, Rational>> mu_range;
   Rational mu = max_speed;
   if (options.lane_speed) {
-    const auto [lo, hi] = speed_factor_range(file, path, value("speedFactor"), dev);
+    const auto [lo, hi] = speed_factor_range(file, path, value("speedFactor"), dev, given.count("speedDev") > 0);
     const auto desired = [&](const Rational& f) {
       const Rational s = *options.lane_speed * f;
       return s < max_speed ? s : max_speed;
@@ -298,7 +313,35 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id, const std
       throw InputError(spec.source, "/parameters", "values with a terminating decimal (SUMO reads decimals)", t);
     return t;
   };
+  if (id.empty()) throw InputError("command line", "--id", "a vType id (SUMO refuses an empty one)", "\"\"");
+  if (own("emergency_decel") < p[ParameterId::beta])
+    throw InputError(spec.source, "/parameters/emergency_decel",
+                     "at least beta (" + to_exact_string(p[ParameterId::beta]) + " m/s^2): SUMO 1.15 stops on an assertion otherwise",
+                     to_exact_string(own("emergency_decel")));
+  if (lane_speed && to_exact_string(*lane_speed).find('/') != std::string::npos)
+    throw InputError("command line", "--lane-speed", "a decimal number of m/s", to_exact_string(*lane_speed));
+  // SUMO rounds a drawn speed factor to 4 decimals: factors of 4 decimals
+  // are kept as they are.
+  const Rational scale(10000);
+  const auto four_decimals = [&](const Rational& q) { return floor_of(q * scale) == q * scale; };
   std::string speed_factor = "1", speed_dev = "0", comment;
+  if (!mu_range && lane_speed) {
+    if (max_speed < mu)
+      throw InputError(spec.source, "/parameters/max_speed", "at least mu (SUMO's desired speed is at most maxSpeed)",
+                       to_exact_string(max_speed));
+    const Rational f = mu / *lane_speed;
+    if (!four_decimals(f))
+      throw InputError(spec.source, "/parameters/mu",
+                       "a speed whose factor over the lane speed " + to_exact_string(*lane_speed) +
+                           " m/s has at most 4 decimals (SUMO rounds the factor so)",
+                       to_exact_string(f));
+    speed_factor = to_exact_string(f);
+    comment = "The vehicle's desired speed mu = " + to_exact_string(mu) + " m/s is SUMO's min(maxSpeed, lane speed x speedFactor) on a lane of " +
+              to_exact_string(*lane_speed) + " m/s. ";
+  } else if (!mu_range && max_speed < mu) {
+    throw InputError(spec.source, "/parameters/max_speed", "at least mu (SUMO's desired speed is at most maxSpeed)",
+                     to_exact_string(max_speed));
+  }
   if (mu_range) {
     // SUMO's desired speed min(maxSpeed, L f) for f in [lo, hi] lies in the
     // range when maxSpeed reaches its min.
@@ -306,18 +349,24 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id, const std
       throw InputError(spec.source, "/parameters/max_speed",
                        "at least mu's min " + to_exact_string(mu_range->lo) + " m/s (SUMO's desired speed is at most maxSpeed)",
                        to_exact_string(max_speed));
-    const Rational lo = mu_range->lo / *lane_speed, hi = mu_range->hi / *lane_speed;
+    // Cut-offs of 4 decimals inside the range: SUMO's rounded draws stay in it.
+    const Rational zero(0);
+    const Rational lo = (zero - floor_of(zero - mu_range->lo / *lane_speed * scale)) / scale;
+    const Rational hi = floor_of(mu_range->hi / *lane_speed * scale) / scale;
     const std::string lo_text = to_exact_string(lo), hi_text = to_exact_string(hi);
-    if (lo_text.find('/') != std::string::npos || hi_text.find('/') != std::string::npos)
+    if (hi < lo)
       throw InputError(spec.source, "/parameters/mu",
-                       "a range whose ends over the lane speed " + to_exact_string(*lane_speed) + " m/s are terminating decimals",
-                       lo_text + " to " + hi_text);
+                       "a range holding a speed factor of 4 decimals on the lane of " + to_exact_string(*lane_speed) +
+                           " m/s (SUMO rounds each drawn factor to 4 decimals)",
+                       "[" + to_exact_string(mu_range->lo) + ", " + to_exact_string(mu_range->hi) + "]");
     speed_factor = "normc(" + decimal((lo + hi) / Rational(2)) + ",0.1," + lo_text + "," + hi_text + ")";
     speed_dev = "0.1";
     comment = "The vehicle's desired speed is SUMO's min(maxSpeed, lane speed x speedFactor): on a lane of " +
               to_exact_string(*lane_speed) + " m/s the speed factor's cut-offs keep it in the certified range [" +
-              to_exact_string(mu_range->lo) + ", " + to_exact_string(mu_range->hi) + "] m/s, whatever SUMO draws. ";
-  } else {
+              to_exact_string(mu_range->lo) + ", " + to_exact_string(mu_range->hi) +
+              "] m/s, whatever SUMO draws, unless a vehicle's departSpeed is above the lane speed x " + hi_text +
+              " (SUMO then raises its factor). ";
+  } else if (!lane_speed) {
     comment = "The vehicle's desired speed mu = " + to_exact_string(mu) +
               " m/s is SUMO's min(maxSpeed, lane speed x speedFactor): " +
               (mu == max_speed ? std::string("a lane at least this fast") : "a lane of " + to_exact_string(mu) + " m/s") +
