@@ -60,8 +60,8 @@ Rational attribute_number(const std::string& file, const std::string& path, cons
 // (MSVehicleType::computeChosenSpeedDeviation). The values a factor in
 // [lo, hi] can become, ties and a double's error either way included.
 std::pair<Rational, Rational> rounded_by_sumo(const Rational& lo, const Rational& hi) {
-  const Rational scale(10000), slack(1, 1000000000), half(1, 2), zero(0);
-  const Rational lower = (zero - floor_of(zero - (lo * scale - half - slack))) / scale;  // ceil
+  const Rational scale(10000), slack(1, 1000000000), half(1, 2);
+  const Rational lower = ceil_of(lo * scale - half - slack) / scale;
   const Rational upper = floor_of(hi * scale + half + slack) / scale;
   return {lower, upper};
 }
@@ -325,10 +325,10 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id, const std
   const Rational scale(10000);
   const auto four_decimals = [&](const Rational& q) { return floor_of(q * scale) == q * scale; };
   std::string speed_factor = "1", speed_dev = "0", comment;
+  if (!mu_range && max_speed < mu)
+    throw InputError(spec.source, "/parameters/max_speed", "at least mu (SUMO's desired speed is at most maxSpeed)",
+                     to_exact_string(max_speed));
   if (!mu_range && lane_speed) {
-    if (max_speed < mu)
-      throw InputError(spec.source, "/parameters/max_speed", "at least mu (SUMO's desired speed is at most maxSpeed)",
-                       to_exact_string(max_speed));
     const Rational f = mu / *lane_speed;
     if (!four_decimals(f))
       throw InputError(spec.source, "/parameters/mu",
@@ -338,9 +338,6 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id, const std
     speed_factor = to_exact_string(f);
     comment = "The vehicle's desired speed mu = " + to_exact_string(mu) + " m/s is SUMO's min(maxSpeed, lane speed x speedFactor) on a lane of " +
               to_exact_string(*lane_speed) + " m/s. ";
-  } else if (!mu_range && max_speed < mu) {
-    throw InputError(spec.source, "/parameters/max_speed", "at least mu (SUMO's desired speed is at most maxSpeed)",
-                     to_exact_string(max_speed));
   }
   if (mu_range) {
     // SUMO's desired speed min(maxSpeed, L f) for f in [lo, hi] lies in the
@@ -350,8 +347,7 @@ std::string export_sumo_vtype(const Spec& spec, const std::string& id, const std
                        "at least mu's min " + to_exact_string(mu_range->lo) + " m/s (SUMO's desired speed is at most maxSpeed)",
                        to_exact_string(max_speed));
     // Cut-offs of 4 decimals inside the range: SUMO's rounded draws stay in it.
-    const Rational zero(0);
-    const Rational lo = (zero - floor_of(zero - mu_range->lo / *lane_speed * scale)) / scale;
+    const Rational lo = ceil_of(mu_range->lo / *lane_speed * scale) / scale;
     const Rational hi = floor_of(mu_range->hi / *lane_speed * scale) / scale;
     const std::string lo_text = to_exact_string(lo), hi_text = to_exact_string(hi);
     if (hi < lo)

@@ -37,6 +37,8 @@ Rational rational_from_double(double d);
 
 // floor(q), exactly (the greatest integer <= q).
 Rational floor_of(const Rational& q);
+// ceil(q), exactly (the least integer >= q).
+inline Rational ceil_of(const Rational& q) { return Rational(0) - floor_of(Rational(0) - q); }
 
 // floor(q) as a long; q must fit.
 long floor_to_long(const Rational& q);
