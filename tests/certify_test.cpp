@@ -222,6 +222,32 @@ TEST_CASE("short_rational_near_middle keeps split points short") {
   CHECK(m < Rational(7));
 }
 
+TEST_CASE("short_rational_near_middle has the smallest denominator in the middle half, by search") {
+  // Independent: for each denominator d = 1, 2, ..., the least numerator n
+  // with n/d >= a; the first d whose n/d is also <= b is the answer (unique
+  // for d > 1: two fractions of one denominator hold a simpler one between
+  // them). Below 0 by symmetry, the answer nearest 0.
+  auto smallest_denominator = [](const Rational& a, const Rational& b) {
+    for (long d = 1;; ++d) {
+      const Rational scaled = a * Rational(d);
+      Rational cand = Rational(CGAL::Gmpz(scaled.numerator() / scaled.denominator())) / Rational(d);
+      while (cand < a) cand += Rational(1, d);
+      if (!(b < cand)) return cand;
+    }
+  };
+  std::mt19937 rng(1224);
+  for (int i = 0; i < 3000; ++i) {
+    const Rational lo(static_cast<int>(rng() % 2001) - 1000, 1 + static_cast<int>(rng() % 97));
+    const Rational hi = lo + Rational(1 + static_cast<int>(rng() % 500), 1 + static_cast<int>(rng() % 3000));
+    const Rational a = lo + (hi - lo) / Rational(4), b = hi - (hi - lo) / Rational(4);
+    Rational expected(0);
+    if (Rational(0) < a) expected = smallest_denominator(a, b);
+    else if (b < Rational(0)) expected = -smallest_denominator(-b, -a);
+    INFO(lo << " " << hi);
+    CHECK(short_rational_near_middle(lo, hi) == expected);
+  }
+}
+
 TEST_CASE("Simplified Gipps brakes no harder than beta wherever clearance >= B(v)") {
   // The premise in its solved form (v <= the model's safe speed) cancels the
   // model's branch, so one box decides it; sampling checks it independently.

@@ -1,5 +1,9 @@
 #include <doctest/doctest.h>
 
+#include <random>
+
+#include <CGAL/Interval_nt.h>
+
 #include "cfcert/number/rational.hpp"
 
 using cfcert::parse_rational;
@@ -51,4 +55,27 @@ TEST_CASE("enclosing doubles bracket the rational and the nearest double is one 
   CHECK(lo < hi);  // 0.73 is not a double
   CHECK(cfcert::floor_to_long(Rational(-7, 2)) == -4);
   CHECK(cfcert::floor_to_long(Rational(125000)) == 125000);
+}
+
+TEST_CASE("enclosing doubles are CGAL's tightest enclosure, on short and long rationals") {
+  // The fast path (numerator and denominator exact doubles) against CGAL's
+  // own conversion, which goes through MPFR.
+  std::mt19937_64 rng(20261224);
+  for (int i = 0; i < 20000; ++i) {
+    const int bits = 1 + static_cast<int>(rng() % 60);
+    const long num = static_cast<long>(rng() >> (64 - bits)) * ((rng() & 1) ? 1 : -1);
+    const long den = 1 + static_cast<long>(rng() >> (64 - 1 - static_cast<int>(rng() % 58)));
+    const Rational q = Rational(CGAL::Gmpz(num)) / Rational(CGAL::Gmpz(den));
+    const auto [lo, hi] = cfcert::enclosing_doubles(q);
+    const auto reference = CGAL::to_interval(q);
+    INFO(num << "/" << den);
+    CHECK(lo == reference.first);
+    CHECK(hi == reference.second);
+  }
+  for (const Rational& q : {Rational(1, 3), Rational(-1, 3), Rational(1, 1 << 30), Rational(0), Rational(-5, 8)}) {
+    const auto [lo, hi] = cfcert::enclosing_doubles(q);
+    const auto reference = CGAL::to_interval(q);
+    CHECK(lo == reference.first);
+    CHECK(hi == reference.second);
+  }
 }

@@ -318,6 +318,7 @@ class BoxProcessor {
       candidates.push_back(high);
     }
     for (const Point& pt : candidates) {
+      if (!c_.definedness && certainly_not_violated_at(pt)) continue;
       ++r.exact_checks;
       PointCheck check = check_point_tight(pr_, k_, pt);
       const bool confirmed = c_.definedness
@@ -422,6 +423,21 @@ class BoxProcessor {
 
  private:
   using RI = RationalInterval;
+
+  // A cheap filter before an exact point check: outward-rounded intervals
+  // at the point that already show the margin >= 0 or a premise failing
+  // rule the point out; the exact check would only agree.
+  bool certainly_not_violated_at(const Point& pt) {
+    std::vector<Interval> xs(var_count), vals;
+    for (int i = 0; i < var_count; ++i) xs[static_cast<std::size_t>(i)] = num::lift<Interval>(pt[i]);
+    if (interval_.run(xs, vals) == sym::EvalStatus::failed) return false;
+    if (certainly(vals[static_cast<std::size_t>(c_.margin)] >= Interval(0))) return true;
+    for (const auto& cond : c_.premises) {
+      const Interval& m = vals[static_cast<std::size_t>(cond.margin)];
+      if (certainly_not(cond.strict ? Tri(m > Interval(0)) : Tri(m >= Interval(0)))) return true;
+    }
+    return false;
+  }
 
   // ---- tangencies (CoverNode::tangent) --------------------------------------
   // The margin m touches 0 on the box, often on the boundary of the one
@@ -730,12 +746,19 @@ class BoxProcessor {
     Grad<C> g;
     bool any_fixed = false;
     const C zero(0);
+    // Derivative slots only for the box's open sides (slot_of[i], -1 for
+    // none): every operation on a gradient costs one step per slot.
+    std::array<int, var_count> slot_of{};
+    auto partial = [&](int i) { return slot_of[static_cast<std::size_t>(i)] < 0 ? zero : g.partial(static_cast<std::size_t>(slot_of[static_cast<std::size_t>(i)])); };
     for (int round = 0; round <= var_count; ++round) {
+      std::size_t open = 0;
+      for (int i = 0; i < var_count; ++i)
+        slot_of[static_cast<std::size_t>(i)] = free_[static_cast<std::size_t>(i)] && face[i].lo < face[i].hi ? static_cast<int>(open++) : -1;
       for (int i = 0; i < var_count; ++i) {
         const C range = make_range(face[i], static_cast<C*>(nullptr));
-        x[static_cast<std::size_t>(i)] = free_[static_cast<std::size_t>(i)] && face[i].lo < face[i].hi
-                                             ? Grad<C>::variable(range, static_cast<std::size_t>(i), var_count)
-                                             : Grad<C>::constant(range);
+        const int slot = slot_of[static_cast<std::size_t>(i)];
+        x[static_cast<std::size_t>(i)] = slot >= 0 ? Grad<C>::variable(range, static_cast<std::size_t>(slot), open)
+                                                   : Grad<C>::constant(range);
       }
       if (gev.run(x, values) == sym::EvalStatus::failed) return out;
       g = values[static_cast<std::size_t>(target)];
@@ -747,7 +770,7 @@ class BoxProcessor {
       if (round == 0 && smear) {
         *have_smear = true;
         for (int i = 0; i < var_count; ++i) {
-          const C d = g.partial(static_cast<std::size_t>(i));
+          const C d = partial(i);
           const double mag = std::max(std::fabs(num::lower(d)), std::fabs(num::upper(d)));
           (*smear)[static_cast<std::size_t>(i)] = mag * to_nearest_double(box[i].hi - box[i].lo);
         }
@@ -755,7 +778,7 @@ class BoxProcessor {
       bool fixed = false;
       for (int i = 0; i < var_count; ++i) {
         if (!free_[static_cast<std::size_t>(i)] || !(face[i].lo < face[i].hi)) continue;
-        const C d = g.partial(static_cast<std::size_t>(i));
+        const C d = partial(i);
         if (certainly(d >= zero)) face[i].hi = face[i].lo, fixed = true;
         else if (certainly(d <= zero)) face[i].lo = face[i].hi, fixed = true;
         else {
@@ -785,7 +808,7 @@ class BoxProcessor {
     for (int i = 0; i < var_count; ++i) {
       if (!free_[static_cast<std::size_t>(i)] || !(face[i].lo < face[i].hi)) continue;
       Range offset{face[i].lo - c[i], face[i].hi - c[i]};
-      mv = mv + g.partial(static_cast<std::size_t>(i)) * make_range(offset, static_cast<C*>(nullptr));
+      mv = mv + partial(i) * make_range(offset, static_cast<C*>(nullptr));
     }
     if (certainly(mv >= zero)) out.proved = true;
     return out;

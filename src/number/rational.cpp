@@ -149,6 +149,21 @@ std::string to_exact_string(const Rational& q) {
 }
 
 std::pair<double, double> enclosing_doubles(const Rational& q) {
+  // Numerator and denominator exact doubles (the common case: a box side,
+  // a spec's decimal): one division, and the sign of its exact remainder
+  // (an fma, exact for any rounding mode) says on which side of the
+  // quotient q lies. The reduced q is a double only if its denominator is
+  // a power of 2.
+  const mpz_srcptr num = mpq_numref(q.mpq()), den = mpq_denref(q.mpq());
+  if (mpz_sizeinbase(num, 2) <= 53 && mpz_sizeinbase(den, 2) <= 53) {
+    const double n = mpz_get_d(num), d = mpz_get_d(den);
+    const double r = n / d;
+    if (mpz_popcount(den) == 1) return {r, r};
+    const double remainder = std::fma(-r, d, n);
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    if (remainder > 0) return {r, std::nextafter(r, inf)};
+    return {std::nextafter(r, -inf), r};
+  }
   const auto iv = CGAL::to_interval(q);
   return {iv.first, iv.second};
 }

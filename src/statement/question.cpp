@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
+
+#include <gmp.h>
 
 namespace cfcert {
 
@@ -206,13 +209,61 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
 }
 
 namespace {
-// The simplest rational (smallest denominator) in [a, b], 0 < a <= b.
+// The simplest rational (smallest denominator) in [a, b], 0 < a <= b: the
+// continued fraction both ends share, then the first term that tells them
+// apart, taken in whole numbers (n1/d1 = a, n2/d2 = b, replaced by
+// 1/(b - f) and 1/(a - f) after each shared term f), then folded back.
 Rational simplest_positive(const Rational& a, const Rational& b) {
-  const CGAL::Gmpz fa = a.numerator() / a.denominator();  // floor, a > 0
-  const Rational f(fa);
-  if (f == a) return a;
-  if (!(b < f + Rational(1))) return f + Rational(1);
-  return f + Rational(1) / simplest_positive(Rational(1) / (b - f), Rational(1) / (a - f));
+  mpz_t n1, d1, n2, d2, f, r, t;
+  mpz_inits(n1, d1, n2, d2, f, r, t, nullptr);
+  mpz_set(n1, mpq_numref(a.mpq()));
+  mpz_set(d1, mpq_denref(a.mpq()));
+  mpz_set(n2, mpq_numref(b.mpq()));
+  mpz_set(d2, mpq_denref(b.mpq()));
+  std::vector<CGAL::Gmpz> terms;
+  for (;;) {
+    mpz_fdiv_qr(f, r, n1, d1);  // a = f + r/d1
+    if (mpz_sgn(r) == 0) {
+      terms.emplace_back(f);
+      break;
+    }
+    mpz_add_ui(t, f, 1);
+    mpz_mul(t, t, d2);
+    if (mpz_cmp(n2, t) >= 0) {  // b >= f + 1
+      mpz_add_ui(f, f, 1);
+      terms.emplace_back(f);
+      break;
+    }
+    terms.emplace_back(f);
+    // (n1, d1) <- d2 / (n2 - f d2) = 1/(b - f); (n2, d2) <- d1 / r = 1/(a - f).
+    mpz_mul(t, f, d2);
+    mpz_sub(t, n2, t);
+    mpz_swap(n2, d1);  // n2 = d1
+    mpz_swap(d2, r);   // d2 = r, r = old d2
+    mpz_swap(n1, r);   // n1 = old d2
+    mpz_swap(d1, t);   // d1 = old n2 - f old d2
+  }
+  // [t0; t1, ..., tk] = h/k by the convergents' recurrence.
+  mpz_t h, hp, k, kp;
+  mpz_inits(h, hp, k, kp, nullptr);
+  mpz_set_ui(h, 1), mpz_set_ui(hp, 0), mpz_set_ui(k, 0), mpz_set_ui(kp, 1);
+  for (const CGAL::Gmpz& term : terms) {
+    // (h, hp) <- (term h + hp, h), likewise k.
+    mpz_mul(t, term.mpz(), h);
+    mpz_add(t, t, hp);
+    mpz_swap(hp, h);
+    mpz_swap(h, t);
+    mpz_mul(t, term.mpz(), k);
+    mpz_add(t, t, kp);
+    mpz_swap(kp, k);
+    mpz_swap(k, t);
+  }
+  Rational out;
+  mpq_set_num(out.mpq(), h);
+  mpq_set_den(out.mpq(), k);
+  mpq_canonicalize(out.mpq());
+  mpz_clears(n1, d1, n2, d2, f, r, t, h, hp, k, kp, nullptr);
+  return out;
 }
 }  // namespace
 

@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <boost/container/small_vector.hpp>
+
 #include "cfcert/number/ops.hpp"
 #include "cfcert/number/transcendental.hpp"
 
@@ -36,16 +38,22 @@ template <> inline RationalInterval enclosure_hull<RationalInterval>(const Ratio
                           a.upper() < b.upper() ? b.upper() : a.upper());
 }
 
+// Partials inline up to a box's usual count of open sides: every
+// operation makes a new gradient, and a heap block per node cost more than
+// the arithmetic.
+template <class C> using Partials = boost::container::small_vector<C, 4>;
+
 template <class C> struct Grad {
-  C v{};             // value enclosure
-  std::vector<C> d;  // d[i] = enclosure of d value / d x_i; missing entries are 0
+  C v{};          // value enclosure
+  Partials<C> d;  // d[i] = enclosure of d value / d x_i; missing entries are 0
 
   Grad() = default;
   Grad(int n) : v(n) {}  // NOLINT: numeric literal, a constant
-  Grad(C value, std::vector<C> derivatives) : v(std::move(value)), d(std::move(derivatives)) {}
-  static Grad constant(const C& c) { return Grad{c, {}}; }
+  Grad(C value, Partials<C> derivatives) : v(std::move(value)), d(std::move(derivatives)) {}
+  Grad(C value, const std::vector<C>& derivatives) : v(std::move(value)), d(derivatives.begin(), derivatives.end()) {}
+  static Grad constant(const C& c) { return Grad{c, Partials<C>{}}; }
   static Grad variable(const C& range, std::size_t slot, std::size_t count) {
-    Grad g{range, std::vector<C>(count, C(0))};
+    Grad g{range, Partials<C>(count, C(0))};
     g.d[slot] = C(1);
     return g;
   }
@@ -66,9 +74,9 @@ template <class C> Grad<C> enclosure_hull(const Grad<C>&, const Grad<C>&) {
 }
 
 namespace grad_detail {
-template <class C, class F> std::vector<C> combine(const Grad<C>& a, const Grad<C>& b, F f) {
+template <class C, class F> Partials<C> combine(const Grad<C>& a, const Grad<C>& b, F f) {
   const std::size_t n = std::max(a.d.size(), b.d.size());
-  std::vector<C> out;
+  Partials<C> out;
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) out.push_back(f(a.partial(i), b.partial(i)));
   return out;
@@ -82,7 +90,7 @@ template <class C> Grad<C> operator-(const Grad<C>& a, const Grad<C>& b) {
   return {a.v - b.v, grad_detail::combine(a, b, [](const C& x, const C& y) { return x - y; })};
 }
 template <class C> Grad<C> operator-(const Grad<C>& a) {
-  Grad<C> r{-a.v, {}};
+  Grad<C> r{-a.v, Partials<C>{}};
   for (const C& x : a.d) r.d.push_back(-x);
   return r;
 }
@@ -108,14 +116,14 @@ template <class C> Grad<C> max(const Grad<C>& a, const Grad<C>& b) {
   return {num::max(a.v, b.v), grad_detail::combine(a, b, [](const C& x, const C& y) { return enclosure_hull(x, y); })};
 }
 template <class C> Grad<C> square(const Grad<C>& a) {
-  Grad<C> r{num::square(a.v), {}};
+  Grad<C> r{num::square(a.v), Partials<C>{}};
   for (const C& x : a.d) r.d.push_back(C(2) * a.v * x);
   return r;
 }
 template <class C> CheckedRoot<Grad<C>> sqrt_checked(const Grad<C>& a) {
   if (!certainly(a.v > C(0))) throw std::domain_error("gradient: sqrt of an enclosure that may be <= 0");
   const auto root = num::sqrt_checked(a.v);
-  Grad<C> r{root.root, {}};
+  Grad<C> r{root.root, Partials<C>{}};
   for (const C& x : a.d) r.d.push_back(x / (C(2) * root.root));
   return {r, Tri(true)};
 }
@@ -126,7 +134,7 @@ template <class C> Grad<C> increasing(Increasing f, const Grad<C>& a) {
     throw std::domain_error("gradient: log of an enclosure that may be <= 0");
   const C fv = num::increasing(f, a.v);
   const C slope = f == Increasing::exp ? fv : f == Increasing::log ? C(1) / a.v : C(1) - num::square(fv);
-  Grad<C> r{fv, {}};
+  Grad<C> r{fv, Partials<C>{}};
   for (const C& x : a.d) r.d.push_back(slope * x);
   return r;
 }
@@ -135,7 +143,7 @@ template <class C> Grad<C> increasing(Increasing f, const Grad<C>& a) {
 template <class C> Grad<C> floor(const Grad<C>& a) {
   const C f = num::floor(a.v);
   if (!certainly(f <= f)) throw std::domain_error("gradient: floor of an enclosure holding a step");  // not one point
-  return {f, std::vector<C>(a.d.size(), C(0))};
+  return {f, Partials<C>(a.d.size(), C(0))};
 }
 // An undecided if(): the branches may disagree at the boundary, so no
 // derivative bound holds across it.
