@@ -27,6 +27,16 @@ using Clock = std::chrono::steady_clock;
 // Boxes per round of the branch and bound, at most (between rounds the
 // deadline is checked; a box costs microseconds to milliseconds).
 constexpr std::size_t max_round = 8192;
+// The dive (ObligationSearch::dive): after this many boxes undecided, at
+// most this many splits deep.
+constexpr std::uint64_t dive_after_boxes = 32;
+constexpr int dive_depth = 64;
+// Candidates beside premise boundaries and kinks (BoxProcessor::
+// edge_points): on boxes at least this large (the geometric mean of the
+// sides over the domain's), at most this many surfaces, this many steps.
+constexpr double edge_min_size = 1.0 / 64;
+constexpr std::size_t edge_limit = 8;
+constexpr int edge_iterations = 40;
 
 using namespace problem;  // build, problem_obligations, premise_conditions
 
@@ -205,7 +215,9 @@ class BoxProcessor {
   BoxProcessor(const CertifyProblem& pr, const Compiled& c, std::size_t k, const Box& initial)
       : pr_(pr), c_(c), k_(k), free_(free_variables(pr)), initial_(initial),
         interval_(c.program), gradient_fast_(c.program), gradient_(c.program), exact_(c.program), hessian_(c.program),
-        p_interval_(lift_params<Interval>(pr.parameters)) {}
+        p_interval_(lift_params<Interval>(pr.parameters)) {
+    for (int i = 0; i < var_count; ++i) initial_width_[static_cast<std::size_t>(i)] = to_nearest_double(initial[i].hi - initial[i].lo);
+  }
 
   BoxResult process(const Box& box) {
     BoxResult r;
@@ -331,6 +343,18 @@ class BoxProcessor {
         return r;
       }
     }
+    if (!c_.definedness && st != sym::EvalStatus::failed && scaled_size_of(x) >= edge_min_size) {
+      for (const Point& pt : edge_points(box, values)) {
+        if (certainly_not_violated_at(pt)) continue;
+        ++r.exact_checks;
+        PointCheck check = check_point_tight(pr_, k_, pt);
+        if (check.violated() && certainly(check.defined)) {
+          r.outcome = Outcome::counterexample;
+          r.counterexample = Counterexample{c_.name, c_.formula, pt, std::move(check)};
+          return r;
+        }
+      }
+    }
     // Split.
     // Over ranging parameters, undecided premises are split where their
     // own derivatives say: a narrow parameter range scaled to its width
@@ -421,12 +445,124 @@ class BoxProcessor {
     return r;
   }
 
+  // The margin's lower end over a box where its premises may hold, +inf
+  // where they certainly fail (or -inf where the box cannot be evaluated).
+  double margin_floor(const Box& box) {
+    std::vector<Interval> xs, vals;
+    for (const Range& range : box) xs.push_back(enclosing_interval(range));
+    if (interval_.run(xs, vals) == sym::EvalStatus::failed) return -std::numeric_limits<double>::infinity();
+    for (const auto& cond : c_.premises) {
+      const Interval& m = vals[static_cast<std::size_t>(cond.margin)];
+      if (certainly_not(cond.strict ? Tri(m > Interval(0)) : Tri(m >= Interval(0))))
+        return std::numeric_limits<double>::infinity();
+    }
+    return vals[static_cast<std::size_t>(c_.margin)].inf();
+  }
+
  private:
   using RI = RationalInterval;
 
   // A cheap filter before an exact point check: outward-rounded intervals
   // at the point that already show the margin >= 0 or a premise failing
   // rule the point out; the exact check would only agree.
+  // A box's size against the domain's: the geometric mean of its sides'
+  // ratios (in doubles, from the box's enclosure x), so a sliver is small
+  // however long it is.
+  double scaled_size_of(const std::vector<Interval>& x) const {
+    double log_sum = 0;
+    int sides = 0;
+    for (int i = 0; i < var_count; ++i) {
+      const double w0 = initial_width_[static_cast<std::size_t>(i)];
+      if (!free_[static_cast<std::size_t>(i)] || !(w0 > 0)) continue;
+      const Interval& xi = x[static_cast<std::size_t>(i)];
+      log_sum += std::log(std::max((xi.sup() - xi.inf()) / w0, 1e-300));
+      ++sides;
+    }
+    return sides ? std::exp(log_sum / sides) : 1;
+  }
+
+  // Points beside the surfaces where the question changes its form on the
+  // box: an undecided premise's boundary (safe stopping: clearance >= B(v)
+  // now, not after the step, fails on a sliver along it), and where an
+  // undecided min or max switches argument (a jerk across a phase change).
+  // From the box's middle along each open side, such a surface is bracketed
+  // in doubles (regula falsi); the candidates are a short rational just
+  // beside it (on the premise's side; on both sides of a kink) and the
+  // bracket's ends themselves. The exact check decides.
+  struct Edge {
+    int a, b;         // the surface: value(a) - value(b) = 0 (b = -1: value(a) = 0)
+    bool both_sides;  // a kink; else a premise, whose side is value >= 0
+  };
+  std::vector<Point> edge_points(const Box& box, const std::vector<Interval>& box_values) {
+    std::vector<Edge> edges;
+    for (const auto& cond : c_.premises)
+      if (!certainly(box_values[static_cast<std::size_t>(cond.margin)] >= Interval(0))) edges.push_back({cond.margin, -1, false});
+    for (std::size_t n = 0; n < c_.program.size() && edges.size() < edge_limit; ++n) {
+      const sym::Node& node = c_.program.node(static_cast<int>(n));
+      if ((node.op != sym::Op::min && node.op != sym::Op::max) || node.args.size() != 2) continue;
+      const Interval &x = box_values[static_cast<std::size_t>(node.args[0])], &y = box_values[static_cast<std::size_t>(node.args[1])];
+      if (x.sup() < y.inf() || y.sup() < x.inf()) continue;  // decided on the box
+      edges.push_back({node.args[0], node.args[1], true});
+    }
+    std::vector<Point> out;
+    std::vector<double> centre(var_count);
+    for (int i = 0; i < var_count; ++i) centre[static_cast<std::size_t>(i)] = to_nearest_double(mid(box[i]));
+    std::vector<Interval> xs(var_count), vals;
+    auto midpoint = [&](int node) {
+      const Interval& m = vals[static_cast<std::size_t>(node)];
+      return 0.5 * (m.inf() + m.sup());
+    };
+    auto eval = [&](const std::vector<double>& at, const Edge& edge) {
+      for (int i = 0; i < var_count; ++i) xs[static_cast<std::size_t>(i)] = Interval(at[static_cast<std::size_t>(i)]);
+      if (interval_.run(xs, vals) == sym::EvalStatus::failed) return std::numeric_limits<double>::quiet_NaN();
+      return edge.b < 0 ? midpoint(edge.a) : midpoint(edge.a) - midpoint(edge.b);
+    };
+    for (const Edge& edge : edges) {
+      for (int i = 0; i < var_count; ++i) {
+        if (!free_[static_cast<std::size_t>(i)] || !(box[i].lo < box[i].hi)) continue;
+        std::vector<double> at = centre;
+        double a = to_nearest_double(box[i].lo), b = to_nearest_double(box[i].hi);
+        at[static_cast<std::size_t>(i)] = a;
+        double pa = eval(at, edge);
+        at[static_cast<std::size_t>(i)] = b;
+        double pb = eval(at, edge);
+        if (!(pa < 0 && pb >= 0) && !(pb < 0 && pa >= 0)) continue;  // no sign change (or NaN)
+        int stale = 0;  // Illinois: halve the value at an end kept twice
+        for (int it = 0; it < edge_iterations && std::fabs(b - a) > 1e-13 * (std::fabs(a) + std::fabs(b) + 1); ++it) {
+          double t = b - pb * (b - a) / (pb - pa);
+          if (!(t > std::min(a, b) && t < std::max(a, b))) t = 0.5 * (a + b);
+          at[static_cast<std::size_t>(i)] = t;
+          const double pt = eval(at, edge);
+          if (std::isnan(pt)) break;
+          if ((pt < 0) == (pb < 0)) {
+            b = t, pb = pt;
+            if (stale == -1) pa *= 0.5;
+            stale = -1;
+          } else {
+            a = t, pa = pt;
+            if (stale == 1) pb *= 0.5;
+            stale = 1;
+          }
+        }
+        const double inside = pa >= 0 ? a : b, outside = pa >= 0 ? b : a;
+        const double step = std::max(std::fabs(inside - outside), 1e-12 * (std::fabs(inside) + 1));
+        Point q;
+        for (int j = 0; j < var_count; ++j) q[j] = j == i ? Rational(0) : mid(box[j]);
+        auto add = [&](double from, double towards) {
+          const Rational end = rational_from_double(from), far = rational_from_double(from + (towards > from ? 64 : -64) * step);
+          for (const Rational& value : {end < far ? short_rational_near_middle(end, far) : short_rational_near_middle(far, end), end}) {
+            if (value < box[i].lo || box[i].hi < value) continue;
+            q[i] = value;
+            out.push_back(q);
+          }
+        };
+        add(inside, inside + (inside - outside));
+        if (edge.both_sides) add(outside, outside + (outside - inside));
+      }
+    }
+    return out;
+  }
+
   bool certainly_not_violated_at(const Point& pt) {
     std::vector<Interval> xs(var_count), vals;
     for (int i = 0; i < var_count; ++i) xs[static_cast<std::size_t>(i)] = num::lift<Interval>(pt[i]);
@@ -819,6 +955,7 @@ class BoxProcessor {
   std::size_t k_;
   std::array<bool, var_count> free_;
   Box initial_;
+  std::array<double, var_count> initial_width_{};
   sym::Evaluator<Interval> interval_;
   sym::Evaluator<Grad<Interval>> gradient_fast_;
   sym::Evaluator<Grad<RationalInterval>> gradient_;
@@ -879,6 +1016,10 @@ class ObligationSearch {
                ProgressCounters* progress) {
     const auto start = Clock::now();
     CertifyStats& st = run_.result.stats;
+    if (!dived_ && !finished() && st.boxes >= dive_after_boxes) {
+      dived_ = true;
+      dive(max_depth, st);
+    }
     while (!finished() && st.boxes < box_limit) {
       if (use_deadline && Clock::now() > deadline) {
         timed_out_ = true;
@@ -959,6 +1100,31 @@ class ObligationSearch {
     st.seconds += std::chrono::duration<double>(Clock::now() - start).count();
   }
 
+  // A violation often lies on a sliver (beside a premise's boundary, across
+  // a kink) that breadth first reaches only after thousands of boxes. Before
+  // more of them: split from the whole domain down, each time into the half
+  // whose margin reaches lowest, checking each box's candidate points as the
+  // search does. Only a confirmed counterexample counts; the cover is still
+  // the breadth-first search's.
+  void dive(int max_depth, CertifyStats& st) {
+    if (compiled_->definedness) return;
+    BoxProcessor& proc = *processors_[0];
+    Box box = pending_.empty() ? pr_.domain : pending_.front().box;
+    for (int depth = 0; depth <= max_depth && depth < dive_depth; ++depth) {
+      BoxResult r = proc.process(box);
+      st.exact_checks += r.exact_checks;
+      ++st.dive_boxes;
+      if (r.outcome == Outcome::counterexample) {
+        run_.counterexample = *r.counterexample;
+        run_.result.verdict = Verdict::violated;
+        return;
+      }
+      if (r.outcome != Outcome::split) return;
+      const double low_first = proc.margin_floor(r.first), low_second = proc.margin_floor(r.second);
+      box = low_second < low_first ? std::move(r.second) : std::move(r.first);
+    }
+  }
+
   ObligationRun result() {
     ObligationRun run = run_;
     if (record_ && finished() && !run.counterexample && leftover_.empty()) run.result.cover = run.vacuous ? Cover{} : preorder();
@@ -1020,6 +1186,7 @@ class ObligationSearch {
   std::vector<std::pair<Box, std::string>> leftover_;
   ObligationRun run_;
   bool timed_out_ = false;
+  bool dived_ = false;
 };
 
 }  // namespace
