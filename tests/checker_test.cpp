@@ -421,3 +421,25 @@ TEST_CASE("Newell never speeds up behind a stopped car: the closing invariant, c
     CHECK(refuted);
   }
 }
+
+TEST_CASE("A margin whose min holds the premise's own bound is proved on one box, and only under that premise") {
+  // Projected braking: v(t+e) = max(0, min(accel, mu, follow, stop)) with
+  // follow = max(v - e beta, (z - zeta)/tau). Wherever v <= (z - zeta)/tau,
+  // follow is (z - zeta)/tau itself, so (z - zeta)/tau - v(t+e) >= 0
+  // through that one argument: c - min(..) >= c - follow = 0 once the
+  // subtraction is distributed and expanded. The whole domain is one box.
+  const Made m = make("projected-braking.json");
+  PrincipleClaim c = claim(m, PrincipleId::minimum_time_gap);
+  REQUIRE(c.one_step.has_value());
+  for (const auto& o : c.one_step->obligations) CHECK(o.second.size() == 1);
+  const CheckOutcome out = check::check_claim(c);
+  INFO(out.failure);
+  CHECK(out.valid);
+  // Without the time-gap premise, v(t+e) may be v - e beta > (z - zeta)/tau:
+  // the same one-box cover must be refused.
+  PrincipleClaim weaker = c;
+  auto& premises = weaker.problem.premises;
+  premises.erase(std::remove(premises.begin(), premises.end(), PrincipleId::minimum_time_gap), premises.end());
+  REQUIRE(premises.size() + 1 == c.problem.premises.size());
+  CHECK(!check::check_claim(weaker).valid);
+}

@@ -27,8 +27,51 @@ struct Statement {
   // margin = min(branches); each branch with its ways: b, and b - p for each
   // premise margin p (b >= p >= 0 where the premise holds).
   std::vector<std::vector<int>> branches;
+  // lhs - rhs rewritten where a min or max is subtracted or subtracts:
+  // c - min(a, b) >= 0 if c - a >= 0 or c - b >= 0; c - max(a, b) >= 0 if
+  // both are. Each alternative is a set of branches, all needed (with their
+  // ways, as above); any alternative suffices.
+  std::vector<std::vector<std::vector<int>>> alternatives;
   Box root;  // the domain, cut down by premises that bound one variable
 };
+
+// The alternatives for lhs - rhs >= 0: lists of nodes that are all >= 0
+// only where it is. Distribution stops 4 levels down and at 16 lists (any
+// subset of alternatives stays sufficient).
+std::vector<std::vector<int>> rewrite_difference(sym::Program& g, int lhs, int rhs, int level) {
+  const sym::Op lop = g.node(lhs).op, rop = g.node(rhs).op;
+  const std::vector<int> largs = g.node(lhs).args, rargs = g.node(rhs).args;
+  const std::size_t cap = 16;
+  const bool deeper = level < 4;
+  if (deeper && (rop == sym::Op::min || lop == sym::Op::max)) {
+    // max over the pairs: one suffices.
+    std::vector<std::vector<int>> any;
+    const bool right = rop == sym::Op::min;
+    for (int arg : right ? rargs : largs)
+      for (auto& alt : rewrite_difference(g, right ? lhs : arg, right ? arg : rhs, level + 1))
+        if (any.size() < cap) any.push_back(std::move(alt));
+    return any;
+  }
+  if (deeper && (rop == sym::Op::max || lop == sym::Op::min)) {
+    // min over the pairs: all are needed, each in one of its alternatives.
+    const bool right = rop == sym::Op::max;
+    std::vector<std::vector<int>> all = {{}};
+    for (int arg : right ? rargs : largs) {
+      const auto options = rewrite_difference(g, right ? lhs : arg, right ? arg : rhs, level + 1);
+      std::vector<std::vector<int>> grown;
+      for (const auto& prefix : all)
+        for (const auto& option : options) {
+          if (grown.size() >= cap) break;
+          std::vector<int> both(prefix);
+          both.insert(both.end(), option.begin(), option.end());
+          grown.push_back(std::move(both));
+        }
+      all.swap(grown);
+    }
+    return all;
+  }
+  return {{g.expanded_sub(lhs, rhs)}};
+}
 
 void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
   sym::ScopedProgram scope(st.program);
@@ -79,6 +122,15 @@ void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
     std::vector<int> ways = {part};
     for (const auto& prem : st.premises) ways.push_back(st.program.expanded_sub(part, prem.first));
     st.branches.push_back(std::move(ways));
+  }
+  for (const auto& alternative : rewrite_difference(st.program, o.conclusion.lhs.id, o.conclusion.rhs.id, 0)) {
+    std::vector<std::vector<int>> branches;
+    for (int node : alternative) {
+      std::vector<int> ways = {node};
+      for (const auto& prem : st.premises) ways.push_back(st.program.expanded_sub(node, prem.first));
+      branches.push_back(std::move(ways));
+    }
+    st.alternatives.push_back(std::move(branches));
   }
 }
 
@@ -244,12 +296,16 @@ class LeafChecker {
         if (st_.definedness) return "the obligation is that the model is defined; the box claims it is not";
         if (certainly_not(defined(x))) return {};
         return "the model is not shown undefined on all of it";
-      case CoverNode::interval:
+      case CoverNode::interval: {
         if (st_.definedness) return certainly(defined(x)) ? std::string() : "the model is not shown defined on all of it";
-        for (const auto& ways : st_.branches)
-          if (std::none_of(ways.begin(), ways.end(), nonnegative))
-            return "interval evaluation does not show the margin >= 0";
-        return {};
+        auto holds = [&](const std::vector<std::vector<int>>& branches) {
+          return std::all_of(branches.begin(), branches.end(), [&](const std::vector<int>& ways) {
+            return std::any_of(ways.begin(), ways.end(), nonnegative);
+          });
+        };
+        if (holds(st_.branches) || std::any_of(st_.alternatives.begin(), st_.alternatives.end(), holds)) return {};
+        return "interval evaluation does not show the margin >= 0";
+      }
       case CoverNode::gradient: break;  // above
       case CoverNode::branches:
         if (st_.definedness) return "a definedness obligation has no margin";

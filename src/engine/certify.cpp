@@ -120,9 +120,52 @@ struct Compiled {
   // premise margin p_j (b_i >= p_j >= 0 wherever premise j holds: the
   // S-procedure with multiplier 1, for margins tangent to a premise).
   std::vector<std::vector<int>> branches;
+  // Other forms of the same margin, lhs - rhs with a min or max pushed
+  // out (c - min(a, b) = max(c - a, c - b): either suffices; c - max(a, b)
+  // = min(c - a, c - b): both are needed), each difference expanded so that
+  // what cancels does. Each form is a list of branches as above, all
+  // needed; any one form proves the box. A margin tangent to its premise
+  // through one argument of a min (the time gap a model keeps exactly) is
+  // then decided on the whole box, where the expanded margin straddles 0.
+  std::vector<std::vector<std::vector<int>>> forms;
   bool definedness = false;
   std::string name, formula;
 };
+
+// The forms of a - b, each a conjunction of nodes (all >= 0 imply
+// a - b >= 0), at most max_forms of them.
+constexpr std::size_t max_forms = 16;
+std::vector<std::vector<int>> difference_forms(sym::Program& g, int a, int b, int depth) {
+  const sym::Node na = g.node(a), nb = g.node(b);  // copies: g grows below
+  std::vector<std::vector<int>> out;
+  auto any_of = [&](const std::vector<int>& args, bool args_subtracted) {
+    for (int arg : args)
+      for (auto& f : difference_forms(g, args_subtracted ? a : arg, args_subtracted ? arg : b, depth + 1))
+        if (out.size() < max_forms) out.push_back(std::move(f));
+  };
+  auto all_of = [&](const std::vector<int>& args, bool args_subtracted) {
+    // Every argument's difference, each in any of its forms: the products.
+    out = {{}};
+    for (int arg : args) {
+      const auto f = difference_forms(g, args_subtracted ? a : arg, args_subtracted ? arg : b, depth + 1);
+      std::vector<std::vector<int>> next;
+      for (const auto& partial : out)
+        for (const auto& form : f) {
+          if (next.size() == max_forms) break;
+          std::vector<int> joined = partial;
+          joined.insert(joined.end(), form.begin(), form.end());
+          next.push_back(std::move(joined));
+        }
+      out = std::move(next);
+    }
+  };
+  if (depth < 4 && nb.op == sym::Op::min) any_of(nb.args, true);
+  else if (depth < 4 && na.op == sym::Op::max) any_of(na.args, false);
+  else if (depth < 4 && nb.op == sym::Op::max) all_of(nb.args, true);
+  else if (depth < 4 && na.op == sym::Op::min) all_of(na.args, false);
+  else out.push_back({g.expanded_sub(a, b)});
+  return out;
+}
 
 Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
   Compiled c;
@@ -185,6 +228,17 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
       for (const auto& cond : c.premises) ways.push_back(c.program.expanded_sub(b, cond.margin));
       c.branches.push_back(std::move(ways));
     }
+    const auto forms = difference_forms(c.program, o.conclusion.lhs.id, o.conclusion.rhs.id, 0);
+    if (forms.size() > 1 || forms[0].size() > 1)
+      for (const auto& form : forms) {
+        std::vector<std::vector<int>> branches;
+        for (int b : form) {
+          std::vector<int> ways = {b};
+          for (const auto& cond : c.premises) ways.push_back(c.program.expanded_sub(b, cond.margin));
+          branches.push_back(std::move(ways));
+        }
+        c.forms.push_back(std::move(branches));
+      }
   }
   return c;
 }
@@ -261,6 +315,11 @@ class BoxProcessor {
         auto proved = [&](int node) { return certainly(values[static_cast<std::size_t>(node)] >= Interval(0)); };
         for (const auto& ways : c_.branches)
           if (std::none_of(ways.begin(), ways.end(), proved)) pending.push_back(&ways);
+        for (const auto& form : c_.forms) {
+          if (!pending.empty())
+            if (std::all_of(form.begin(), form.end(), [&](const std::vector<int>& ways) { return std::any_of(ways.begin(), ways.end(), proved); }))
+              pending.clear();
+        }
         if (pending.empty()) {
           r.outcome = Outcome::proved;
           r.proof = CoverNode::interval;
