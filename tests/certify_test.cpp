@@ -321,3 +321,38 @@ TEST_CASE("The IDM's minimum time gap touches 0 at its stop: decided by second o
     CHECK(checked > 1000);
   }
 }
+
+TEST_CASE("Violations on a sliver beside a premise's boundary or a kink are found on the first large boxes") {
+  // Safe stopping fails where clearance(t) >= B(v(t)) holds by less than
+  // the step's own shortening; a jerk fails across a phase change. Both
+  // lie on slivers that breadth first alone reached after 742 and 4051
+  // boxes; the points beside those surfaces find them on the top boxes.
+  struct Case {
+    const char* spec;
+    PrincipleId principle;
+  };
+  for (const Case c : {Case{"gipps-simplified.json", PrincipleId::safe_stopping_distance},
+                       Case{"bda-newell-beta2.json", PrincipleId::bounded_jerk},
+                       Case{"newell.json", PrincipleId::safe_stopping_distance}}) {
+    CAPTURE(c.spec);
+    CertifyBudget budget;
+    budget.threads = 1;
+    const CertifyResult r = certify(problem_of(c.spec, c.principle), budget);
+    REQUIRE(r.verdict == Verdict::violated);
+    CHECK(r.stats.boxes <= 64);
+    // The reported point re-checks exactly, from the problem alone.
+    const PointCheck again = check_point(problem_of(c.spec, c.principle), r.counterexample->obligation, r.counterexample->point);
+    CHECK(again.violated());
+    CHECK(certainly(again.defined));
+  }
+}
+
+TEST_CASE("Projected braking's minimum time gap is one box, through the distributed margin") {
+  CertifyBudget budget;
+  budget.threads = 1;
+  const CertifyProblem p = problem_of("projected-braking.json", PrincipleId::minimum_time_gap);
+  const CertifyResult r = certify(p, budget);
+  expect(r, Verdict::certified);
+  CHECK(r.stats.boxes == 1);
+  check_by_sampling(p, 4000);
+}

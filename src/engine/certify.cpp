@@ -27,10 +27,6 @@ using Clock = std::chrono::steady_clock;
 // Boxes per round of the branch and bound, at most (between rounds the
 // deadline is checked; a box costs microseconds to milliseconds).
 constexpr std::size_t max_round = 8192;
-// The dive (ObligationSearch::dive): after this many boxes undecided, at
-// most this many splits deep.
-constexpr std::uint64_t dive_after_boxes = 32;
-constexpr int dive_depth = 64;
 // Candidates beside premise boundaries and kinks (BoxProcessor::
 // edge_points): on boxes at least this large (the geometric mean of the
 // sides over the domain's), at most this many surfaces, this many steps.
@@ -504,26 +500,9 @@ class BoxProcessor {
     return r;
   }
 
-  // The margin's lower end over a box where its premises may hold, +inf
-  // where they certainly fail (or -inf where the box cannot be evaluated).
-  double margin_floor(const Box& box) {
-    std::vector<Interval> xs, vals;
-    for (const Range& range : box) xs.push_back(enclosing_interval(range));
-    if (interval_.run(xs, vals) == sym::EvalStatus::failed) return -std::numeric_limits<double>::infinity();
-    for (const auto& cond : c_.premises) {
-      const Interval& m = vals[static_cast<std::size_t>(cond.margin)];
-      if (certainly_not(cond.strict ? Tri(m > Interval(0)) : Tri(m >= Interval(0))))
-        return std::numeric_limits<double>::infinity();
-    }
-    return vals[static_cast<std::size_t>(c_.margin)].inf();
-  }
-
  private:
   using RI = RationalInterval;
 
-  // A cheap filter before an exact point check: outward-rounded intervals
-  // at the point that already show the margin >= 0 or a premise failing
-  // rule the point out; the exact check would only agree.
   // A box's size against the domain's: the geometric mean of its sides'
   // ratios (in doubles, from the box's enclosure x), so a sliver is small
   // however long it is.
@@ -622,6 +601,9 @@ class BoxProcessor {
     return out;
   }
 
+  // A cheap filter before an exact point check: outward-rounded intervals
+  // at the point that already show the margin >= 0 or a premise failing
+  // rule the point out; the exact check would only agree.
   bool certainly_not_violated_at(const Point& pt) {
     std::vector<Interval> xs(var_count), vals;
     for (int i = 0; i < var_count; ++i) xs[static_cast<std::size_t>(i)] = num::lift<Interval>(pt[i]);
@@ -1075,10 +1057,6 @@ class ObligationSearch {
                ProgressCounters* progress) {
     const auto start = Clock::now();
     CertifyStats& st = run_.result.stats;
-    if (!dived_ && !finished() && st.boxes >= dive_after_boxes) {
-      dived_ = true;
-      dive(max_depth, st);
-    }
     while (!finished() && st.boxes < box_limit) {
       if (use_deadline && Clock::now() > deadline) {
         timed_out_ = true;
@@ -1159,31 +1137,6 @@ class ObligationSearch {
     st.seconds += std::chrono::duration<double>(Clock::now() - start).count();
   }
 
-  // A violation often lies on a sliver (beside a premise's boundary, across
-  // a kink) that breadth first reaches only after thousands of boxes. Before
-  // more of them: split from the whole domain down, each time into the half
-  // whose margin reaches lowest, checking each box's candidate points as the
-  // search does. Only a confirmed counterexample counts; the cover is still
-  // the breadth-first search's.
-  void dive(int max_depth, CertifyStats& st) {
-    if (compiled_->definedness) return;
-    BoxProcessor& proc = *processors_[0];
-    Box box = pending_.empty() ? pr_.domain : pending_.front().box;
-    for (int depth = 0; depth <= max_depth && depth < dive_depth; ++depth) {
-      BoxResult r = proc.process(box);
-      st.exact_checks += r.exact_checks;
-      ++st.dive_boxes;
-      if (r.outcome == Outcome::counterexample) {
-        run_.counterexample = *r.counterexample;
-        run_.result.verdict = Verdict::violated;
-        return;
-      }
-      if (r.outcome != Outcome::split) return;
-      const double low_first = proc.margin_floor(r.first), low_second = proc.margin_floor(r.second);
-      box = low_second < low_first ? std::move(r.second) : std::move(r.first);
-    }
-  }
-
   ObligationRun result() {
     ObligationRun run = run_;
     if (record_ && finished() && !run.counterexample && leftover_.empty()) run.result.cover = run.vacuous ? Cover{} : preorder();
@@ -1245,7 +1198,6 @@ class ObligationSearch {
   std::vector<std::pair<Box, std::string>> leftover_;
   ObligationRun run_;
   bool timed_out_ = false;
-  bool dived_ = false;
 };
 
 }  // namespace

@@ -64,7 +64,6 @@ struct UnresolvedBox {
 struct CertifyStats {
   std::uint64_t boxes = 0, proved = 0, discarded = 0, undefined = 0, partly_undefined = 0, split = 0,
                 exact_checks = 0, monotone_decisions = 0;
-  std::uint64_t dive_boxes = 0;  // boxes of the counterexample dive, outside the cover
   int depth = 0;
   double seconds = 0;
 };
