@@ -591,9 +591,10 @@ expect 0 "sumo-krauss: well-defined, forward travel and the speed limit certifie
 expect 0 "and checked, SUMO's guarded divisions included" -- "$CFCERT" check "$work/krauss.cert.json"
 # At 0.01 s Krauss undercuts minGap only within 0.01 v of it: a sliver along
 # the box's face z = zeta, where floor() and if() give no derivatives; the
-# box's lowest corner finds it (the middle did not in 200000 boxes).
-expect 1 "a violation on a sliver along a face is found at a corner" -- "$CFCERT" certify --no-progress --sumo "$SPECS/sumo/default.rou.xml#krauss" --set dt=0.01 --principle comfort-jam-spacing
-has "$work/out" "comfort-jam-spacing  *violated  *[0-9] .*z = 7.5 m, e = 0.01 s"
+# points beside the premise's boundary (or the box's lowest corner) find it
+# on the first boxes (the middle did not in 200000 boxes).
+expect 1 "a violation on a sliver along a face is found beside it" -- "$CFCERT" certify --no-progress --sumo "$SPECS/sumo/default.rou.xml#krauss" --set dt=0.01 --principle comfort-jam-spacing
+has "$work/out" "comfort-jam-spacing  *violated  *[0-9] .*z = ~*7\.50*[0-9]* m, e = 0.01 s"
 cat >"$work/types.rou.xml" <<'XML'
 <routes>
   <vType id="a" carFollowModel="IDM" sigma="0.5" color="red" speedDev="0"><param key="x" value="1"/></vType>
