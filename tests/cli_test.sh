@@ -488,6 +488,26 @@ sed 's/"default": 0.23/"default": 0.24/' "$SPECS/models/acc-ctg.json" >"$work/ac
 sed "s#$SPECS/models/acc-ctg.json#$work/acc-other.json#" "$work/acc-ft.json" >"$work/acc-ft-other.json"
 expect 6 "a certificate of another formula is drift" -- "$CFCERT" check --spec "$work/acc-ft-other.json" "$work/acc.cert.json"
 has "$work/out" "model_definition: the certificate's model"
+# A built-in name over a custom definition would be checked as the built-in
+# model, the definition ignored: refused, in certificates and reports alike.
+python3 -c "
+import json, sys
+c = json.load(open(sys.argv[1]))
+c['principles'][0]['problem']['model'] = 'bda-newell'
+json.dump(c, open(sys.argv[2], 'w'))
+" "$work/acc.cert.json" "$work/acc-renamed.cert.json"
+expect 2 "a built-in model's name beside a custom definition is refused by check" -- "$CFCERT" check "$work/acc-renamed.cert.json"
+has "$work/err" "problem/model_definition: expected nothing beside the built-in model \"bda-newell\""
+expect 1 "a custom model's counterexample" -- "$CFCERT" certify --no-progress "$SPECS/acc-ctg.json" --principle comfort-jam-spacing --json "$work/acc-cx.json"
+expect 0 "replays" -- "$CFCERT" replay "$work/acc-cx.json"
+python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1]))
+r['principles'][0]['one_step']['counterexample']['model'] = 'newell'
+json.dump(r, open(sys.argv[2], 'w'))
+" "$work/acc-cx.json" "$work/acc-cx-renamed.json"
+expect 2 "and, renamed to a built-in model, is refused by replay" -- "$CFCERT" replay "$work/acc-cx-renamed.json"
+has "$work/err" "counterexample/model_definition: expected nothing beside the built-in model \"newell\""
 
 # Parameter ranges (docs/regions.md): one-step certify over a range, region maps.
 # json_edit IN OUT STATEMENT: IN's JSON as d, changed by a Python statement, written to OUT.

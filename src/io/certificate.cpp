@@ -154,6 +154,7 @@ struct Reader {
     p.model = model(member(node, path, "model", "a model name"), path + "/model");
     p.parameters = parameters(member(node, path, "parameters", "an object of every parameter"), path + "/parameters");
     if (p.model == ModelId::custom) custom_model(node, path, p.parameters);
+    else refuse_definition_beside_builtin(doc, node, path);
     p.leader = leader_from_json(doc, member(node, path, "leader", "a leader object"), path + "/leader");
     p.premises = principles(member(node, path, "premises", "an array of principle names"), path + "/premises", true);
     if (principle == PrincipleId::maximum_speed) {
@@ -575,6 +576,7 @@ CertificateFile parse_certificate(const ExactJson& doc) {
     c.model = r.model(r.member(d, dp, "model", "a model name"), dp + "/model");
     c.parameters = r.parameters(r.member(d, dp, "parameters", "an object of every parameter"), dp + "/parameters");
     if (c.model == ModelId::custom) r.custom_model(d, dp, c.parameters);
+    else refuse_definition_beside_builtin(r.doc, d, dp);
     c.e = r.number(r.member(d, dp, "e", "the step, s"), dp + "/e");
     c.z = r.range(r.member(d, dp, "z", "the spacings {min, max}, m"), dp + "/z");
     c.cover.at_zero = r.cover(r.member(d, dp, "at_zero", "a cover"), dp + "/at_zero");

@@ -529,6 +529,7 @@ ParameterSet parameters_at(const ExactJson& doc, const json& node, const std::st
   }
   const ModelInfo* builtin = find_model(string_at(doc, member(doc, node, path, "model", "a model name"), path + "/model"));
   if (!builtin) read_custom_model_fields(doc, node, path, out);
+  else refuse_definition_beside_builtin(doc, node, path);
   // As a spec: zeta_min <= zeta only where the model reads both.
   const ModelInfo& m = builtin ? *builtin : model_info(ModelId::custom, out);
   const auto uses = [&](ParameterId id) { return std::find(m.parameters.begin(), m.parameters.end(), id) != m.parameters.end(); };

@@ -1063,6 +1063,16 @@ void add_custom_model_fields(json& out, const ParameterSet& ps) {
   out["model_parameters"] = own;
 }
 
+void refuse_definition_beside_builtin(const ExactJson& doc, const json& parent, const std::string& path) {
+  // A built-in name would be checked as the built-in model, and the
+  // definition beside it silently ignored.
+  for (const char* key : {"model_definition", "model_sha256", "model_parameters"})
+    if (parent.contains(key))
+      throw InputError(doc.source, path + "/" + key,
+                       "nothing beside the built-in model \"" + parent["model"].get<std::string>() + "\" (or the custom model's own name in /model)",
+                       "a " + std::string(key));
+}
+
 void read_custom_model_fields(const ExactJson& doc, const json& parent, const std::string& path, ParameterSet& ps) {
   const std::string mp = path + "/model";
   if (!parent.contains("model") || !parent["model"].is_string())

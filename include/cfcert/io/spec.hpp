@@ -149,6 +149,9 @@ std::shared_ptr<const CustomModel> read_custom_model(const ExactJson& doc, const
 // built-in). Reading re-compiles the definition, checks its hash and the
 // parameters' ranges, and sets them in ps; throws InputError.
 void add_custom_model_fields(nlohmann::json& out, const ParameterSet& ps);
+// A built-in model's name with a custom model's fields beside it: exit 2,
+// naming the field (an InputError).
+void refuse_definition_beside_builtin(const ExactJson& doc, const nlohmann::json& parent, const std::string& path);
 void read_custom_model_fields(const ExactJson& doc, const nlohmann::json& parent, const std::string& path,
                               ParameterSet& ps);
 // A custom model's object as a spec writes it (numbers as exact strings).
