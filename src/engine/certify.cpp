@@ -33,6 +33,12 @@ constexpr std::size_t max_round = 8192;
 constexpr double edge_min_size = 1.0 / 64;
 constexpr std::size_t edge_limit = 8;
 constexpr int edge_iterations = 40;
+// A tangent proof in doubles that misses 0 by more than this is not redone
+// in exact rationals (BoxProcessor::tangent_at).
+constexpr double exact_tangent_slack = 1e-12;
+// The tangent tier is tried where the margin, or the margin less a
+// premise's, reaches no lower than this on the box.
+constexpr double tangent_nearness = 1e-4;
 
 using namespace problem;  // build, problem_obligations, premise_conditions
 
@@ -356,8 +362,13 @@ class BoxProcessor {
           return r;
         }
         // Near a tangency: second order about a point of the box.
-        if (st != sym::EvalStatus::failed && c_.branches.size() == 1 &&
-            values[static_cast<std::size_t>(c_.margin)].inf() > -1e-3) {
+        // The margin itself reaches far below 0 across a premise's boundary
+        // (by the premise's own range), so the nearness is that of its best
+        // way, the margin less a premise's.
+        double nearest = -std::numeric_limits<double>::infinity();
+        if (st != sym::EvalStatus::failed && c_.branches.size() == 1)
+          for (int way : c_.branches[0]) nearest = std::max(nearest, values[static_cast<std::size_t>(way)].inf());
+        if (st != sym::EvalStatus::failed && c_.branches.size() == 1 && nearest > -tangent_nearness) {
           ++r.exact_checks;
           if ((r.tangent = tangent_tier(box, values))) {
             r.outcome = Outcome::proved;
@@ -759,8 +770,14 @@ class BoxProcessor {
         for (std::size_t s = 0; s < open.size(); ++s) f = f && std::isfinite(d.partial(s).inf()) && std::isfinite(d.partial(s).sup());
         return f;
       };
-      if (ok && finite(c_.margin) && finite(pnode))
-        if (auto proof = tangent_with(box, open, q, premise, hv, exact(c_.margin), exact(pnode))) return proof;
+      if (ok && finite(c_.margin) && finite(pnode)) {
+        double closest = -std::numeric_limits<double>::infinity();
+        if (auto proof = tangent_with(box, open, q, premise, hv, exact(c_.margin), exact(pnode), &closest)) return proof;
+        // The exact values at q change the bound only by the doubles'
+        // rounding (the second derivatives are the same): worth it only
+        // where the bound missed 0 by about that.
+        if (closest < -exact_tangent_slack) return nullptr;
+      }
     }
     std::vector<Grad<RI>> at;
     if (!point_gradients(open, q, at, &branches)) return nullptr;
@@ -771,9 +788,27 @@ class BoxProcessor {
   // m, p: the margin and the premise (if any) with their gradients at q.
   std::shared_ptr<const TangentProof> tangent_with(const Box& box, const std::vector<int>& open, const Point& q,
                                                    int premise, const std::vector<Grad<Grad<Interval>>>& hv,
-                                                   const Grad<RI>& m, const Grad<RI>& p) const {
+                                                   const Grad<RI>& m, const Grad<RI>& p, double* closest = nullptr) const {
     const std::size_t n = open.size();
     const int pnode = premise < 0 ? -1 : c_.premises[static_cast<std::size_t>(premise)].margin;
+    auto second = [&](int node, std::size_t i, std::size_t j) {
+      return hv[static_cast<std::size_t>(node)].partial(i).partial(j);
+    };
+    for (int node : {c_.margin, pnode})
+      for (std::size_t i = 0; node >= 0 && i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j)
+          if (!std::isfinite(second(node, i, j).inf()) || !std::isfinite(second(node, i, j).sup())) return nullptr;
+    {
+      // The screen first, with lambda in doubles.
+      auto mid_of = [](const RI& y) { return 0.5 * (to_nearest_double(y.lower()) + to_nearest_double(y.upper())); };
+      double num = 0, den = 0;
+      for (std::size_t s = 0; pnode >= 0 && s < n; ++s) {
+        num += mid_of(m.partial(s)) * mid_of(p.partial(s));
+        den += mid_of(p.partial(s)) * mid_of(p.partial(s));
+      }
+      const double lambda_estimate = pnode >= 0 && den > 0 ? std::max(0.0, num / den) : 0;
+      if (!bound_may_hold_in_doubles(box, open, q, pnode, second, m, p, lambda_estimate)) return nullptr;
+    }
     Rational lambda(0);
     if (pnode >= 0) {
       RI num(0), den(0);
@@ -786,13 +821,6 @@ class BoxProcessor {
       lambda = l.lower() == l.upper() ? l.lower() : short_rational_near_middle(l.lower(), l.upper());
       if (lambda < Rational(0)) lambda = Rational(0);
     }
-    auto second = [&](int node, std::size_t i, std::size_t j) {
-      return hv[static_cast<std::size_t>(node)].partial(i).partial(j);
-    };
-    for (int node : {c_.margin, pnode})
-      for (std::size_t i = 0; node >= 0 && i < n; ++i)
-        for (std::size_t j = 0; j < n; ++j)
-          if (!std::isfinite(second(node, i, j).inf()) || !std::isfinite(second(node, i, j).sup())) return nullptr;
     std::vector<std::vector<Rational>> centre(n, std::vector<Rational>(n)), radius(n, std::vector<Rational>(n));
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j) {
@@ -837,6 +865,7 @@ class BoxProcessor {
         const Range& r = box[open[s]];
         bound = bound + least_of_quadratic(grad[s], mu, r.lo - q[open[s]], r.hi - q[open[s]]);
       }
+      if (closest) *closest = std::max(*closest, to_nearest_double(bound));
       if (Rational(0) <= bound) {
         auto proof = std::make_shared<TangentProof>();
         proof->premise = premise < 0 ? -1 : c_.premises[static_cast<std::size_t>(premise)].index;
@@ -847,6 +876,51 @@ class BoxProcessor {
       }
     }
     return nullptr;
+  }
+
+  // The bound below in plain doubles, as a screen: the exact computation
+  // (rational Hessian bounds, an exact LDL^T) is done only where this comes
+  // within rounding of a proof. A screen only: it decides nothing proved.
+  template <class Second>
+  bool bound_may_hold_in_doubles(const Box& box, const std::vector<int>& open, const Point& q, int pnode,
+                                 const Second& second, const Grad<RI>& m, const Grad<RI>& p, double lambda) const {
+    const std::size_t n = open.size();
+    auto mid_of = [](const RI& y) { return 0.5 * (to_nearest_double(y.lower()) + to_nearest_double(y.upper())); };
+    Eigen::MatrixXd hc(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    double rho = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double row = 0;
+      for (std::size_t j = 0; j < n; ++j) {
+        double lo = std::min(second(c_.margin, i, j).inf(), second(c_.margin, j, i).inf());
+        double hi = std::max(second(c_.margin, i, j).sup(), second(c_.margin, j, i).sup());
+        if (pnode >= 0) {
+          const double plo = std::min(second(pnode, i, j).inf(), second(pnode, j, i).inf());
+          const double phi = std::max(second(pnode, i, j).sup(), second(pnode, j, i).sup());
+          lo -= lambda * phi, hi -= lambda * plo;
+        }
+        hc(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = 0.5 * (lo + hi);
+        row += 0.5 * (hi - lo);
+      }
+      rho = std::max(rho, row);
+    }
+    const double least = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(hc, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    if (!std::isfinite(least)) return false;
+    const double value = mid_of(m.v) - (pnode >= 0 ? lambda * mid_of(p.v) : 0);
+    double best = -std::numeric_limits<double>::infinity();
+    for (double share : {0.9, 0.5, 1.1, 2.0}) {
+      if ((least > 0) != (share < 1)) continue;
+      const double mu = share * least - rho;
+      double bound = value;
+      for (std::size_t s = 0; s < n; ++s) {
+        const double g = mid_of(m.partial(s)) - (pnode >= 0 ? lambda * mid_of(p.partial(s)) : 0);
+        const double lo = to_nearest_double(box[open[s]].lo - q[open[s]]), hi = to_nearest_double(box[open[s]].hi - q[open[s]]);
+        double low = std::min(g * lo + mu * lo * lo / 2, g * hi + mu * hi * hi / 2);
+        if (mu > 0 && lo < -g / mu && -g / mu < hi) low = std::min(low, -g * g / (2 * mu));
+        bound += low;
+      }
+      best = std::max(best, bound);
+    }
+    return best >= -1e-9 * (1 + std::fabs(value));
   }
 
   // Is A - shift I positive definite? Exact LDL^T: every pivot > 0.
