@@ -27,6 +27,9 @@ using Clock = std::chrono::steady_clock;
 // Boxes per round of the branch and bound, at most (between rounds the
 // deadline is checked; a box costs microseconds to milliseconds).
 constexpr std::size_t max_round = 8192;
+// The obligations of a principle take turns, each this many boxes at first,
+// then twice as many each turn (a violation of any decides the principle).
+constexpr std::uint64_t first_turn_boxes = 16;
 // Candidates beside premise boundaries and kinks (BoxProcessor::
 // edge_points): on boxes at least this large (the geometric mean of the
 // sides over the domain's), at most this many surfaces, this many steps.
@@ -1308,13 +1311,13 @@ CertifyResult certify(const CertifyProblem& problem, const CertifyBudget& budget
                                     std::chrono::duration<double>(budget.time_limit > 0 ? budget.time_limit : 0));
   const std::size_t count = obligation_names(problem).size();
   // A violation of any obligation decides the principle, so the
-  // obligations take turns on doubling budgets (256 boxes, 512, ... up to
+  // obligations take turns on doubling budgets (16 boxes, 32, ... up to
   // the whole budget), resuming where they stopped, until one is violated.
   const unsigned threads = std::max(1u, budget.threads ? budget.threads : std::thread::hardware_concurrency());
   std::vector<std::unique_ptr<ObligationSearch>> searches;
   for (std::size_t k = 0; k < count; ++k) searches.push_back(std::make_unique<ObligationSearch>(problem, k, threads, budget.record_cover));
   bool violated = false;
-  for (std::uint64_t stage = 256;; stage *= 2) {
+  for (std::uint64_t stage = first_turn_boxes;; stage *= 2) {
     const std::uint64_t limit = std::min(stage, budget.max_boxes);
     for (std::size_t k = 0; k < count && !violated; ++k) {
       searches[k]->advance(limit, budget.max_depth, budget.time_limit > 0, deadline, budget.progress);
