@@ -85,6 +85,18 @@ for file in sorted(os.listdir(SPECS)):
                  and x[1] == "certified" and y[1] == "inconclusive"]
         va = [x for x in va if all(x != g[0] for g in gaps)]
         vb = [y for y in vb if all(y != g[1] for g in gaps)]
+        # A principle stops at its first violated obligation, the others
+        # left inconclusive; which one is first depends on the order the
+        # boxes fall in, which the two programs need not share. Where the
+        # principle is violated in both, an obligation violated in one and
+        # cut short in the other is no contradiction.
+        whole_a, whole_b = dict((x[0], x[1]) for x in va), dict((y[0], y[1]) for y in vb)
+        def cut_short(x, y):
+            parent = x[0].rsplit("/obligations/", 1)[0]
+            return ("/obligations/" in x[0] and x[0] == y[0] and whole_a.get(parent) == whole_b.get(parent) == "violated"
+                    and {x[1], y[1]} == {"violated", "inconclusive"})
+        pairs = [(x, y) for x, y in zip(va, vb) if not cut_short(x, y)]
+        va, vb = [x for x, _ in pairs] + va[len(vb):], [y for _, y in pairs] + vb[len(va):]
         if a[0] != b[0] or va != vb:
             diff = [f"{x} vs {y}" for x, y in zip(va, vb) if x != y] or [f"{len(va)} vs {len(vb)} verdicts"]
             failures.append(f"{file} certify: exit {a[0]} vs {b[0]}; " + "; ".join(diff[:6]))
