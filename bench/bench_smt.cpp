@@ -27,13 +27,26 @@ namespace {
 
 std::string numeral(const Rational& q) { return to_exact_string(q); }
 
-// Translates the DAG; side conditions (roots, divisors) go to `side`.
-std::vector<z3::expr> translate(z3::context& c, const sym::Program& p, std::vector<z3::expr>& side) {
+// Translates the part of the DAG the roots reach (the program also holds
+// the engine's own rewritings of the margin, which are not the question);
+// side conditions (roots, divisors) go to `side`.
+std::vector<z3::expr> translate(z3::context& c, const sym::Program& p, const std::vector<int>& roots,
+                                std::vector<z3::expr>& side) {
+  std::vector<char> needed(p.size(), 0);
+  for (int r : roots)
+    if (r >= 0) needed[static_cast<std::size_t>(r)] = 1;
+  for (std::size_t i = p.size(); i-- > 0;)
+    if (needed[i])
+      for (int a : p.node(static_cast<int>(i)).args) needed[static_cast<std::size_t>(a)] = 1;
   std::vector<z3::expr> e;
   e.reserve(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     const sym::Node& n = p.node(static_cast<int>(i));
     auto a = [&](std::size_t k) { return e[static_cast<std::size_t>(n.args[k])]; };
+    if (!needed[i]) {
+      e.push_back(c.bool_val(false));  // a placeholder nothing reads
+      continue;
+    }
     switch (n.op) {
       case sym::Op::constant: e.push_back(c.real_val(numeral(n.value).c_str())); break;
       case sym::Op::variable: e.push_back(c.real_const(var_name(static_cast<Var>(n.index)))); break;
@@ -120,7 +133,9 @@ int main(int argc, char** argv) {
         params.set("timeout", timeout_ms);
         solver.set(params);
         std::vector<z3::expr> side;
-        const auto e = translate(c, o.program, side);
+        std::vector<int> roots = {o.margin};
+        for (const auto& premise : o.premises) roots.push_back(premise.first);
+        const auto e = translate(c, o.program, roots, side);
         const auto free = free_variables(problem);
         for (int i = 0; i < var_count; ++i) {
           const z3::expr x = c.real_const(var_name(static_cast<Var>(i)));
