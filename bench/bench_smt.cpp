@@ -16,6 +16,11 @@
 #include <string>
 #include <vector>
 
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <z3++.h>
 
 #include "cfcert/engine/certify.hpp"
@@ -98,6 +103,128 @@ std::vector<z3::expr> translate(z3::context& c, const sym::Program& p, const std
   return e;
 }
 
+// Z3: violated as soon as one obligation is sat; certified if all unsat.
+std::string z3_verdict_of(const CertifyProblem& problem, unsigned timeout_ms) {
+  std::string z3_verdict = "certified";
+  try {
+    for (const auto& o : symbolic_obligations(problem)) {
+      z3::context c;
+      z3::solver solver(c);
+      z3::params params(c);
+      params.set("timeout", timeout_ms);
+      solver.set(params);
+      std::vector<z3::expr> side;
+      std::vector<int> roots = {o.margin};
+      for (const auto& premise : o.premises) roots.push_back(premise.first);
+      const auto e = translate(c, o.program, roots, side);
+      const auto free = free_variables(problem);
+      for (int i = 0; i < var_count; ++i) {
+        const z3::expr x = c.real_const(var_name(static_cast<Var>(i)));
+        const Range& b = o.box[i];
+        if (free[static_cast<std::size_t>(i)]) {
+          solver.add(x >= c.real_val(numeral(b.lo).c_str()));
+          solver.add(x <= c.real_val(numeral(b.hi).c_str()));
+        } else {
+          solver.add(x == c.real_val(numeral(b.lo).c_str()));
+        }
+      }
+      for (const auto& sc : side) solver.add(sc);
+      for (const auto& [node, strict] : o.premises)
+        solver.add(strict ? e[static_cast<std::size_t>(node)] > 0 : e[static_cast<std::size_t>(node)] >= 0);
+      solver.add(e[static_cast<std::size_t>(o.margin)] < 0);
+      const z3::check_result answer = solver.check();
+      if (answer == z3::sat) return "violated";
+      if (answer == z3::unknown) z3_verdict = "unknown";
+    }
+  } catch (const std::domain_error&) {
+    return "unsupported";
+  }
+  return z3_verdict;
+}
+
+// Z3 4.8's timeout timer can deadlock inside Z3_solver_check (seen on
+// idm-stop-grid.json). Z3 therefore runs in a child process that answers
+// one question at a time on request (so that it never competes with
+// cfcert for the cores) and times Z3 itself; a question that outlives its
+// timeouts by far is killed and counted unknown, and a new child takes the
+// next. The parent never runs Z3.
+class Z3Worker {
+ public:
+  Z3Worker(const std::vector<CertifyProblem>& questions, unsigned timeout_ms) : questions_(questions), timeout_ms_(timeout_ms) {}
+  ~Z3Worker() { stop(); }
+
+  std::string ask(std::size_t k, double* seconds) {
+    if (pid_ <= 0 && !start()) return "unknown";
+    const double limit = static_cast<double>(symbolic_obligations(questions_[k]).size()) * timeout_ms_ / 1000.0 + 10;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t index = k;
+    std::string line;
+    bool answered = write(request_, &index, sizeof index) == static_cast<ssize_t>(sizeof index);
+    while (answered && line.find('\n') == std::string::npos) {
+      const double left = limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      pollfd p{answer_, POLLIN, 0};
+      if (left <= 0 || poll(&p, 1, static_cast<int>(left * 1000) + 1) < 0) answered = false;
+      else if (p.revents) {
+        char buf[64];
+        const ssize_t n = read(answer_, buf, sizeof buf);
+        if (n <= 0) answered = false;
+        else line.append(buf, static_cast<std::size_t>(n));
+      }
+    }
+    char verdict[32] = {0};
+    if (!answered || std::sscanf(line.c_str(), "%31s %lf", verdict, seconds) != 2) {
+      *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      stop();  // hung (or gone): the next question gets a new child
+      return "unknown";
+    }
+    return verdict;
+  }
+
+ private:
+  bool start() {
+    int req[2], ans[2];
+    if (pipe(req) != 0) return false;
+    if (pipe(ans) != 0) {
+      close(req[0]), close(req[1]);
+      return false;
+    }
+    pid_ = fork();
+    if (pid_ == 0) {
+      close(req[1]), close(ans[0]);
+      std::uint64_t k = 0;
+      while (read(req[0], &k, sizeof k) == static_cast<ssize_t>(sizeof k)) {
+        const auto t = std::chrono::steady_clock::now();
+        const std::string verdict = z3_verdict_of(questions_[k], timeout_ms_);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+        char buf[64];
+        const int n = std::snprintf(buf, sizeof buf, "%s %.6f\n", verdict.c_str(), s);
+        if (n <= 0 || write(ans[1], buf, static_cast<std::size_t>(n)) < 0) break;
+      }
+      _exit(0);
+    }
+    close(req[0]), close(ans[1]);
+    if (pid_ < 0) {
+      close(req[1]), close(ans[0]);
+      return false;
+    }
+    request_ = req[1], answer_ = ans[0];
+    return true;
+  }
+  void stop() {
+    if (pid_ <= 0) return;
+    close(request_), close(answer_);
+    kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+
+  const std::vector<CertifyProblem>& questions_;
+  unsigned timeout_ms_;
+  pid_t pid_ = -1;
+  int request_ = -1, answer_ = -1;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,53 +242,21 @@ int main(int argc, char** argv) {
   std::printf("%-26s %-24s %-13s %10s %-13s %10s\n", "spec", "principle", "cfcert", "seconds", "z3", "seconds");
   double t_cfcert = 0, t_z3 = 0;
   int agree = 0, z3_undecided = 0, cfcert_undecided = 0, disagree = 0, questions = 0;
-  for (const auto& path : specs) {
-    const Spec spec = read_spec_file(path);
-    for (const auto& problem : certify_problems(spec)) {
-      if (problem.principle == PrincipleId::well_defined) continue;
+  std::vector<CertifyProblem> asked;
+  std::vector<std::string> question_spec;
+  for (const auto& path : specs)
+    for (const auto& problem : certify_problems(read_spec_file(path)))
+      if (problem.principle != PrincipleId::well_defined) asked.push_back(problem), question_spec.push_back(path);
+  Z3Worker z3(asked, timeout_ms);
+  {
+    for (std::size_t k = 0; k < asked.size(); ++k) {
+      const CertifyProblem& problem = asked[k];
+      const std::string& path = question_spec[k];
       const auto t0 = std::chrono::steady_clock::now();
       const CertifyResult r = certify(problem, budget);
       const double s_cfcert = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      // Z3: violated as soon as one obligation is sat; certified if all unsat.
-      const auto t1 = std::chrono::steady_clock::now();
-      std::string z3_verdict = "certified";
-      try {
-      for (const auto& o : symbolic_obligations(problem)) {
-        z3::context c;
-        z3::solver solver(c);
-        z3::params params(c);
-        params.set("timeout", timeout_ms);
-        solver.set(params);
-        std::vector<z3::expr> side;
-        std::vector<int> roots = {o.margin};
-        for (const auto& premise : o.premises) roots.push_back(premise.first);
-        const auto e = translate(c, o.program, roots, side);
-        const auto free = free_variables(problem);
-        for (int i = 0; i < var_count; ++i) {
-          const z3::expr x = c.real_const(var_name(static_cast<Var>(i)));
-          const Range& b = o.box[i];
-          if (free[static_cast<std::size_t>(i)]) {
-            solver.add(x >= c.real_val(numeral(b.lo).c_str()));
-            solver.add(x <= c.real_val(numeral(b.hi).c_str()));
-          } else {
-            solver.add(x == c.real_val(numeral(b.lo).c_str()));
-          }
-        }
-        for (const auto& s : side) solver.add(s);
-        for (const auto& [node, strict] : o.premises)
-          solver.add(strict ? e[static_cast<std::size_t>(node)] > 0 : e[static_cast<std::size_t>(node)] >= 0);
-        solver.add(e[static_cast<std::size_t>(o.margin)] < 0);
-        const z3::check_result answer = solver.check();
-        if (answer == z3::sat) {
-          z3_verdict = "violated";
-          break;
-        }
-        if (answer == z3::unknown) z3_verdict = "unknown";
-      }
-      } catch (const std::domain_error&) {
-        z3_verdict = "unsupported";
-      }
-      const double s_z3 = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+      double s_z3 = 0;
+      const std::string z3_verdict = z3.ask(k, &s_z3);
       t_cfcert += s_cfcert;
       t_z3 += s_z3;
       ++questions;
