@@ -248,30 +248,28 @@ int main(int argc, char** argv) {
     for (const auto& problem : certify_problems(read_spec_file(path)))
       if (problem.principle != PrincipleId::well_defined) asked.push_back(problem), question_spec.push_back(path);
   Z3Worker z3(asked, timeout_ms);
-  {
-    for (std::size_t k = 0; k < asked.size(); ++k) {
-      const CertifyProblem& problem = asked[k];
-      const std::string& path = question_spec[k];
-      const auto t0 = std::chrono::steady_clock::now();
-      const CertifyResult r = certify(problem, budget);
-      const double s_cfcert = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      double s_z3 = 0;
-      const std::string z3_verdict = z3.ask(k, &s_z3);
-      t_cfcert += s_cfcert;
-      t_z3 += s_z3;
-      ++questions;
-      const std::string ours = to_string(r.verdict);
-      if (z3_verdict == "unknown" || z3_verdict == "unsupported") ++z3_undecided;
-      if (ours == "inconclusive") ++cfcert_undecided;
-      if (z3_verdict == ours) ++agree;
-      else if (z3_verdict != "unknown" && z3_verdict != "unsupported" && ours != "inconclusive") ++disagree;
-      std::printf("%-26s %-24s %-13s %10.4f %-13s %10.4f%s\n", std::filesystem::path(path).filename().c_str(),
-                  principle_info(problem.principle).name, ours.c_str(), s_cfcert, z3_verdict.c_str(), s_z3,
-                  z3_verdict != ours && z3_verdict != "unknown" && z3_verdict != "unsupported" && ours != "inconclusive"
-                      ? "  DISAGREE"
-                      : "");
-      std::fflush(stdout);
-    }
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    const CertifyProblem& problem = asked[k];
+    const std::string& path = question_spec[k];
+    const auto t0 = std::chrono::steady_clock::now();
+    const CertifyResult r = certify(problem, budget);
+    const double s_cfcert = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double s_z3 = 0;
+    const std::string z3_verdict = z3.ask(k, &s_z3);
+    t_cfcert += s_cfcert;
+    t_z3 += s_z3;
+    ++questions;
+    const std::string ours = to_string(r.verdict);
+    if (z3_verdict == "unknown" || z3_verdict == "unsupported") ++z3_undecided;
+    if (ours == "inconclusive") ++cfcert_undecided;
+    if (z3_verdict == ours) ++agree;
+    else if (z3_verdict != "unknown" && z3_verdict != "unsupported" && ours != "inconclusive") ++disagree;
+    std::printf("%-26s %-24s %-13s %10.4f %-13s %10.4f%s\n", std::filesystem::path(path).filename().c_str(),
+                principle_info(problem.principle).name, ours.c_str(), s_cfcert, z3_verdict.c_str(), s_z3,
+                z3_verdict != ours && z3_verdict != "unknown" && z3_verdict != "unsupported" && ours != "inconclusive"
+                    ? "  DISAGREE"
+                    : "");
+    std::fflush(stdout);
   }
   std::printf("\n%d questions: cfcert %.2f s in all (%d inconclusive), Z3 %.2f s in all (%d unknown or timed out); "
               "%d agree, %d disagree\n",

@@ -803,7 +803,6 @@ class BoxProcessor {
           if (!std::isfinite(second(node, i, j).inf()) || !std::isfinite(second(node, i, j).sup())) return nullptr;
     {
       // The screen first, with lambda in doubles.
-      auto mid_of = [](const RI& y) { return 0.5 * (to_nearest_double(y.lower()) + to_nearest_double(y.upper())); };
       double num = 0, den = 0;
       for (std::size_t s = 0; pnode >= 0 && s < n; ++s) {
         num += mid_of(m.partial(s)) * mid_of(p.partial(s));
@@ -881,6 +880,9 @@ class BoxProcessor {
     return nullptr;
   }
 
+  // The middle of an exact enclosure, as a double (for the screen below).
+  static double mid_of(const RI& y) { return 0.5 * (to_nearest_double(y.lower()) + to_nearest_double(y.upper())); }
+
   // The bound below in plain doubles, as a screen: the exact computation
   // (rational Hessian bounds, an exact LDL^T) is done only where this comes
   // within rounding of a proof. A screen only: it decides nothing proved.
@@ -888,7 +890,6 @@ class BoxProcessor {
   bool bound_may_hold_in_doubles(const Box& box, const std::vector<int>& open, const Point& q, int pnode,
                                  const Second& second, const Grad<RI>& m, const Grad<RI>& p, double lambda) const {
     const std::size_t n = open.size();
-    auto mid_of = [](const RI& y) { return 0.5 * (to_nearest_double(y.lower()) + to_nearest_double(y.upper())); };
     Eigen::MatrixXd hc(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
     double rho = 0;
     for (std::size_t i = 0; i < n; ++i) {
