@@ -3,10 +3,12 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 
 #include "cfcert/engine/all_time.hpp"
+#include "cfcert/engine/replay.hpp"
 #include "cfcert/statement/question.hpp"
 #include "cfcert/io/spec.hpp"
 
@@ -296,4 +298,39 @@ TEST_CASE("Newell behind a stopped car never speeds up from its time-gap line or
       REQUIRE(!(tau * v < z - zeta));
     }
   }
+}
+
+TEST_CASE("Simplified Gipps's safe stopping from the whole equilibrium line: violated where the line meets the premise") {
+  // On the line z = zeta + tau v the premise clearance >= v tau' + v^2/(2 beta)
+  // holds only for v <= 2 beta (tau - tau') = 2.004 m/s; the coarse starts
+  // (0, 8.3, ..., 33.3 m/s) miss it, the premise's own starts find it.
+  InitialSet line;
+  line.kind = InitialKind::equilibrium;
+  line.v = {Rational(0), Rational(100, 3)};
+  Spec spec = default_spec("gipps-simplified");  // as cfcert_bench_all_time poses it
+  spec.parameters.set(ParameterId::mu, Rational(100, 3));
+  CertifyProblem pr;
+  for (const auto& p : certify_problems(spec))
+    if (p.principle == PrincipleId::safe_stopping_distance) pr = p;
+  REQUIRE(pr.principle == PrincipleId::safe_stopping_distance);
+  AllTimeOptions o;
+  o.horizon = Rational(60);
+  const AllTimeResult r = certify_all_time(pr, line, LeaderScript{}, o);
+  REQUIRE(r.verdict == Verdict::violated);
+  REQUIRE(r.violation);
+  const TraceViolation& tv = *r.violation;
+  CHECK(tv.v0 > Rational(0));
+  CHECK(tv.v0 <= Rational(2));
+  // By hand, in doubles: the premise holds at the start with room, and the
+  // first step brakes to the safe speed, whose clearance is B(v') exactly,
+  // less the e v' the step then closes.
+  const double beta = 1.67, tr = 1, e = 0.001, alpha = 0.73, mu = 100.0 / 3;
+  const double v = to_nearest_double(tv.v0), c = to_nearest_double(tv.z0 - Rational(7));
+  CHECK(c - (v * tr + v * v / (2 * beta)) > 1e-3);
+  if (tv.step == 0) {
+    const double vn = std::min(v + e * alpha * (1 - v / mu), std::sqrt(beta * beta * tr * tr + 2 * beta * c) - beta * tr);
+    CHECK((c - e * vn) - (vn * tr + vn * vn / (2 * beta)) < -1e-4);
+  }
+  const TraceReplayOutcome replayed = replay_trace_violation({tv.setup, pr.principle, pr.options, tv.obligation, tv.step});
+  CHECK(replayed.confirmed);
 }

@@ -39,15 +39,55 @@ struct Start {
   Rational v, z, v_leader;
 };
 
+// Where the principle has premises, the transitions that can break it
+// start where they hold, which may be a thin part of the initial set that
+// the coarse grid misses (the simplified Gipps model's safe stopping holds
+// its premise on the equilibrium line only for v <= 2 m/s): up to
+// `premise_starts` more states of a finer grid where they certainly hold,
+// spread over those, after the coarse grid's (so its traces come first).
+// Only where at most one coarse state has the premises: elsewhere the coarse
+// grid already samples them.
+constexpr unsigned premise_starts = 4;
+constexpr unsigned premise_grid = 65;  // along the equilibrium line; a box's side has 17
+
+void add_premise_starts(const CertifyProblem& pr, std::vector<Start> candidates, std::vector<Start>& out) {
+  if (pr.premises.empty()) return;
+  const Params<RationalInterval> p = lift_params<RationalInterval>(pr.parameters);
+  auto holds = [&](const Start& c) {
+    const State<RationalInterval> s{RationalInterval(c.v), RationalInterval(c.z), RationalInterval(c.v_leader)};
+    bool ok = true;
+    for (PrincipleId id : pr.premises) ok = ok && certainly(state_satisfies(id, p, s));
+    return ok;
+  };
+  if (std::count_if(out.begin(), out.end(), holds) > 1) return;
+  std::vector<Start> kept;
+  for (const Start& c : candidates) {
+    bool known = false;
+    for (const Start& o : out) known = known || (o.v == c.v && o.z == c.z && o.v_leader == c.v_leader);
+    if (!known && holds(c)) kept.push_back(c);
+  }
+  if (kept.size() <= premise_starts) {
+    out.insert(out.end(), kept.begin(), kept.end());
+    return;
+  }
+  for (unsigned k = 0; k < premise_starts; ++k) out.push_back(kept[k * (kept.size() - 1) / (premise_starts - 1)]);
+}
+
 std::vector<Start> starts(const CertifyProblem& pr, const InitialSet& init, unsigned n) {
   std::vector<Start> out;
   const ParameterSet& ps = pr.parameters;
   const Range vl = init.kind != InitialKind::premises && init.v_leader ? *init.v_leader : pr.domain[vi(Var::v_leader)];
   if (init.kind == InitialKind::equilibrium) {
-    std::vector<Rational> vs = grid(init.v, n);
-    std::reverse(vs.begin(), vs.end());  // fastest first
-    for (const Rational& v : vs)
-      for (const Rational& l : grid(vl, 2)) out.push_back({v, ps[ParameterId::zeta] + ps[ParameterId::tau] * v, l});
+    auto line = [&](unsigned count) {
+      std::vector<Start> states;
+      std::vector<Rational> vs = grid(init.v, count);
+      std::reverse(vs.begin(), vs.end());  // fastest first
+      for (const Rational& v : vs)
+        for (const Rational& l : grid(vl, 2)) states.push_back({v, ps[ParameterId::zeta] + ps[ParameterId::tau] * v, l});
+      return states;
+    };
+    out = line(n);
+    add_premise_starts(pr, line(premise_grid), out);
     return out;
   }
   const Range v = init.kind == InitialKind::box ? init.v : pr.domain[vi(Var::v)];
@@ -68,6 +108,16 @@ std::vector<Start> starts(const CertifyProblem& pr, const InitialSet& init, unsi
         }
         out.push_back({a, b, l});
       }
+  if (init.kind == InitialKind::box) {
+    std::vector<Start> finer;
+    std::vector<Rational> fv = grid(v, premise_grid / 4 + 1), fz = grid(z, premise_grid / 4 + 1);
+    std::reverse(fv.begin(), fv.end());
+    std::reverse(fz.begin(), fz.end());
+    for (const Rational& a : fv)
+      for (const Rational& b : fz)
+        for (const Rational& l : grid(vl, 2)) finer.push_back({a, b, l});
+    add_premise_starts(pr, std::move(finer), out);
+  }
   return out;
 }
 
