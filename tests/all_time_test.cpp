@@ -334,3 +334,81 @@ TEST_CASE("Simplified Gipps's safe stopping from the whole equilibrium line: vio
   const TraceReplayOutcome replayed = replay_trace_violation({tv.setup, pr.principle, pr.options, tv.obligation, tv.step});
   CHECK(replayed.confirmed);
 }
+
+TEST_CASE("Gipps from its equilibrium line: the first step enters its safe-speed level set, which it keeps") {
+  const Case c = load("gipps-all-time.json");
+  for (PrincipleId id : {PrincipleId::comfort_jam_spacing, PrincipleId::minimum_jam_spacing, PrincipleId::forward_travel,
+                         PrincipleId::speed_limit, PrincipleId::well_defined}) {
+    INFO(principle_info(id).name);
+    const AllTimeResult r = run(c, id);
+    REQUIRE(r.verdict == Verdict::certified);
+    CHECK(r.method == "inductive invariant");
+    CHECK(r.reached_after == 1);
+    REQUIRE(r.templates.size() == 1);
+    CHECK(r.templates[0].kind == Template::stopping_distance);
+    CHECK(r.templates[0].reaction_of == ParameterId::tau_1);
+    // The line itself is not in the set (at v = 9 m/s, tau v = 14.4 m of
+    // clearance against (tau_1 - e) v + v^2/(2 beta) = 30.2 m): entered, not held.
+    const auto held = invariant_questions(principle_problem(c, id), *c.spec.initial, r.invariant_premises, r.templates);
+    CHECK(certify(held.front().problem).verdict == Verdict::violated);
+  }
+  // Independently, in doubles, Gipps's step as the paper writes it: from 60
+  // states of the line for 60 s, every state after the first lies in the set,
+  // above zeta, at v in [0, mu], with the root's argument positive.
+  const double beta = 1.67, t1 = 2.0 / 3, tr = 1, ap = 0.73, mu = 100.0 / 3, e = 0.001, zeta = 7;
+  double worst_template = 1e9, worst_gap = 1e9, worst_arg = 1e9, least_v = 1e9, most_v = -1e9;
+  for (int k = 0; k <= 60; ++k) {
+    double v = mu * k / 60, z = zeta + 1.6 * v;
+    for (int step = 0; step < 60000; ++step) {
+      const double arg = beta * beta * t1 * t1 + 2 * beta * (z - zeta) + 2 * beta * (t1 - tr) * v;
+      worst_arg = std::min(worst_arg, arg);
+      const double accel = v + 2.5 * ap * e * (1 - v / mu) * std::sqrt(0.025 + v / mu);
+      v = std::min(accel, std::sqrt(arg) - beta * t1);
+      z -= e * v;
+      const double c0 = z - zeta;
+      worst_template = std::min(worst_template, c0 - (t1 - e) * v - v * v / (2 * beta));
+      worst_gap = std::min(worst_gap, c0);
+      least_v = std::min(least_v, v), most_v = std::max(most_v, v);
+    }
+  }
+  CHECK(worst_template > -1e-9);
+  CHECK(worst_gap > -1e-9);
+  CHECK(worst_arg > 0);
+  CHECK(least_v > -1e-12);
+  CHECK(most_v <= mu);
+}
+
+TEST_CASE("BDA-Newell through its collision keeps the speed limit and bounded control: an invariant unbounded in v and z") {
+  const Case c = load("bda-newell-all-time.json");
+  for (PrincipleId id : {PrincipleId::speed_limit, PrincipleId::bounded_acceleration, PrincipleId::bounded_deceleration}) {
+    INFO(principle_info(id).name);
+    const AllTimeResult r = run(c, id);
+    REQUIRE(r.verdict == Verdict::certified);
+    CHECK(r.method == "inductive invariant");
+    CHECK(r.relaxed.below[static_cast<int>(Var::z)]);
+    CHECK(r.relaxed.below[static_cast<int>(Var::v)]);
+    CHECK(r.invariant_premises == std::vector<PrincipleId>{PrincipleId::speed_limit});
+    // Within the domain no set holds the trajectories: the same set bounded
+    // by the domain is not inductive (the collision takes z below 0).
+    const auto bounded = invariant_questions(principle_problem(c, id), *c.spec.initial, r.invariant_premises, {});
+    CHECK(certify(bounded[1].problem).verdict == Verdict::violated);
+  }
+  // Independently, in doubles: the paper's run from (30, 55) at its step
+  // goes 214.5 m past the leader and backs off again; at every step
+  // v <= mu, and where v >= 0 (the premise) the acceleration lies in
+  // [-beta, alpha (1 - v/mu)].
+  const double e = 0.0001, alpha = 0.73, beta = 1.67, mu = 30, zeta = 7, tau = 1.6;
+  double v = 30, z = 55, least_z = 1e9, least_v = 1e9, worst = 1e9, fastest = -1e9;
+  for (int step = 0; step < 1200000; ++step) {
+    const double next = std::max(v - e * beta, std::min({v + e * alpha * (1 - v / mu), mu, (z - zeta) / tau}));
+    fastest = std::max(fastest, next);
+    if (v >= 0) worst = std::min({worst, v + e * alpha * (1 - v / mu) - next + 1e-12, next - (v - e * beta) + 1e-12});
+    v = next;
+    z -= e * v;
+    least_z = std::min(least_z, z), least_v = std::min(least_v, v);
+  }
+  CHECK(fastest <= mu);
+  CHECK(least_z < -200);  // far outside any domain of spacings >= 0
+  CHECK(least_v < 0);
+  CHECK(worst >= 0);
+}

@@ -443,3 +443,105 @@ TEST_CASE("A margin whose min holds the premise's own bound is proved on one box
   REQUIRE(premises.size() + 1 == c.problem.premises.size());
   CHECK(!check::check_claim(weaker).valid);
 }
+
+TEST_CASE("An invariant entered after one step: Gipps's certificate checks; the entry, the first step and the step e are required") {
+  const Made m = make("gipps-all-time.json");
+  const PrincipleClaim base = claim(m, PrincipleId::forward_travel);
+  REQUIRE(base.all_time);
+  REQUIRE(base.all_time->reached_after == 1);
+  REQUIRE(base.all_time->questions.size() == 4);
+  CHECK(base.all_time->questions[0].role == "first-step");
+  CHECK(base.all_time->questions[1].role == "entry");
+  REQUIRE(check::check_claim(base).valid);
+  SUBCASE("claimed to hold the initial set itself") {
+    PrincipleClaim c = base;
+    c.all_time->reached_after = 0;
+    CHECK_FALSE(check::check_claim(c).valid);
+  }
+  SUBCASE("the entry question left out") {
+    PrincipleClaim c = base;
+    c.all_time->questions.erase(c.all_time->questions.begin() + 1);
+    CHECK(rejected_naming(check::check_claim(c), "4 questions to prove, the certificate has 3"));
+  }
+  SUBCASE("the template's reaction time not less the step") {
+    PrincipleClaim c = base;
+    c.all_time->templates[0].reaction_of.reset();
+    CHECK_FALSE(check::check_claim(c).valid);
+  }
+  SUBCASE("over a dt range") {
+    PrincipleClaim c = base;
+    c.problem.domain[static_cast<int>(Var::e)].hi = Rational(1, 500);
+    CHECK(rejected_naming(check::check_claim(c), "needs one step e"));
+  }
+  SUBCASE("an initial set of premises") {
+    PrincipleClaim c = base;
+    c.all_time->initial.kind = InitialKind::premises;
+    CHECK(rejected_naming(check::check_claim(c), "entered after one step needs a box or equilibrium"));
+  }
+}
+
+TEST_CASE("An invariant unbounded in v and z: BDA-Newell's certificate checks; its ends and its leaves are checked") {
+  const Made m = make("bda-newell-all-time.json");
+  const PrincipleClaim base = claim(m, PrincipleId::bounded_acceleration);
+  REQUIRE(base.all_time);
+  REQUIRE(base.all_time->relaxed.any());
+  REQUIRE(check::check_claim(base).valid);
+  SUBCASE("claimed bounded: then the state must stay in the domain, which the collision leaves") {
+    PrincipleClaim c = base;
+    c.all_time->relaxed = {};
+    CHECK_FALSE(check::check_claim(c).valid);
+  }
+  SUBCASE("a leaf out to an unbounded end claimed by derivatives") {
+    PrincipleClaim c = base;
+    auto& cover = c.all_time->questions.back().obligations.front().second;
+    REQUIRE(cover.size() == 1);
+    cover[0].kind = CoverNode::gradient;
+    CHECK(rejected_naming(check::check_claim(c), "decided by intervals only"));
+  }
+  SUBCASE("entered after one step as well") {
+    PrincipleClaim c = base;
+    c.all_time->reached_after = 1;
+    CHECK(rejected_naming(check::check_claim(c), "an unbounded invariant is entered at once"));
+  }
+}
+
+TEST_CASE("Unbounded ends: a leaf reaching one is evaluated over the half-line, not the window") {
+  // Newell's forward travel, v(t+e) = min(mu, (z - zeta)/tau) >= 0, with no
+  // premise: it holds on spacings z in [7, 100] and fails below zeta.
+  CertifyProblem pr;
+  for (const auto& p : certify_problems(default_spec("newell")))
+    if (p.principle == PrincipleId::forward_travel) pr = p;
+  REQUIRE(pr.principle == PrincipleId::forward_travel);
+  pr.premises = {};
+  pr.domain[static_cast<int>(Var::z)] = {Rational(7), Rational(100)};
+  CertifyBudget b;
+  b.record_cover = true;
+  b.threads = 1;
+  b.max_boxes = 2000;
+  const CertifyResult window = certify(pr, b);
+  REQUIRE(window.verdict == Verdict::certified);
+  check::PrincipleClaim c;
+  c.problem = pr;
+  c.one_step = check::QuestionProof{"one_step", {}};
+  for (const auto& o : window.obligations) c.one_step->obligations.push_back({o.name, *o.cover});
+  REQUIRE(check::check_claim(c).valid);
+  // Reaching z to -infinity the claim is false: the search finds a real
+  // point past the window's end, and the window's cover is refused, its
+  // leaf at z = 7 now reaching below zeta.
+  CertifyProblem below = pr;
+  below.unbounded.below[static_cast<int>(Var::z)] = true;
+  const CertifyResult refuted = certify(below, b);
+  REQUIRE(refuted.verdict == Verdict::violated);
+  CHECK(refuted.counterexample->point[static_cast<int>(Var::z)] < Rational(7));
+  c.problem = below;
+  CHECK(rejected_naming(check::check_claim(c), "unbounded end"));
+  // Reaching z to +infinity it holds, and is proved by intervals out there.
+  CertifyProblem above = pr;
+  above.unbounded.above[static_cast<int>(Var::z)] = true;
+  const CertifyResult far = certify(above, b);
+  REQUIRE(far.verdict == Verdict::certified);
+  c.problem = above;
+  c.one_step->obligations.clear();
+  for (const auto& o : far.obligations) c.one_step->obligations.push_back({o.name, *o.cover});
+  CHECK(check::check_claim(c).valid);
+}

@@ -109,3 +109,42 @@ TEST_CASE("expanded differences: polynomial terms cancel, others are left alone"
   CHECK(p.expanded_sub(r.id, c.id) == (r - c).id);
   CHECK(p.expanded_sub(v.id, c.id) == (v - c).id);
 }
+
+TEST_CASE("expanded_sub squares a root away: Gipps's safe speed against its own level set") {
+  sym::Program p;
+  sym::ScopedProgram scope(p);
+  using sym::Expr;
+  const Expr v = Expr::variable(0), c = Expr::variable(1);
+  const Rational beta(167, 100), t1(2, 3), tr(1);
+  const Expr b = Expr::constant(beta), bt = Expr::constant(beta * t1);
+  // safe = sqrt((beta tau_1)^2 + 2 beta c + 2 beta (tau_1 - tau') v) - beta tau_1, and
+  // c - tau_1 safe - safe^2/(2 beta) is (tau' - tau_1) v wherever the root is defined.
+  const Expr arg = num::square(bt) + Expr(2) * b * c + Expr(2) * b * Expr::constant(t1 - tr) * v;
+  const Expr safe = num::sqrt_checked(arg).root - bt;
+  const Expr margin = c - Expr::constant(t1) * safe - num::square(safe) / (Expr(2) * b);
+  const int d = p.expanded_sub(c.id, (c - margin).id);
+  sym::Evaluator<RationalInterval> ev(p);
+  std::vector<RationalInterval> values;
+  for (int k = 0; k < 6; ++k) {
+    const Rational vv(k * 5, 3), cc(k * k + 2);
+    REQUIRE(ev.run({vv, cc}, values) == sym::EvalStatus::ok);
+    CHECK(values[static_cast<std::size_t>(d)].is_point());
+    CHECK(values[static_cast<std::size_t>(d)].lower() == (tr - t1) * vv);
+  }
+}
+
+TEST_CASE("expanded_sub: a root cubed is the argument times the root") {
+  sym::Program p;
+  sym::ScopedProgram scope(p);
+  using sym::Expr;
+  const Expr x = Expr::variable(0);
+  const Expr r = num::sqrt_checked(x).root;
+  const int cube = p.expanded_sub((r * r * r).id, (x * r).id);
+  CHECK(p.node(cube).op == sym::Op::constant);
+  CHECK(p.node(cube).value == Rational(0));
+  // sqrt(x)^2 - x is 0; sqrt(x)^2 - sqrt(x) is x - sqrt(x), nothing cancelled.
+  const int square = p.expanded_sub((r * r).id, x.id);
+  CHECK(p.node(square).op == sym::Op::constant);
+  CHECK(p.node(square).value == Rational(0));
+  CHECK(p.expanded_sub((r * r).id, r.id) == (r * r - r).id);
+}

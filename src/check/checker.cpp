@@ -33,6 +33,7 @@ struct Statement {
   // ways, as above); any alternative suffices.
   std::vector<std::vector<std::vector<int>>> alternatives;
   Box root;  // the domain, cut down by premises that bound one variable
+  Unbounded unbounded;  // the problem's infinite ends, less those a premise bounds
 };
 
 // The alternatives for lhs - rhs >= 0: lists of nodes that are all >= 0
@@ -84,6 +85,7 @@ void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
   const Obligation<Expr>& o = obs.at(k);
   st.definedness = o.definedness;
   st.root = pr.domain;
+  st.unbounded = pr.unbounded;
   const auto free = free_variables(pr);
   const sym::Program& g = st.program;
   for (const auto& cond : problem::premise_conditions(pr, p, b, o)) {
@@ -105,8 +107,10 @@ void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
     }
     if (var >= 0 && free[static_cast<std::size_t>(var)]) {
       Range& r = st.root[static_cast<std::size_t>(var)];
-      if (lower && r.lo < bound) r.lo = bound;
-      if (!lower && bound < r.hi) r.hi = bound;
+      auto& below = st.unbounded.below[static_cast<std::size_t>(var)];
+      auto& above = st.unbounded.above[static_cast<std::size_t>(var)];
+      if (lower && (r.lo < bound || below)) r.lo = bound, below = false;
+      if (!lower && (bound < r.hi || above)) r.hi = bound, above = false;
     }
   }
   if (st.definedness) return;
@@ -250,6 +254,9 @@ class LeafChecker {
   // Empty when the leaf is decided as it says; else why not.
   std::string check(const CoverNode& node, const Box& box) {
     const CoverNode::Kind kind = node.kind;
+    bool extended = false;
+    const std::vector<Interval> reach = extended_enclosure(box, st_.root, st_.unbounded, &extended);
+    if (extended) return check_unbounded(kind, reach);
     std::vector<RI> x;
     for (const Range& r : box) x.emplace_back(r.lo, r.hi);
     if (kind == CoverNode::tangent) {
@@ -324,6 +331,42 @@ class LeafChecker {
   }
 
  private:
+  // A leaf at an unbounded end: it reaches to infinity there, so only
+  // outward-rounded double intervals over the half-line decide it.
+  std::string check_unbounded(CoverNode::Kind kind, const std::vector<Interval>& xi) {
+    std::vector<Interval> w;
+    const bool evaluated = doubles_.run(xi, w) != sym::EvalStatus::failed;
+    Tri wide = tri_unknown();
+    try {
+      wide = problem::build(pr_, pr_.ranged.empty() ? wide_params_ : problem::params_at(pr_, xi), xi).defined;
+    } catch (const std::domain_error&) {
+    }
+    auto nonnegative = [&](int node) { return evaluated && certainly(w[static_cast<std::size_t>(node)] >= Interval(0)); };
+    switch (kind) {
+      case CoverNode::discarded:
+        for (const auto& [m, strict] : st_.premises) {
+          const auto i = static_cast<std::size_t>(m);
+          if (evaluated && certainly_not(strict ? w[i] > Interval(0) : w[i] >= Interval(0))) return {};
+        }
+        return "no premise is shown to fail on it (out to the unbounded end)";
+      case CoverNode::undefined:
+        if (st_.definedness) return "the obligation is that the model is defined; the box claims it is not";
+        if (certainly_not(wide)) return {};
+        return "the model is not shown undefined on all of it (out to the unbounded end)";
+      case CoverNode::interval: {
+        if (st_.definedness) return certainly(wide) ? std::string() : "the model is not shown defined on all of it (out to the unbounded end)";
+        auto holds = [&](const std::vector<std::vector<int>>& branches) {
+          return std::all_of(branches.begin(), branches.end(), [&](const std::vector<int>& ways) {
+            return std::any_of(ways.begin(), ways.end(), nonnegative);
+          });
+        };
+        if (holds(st_.branches) || std::any_of(st_.alternatives.begin(), st_.alternatives.end(), holds)) return {};
+        return "interval evaluation out to the unbounded end does not show the margin >= 0";
+      }
+      default: return "a box reaching an unbounded end is decided by intervals only";
+    }
+  }
+
   Tri defined(const std::vector<RI>& x) const {
     Tri exact = tri_unknown();
     try {
@@ -629,7 +672,24 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
       out.valid = true;
       return out;
     }
-    const auto questions = invariant_questions(claim.problem, a.initial, a.premises, a.templates);
+    if (a.reached_after == 1 && (a.initial.kind == InitialKind::premises || claim.problem.gap_from)) {
+      out.failure = std::string(name) + ", for all time: an invariant entered after one step needs a box or equilibrium initial set";
+      return out;
+    }
+    for (const Template& t : a.templates)
+      if (t.reaction_of && claim.problem.domain[static_cast<int>(Var::e)].lo != claim.problem.domain[static_cast<int>(Var::e)].hi) {
+        out.failure = std::string(name) + ", for all time: a template whose reaction time is less the step needs one step e, not a dt range";
+        return out;
+      }
+    if (a.reached_after > 1) {
+      out.failure = std::string(name) + ", for all time: an invariant is entered at once or after one step";
+      return out;
+    }
+    if (a.relaxed.any() && (a.reached_after || claim.problem.gap_from)) {
+      out.failure = std::string(name) + ", for all time: an unbounded invariant is entered at once, with no jam spacing held as a gap";
+      return out;
+    }
+    const auto questions = invariant_questions(claim.problem, a.initial, a.premises, a.templates, a.reached_after, a.relaxed);
     if (questions.size() != a.questions.size()) {
       out.failure = std::string(name) + ", for all time: " + std::to_string(questions.size()) +
                     " questions to prove, the certificate has " + std::to_string(a.questions.size());

@@ -1038,6 +1038,8 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
       for (std::size_t i = 0; i < a->premises.size(); ++i)
         out << (i ? " and " : " ") << principle_info(a->premises[i]).premise_form;
       for (const auto& t : a->templates) out << " and " << to_string(t);
+      if (a->reached_after) out << ", which every first step from the initial set enters (and keeps the principle)";
+      if (a->relaxed.any()) out << ", reaching to infinity in v and z where no condition bounds them";
     }
   }
   out << "\n";

@@ -677,24 +677,55 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   // (a stronger set is fine if the initial set lies in it), alone and with
   // each template.
   struct Candidate {
+    Candidate(std::vector<PrincipleId> p, std::vector<Template> t, unsigned r = 0, Unbounded u = {})
+        : premises(std::move(p)), templates(std::move(t)), reached_after(r), relaxed(u) {}
     std::vector<PrincipleId> premises;
     std::vector<Template> templates;
+    unsigned reached_after = 0;
+    Unbounded relaxed;
   };
-  std::vector<Candidate> candidates = {{problem.premises, {}}};
+  std::vector<Candidate> candidates = {Candidate(problem.premises, {})};
   if (initial.kind != InitialKind::premises) {
     std::vector<PrincipleId> stronger = problem.premises;
     for (PrincipleId id : {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel})
       if (std::find(stronger.begin(), stronger.end(), id) == stronger.end()) stronger.push_back(id);
-    if (stronger != problem.premises) candidates.push_back({stronger, {}});
+    if (stronger != problem.premises) candidates.emplace_back(stronger, std::vector<Template>{});
     // The principle's own premise form need not be inductive (Newell's
     // minimum time gap at t+e compares with the shrunken z(t+e)).
     const std::vector<PrincipleId> base = {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel};
-    if (base != stronger && base != problem.premises) candidates.push_back({base, {}});
+    if (base != stronger && base != problem.premises) candidates.emplace_back(base, std::vector<Template>{});
     Template envelope{Template::braking_envelope, problem.parameters[ParameterId::beta]};
     envelope.b_is_beta = std::find(problem.ranged.begin(), problem.ranged.end(), ParameterId::beta) != problem.ranged.end();
     for (const Template& t : {Template{Template::time_gap, Rational(0)}, Template{Template::stopping_distance, Rational(0)}, envelope,
                               Template{Template::closing, Rational(0)}})
-      candidates.push_back({stronger, {t}});
+      candidates.emplace_back(stronger, std::vector<Template>{t});
+    // A Gipps-type step v(t+e) <= -beta r + sqrt((beta r)^2 + 2 beta c + ...)
+    // lands in c >= v (r - e) + v^2/(2 beta) from anywhere it is defined,
+    // its reaction time r less the step it then closes (docs/all-time.md):
+    // that set is entered after one step, though the initial set (the
+    // equilibrium line, far inside safe stopping) need not lie in it.
+    // The set depends on e: for one step e only.
+    const Range& e = problem.domain[vi(Var::e)];
+    if (!problem.gap_from && e.lo == e.hi) {
+      std::vector<ParameterId> reactions = {ParameterId::tau_1};
+      if (problem.model != ModelId::gipps) reactions = {ParameterId::tau_reaction};
+      for (ParameterId id : reactions) {
+        Template t{Template::stopping_distance, Rational(0)};
+        t.reaction_of = id;
+        candidates.emplace_back(stronger, std::vector<Template>{t}, 1);
+      }
+    }
+  }
+  // Unbounded in v and z: a trajectory that collides (BDA-Newell from v = 30
+  // m/s) leaves every bounded domain, yet no model here exceeds mu from below
+  // it, and some principles hold at every state. So also the whole plane,
+  // and the half-plane v <= mu, with the principle's own premises assumed
+  // where it is asked (docs/all-time.md, "Unbounded invariants").
+  if (!problem.gap_from && initial.kind != InitialKind::premises) {
+    Unbounded everywhere;
+    for (Var x : {Var::v, Var::z}) everywhere.below[static_cast<std::size_t>(vi(x))] = everywhere.above[static_cast<std::size_t>(vi(x))] = true;
+    candidates.emplace_back(std::vector<PrincipleId>{PrincipleId::speed_limit}, std::vector<Template>{}, 0, everywhere);
+    candidates.emplace_back(std::vector<PrincipleId>{}, std::vector<Template>{}, 0, everywhere);
   }
   // Failing questions fail fast (a counterexample), so a capped budget
   // keeps an undecidable one from delaying the trace search.
@@ -732,14 +763,18 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     std::string why;
     bool holds = true;
     std::vector<CertifyResult> proofs;
-    for (const InvariantQuestion& q : invariant_questions(problem, initial, candidate.premises, templates)) {
+    for (const InvariantQuestion& q :
+         invariant_questions(problem, initial, candidate.premises, templates, candidate.reached_after, candidate.relaxed)) {
       CertifyResult r;
       holds = certified(q.problem, r);
       proofs.push_back(std::move(r));
       if (!holds) {
         const std::string role = q.role;
         const bool undecided = proofs.back().verdict == Verdict::inconclusive;
-        why = role == "initial"     ? (undecided ? "the initial set is not proved inside it" : "the initial set is not inside it")
+        why = role == "initial"      ? (undecided ? "the initial set is not proved inside it" : "the initial set is not inside it")
+              : role == "first-step" ? (undecided ? "the principle is not proved on the first step" : "the principle fails on the first step")
+              : role == "entry"      ? (undecided ? "one step from the initial set is not proved to land in it"
+                                                  : "one step from the initial set does not land in it")
               : role == "inductive" ? (undecided ? "it is not proved inductive" : "it is not inductive")
               : undecided           ? "the principle is not proved one step ahead on it"
                                     : "the principle does not hold one step ahead on it";
@@ -750,11 +785,15 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     for (PrincipleId id : candidate.premises) name += std::string(name.empty() ? "" : " and ") + principle_info(id).premise_form;
     if (name.empty()) name = "the domain";
     for (const auto& t : templates) name += " and " + to_string(t);
+    if (candidate.reached_after) name += ", entered after one step";
+    if (candidate.relaxed.any()) name += ", unbounded in v and z";
     if (holds) {
       out.verdict = Verdict::certified;
       out.method = "inductive invariant";
       out.templates = templates;
       out.invariant_premises = candidate.premises;
+      out.reached_after = candidate.reached_after;
+      out.relaxed = candidate.relaxed;
       out.proofs = std::move(proofs);
       out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       return out;

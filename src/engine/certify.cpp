@@ -67,7 +67,9 @@ PointCheck check_point_at(const CertifyProblem& pr, std::size_t k, const Point& 
   Tri in_domain(true);
   const auto free = free_variables(pr);
   for (int i = 0; i < var_count; ++i)
-    if (free[static_cast<std::size_t>(i)] && (pt[i] < pr.domain[i].lo || pr.domain[i].hi < pt[i]))
+    if (free[static_cast<std::size_t>(i)] &&
+        ((pt[i] < pr.domain[i].lo && !pr.unbounded.below[static_cast<std::size_t>(i)]) ||
+         (pr.domain[i].hi < pt[i] && !pr.unbounded.above[static_cast<std::size_t>(i)])))
       in_domain = Tri(false);
   c.in_domain = in_domain;
   const Built<RationalInterval> b = build(pr, p, x);
@@ -120,6 +122,9 @@ struct Compiled {
   sym::Program program;
   std::vector<CompiledCondition> premises;
   int margin = -1;
+  // The problem's unbounded ends, less those a premise bounds (the root box
+  // then starts at the premise's bound).
+  Unbounded unbounded;
   // The margin as a conjunction: min(b_1, ..., b_k) >= 0 iff every b_i >= 0.
   // Each branch lists ways to prove it: b_i itself, and b_i - p_j for each
   // premise margin p_j (b_i >= p_j >= 0 wherever premise j holds: the
@@ -196,6 +201,7 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
   // Premises that bound one variable by a constant shrink the box instead
   // of being tested box by box.
   const auto free = free_variables(pr);
+  c.unbounded = pr.unbounded;
   int index = -1;
   for (const auto& cond : premise_conditions(pr, p, b, o)) {
     ++index;
@@ -219,8 +225,10 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
     }
     if (var >= 0 && free[static_cast<std::size_t>(var)]) {
       Range& r = box[static_cast<std::size_t>(var)];
-      if (lower && r.lo < bound) r.lo = bound;
-      if (!lower && bound < r.hi) r.hi = bound;
+      auto& below = c.unbounded.below[static_cast<std::size_t>(var)];
+      auto& above = c.unbounded.above[static_cast<std::size_t>(var)];
+      if (lower && (r.lo < bound || below)) r.lo = bound, below = false;
+      if (!lower && (bound < r.hi || above)) r.hi = bound, above = false;
       if (!cond.strict) continue;  // fully expressed by the box
     }
     c.premises.push_back({m, cond.strict, index});
@@ -234,7 +242,9 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
       c.branches.push_back(std::move(ways));
     }
     const auto forms = difference_forms(c.program, o.conclusion.lhs.id, o.conclusion.rhs.id, 0);
-    if (forms.size() > 1 || forms[0].size() > 1)
+    // One form of one term is the margin expanded: worth a try only where
+    // something cancelled (a Gipps-type template's root squared away).
+    if (forms.size() > 1 || forms[0].size() > 1 || forms[0][0] != c.margin)
       for (const auto& form : forms) {
         std::vector<std::vector<int>> branches;
         for (int b : form) {
@@ -280,8 +290,11 @@ class BoxProcessor {
 
   BoxResult process(const Box& box) {
     BoxResult r;
-    std::vector<Interval> x;
-    for (const Range& range : box) x.push_back(enclosing_interval(range));
+    // A box at an unbounded end of the window reaches to infinity there:
+    // only intervals over the half-line decide it (no exact corner, no
+    // derivatives, which see the window alone); its points are real ones.
+    bool extended = false;
+    const std::vector<Interval> x = extended_enclosure(box, initial_, c_.unbounded, &extended);
     // Premises.
     std::vector<Interval> values;
     const sym::EvalStatus st = interval_.run(x, values);
@@ -332,7 +345,7 @@ class BoxProcessor {
           return r;
         }
       }
-      if (certainly(defined)) {
+      if (certainly(defined) && !extended) {
         const GradientVerdict g = gradient_tier(box, c_.margin, &smear, &have_smear);
         r.exact_checks += g.exact_checks;
         bool proved = g.proved;
@@ -398,6 +411,26 @@ class BoxProcessor {
       candidates.push_back(low);
       candidates.push_back(high);
     }
+    // Past an unbounded end of the window: real points out there, one and
+    // 64 window widths beyond it.
+    if (extended)
+      for (int i = 0; i < var_count; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const Rational w = initial_[i].hi - initial_[i].lo;
+        if (!free_[k] || !(Rational(0) < w)) continue;
+        for (const Rational& far : {w, Rational(64) * w}) {
+          if (c_.unbounded.below[k] && box[i].lo == initial_[i].lo) {
+            Point p = centre;
+            p[i] = initial_[i].lo - far;
+            candidates.push_back(p);
+          }
+          if (c_.unbounded.above[k] && box[i].hi == initial_[i].hi) {
+            Point p = centre;
+            p[i] = initial_[i].hi + far;
+            candidates.push_back(p);
+          }
+        }
+      }
     for (const Point& pt : candidates) {
       if (!c_.definedness && certainly_not_violated_at(pt)) continue;
       ++r.exact_checks;

@@ -339,6 +339,23 @@ struct Reader {
     }
     return g;
   }
+  Unbounded unbounded(const json& node, const std::string& path) const {
+    Unbounded u;
+    if (!node.is_object()) fail(path, "an object of v and z, each [\"below\"], [\"above\"] or both", node);
+    for (const auto& [key, value] : node.items()) {
+      const std::string at = path + "/" + key;
+      if (key != "v" && key != "z") fail(at, "v or z (only they may reach to infinity)", json(key));
+      const auto k = static_cast<std::size_t>(key == "v" ? Var::v : Var::z);
+      const json& ends = array(value, at, "an array of \"below\" and \"above\"");
+      for (std::size_t i = 0; i < ends.size(); ++i) {
+        const std::string end = text(ends[i], at + "/" + std::to_string(i));
+        if (end == "below") u.below[k] = true;
+        else if (end == "above") u.above[k] = true;
+        else fail(at + "/" + std::to_string(i), "\"below\" or \"above\"", ends[i]);
+      }
+    }
+    return u;
+  }
   InitialSet initial(const json& node, const std::string& path) const {
     InitialSet s;
     const std::string kind = text(member(node, path, "kind", "box, equilibrium or premises"), path + "/kind");
@@ -365,9 +382,19 @@ struct Reader {
         if (kind == template_kind(k)) t.kind = k, found = true;
       if (!found) throw InputError(doc.source, ip + "/kind", "time_gap, stopping_distance, braking_envelope or closing", "\"" + kind + "\"");
       for (const auto& [key, value] : a[i].items())
-        if (key != "kind" && !(key == "b" && t.kind == Template::braking_envelope))
-          throw InputError(doc.source, ip + "/" + key, t.kind == Template::braking_envelope ? "only kind and b" : "only kind (a b belongs to a braking envelope)",
+        if (key != "kind" && !(key == "b" && t.kind == Template::braking_envelope) &&
+            !(key == "reaction_less_step" && t.kind == Template::stopping_distance))
+          throw InputError(doc.source, ip + "/" + key,
+                           t.kind == Template::braking_envelope    ? "only kind and b"
+                           : t.kind == Template::stopping_distance ? "only kind and reaction_less_step"
+                                                                   : "only kind (a b belongs to a braking envelope)",
                            "\"" + key + "\"");
+      if (t.kind == Template::stopping_distance && a[i].contains("reaction_less_step")) {
+        const std::string name = text(a[i]["reaction_less_step"], ip + "/reaction_less_step");
+        if (name == "tau_1") t.reaction_of = ParameterId::tau_1;
+        else if (name == "tau_reaction") t.reaction_of = ParameterId::tau_reaction;
+        else throw InputError(doc.source, ip + "/reaction_less_step", "tau_1 or tau_reaction", "\"" + name + "\"");
+      }
       if (t.kind == Template::braking_envelope && a[i].is_object() && a[i].contains("b") && a[i]["b"] == "beta") {
         t.b_is_beta = true;  // the envelope follows the parameter beta
       } else if (t.kind == Template::braking_envelope) {
@@ -431,6 +458,19 @@ std::string cover_to_text(const Cover& cover) {
 }
 
 namespace {
+// {"v": ["below"], "z": ["below", "above"]}: the ends that reach to infinity.
+json unbounded_json(const Unbounded& u) {
+  json out = json::object();
+  for (Var x : {Var::v, Var::z}) {
+    const auto k = static_cast<std::size_t>(x);
+    json ends = json::array();
+    if (u.below[k]) ends.push_back("below");
+    if (u.above[k]) ends.push_back("above");
+    if (!ends.empty()) out[var_name(x)] = ends;
+  }
+  return out;
+}
+
 json initial_json(const InitialSet& initial) {
   json init = {{"kind", to_string(initial.kind)}};
   if (initial.kind != InitialKind::premises) init["v"] = range_json(initial.v);
@@ -489,18 +529,20 @@ json certificate_to_json(const std::string& spec_name, const std::vector<Certify
         for (const auto& t : a.templates) {
           json tj = {{"kind", template_kind(t.kind)}};
           if (t.kind == Template::braking_envelope) tj["b"] = t.b_is_beta ? std::string("beta") : to_exact_string(t.b);
+          if (t.reaction_of) tj["reaction_less_step"] = parameter_info(*t.reaction_of).name;
           templates.push_back(tj);
         }
         json questions = json::array();
-        const auto roles = invariant_questions(p, *initial, a.invariant_premises, a.templates);
+        const auto roles = invariant_questions(p, *initial, a.invariant_premises, a.templates, a.reached_after, a.relaxed);
         for (std::size_t q = 0; q < a.proofs.size() && q < roles.size(); ++q) {
           json qj = question_json(a.proofs[q]);
           qj["role"] = roles[q].role;
           questions.push_back(std::move(qj));
         }
-        entry["all_time"] = {{"initial", initial_json(*initial)},
-                             {"invariant", {{"premises", names_json(a.invariant_premises)}, {"templates", templates}}},
-                             {"questions", questions}};
+        json invariant = {{"premises", names_json(a.invariant_premises)}, {"templates", templates}};
+        if (a.reached_after) invariant["reached_after"] = a.reached_after;
+        if (a.relaxed.any()) invariant["unbounded"] = unbounded_json(a.relaxed);
+        entry["all_time"] = {{"initial", initial_json(*initial)}, {"invariant", invariant}, {"questions", questions}};
       }
     }
     if (entry.contains("one_step") || entry.contains("all_time")) principles.push_back(std::move(entry));
@@ -558,6 +600,17 @@ CertificateFile parse_certificate(const ExactJson& doc) {
       const json& invariant = r.member(a, ap, "invariant", "the invariant {premises, templates}");
       at.premises = r.principles(r.member(invariant, inv, "premises", "an array of principle names"), inv + "/premises", true);
       at.templates = r.templates(r.member(invariant, inv, "templates", "an array of templates"), inv + "/templates");
+      for (const auto& [key, value] : invariant.items())
+        if (key != "premises" && key != "templates" && key != "reached_after" && key != "unbounded")
+          r.fail(inv + "/" + key, "only premises, templates, reached_after and unbounded", json(key));
+      if (invariant.contains("unbounded")) at.relaxed = r.unbounded(invariant["unbounded"], inv + "/unbounded");
+      if (invariant.contains("reached_after")) {
+        const json& k = invariant["reached_after"];
+        if (!k.is_number_unsigned() || k.get<unsigned>() > 1) r.fail(inv + "/reached_after", "0 or 1 (steps before the invariant holds)", k);
+        at.reached_after = k.get<unsigned>();
+        if (at.reached_after == 1 && at.initial.kind == InitialKind::premises)
+          r.fail(inv + "/reached_after", "0 for an initial set of premises (it is the invariant's own set)", k);
+      }
       const std::string qp = ap + "/questions";
       const json& qs = r.array(r.member(a, ap, "questions", "an array of questions"), qp, "an array of questions");
       for (std::size_t q = 0; q < qs.size(); ++q) {

@@ -17,6 +17,18 @@ namespace cfcert {
 using nlohmann::json;
 
 namespace {
+// {"v": ["below"], "z": ["below", "above"]}: the ends an invariant reaches to infinity at.
+nlohmann::json unbounded_ends(const Unbounded& u) {
+  nlohmann::json out = nlohmann::json::object();
+  for (Var x : {Var::v, Var::z}) {
+    const auto k = static_cast<std::size_t>(x);
+    nlohmann::json ends = nlohmann::json::array();
+    if (u.below[k]) ends.push_back("below");
+    if (u.above[k]) ends.push_back("above");
+    if (!ends.empty()) out[var_name(x)] = ends;
+  }
+  return out;
+}
 
 std::string decimal(const Rational& q) { return decimal_text(q); }
 
@@ -207,6 +219,8 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
     json templates = json::array();
     for (const auto& t : r.templates) templates.push_back(to_string(t));
     out["invariant"] = {{"premises", names(r.invariant_premises)}, {"templates", templates}};
+    if (r.reached_after) out["invariant"]["reached_after"] = r.reached_after;
+    if (r.relaxed.any()) out["invariant"]["unbounded"] = unbounded_ends(r.relaxed);
   }
   if (r.violation) {
     const TraceViolation& v = *r.violation;
@@ -293,9 +307,11 @@ std::string all_time_detail(const AllTimeReport& report) {
   } else if (r.verdict == Verdict::certified && r.method == "defined everywhere") {
     detail = "the update is defined at every state, wherever the trajectories go";
   } else if (r.verdict == Verdict::certified) {
-    detail = "invariant: domain";
+    detail = r.relaxed.any() ? "invariant: every state" : "invariant: domain";
     for (PrincipleId id : r.invariant_premises) detail += std::string(" & ") + principle_info(id).premise_form;
     for (const auto& t : r.templates) detail += " & " + to_string(t);
+    if (r.reached_after) detail += ", entered after one step";
+    if (r.relaxed.any()) detail += ", unbounded in v and z";
   } else if (!r.notes.empty()) {
     detail = r.notes.back();
   }

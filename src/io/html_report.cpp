@@ -1469,12 +1469,12 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       o.z_max = std::min(d(box[1].hi), 150.0);
       o.region_label = label;
       const Params<double> pd = lift_params<double>(p.parameters);
-      o.region = [conds, templates, pd](double v, double z) {
+      o.region = [conds, templates, pd, e = to_nearest_double(o.e)](double v, double z) {
         const State<double> s{v, z, 0};
         for (PrincipleId id : conds)
           if (!certainly(state_satisfies(id, pd, s))) return false;
         for (const auto& t : templates)
-          if (!certainly(problem::template_condition(t, pd, s).holds())) return false;
+          if (!certainly(problem::template_condition(t, pd, s, e).holds())) return false;
         return true;
       };
       return phase_diagram_svg(p.model, p.parameters, o, name + ": " + label + " in the (v, z) plane");
@@ -1534,6 +1534,8 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       std::string inv = "the domain";
       for (PrincipleId id : a.invariant_premises) inv += std::string(" and ") + principle_info(id).premise_form;
       for (const auto& t : a.templates) inv += " and " + to_string(t);
+      if (a.reached_after) inv += ", which the first step from every initial state enters (that step keeping the principle)";
+      if (a.relaxed.any()) inv += ", reaching to infinity in v and z where no condition bounds them";
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: by the inductive invariant "
         << esc(inv) << " (" << count_of(a.boxes, "box", "boxes") << ").</li>\n</ul>\n";
       // A picture is of one parameter set: over a range there is none to draw.

@@ -159,10 +159,61 @@ std::optional<Polynomial> product(const Polynomial& a, const Polynomial& b, std:
   return out;
 }
 
+// A square root sqrt(X) whose X expands is an atom of the polynomial, at
+// slot atom_slot + its node; atom^2 is reduced to X. That is exact wherever
+// the root is defined, the only place the expression means anything (a
+// Gipps-type template: (sqrt(X) - b)^2 + 2 b sqrt(X) = X + b^2).
+constexpr int atom_slot = 1 << 24;
+
 struct Expander {
   const Program& g;
   std::size_t max_terms;
   std::map<int, std::optional<Polynomial>> memo;  // the DAG shares nodes: expand each once
+  std::map<int, Polynomial> atoms;                 // slot -> the root's argument
+
+  // Every atom^k, k >= 2, replaced by atom^(k mod 2) X^(k div 2).
+  std::optional<Polynomial> reduced(Polynomial p) {
+    for (int round = 0; round < 8; ++round) {
+      bool again = false;
+      Polynomial out;
+      for (const auto& [m, c] : p) {
+        Monomial rest;
+        std::optional<Polynomial> factor;
+        for (const auto& [slot, power] : m) {
+          if (slot < atom_slot || power < 2) {
+            rest.push_back({slot, power});
+            continue;
+          }
+          if (power % 2) rest.push_back({slot, 1u});
+          Polynomial x{{Monomial{}, Rational(1)}};
+          for (unsigned i = 0; i < power / 2; ++i) {
+            auto q = product(x, atoms.at(slot), max_terms);
+            if (!q) return std::nullopt;
+            x = std::move(*q);
+          }
+          if (factor) {
+            auto q = product(*factor, x, max_terms);
+            if (!q) return std::nullopt;
+            factor = std::move(*q);
+          } else {
+            factor = std::move(x);
+          }
+        }
+        if (!factor) {
+          add_to(out, m, c);
+          continue;
+        }
+        again = true;
+        auto q = product(Polynomial{{rest, c}}, *factor, max_terms);
+        if (!q) return std::nullopt;
+        for (const auto& [mq, cq] : *q) add_to(out, mq, cq);
+        if (out.size() > max_terms) return std::nullopt;
+      }
+      p = std::move(out);
+      if (!again) return p;
+    }
+    return std::nullopt;
+  }
 
   std::optional<Polynomial> of(int id) {
     if (auto it = memo.find(id); it != memo.end()) return it->second;
@@ -196,7 +247,16 @@ struct Expander {
       case Op::mul: {
         const auto a = of(n.args[0]), b = of(n.args[1]);
         if (!a || !b) return std::nullopt;
-        return product(*a, *b, max_terms);
+        auto q = product(*a, *b, max_terms);
+        if (!q || atoms.empty()) return q;
+        return reduced(std::move(*q));
+      }
+      case Op::sqrt: {
+        const auto a = of(n.args[0]);
+        if (!a) return std::nullopt;
+        const int slot = atom_slot + id;
+        atoms[slot] = *a;
+        return Polynomial{{Monomial{{slot, 1u}}, Rational(1)}};
       }
       case Op::div: {
         const Node& d = g.node(n.args[1]);
@@ -219,10 +279,15 @@ struct Expander {
           auto q = product(p, *a, max_terms);
           if (!q) return std::nullopt;
           p = std::move(*q);
+          if (!atoms.empty()) {
+            auto r = reduced(std::move(p));
+            if (!r) return std::nullopt;
+            p = std::move(*r);
+          }
         }
         return p;
       }
-      default: return std::nullopt;  // min, max, sqrt
+      default: return std::nullopt;  // min, max
     }
   }
 };
@@ -239,7 +304,10 @@ int Program::expanded_sub(int a, int b, std::size_t max_terms) {
   int sum = constant(Rational(0));
   for (const auto& [m, c] : d) {
     int term = constant(c);
-    for (const auto& [slot, power] : m) term = mul(term, power == 1 ? variable(slot) : pow_int(variable(slot), power));
+    for (const auto& [slot, power] : m) {
+      const int base = slot >= atom_slot ? slot - atom_slot : variable(slot);
+      term = mul(term, power == 1 ? base : pow_int(base, power));
+    }
     sum = add(sum, term);
   }
   return sum;

@@ -1,5 +1,7 @@
 #include "cfcert/statement/question.hpp"
 
+#include <limits>
+
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
@@ -90,11 +92,30 @@ Interval enclosing_interval(const Range& r) {
   return Interval(enclosing_doubles(r.lo).first, enclosing_doubles(r.hi).second);
 }
 
+std::vector<Interval> extended_enclosure(const Box& box, const Box& root, const Unbounded& u, bool* extended) {
+  std::vector<Interval> x;
+  bool any = false;
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < var_count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    Interval r = enclosing_interval(box[k]);
+    const bool low = u.below[k] && box[k].lo == root[k].lo, high = u.above[k] && box[k].hi == root[k].hi;
+    if (low || high) r = Interval(low ? -infinity : r.inf(), high ? infinity : r.sup()), any = true;
+    x.push_back(r);
+  }
+  if (extended) *extended = any;
+  return x;
+}
+
 std::string to_string(const Template& t) {
   switch (t.kind) {
     case Template::time_gap: return "clearance >= tau v";
     case Template::closing: return "clearance <= tau v";
-    case Template::stopping_distance: return "clearance >= v tau' + v^2/(2 beta)";
+    case Template::stopping_distance:
+      if (t.reaction_of)
+        return std::string("clearance >= v (") + (*t.reaction_of == ParameterId::tau_1 ? "tau_1" : "tau'") +
+               " - e) + v^2/(2 beta)";
+      return "clearance >= v tau' + v^2/(2 beta)";
     case Template::braking_envelope:
       return t.b_is_beta ? "clearance >= v^2/(2 beta)" : "clearance >= v^2/(2 b), b = " + to_exact_string(t.b) + " m/s^2";
   }
@@ -166,12 +187,40 @@ const char* to_string(TraceArithmetic a) {
 
 std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
                                                    const std::vector<PrincipleId>& premises,
-                                                   const std::vector<Template>& templates) {
+                                                   const std::vector<Template>& templates,
+                                                   unsigned reached_after, const Unbounded& relaxed) {
   std::vector<InvariantQuestion> out;
   CertifyProblem base = problem;
   base.premises = premises;
   base.templates = templates;
-  if (initial.kind != InitialKind::premises) {
+  if (reached_after > 1) throw std::invalid_argument("an invariant is entered at once or after one step");
+  for (int i = 0; i < var_count; ++i)
+    if ((relaxed.below[static_cast<std::size_t>(i)] || relaxed.above[static_cast<std::size_t>(i)]) && i != vi(Var::v) && i != vi(Var::z))
+      throw std::invalid_argument("only v and z may reach to infinity");
+  if (relaxed.any() && (reached_after || problem.gap_from))
+    throw std::invalid_argument("an unbounded invariant is entered at once, with no jam spacing held as a gap");
+  for (const Template& t : templates)
+    if (t.reaction_of && problem.domain[vi(Var::e)].lo != problem.domain[vi(Var::e)].hi)
+      throw std::invalid_argument("a template whose reaction time is less the step needs one step e, not a dt range");
+  if (reached_after == 1 && (initial.kind == InitialKind::premises || problem.gap_from))
+    throw std::invalid_argument("an invariant entered after one step needs a box or equilibrium initial set, and no jam spacing as a gap");
+  if (reached_after == 1) {
+    // The initial states themselves: the principle's first step from them,
+    // under the principle's own premises; then one step lands in I.
+    CertifyProblem first = problem;
+    first.domain[vi(Var::v)] = initial.v;
+    first.domain[vi(Var::z)] = initial.z;
+    if (problem.leader.kind != LeaderClass::stationary && initial.v_leader)
+      first.domain[vi(Var::v_leader)] = *initial.v_leader;
+    first.equilibrium_line = initial.kind == InitialKind::equilibrium;
+    out.push_back({"first-step", first});
+    CertifyProblem entry = first;
+    entry.premises = premises;
+    entry.templates = templates;
+    entry.question = Question::invariance;
+    entry.entry_target = problem.domain;
+    out.push_back({"entry", entry});
+  } else if (initial.kind != InitialKind::premises) {
     CertifyProblem ini = base;
     ini.question = Question::initial;
     ini.domain[vi(Var::v)] = initial.v;
@@ -201,10 +250,19 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
       out.push_back({"initial", ini});
     }
   }
+  // The initial set's own questions range over it alone.
+  for (auto& q : out) q.problem.unbounded = {};
   CertifyProblem inv = base;
   inv.question = Question::invariance;
+  inv.unbounded = relaxed;
   out.push_back({"inductive", inv});
-  out.push_back({"principle", base});
+  CertifyProblem principle = base;
+  principle.unbounded = relaxed;
+  if (relaxed.any())
+    for (PrincipleId id : problem.premises)
+      if (std::find(principle.premises.begin(), principle.premises.end(), id) == principle.premises.end())
+        principle.premises.push_back(id);
+  out.push_back({"principle", principle});
   return out;
 }
 

@@ -105,6 +105,11 @@ struct AllTimeResult {
   std::string method;
   std::vector<Template> templates;    // of the invariant
   std::vector<PrincipleId> invariant_premises;
+  // 1: the invariant holds the initial set's image after one step, not the
+  // set itself (invariant_questions()'s "first-step" and "entry").
+  unsigned reached_after = 0;
+  // Ends of v and z where the invariant reaches to infinity (invariant_questions()'s `relaxed`).
+  Unbounded relaxed;
   std::optional<TraceViolation> violation;
   std::vector<std::string> notes;     // what was tried, when inconclusive
   std::uint64_t traces = 0, steps = 0;  // simulated

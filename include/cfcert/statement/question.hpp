@@ -61,6 +61,25 @@ struct Range {
   Rational lo, hi;
 };
 using Box = std::array<Range, var_count>;
+
+// Ends of a domain that reach to infinity (for v and z: an invariant need
+// not lie in any bounded box, docs/all-time.md "Unbounded invariants").
+// The domain's own end there is a window for the search (its points, its
+// splits); a box that reaches that end of the window reaches to -infinity
+// (below) or +infinity (above), and is decided by outward-rounded double
+// intervals over the half-line, which hold infinite ends.
+struct Unbounded {
+  std::array<bool, var_count> below{}, above{};
+  bool any() const {
+    for (int i = 0; i < var_count; ++i)
+      if (below[static_cast<std::size_t>(i)] || above[static_cast<std::size_t>(i)]) return true;
+    return false;
+  }
+};
+// The enclosure in doubles of a box of the window `root`, each side that
+// reaches an unbounded end of it extended to infinity there; `extended`
+// says whether any was.
+std::vector<Interval> extended_enclosure(const Box& box, const Box& root, const Unbounded& u, bool* extended);
 // The tightest interval of doubles that encloses the range.
 Interval enclosing_interval(const Range& r);
 using Point = std::array<Rational, var_count>;
@@ -76,6 +95,12 @@ using Point = std::array<Rational, var_count>;
 struct Template {
   enum Kind { time_gap, stopping_distance, braking_envelope, closing } kind = time_gap;
   Rational b{1};  // braking_envelope's deceleration, m/s^2
+  // stopping_distance with the reaction time r = this parameter less the
+  // step e (s) in place of tau': the level set of a Gipps-type safe speed,
+  // v <= -beta r + sqrt((beta r)^2 + 2 beta c), which such a model's step
+  // enters with r = its own reaction time less the e the step then closes.
+  // The set depends on e, so e must be one value (not a dt range).
+  std::optional<ParameterId> reaction_of = std::nullopt;
   // braking_envelope with b = the parameter beta itself (as beta ranges,
   // the envelope follows it); `b` is then not read.
   bool b_is_beta = false;
@@ -113,6 +138,14 @@ struct CertifyProblem {
   std::optional<ParameterId> gap_from;
   Range z_range{Rational(0), Rational(0)};
   Box domain;  // every variable; a variable not free has lo == hi
+  // Ends of the domain that reach to infinity (v and z only); the domain's
+  // ends there are the search's window.
+  Unbounded unbounded;
+  // Question::invariance from the initial set, which the domain's v and z
+  // then hold (docs/all-time.md, "entered after one step"): nothing of I is
+  // assumed at t, and after one step the state lies in I and within this
+  // box, I's domain.
+  std::optional<Box> entry_target;
 };
 
 // Which variables the problem reads (others are fixed at their lo).
@@ -229,13 +262,24 @@ struct LeadIn {
 // lies in I (box and equilibrium initial sets; the premises' states are I);
 // "inductive", I keeps its conditions and the domain's bounds one step
 // later; "principle", the principle holds one step ahead everywhere on I.
+// With reached_after = 1 (box and equilibrium initial sets), I need not
+// hold the initial set but its image after one step: "initial" is replaced
+// by "first-step", the principle one step ahead from every initial state
+// (under its own premises), and "entry", one step from every initial state
+// lands in I within the domain. With `relaxed` ends (v and z only; I
+// entered at once), I reaches to infinity there: its inductive and
+// principle questions range over the half-lines and ask nothing of the
+// state's staying within those ends, and the principle question assumes
+// the principle's own premises beside I's (an invariant that ignores them
+// may reach where they fail: BDA-Newell's v < 0 after its collision).
 struct InvariantQuestion {
   const char* role;
   CertifyProblem problem;
 };
 std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
                                                    const std::vector<PrincipleId>& premises,
-                                                   const std::vector<Template>& templates);
+                                                   const std::vector<Template>& templates,
+                                                   unsigned reached_after = 0, const Unbounded& relaxed = {});
 
 // The shortest rational in [lo + w/4, hi - w/4] (w = hi - lo): a split
 // point that keeps reported numbers short.
@@ -346,14 +390,22 @@ Built<N> build(const CertifyProblem& pr, const Params<N>& p, const std::vector<N
   return b;
 }
 
-template <class N> Condition<N> template_condition(const Template& t, const Params<N>& p, const State<N>& s) {
+template <class N>
+Condition<N> template_condition(const Template& t, const Params<N>& p, const State<N>& s, const N& e) {
   const N c = principle_detail::clearance(p, s);
   switch (t.kind) {
     case Template::time_gap: return {c, p.tau * s.v};
     // As v >= c / tau: a principle's margin minus this one cancels the
     // time-gap speed (z - zeta) / tau the Newell family writes.
     case Template::closing: return {s.v, c / p.tau};
-    case Template::stopping_distance: return {c, principle_detail::stopping_distance(p, s.v)};
+    case Template::stopping_distance:
+      if (t.reaction_of) {
+        N r = p.tau_1;
+        if (*t.reaction_of == ParameterId::tau_reaction) r = p.tau_reaction;
+        else if (*t.reaction_of != ParameterId::tau_1) throw std::invalid_argument("a reaction time is tau_1 or tau_reaction");
+        return {c, s.v * (r - e) + num::square(s.v) / (N(2) * p.beta)};
+      }
+      return {c, principle_detail::stopping_distance(p, s.v)};
     case Template::braking_envelope:
       // With b = beta (> 0), as 2 beta c >= v^2: polynomial, so that the
       // premise and its image after a step cancel when expanded.
@@ -391,7 +443,7 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
                        !is_two_step(pr.principle);
   for (std::size_t i = 0; i < pr.templates.size(); ++i) {
     if (!by_case) {
-      out.push_back({template_names[i], "the invariant's template", {}, false, template_condition(pr.templates[i], p, at)});
+      out.push_back({template_names[i], "the invariant's template", {}, false, template_condition(pr.templates[i], p, at, b.t.e)});
       continue;
     }
     for (std::size_t k = 0; k < b.cases.size(); ++k) {
@@ -400,7 +452,7 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
       std::vector<Condition<N>> when;
       for (const auto& [lhs, rhs] : b.cases[k].when) when.push_back({lhs, rhs});
       out.push_back({case_names[i][k], "the invariant's template, where v(t+e) is this branch of the update", when,
-                     false, template_condition(pr.templates[i], p, t.next_state())});
+                     false, template_condition(pr.templates[i], p, t.next_state(), b.t.e)});
     }
   }
   if (pr.question == Question::initial && !pr.initial_premises.empty()) {
@@ -412,8 +464,10 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
     for (auto& o : out) o.premises.insert(o.premises.end(), assumed.begin(), assumed.end());
   }
   if (pr.question == Question::invariance) {
-    const Box& d = pr.domain;
+    const Box& d = pr.entry_target ? *pr.entry_target : pr.domain;
     auto bound = [&](const char* name, const char* formula, const N& value, Var x, bool upper) {
+      // Nothing to stay within at an end that reaches to infinity.
+      if (!pr.entry_target && (upper ? pr.unbounded.above : pr.unbounded.below)[static_cast<std::size_t>(vi(x))]) return;
       // Where z holds a gap, the spacing z(t+e) stays within z's own range
       // (then the gap does too, once z(t+e) >= the jam spacing is proved).
       const Range& r = x == Var::z && pr.gap_from ? pr.z_range : d[vi(x)];
@@ -422,7 +476,7 @@ std::vector<Obligation<N>> problem_obligations(const CertifyProblem& pr, const P
     };
     bound("stays-v-min", "v(t+e) >= the domain's least v", at.v, Var::v, false);
     bound("stays-v-max", "v(t+e) <= the domain's largest v", at.v, Var::v, true);
-    if (!pr.equilibrium_line) {
+    if (!pr.equilibrium_line || pr.entry_target) {
       bound("stays-z-min", "z(t+e) >= the domain's least z", at.z, Var::z, false);
       bound("stays-z-max", "z(t+e) <= the domain's largest z", at.z, Var::z, true);
     }
@@ -453,6 +507,9 @@ template <class N> std::vector<Condition<N>> premise_conditions(const CertifyPro
   // cancels against the model's own branch, the simplified Gipps model's and
   // any custom model's (which may write that branch).
   const bool solved_form = pr.model == ModelId::gipps_simplified || pr.model == ModelId::custom;
+  // Entering I from the initial set: nothing of I holds yet.
+  const bool assume_invariant = !pr.entry_target;
+  if (assume_invariant)
   for (PrincipleId id : pr.premises)
     if (auto c = premise_condition(id, p, b.t.now)) {
       out.push_back(*c);
@@ -464,10 +521,10 @@ template <class N> std::vector<Condition<N>> premise_conditions(const CertifyPro
     out.push_back({b.t.now.z, num::lift<N>(pr.z_range.lo)});
     out.push_back({num::lift<N>(pr.z_range.hi), b.t.now.z});
   }
-  if (pr.question != Question::initial)
+  if (pr.question != Question::initial && assume_invariant)
     for (const Template& t : pr.templates) {
-      out.push_back(template_condition(t, p, b.t.now));
-      if (solved_form && t.kind == Template::stopping_distance) out.push_back(stopping_distance_speed_form(p, b.t.now));
+      out.push_back(template_condition(t, p, b.t.now, b.t.e));
+      if (solved_form && t.kind == Template::stopping_distance && !t.reaction_of) out.push_back(stopping_distance_speed_form(p, b.t.now));
       // The same premise as c >= v^2 / (2 beta): what cancels against a
       // spacing's own step (c(t+e) = c - e v(t+e)) is this form.
       if (t.kind == Template::braking_envelope && t.b_is_beta)
