@@ -146,3 +146,34 @@ TEST_CASE("bad certify settings name the JSON path") {
   CHECK(error_of(R"({"model": "newell", "budget": {"max_boxes": 0.5}})").first == "/budget/max_boxes");
   CHECK(error_of(R"({"model": "newell", "budget": {"time_limit": -1}})").first == "/budget/time_limit");
 }
+
+TEST_CASE("a domain may leave an end of v or z open: the claim reaches to infinity, the search keeps a window") {
+  const Spec s = parse(R"({"model": "newell", "parameters": {"mu": 30}, "domain": {"z": {"min": 7}, "v": {"max": 30}}})");
+  CHECK(s.domain_unbounded.above[static_cast<int>(Var::z)]);
+  CHECK(s.domain_unbounded.below[static_cast<int>(Var::v)]);
+  CHECK_FALSE(s.domain_unbounded.below[static_cast<int>(Var::z)]);
+  const Box d = certify_domain(s);
+  CHECK(d[static_cast<int>(Var::z)].lo == Rational(7));
+  CHECK(Rational(7) < d[static_cast<int>(Var::z)].hi);  // the default's end
+  CHECK(d[static_cast<int>(Var::v)].hi == Rational(30));
+  for (const auto& p : certify_problems(s)) CHECK(p.unbounded.above[static_cast<int>(Var::z)]);
+  // Past the default's end: one end's size beyond the given end.
+  const Spec far = parse(R"({"model": "newell", "domain": {"z": {"min": 5000}}})");
+  CHECK(certify_domain(far)[static_cast<int>(Var::z)].hi == Rational(10000));
+  // Written back as given.
+  const nlohmann::json j = spec_to_json(s);
+  CHECK(j["domain"]["z"] == nlohmann::json({{"min", "7"}}));
+  // Only v and z; the given end within the variable's valid range; not
+  // with a ranging jam spacing assumed (z is then a gap).
+  CHECK(error_of(R"({"model": "newell", "domain": {"dawdle": {"min": 0}}})").first == "/domain/dawdle/max");
+  CHECK(error_of(R"({"model": "newell", "domain": {"z": {"min": -2000000}}})").first == "/domain/z/min");
+  CHECK(error_of(R"({"model": "newell", "domain": {"z": {"min": 7, "step": 1}}})").first == "/domain/z/step");
+  std::string refused;
+  try {
+    certify_problems(parse(R"({"model": "newell", "parameters": {"zeta": {"min": 6, "max": 8}}, "domain": {"z": {"min": 0}, "v": {"min": 0, "max": 30}},
+                               "principles": {"comfort-jam-spacing": {"premises": ["comfort-jam-spacing"]}}})"));
+  } catch (const InputError& e) {
+    refused = e.path() + ": " + e.expected();
+  }
+  CHECK(refused.find("/domain/z: both ends of z") == 0);
+}

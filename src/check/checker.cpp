@@ -644,12 +644,18 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
     bool inside = true;
     // z's own range: the domain's, or z_range where z holds a gap.
     const Range& spacing = claim.problem.gap_from ? claim.problem.z_range : d[z];
-    if (a.initial.kind == InitialKind::box) inside = within(a.initial.v, d[v]) && within(a.initial.z, spacing);
+    // An open end of the domain holds whatever lies past it.
+    const Unbounded& open = claim.problem.unbounded;
+    auto in = [&](const Range& inner, const Range& outer, int var) {
+      return (open.below[static_cast<std::size_t>(var)] || !(inner.lo < outer.lo)) &&
+             (open.above[static_cast<std::size_t>(var)] || !(outer.hi < inner.hi));
+    };
+    if (a.initial.kind == InitialKind::box) inside = in(a.initial.v, d[v], v) && in(a.initial.z, spacing, z);
     if (a.initial.kind == InitialKind::equilibrium) {
       // Every equilibrium state at every value of zeta and tau (> 0; v >= 0).
       const Range zeta = parameter_range(claim.problem, ParameterId::zeta), tau = parameter_range(claim.problem, ParameterId::tau);
-      inside = within(a.initial.v, d[v]) && !(a.initial.v.lo < Rational(0)) &&
-               within({zeta.lo + tau.lo * a.initial.v.lo, zeta.hi + tau.hi * a.initial.v.hi}, spacing);
+      inside = in(a.initial.v, d[v], v) && !(a.initial.v.lo < Rational(0)) &&
+               in({zeta.lo + tau.lo * a.initial.v.lo, zeta.hi + tau.hi * a.initial.v.hi}, spacing, z);
     }
     if (a.initial.kind != InitialKind::premises && a.initial.v_leader && claim.problem.leader.kind != LeaderClass::stationary)
       inside = inside && within(*a.initial.v_leader, d[vl]);

@@ -481,10 +481,19 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   std::ostream& text = o.json == "-" ? std::cerr : std::cout;
   const Box& d = problems.front().domain;
   auto range = [](const Range& r) { return r.lo == r.hi ? readable(r.lo) : "[" + readable(r.lo) + ", " + readable(r.hi) + "]"; };
+  // An open end reaches to infinity; the window's end is the search's.
+  const Unbounded& open = problems.front().unbounded;
+  auto state_range = [&](Var x, const Range& r) {
+    const auto i = static_cast<std::size_t>(x);
+    if (!open.below[i] && !open.above[i]) return range(r);
+    return std::string(open.below[i] ? "(-inf" : "[" + readable(r.lo)) + ", " + (open.above[i] ? "+inf)" : readable(r.hi) + "]") +
+           " (searched within [" + readable(r.lo) + ", " + readable(r.hi) + "])";
+  };
   text << "certify " << (!o.sumo.empty() ? "--sumo " + o.sumo : o.spec_path.empty() ? "--model " + o.model : o.spec_path) << ": model "
        << model_info(spec.model, spec.parameters).name << ", e = " << range(d[static_cast<int>(Var::e)]) << " s, leader "
-       << to_string(problems.front().leader.kind) << ", v in " << range(d[static_cast<int>(Var::v)])
-       << " m/s, z in " << range(problems.front().gap_from ? problems.front().z_range : d[static_cast<int>(Var::z)]) << " m";
+       << to_string(problems.front().leader.kind) << ", v in " << state_range(Var::v, d[static_cast<int>(Var::v)])
+       << " m/s, z in "
+       << (problems.front().gap_from ? range(problems.front().z_range) : state_range(Var::z, d[static_cast<int>(Var::z)])) << " m";
   for (std::size_t k = 0; k < problems.front().ranged.size(); ++k) {
     const int var = first_parameter_var + static_cast<int>(k);
     text << ", " << variable_name(problems.front(), var) << " in " << range(d[var]) << " "
@@ -1005,7 +1014,12 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
   for (int i = 0; i < var_count; ++i) {
     if (!free[static_cast<std::size_t>(i)]) continue;
     const std::string unit = variable_unit(p, i);  // "1" for the dawdling: no unit shown
-    out << (first ? " " : ", ") << variable_name(p, i) << " in " << range_or_value(p.domain[i])
+    const auto k = static_cast<std::size_t>(i);
+    const std::string reach = !p.unbounded.below[k] && !p.unbounded.above[k]
+                                  ? range_or_value(p.domain[i])
+                                  : (p.unbounded.below[k] ? "(-inf" : "[" + to_exact_string(p.domain[i].lo)) + ", " +
+                                        (p.unbounded.above[k] ? "+inf)" : to_exact_string(p.domain[i].hi) + "]");
+    out << (first ? " " : ", ") << variable_name(p, i) << " in " << reach
         << (unit.empty() || unit == "1" ? std::string() : " " + unit);
     first = false;
   }

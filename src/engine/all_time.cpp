@@ -451,8 +451,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   AllTimeOptions options = given;
   if (!options.cache) options.cache = &own;
   AllTimeResult out;
-  const Range& domain_z = problem.gap_from ? problem.z_range : problem.domain[vi(Var::z)];
-  if (initial.kind == InitialKind::box && (!within(initial.v, problem.domain[vi(Var::v)]) || !within(initial.z, domain_z)))
+  if (initial.kind == InitialKind::box && (!within_domain(problem, Var::v, initial.v) || !within_domain(problem, Var::z, initial.z)))
     throw std::invalid_argument("the initial box does not lie in the domain");
   if (initial.v_leader && problem.leader.kind != LeaderClass::stationary &&
       !within(*initial.v_leader, problem.domain[vi(Var::v_leader)]))
@@ -461,7 +460,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     // Every equilibrium state of every parameter value (zeta, tau > 0, v >= 0).
     const Range zeta = parameter_range(problem, ParameterId::zeta), tau = parameter_range(problem, ParameterId::tau);
     const Range z{zeta.lo + tau.lo * initial.v.lo, zeta.hi + tau.hi * initial.v.hi};
-    if (!within(initial.v, problem.domain[vi(Var::v)]) || !within(z, domain_z))
+    if (!within_domain(problem, Var::v, initial.v) || !within_domain(problem, Var::z, z))
       throw std::invalid_argument("the initial equilibrium states do not lie in the domain");
   }
 

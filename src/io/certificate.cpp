@@ -25,6 +25,19 @@ json names_json(const std::vector<PrincipleId>& ids) {
 
 json range_json(const Range& r) { return {{"min", to_exact_string(r.lo)}, {"max", to_exact_string(r.hi)}}; }
 
+// {"v": ["below"], "z": ["below", "above"]}: the ends that reach to infinity.
+json unbounded_json(const Unbounded& u) {
+  json out = json::object();
+  for (Var x : {Var::v, Var::z}) {
+    const auto k = static_cast<std::size_t>(x);
+    json ends = json::array();
+    if (u.below[k]) ends.push_back("below");
+    if (u.above[k]) ends.push_back("above");
+    if (!ends.empty()) out[var_name(x)] = ends;
+  }
+  return out;
+}
+
 json problem_json(const CertifyProblem& p) {
   json params = json::object();
   for (const auto& info : parameter_table()) params[info.name] = to_exact_string(p.parameters[info.id]);
@@ -43,6 +56,7 @@ json problem_json(const CertifyProblem& p) {
               {"premises", names_json(p.premises)},
               {"domain", domain}};
   if (!p.ranged.empty()) out["ranged"] = ranged;
+  if (p.unbounded.any()) out["unbounded"] = unbounded_json(p.unbounded);
   if (p.gap_from) {
     out["gap_from"] = parameter_info(*p.gap_from).name;
     out["z_range"] = range_json(p.z_range);
@@ -172,6 +186,10 @@ struct Reader {
     for (int i = first_parameter_var; i < var_count; ++i) p.domain[i] = {Rational(0), Rational(0)};
     // Ranging parameters: each in the table's order, at most four, its
     // range valid at both ends (so everywhere in it).
+    if (node.contains("unbounded")) {
+      p.unbounded = unbounded(node["unbounded"], path + "/unbounded");
+      if (node.contains("gap_from")) fail(path + "/unbounded", "no open end where z holds a gap (gap_from)", node["unbounded"]);
+    }
     if (node.contains("ranged")) {
       const std::string rp = path + "/ranged";
       const json& names = array(node["ranged"], rp, "an array of parameter names");
@@ -458,19 +476,6 @@ std::string cover_to_text(const Cover& cover) {
 }
 
 namespace {
-// {"v": ["below"], "z": ["below", "above"]}: the ends that reach to infinity.
-json unbounded_json(const Unbounded& u) {
-  json out = json::object();
-  for (Var x : {Var::v, Var::z}) {
-    const auto k = static_cast<std::size_t>(x);
-    json ends = json::array();
-    if (u.below[k]) ends.push_back("below");
-    if (u.above[k]) ends.push_back("above");
-    if (!ends.empty()) out[var_name(x)] = ends;
-  }
-  return out;
-}
-
 json initial_json(const InitialSet& initial) {
   json init = {{"kind", to_string(initial.kind)}};
   if (initial.kind != InitialKind::premises) init["v"] = range_json(initial.v);
@@ -733,6 +738,8 @@ std::string certificate_drift(const CertificateFile& certificate, const Spec& sp
       if (!same_range(a.domain[v], s->domain[v]))
         return pp + "/domain/" + variable_name(a, v) + ": the certificate has " + range_text(a.domain[v]) +
                ", the spec " + range_text(s->domain[v]);
+    if (a.unbounded.below != s->unbounded.below || a.unbounded.above != s->unbounded.above)
+      return pp + "/unbounded: the certificate's open ends of the domain and the spec's differ";
     if (c.all_time) {
       const std::string ap = ip + "/all_time/initial";
       if (!spec.initial) return ap + ": the spec has no initial set";

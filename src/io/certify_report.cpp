@@ -364,6 +364,8 @@ json certify_report(const Spec& spec, const CertifyBudget& budget, const std::ve
                   {"domain", box_to_json(p, p.domain)},
                   {"one_step", one_step}};
     if (p.principle == PrincipleId::maximum_speed) entry["constraints"] = names(p.options.maximum_speed_constraints);
+    // An open end: the domain's end there is the search's window.
+    if (p.unbounded.any()) entry["unbounded"] = unbounded_ends(p.unbounded);
     if (i < all_time.size()) entry["all_time"] = all_time_to_json(p, all_time[i]);
     principles.push_back(entry);
   }

@@ -435,8 +435,23 @@ void parse_domain(const ExactJson& doc, const json& node, Spec& spec) {
   for (const auto& k : domain_keys) {
     if (!node.contains(k.key)) continue;
     const std::string path = std::string("/domain/") + k.key;
-    const RationalRange r = parse_range(doc, node[k.key], path);
+    const json& value = node[k.key];
     const Rational lo = *parse_rational(k.lo), hi = *parse_rational(k.hi);
+    // v and z may leave one end open: {"min": 7} reaches to +infinity.
+    if ((k.var == Var::v || k.var == Var::z) && value.is_object() && (value.contains("min") != value.contains("max"))) {
+      reject_unknown_keys(doc, value, path, {"min", "max"});
+      const bool has_min = value.contains("min");
+      const std::string end_path = path + (has_min ? "/min" : "/max");
+      const Rational end = exact_number(doc, value[has_min ? "min" : "max"], end_path);
+      if (end < lo || hi < end)
+        throw InputError(doc.source, end_path, std::string("a number within [") + k.lo + ", " + k.hi + "] " + var_unit(k.var),
+                         to_exact_string(end));
+      const auto i = static_cast<std::size_t>(k.var);
+      (has_min ? spec.domain_unbounded.above : spec.domain_unbounded.below)[i] = true;
+      spec.domain[k.var] = {end, end};  // the open end is set by certify_domain()
+      continue;
+    }
+    const RationalRange r = parse_range(doc, value, path);
     if (r.lo < lo || hi < r.hi)
       throw InputError(doc.source, path, std::string("a range within [") + k.lo + ", " + k.hi + "] " +
                                              var_unit(k.var),
@@ -614,9 +629,22 @@ Box certify_domain(const Spec& spec) {
   set(Var::dawdle, Rational(0), Rational(1));
   set(Var::dawdle2, Rational(0), Rational(1));
   for (const auto& [var, r] : spec.domain) {
-    box[static_cast<int>(var)] = {r.lo, r.hi};
-    if (var == Var::v_leader_next) box[static_cast<int>(Var::v_leader_next2)] = {r.lo, r.hi};
-    if (var == Var::dawdle) box[static_cast<int>(Var::dawdle2)] = {r.lo, r.hi};
+    const auto i = static_cast<std::size_t>(var);
+    Range range{r.lo, r.hi};
+    // An open end: the search's window ends at the default's end, or one
+    // unit (or the end's own size) past the given end when that lies beyond.
+    auto reach = [](const Rational& q) { return q < Rational(-1) ? -q : Rational(1) < q ? q : Rational(1); };
+    if (spec.domain_unbounded.above[i]) {
+      const Rational& d = box[i].hi;
+      range.hi = r.lo < d ? d : r.lo + reach(r.lo);
+    }
+    if (spec.domain_unbounded.below[i]) {
+      const Rational& d = box[i].lo;
+      range.lo = d < r.hi ? d : r.hi - reach(r.hi);
+    }
+    box[i] = range;
+    if (var == Var::v_leader_next) box[static_cast<int>(Var::v_leader_next2)] = range;
+    if (var == Var::dawdle) box[static_cast<int>(Var::dawdle2)] = range;
   }
   return box;
 }
@@ -658,6 +686,7 @@ std::vector<CertifyProblem> certify_problems(const Spec& spec) {
     p.options = sel.options;
     p.leader = leader;
     p.domain = domain;
+    p.unbounded = spec.domain_unbounded;
     p.ranged = ranged;
     // A ranging jam spacing the premises assume: z becomes the gap from it.
     const auto assumes = [&](PrincipleId id) { return std::find(p.premises.begin(), p.premises.end(), id) != p.premises.end(); };
@@ -665,6 +694,10 @@ std::vector<CertifyProblem> certify_problems(const Spec& spec) {
                                        std::pair{ParameterId::zeta_min, PrincipleId::minimum_jam_spacing}}) {
       const auto r = spec.parameter_ranges.find(jam);
       if (p.gap_from || r == spec.parameter_ranges.end() || !assumes(premise)) continue;
+      if (p.unbounded.below[static_cast<int>(Var::z)] || p.unbounded.above[static_cast<int>(Var::z)])
+        throw InputError(spec.source, "/domain/z",
+                         "both ends of z where a ranging jam spacing is assumed (z is then held as the gap from it)",
+                         "an open end");
       Range& z = p.domain[static_cast<int>(Var::z)];
       p.gap_from = jam;
       p.z_range = z;
@@ -987,7 +1020,13 @@ void validate_spec(const Spec& spec) {
                        std::string("leader speeds that include the ") + kind + " leader's own, " +
                            to_exact_string(spec.leader.speed) + " m/s",
                        "[" + to_exact_string(init.v_leader->lo) + ", " + to_exact_string(init.v_leader->hi) + "]");
-    const Box d = certify_domain(spec);
+    Box d = certify_domain(spec);
+    // Past an open end of v or z anything lies inside.
+    for (Var x : {Var::v, Var::z}) {
+      const auto i = static_cast<std::size_t>(x);
+      if (spec.domain_unbounded.below[i]) d[i].lo = Rational(-1000000000);
+      if (spec.domain_unbounded.above[i]) d[i].hi = Rational(1000000000);
+    }
     auto inside = [](const Range& a, const Range& b) { return !(a.lo < b.lo) && !(b.hi < a.hi); };
     const Range& dv = d[static_cast<int>(Var::v)];
     const Range& dz = d[static_cast<int>(Var::z)];
@@ -1178,7 +1217,11 @@ json spec_to_json(const Spec& spec) {
   if (!spec.domain.empty()) {
     json domain = json::object();
     for (const auto& [var, r] : spec.domain) {
-      if (r.is_value()) domain[var_name(var)] = to_exact_string(r.lo);
+      const auto i = static_cast<std::size_t>(var);
+      if (spec.domain_unbounded.above[i] && spec.domain_unbounded.below[i]) domain[var_name(var)] = json::object();
+      else if (spec.domain_unbounded.above[i]) domain[var_name(var)] = {{"min", to_exact_string(r.lo)}};
+      else if (spec.domain_unbounded.below[i]) domain[var_name(var)] = {{"max", to_exact_string(r.hi)}};
+      else if (r.is_value()) domain[var_name(var)] = to_exact_string(r.lo);
       else domain[var_name(var)] = {{"min", to_exact_string(r.lo)}, {"max", to_exact_string(r.hi)}};
     }
     out["domain"] = domain;

@@ -92,6 +92,21 @@ Interval enclosing_interval(const Range& r) {
   return Interval(enclosing_doubles(r.lo).first, enclosing_doubles(r.hi).second);
 }
 
+Unbounded either(const Unbounded& a, const Unbounded& b) {
+  Unbounded out;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(var_count); ++i) {
+    out.below[i] = a.below[i] || b.below[i];
+    out.above[i] = a.above[i] || b.above[i];
+  }
+  return out;
+}
+
+bool within_domain(const CertifyProblem& p, Var x, const Range& inner) {
+  const auto i = static_cast<std::size_t>(x);
+  const Range& r = x == Var::z && p.gap_from ? p.z_range : p.domain[i];
+  return (p.unbounded.below[i] || !(inner.lo < r.lo)) && (p.unbounded.above[i] || !(r.hi < inner.hi));
+}
+
 std::vector<Interval> extended_enclosure(const Box& box, const Box& root, const Unbounded& u, bool* extended) {
   std::vector<Interval> x;
   bool any = false;
@@ -205,9 +220,11 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
   if (reached_after == 1 && (initial.kind == InitialKind::premises || problem.gap_from))
     throw std::invalid_argument("an invariant entered after one step needs a box or equilibrium initial set, and no jam spacing as a gap");
   if (reached_after == 1) {
-    // The initial states themselves: the principle's first step from them,
-    // under the principle's own premises; then one step lands in I.
+    // The initial states themselves: the principle's first step from every
+    // one of them (under no premise: for all time every transition keeps
+    // it); then one step lands in I.
     CertifyProblem first = problem;
+    first.premises = {};
     first.domain[vi(Var::v)] = initial.v;
     first.domain[vi(Var::z)] = initial.z;
     if (problem.leader.kind != LeaderClass::stationary && initial.v_leader)
@@ -254,14 +271,13 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
   for (auto& q : out) q.problem.unbounded = {};
   CertifyProblem inv = base;
   inv.question = Question::invariance;
-  inv.unbounded = relaxed;
+  inv.unbounded = either(problem.unbounded, relaxed);
   out.push_back({"inductive", inv});
+  // On I the principle's obligation must hold whatever its one-step
+  // premises say: for all time every transition taken keeps it (a trace's
+  // violation is the obligation failing, premises or not).
   CertifyProblem principle = base;
-  principle.unbounded = relaxed;
-  if (relaxed.any())
-    for (PrincipleId id : problem.premises)
-      if (std::find(principle.premises.begin(), principle.premises.end(), id) == principle.premises.end())
-        principle.premises.push_back(id);
+  principle.unbounded = either(problem.unbounded, relaxed);
   out.push_back({"principle", principle});
   return out;
 }

@@ -49,6 +49,10 @@ struct Spec {
   std::optional<Rational> v0, z0, duration, dawdle, stop_speed;
   // Certification settings (docs/spec.md).
   std::map<Var, RationalRange> domain;        // ranges the spec gave
+  // Ends of v and z the spec left open ({"min": 7}: z reaches to
+  // +infinity); their value in `domain` is unset, the window is
+  // certify_domain()'s.
+  Unbounded domain_unbounded;
   std::vector<PrincipleSelection> principles;  // empty: every principle, defaults
   CertifyBudget budget;
   // For-all-time settings (docs/all-time.md): with an initial set, certify

@@ -80,6 +80,8 @@ struct Unbounded {
 // reaches an unbounded end of it extended to infinity there; `extended`
 // says whether any was.
 std::vector<Interval> extended_enclosure(const Box& box, const Box& root, const Unbounded& u, bool* extended);
+// Both sets of ends.
+Unbounded either(const Unbounded& a, const Unbounded& b);
 // The tightest interval of doubles that encloses the range.
 Interval enclosing_interval(const Range& r);
 using Point = std::array<Rational, var_count>;
@@ -150,6 +152,9 @@ struct CertifyProblem {
 
 // Which variables the problem reads (others are fixed at their lo).
 std::array<bool, var_count> free_variables(const CertifyProblem& p);
+// Does `inner` lie in the problem's range of x (z's own range where z holds
+// a gap), its open ends reaching to infinity?
+bool within_domain(const CertifyProblem& p, Var x, const Range& inner);
 // A variable's name and unit in this problem: a ranging parameter's own
 // ("beta", "m/s^2"); z as a gap, "z_minus_zeta".
 std::string variable_name(const CertifyProblem& p, int var);
@@ -265,13 +270,13 @@ struct LeadIn {
 // With reached_after = 1 (box and equilibrium initial sets), I need not
 // hold the initial set but its image after one step: "initial" is replaced
 // by "first-step", the principle one step ahead from every initial state
-// (under its own premises), and "entry", one step from every initial state
+// (under no premise), and "entry", one step from every initial state
 // lands in I within the domain. With `relaxed` ends (v and z only; I
 // entered at once), I reaches to infinity there: its inductive and
 // principle questions range over the half-lines and ask nothing of the
-// state's staying within those ends, and the principle question assumes
-// the principle's own premises beside I's (an invariant that ignores them
-// may reach where they fail: BDA-Newell's v < 0 after its collision).
+// state's staying within those ends. The principle question assumes I's
+// conditions only, never the principle's one-step premises: for all time
+// every transition taken must keep the obligation.
 struct InvariantQuestion {
   const char* role;
   CertifyProblem problem;
