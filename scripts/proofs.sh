@@ -27,6 +27,8 @@ proofs=(
   "idm-minimum-time-gap|certify"
   "idm-stop-band|certify"
   "projected-braking-all-time|certify"
+  "gipps-all-time|certify"
+  "bda-newell-through-collision|certify"
 )
 status=0
 for entry in "${proofs[@]}"; do

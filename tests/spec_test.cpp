@@ -131,7 +131,9 @@ TEST_CASE("certify settings: domain, principles with premises, bounded leader, b
 
 TEST_CASE("bad certify settings name the JSON path") {
   CHECK(error_of(R"({"model": "newell", "domain": {"w": 3}})").first == "/domain/w");
-  CHECK(error_of(R"({"model": "newell", "domain": {"v": {"min": 3}}})").first == "/domain/v/max");
+  // Only v and z may leave an end open.
+  CHECK(error_of(R"({"model": "newell", "domain": {"v_leader": {"min": 3}}})").first == "/domain/v_leader/max");
+  CHECK(error_of(R"({"model": "newell", "domain": {"v": {"min": 3}}})").first.empty());
   CHECK(error_of(R"({"model": "newell", "domain": {"z": {"min": 9, "max": 8}}})").first == "/domain/z");
   CHECK(error_of(R"({"model": "newell", "principles": []})").first == "/principles");
   CHECK(error_of(R"({"model": "newell", "principles": "all"})").first == "/principles");
