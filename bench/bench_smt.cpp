@@ -246,7 +246,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> question_spec;
   for (const auto& path : specs)
     for (const auto& problem : certify_problems(read_spec_file(path)))
-      if (problem.principle != PrincipleId::well_defined) asked.push_back(problem), question_spec.push_back(path);
+      // An open end of the domain is no box Z3 is posed here (its window is).
+      if (problem.principle != PrincipleId::well_defined && !problem.unbounded.any())
+        asked.push_back(problem), question_spec.push_back(path);
   Z3Worker z3(asked, timeout_ms);
   for (std::size_t k = 0; k < asked.size(); ++k) {
     const CertifyProblem& problem = asked[k];

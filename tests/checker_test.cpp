@@ -545,3 +545,31 @@ TEST_CASE("Unbounded ends: a leaf reaching one is evaluated over the half-line, 
   for (const auto& o : far.obligations) c.one_step->obligations.push_back({o.name, *o.cover});
   CHECK(check::check_claim(c).valid);
 }
+
+TEST_CASE("An open end past which a premise starts: the window moves on, and the claim is not vacuous") {
+  // z reaches to +infinity from a window [7, 100], and the premise z >= zeta
+  // with zeta = 500 starts the root past the window's top.
+  Spec spec = default_spec("newell");
+  apply_assignment(spec, "zeta=500");
+  CertifyProblem pr;
+  for (const auto& p : certify_problems(spec))
+    if (p.principle == PrincipleId::comfort_jam_spacing) pr = p;
+  pr.premises = {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel};
+  pr.domain[static_cast<int>(Var::z)] = {Rational(7), Rational(100)};
+  pr.unbounded.above[static_cast<int>(Var::z)] = true;
+  CertifyBudget b;
+  b.record_cover = true;
+  b.threads = 1;
+  const CertifyResult r = certify(pr, b);
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK_FALSE(r.vacuous);
+  check::PrincipleClaim c;
+  c.problem = pr;
+  c.one_step = check::QuestionProof{"one_step", {}};
+  for (const auto& o : r.obligations) c.one_step->obligations.push_back({o.name, *o.cover});
+  CHECK(check::check_claim(c).valid);
+  // Closed there, the same premise leaves nothing.
+  CertifyProblem closed = pr;
+  closed.unbounded = {};
+  CHECK(certify(closed, b).vacuous);
+}

@@ -113,6 +113,7 @@ void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
       if (!lower && (bound < r.hi || above)) r.hi = bound, above = false;
     }
   }
+  reopen_windows(st.root, st.unbounded);
   if (st.definedness) return;
   st.margin = o.conclusion.margin().id;
   // lhs - rhs expanded exactly into monomials: when nothing is left but a

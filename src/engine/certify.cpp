@@ -123,8 +123,9 @@ struct Compiled {
   std::vector<CompiledCondition> premises;
   int margin = -1;
   // The problem's unbounded ends, less those a premise bounds (the root box
-  // then starts at the premise's bound).
+  // then starts at the premise's bound), and the root box they are ends of.
   Unbounded unbounded;
+  Box root;
   // The margin as a conjunction: min(b_1, ..., b_k) >= 0 iff every b_i >= 0.
   // Each branch lists ways to prove it: b_i itself, and b_i - p_j for each
   // premise margin p_j (b_i >= p_j >= 0 wherever premise j holds: the
@@ -233,6 +234,8 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
     }
     c.premises.push_back({m, cond.strict, index});
   }
+  reopen_windows(box, c.unbounded);
+  c.root = box;
   if (!c.definedness) {
     std::vector<int> parts = {c.margin};
     if (c.program.node(c.margin).op == sym::Op::min) parts = c.program.node(c.margin).args;
@@ -294,7 +297,7 @@ class BoxProcessor {
     // only intervals over the half-line decide it (no exact corner, no
     // derivatives, which see the window alone); its points are real ones.
     bool extended = false;
-    const std::vector<Interval> x = extended_enclosure(box, initial_, c_.unbounded, &extended);
+    const std::vector<Interval> x = extended_enclosure(box, c_.root, c_.unbounded, &extended);
     // Premises.
     std::vector<Interval> values;
     const sym::EvalStatus st = interval_.run(x, values);
@@ -416,17 +419,18 @@ class BoxProcessor {
     if (extended)
       for (int i = 0; i < var_count; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        const Rational w = initial_[i].hi - initial_[i].lo;
+        const Range& root = c_.root[k];
+        const Rational w = root.hi - root.lo;
         if (!free_[k] || !(Rational(0) < w)) continue;
         for (const Rational& far : {w, Rational(64) * w}) {
-          if (c_.unbounded.below[k] && box[i].lo == initial_[i].lo) {
+          if (c_.unbounded.below[k] && box[i].lo == root.lo) {
             Point p = centre;
-            p[i] = initial_[i].lo - far;
+            p[i] = root.lo - far;
             candidates.push_back(p);
           }
-          if (c_.unbounded.above[k] && box[i].hi == initial_[i].hi) {
+          if (c_.unbounded.above[k] && box[i].hi == root.hi) {
             Point p = centre;
-            p[i] = initial_[i].hi + far;
+            p[i] = root.hi + far;
             candidates.push_back(p);
           }
         }

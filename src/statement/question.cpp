@@ -101,6 +101,15 @@ Unbounded either(const Unbounded& a, const Unbounded& b) {
   return out;
 }
 
+void reopen_windows(Box& root, const Unbounded& u) {
+  auto reach = [](const Rational& q) { return q < Rational(-1) ? -q : Rational(1) < q ? q : Rational(1); };
+  for (std::size_t i = 0; i < static_cast<std::size_t>(var_count); ++i) {
+    if (!(root[i].hi < root[i].lo)) continue;
+    if (u.above[i]) root[i].hi = root[i].lo + reach(root[i].lo);
+    else if (u.below[i]) root[i].lo = root[i].hi - reach(root[i].hi);
+  }
+}
+
 bool within_domain(const CertifyProblem& p, Var x, const Range& inner) {
   const auto i = static_cast<std::size_t>(x);
   const Range& r = x == Var::z && p.gap_from ? p.z_range : p.domain[i];

@@ -82,6 +82,11 @@ struct Unbounded {
 std::vector<Interval> extended_enclosure(const Box& box, const Box& root, const Unbounded& u, bool* extended);
 // Both sets of ends.
 Unbounded either(const Unbounded& a, const Unbounded& b);
+// A root box whose premises moved one end past an open end (z >= a bound
+// beyond the window's top): the open end moves on, one unit or the bound's
+// own size past it, so the window is a box again (the engine and the
+// checker apply this alike, after the premises' bounds).
+void reopen_windows(Box& root, const Unbounded& u);
 // The tightest interval of doubles that encloses the range.
 Interval enclosing_interval(const Range& r);
 using Point = std::array<Rational, var_count>;
