@@ -412,3 +412,25 @@ TEST_CASE("BDA-Newell through its collision keeps the speed limit and bounded co
   CHECK(least_v < 0);
   CHECK(worst >= 0);
 }
+
+TEST_CASE("For all time over a domain with an open end: the invariant reaches out with it") {
+  // BA-Newell behind a stopped car from every state with z >= zeta and
+  // v in [0, mu], z up to +infinity: the premises' set is inductive there too.
+  Spec spec = read_spec_file(spec_path("ba-newell-all-time.json"));
+  spec.domain[Var::z] = {Rational(7), Rational(7)};
+  spec.domain_unbounded.above[static_cast<int>(Var::z)] = true;
+  const auto problems = certify_problems(spec);
+  for (const auto& p : problems) {
+    if (p.principle != PrincipleId::comfort_jam_spacing) continue;
+    REQUIRE(p.unbounded.above[static_cast<int>(Var::z)]);
+    const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader);
+    REQUIRE(r.verdict == Verdict::certified);
+    // The inductive question asks nothing of z's staying below a bound.
+    const auto questions = invariant_questions(p, *spec.initial, r.invariant_premises, r.templates, r.reached_after, r.relaxed);
+    bool stays_z_max = false;
+    for (const auto& q : questions)
+      for (const auto& name : obligation_names(q.problem)) stays_z_max = stays_z_max || name == "stays-z-max";
+    CHECK_FALSE(stays_z_max);
+    for (const auto& q : questions) CHECK(q.problem.unbounded.above[static_cast<int>(Var::z)]);
+  }
+}

@@ -674,6 +674,10 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
       out.valid = out.failure.empty();
       return out;
     }
+    if (a.grid && claim.problem.unbounded.any()) {
+      out.failure = std::string(name) + ", for all time: a grid invariant over a domain with open ends";
+      return out;
+    }
     if (a.grid) {
       if (!add(check_grid(claim.problem, a.initial, *a.grid), "for all time (grid invariant)")) return out;
       out.valid = true;

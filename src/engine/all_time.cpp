@@ -812,10 +812,13 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     if (why.empty() && !g.uncovered.empty()) why = "part of the initial set lies outside the largest invariant union";
     return std::to_string(g.invariant.size()) + " of " + std::to_string(g.leaves) + " cells invariant; " + why;
   };
-  // Over a ranging jam spacing z is a gap, which a grid's cells cannot be.
-  const bool griddable = !problem.gap_from;
-  if (!griddable && (options.region_grid || options.tail_grid))
+  // Over a ranging jam spacing z is a gap, which a grid's cells cannot be;
+  // a grid's region is bounded, where a domain with open ends is not.
+  const bool griddable = !problem.gap_from && !problem.unbounded.any();
+  if (problem.gap_from && (options.region_grid || options.tail_grid))
     out.notes.push_back("grid invariants are not tried over a ranging jam spacing assumed as a premise");
+  if (problem.unbounded.any() && (options.region_grid || options.tail_grid))
+    out.notes.push_back("grid invariants are not tried over a domain with open ends");
   // 1b. A grid invariant over the region the spec gives (over a parameter
   // box, every cell proved for every value in it).
   if (options.region_grid && griddable) {

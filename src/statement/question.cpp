@@ -276,8 +276,11 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
       out.push_back({"initial", ini});
     }
   }
-  // The initial set's own questions range over it alone.
-  for (auto& q : out) q.problem.unbounded = {};
+  // A box or an equilibrium line: its own questions range over it alone.
+  // (An initial set of premises is the domain's states where they hold,
+  // open ends included.)
+  if (initial.kind != InitialKind::premises)
+    for (auto& q : out) q.problem.unbounded = {};
   CertifyProblem inv = base;
   inv.question = Question::invariance;
   inv.unbounded = either(problem.unbounded, relaxed);
