@@ -1104,7 +1104,15 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
                  to_exact_string(cm->source.input->max) + "] (dawdling d stands for " + cm->source.input->name + " = min + d (max - min)); ";
     formula += "v(t+e) = " + cm->source.update + " (SHA-256 " + cm->hash + ")";
   }
-  std::string domain = "v in " + range_text(box[0]) + " m/s, z in " + range_text(box[1]) + " m";
+  // An open end reaches to infinity (the window is the search's).
+  auto state_text = [&](Var x) {
+    const auto k = static_cast<std::size_t>(x);
+    const Range& r = box[k];
+    if (!first.unbounded.below[k] && !first.unbounded.above[k]) return range_text(r);
+    return std::string(first.unbounded.below[k] ? "(-inf" : "[" + to_exact_string(r.lo)) + ", " +
+           (first.unbounded.above[k] ? "+inf)" : to_exact_string(r.hi) + "]");
+  };
+  std::string domain = "v in " + state_text(Var::v) + " m/s, z in " + state_text(Var::z) + " m";
   if (first.leader.kind != LeaderClass::stationary) domain += ", v_L in " + range_text(box[2]) + " m/s";
   if (model_info(spec.model, spec.parameters).has_disturbance)
     domain += ", dawdling in " + range_text(box[static_cast<int>(Var::dawdle)]);
