@@ -374,3 +374,33 @@ TEST_CASE("floor: exact on every number type, no slope across a step, folded on 
   CHECK(u.v_next.lower() == Rational(5));  // 10 / 1.67 = 5.99 (the paper's beta)
   CHECK(u.v_next.upper() == Rational(5));
 }
+
+TEST_CASE("a formula's min under a safe speed sqrt(A) - K gives the branch with its squared condition, as the built-in Gipps does") {
+  const ParameterSet custom = with_model(builtin_formula(ModelId::gipps));
+  const ParameterSet built;
+  const Params<RationalInterval> pc = lift_params<RationalInterval>(custom), pb = lift_params<RationalInterval>(built);
+  const RationalInterval e(Rational(1, 1000));
+  // Far behind at low speed (accel is the value) and close at speed (safe is).
+  for (const auto& [v, z] : {std::pair{Rational(5), Rational(300)}, std::pair{Rational(30), Rational(20)}}) {
+    const State<RationalInterval> s{RationalInterval(v), RationalInterval(z), RationalInterval(0)};
+    const Update<RationalInterval> a = evaluate(ModelId::gipps, pb, s, e, RationalInterval(0));
+    const Update<RationalInterval> b = evaluate(ModelId::custom, pc, s, e, RationalInterval(0));
+    REQUIRE(a.cases.size() == 3);
+    REQUIRE(b.cases.size() == 3);
+    for (std::size_t k = 0; k < 3; ++k) {
+      CAPTURE(k);
+      REQUIRE(a.cases[k].when.size() == b.cases[k].when.size());
+      // The same branch holds at the state in both, with the same value.
+      bool holds_a = true, holds_b = true;
+      for (const auto& [l, r] : a.cases[k].when) holds_a = holds_a && certainly(l >= r);
+      for (const auto& [l, r] : b.cases[k].when) holds_b = holds_b && certainly(l >= r);
+      CHECK(holds_a == holds_b);
+      if (holds_a) {
+        CHECK(num::lower(a.cases[k].value) <= num::upper(b.cases[k].value));
+        CHECK(num::lower(b.cases[k].value) <= num::upper(a.cases[k].value));
+        CHECK(num::lower(a.v_next) <= num::upper(a.cases[k].value));
+        CHECK(num::lower(a.cases[k].value) <= num::upper(a.v_next));
+      }
+    }
+  }
+}

@@ -15,13 +15,7 @@ failures = []
 # Over (tau', beta) the search stops at the first violation
 # (stopping-region-invariant, 173 boxes); by then the built-in has proved
 # no-early-braking within the first stage's 256 boxes, the formula not.
-# Gipps for all time from its equilibrium line: the built-in gives its
-# min's accel branch with the squared condition (accel + beta tau_1)^2 <=
-# the root's argument (models/gipps.hpp, gipps_cases), which the entered
-# template's margin cancels against; a formula's branches are its min's
-# arguments under their plain comparisons, and the template stays undecided.
-KNOWN_GAPS = {("gipps-simplified-ssd-region.json", "/principles/0/one_step/obligations/0")} | {
-    ("gipps-all-time.json", "/principles/%d/all_time" % i) for i in range(5)}
+KNOWN_GAPS = {("gipps-simplified-ssd-region.json", "/principles/0/one_step/obligations/0")}
 
 
 def verdicts(report):

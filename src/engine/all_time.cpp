@@ -706,8 +706,11 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     // The set depends on e: for one step e only.
     const Range& e = problem.domain[vi(Var::e)];
     if (!problem.gap_from && e.lo == e.hi) {
-      std::vector<ParameterId> reactions = {ParameterId::tau_1};
-      if (problem.model != ModelId::gipps) reactions = {ParameterId::tau_reaction};
+      // Gipps plans with tau_1, the simplified model with tau'; a custom
+      // model may be written either way.
+      std::vector<ParameterId> reactions = {ParameterId::tau_reaction};
+      if (problem.model == ModelId::gipps) reactions = {ParameterId::tau_1};
+      if (problem.model == ModelId::custom) reactions = {ParameterId::tau_1, ParameterId::tau_reaction};
       for (ParameterId id : reactions) {
         Template t{Template::stopping_distance, Rational(0)};
         t.reaction_of = id;

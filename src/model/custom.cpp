@@ -371,6 +371,29 @@ std::shared_ptr<CustomModel> compile_custom_model(CustomModelSource source) {
     c.leaf += update_offset;
     for (auto& [a, b] : c.when) a += update_offset, b += update_offset;
   }
+  // A condition sqrt(A) - K >= x (through lets' names): its nodes, for the
+  // squared form (CustomModel::Case).
+  {
+    const auto& nodes = m->program.nodes;
+    auto through = [&](int i) {
+      while (nodes[static_cast<std::size_t>(i)].op == formula::Op::name && nodes[static_cast<std::size_t>(i)].slot < 0)
+        i = -1 - nodes[static_cast<std::size_t>(i)].slot;
+      return i;
+    };
+    for (auto& c : m->cases)
+      for (const auto& [a, b] : c.when) {
+        const int s = through(a);
+        const formula::Node& n = nodes[static_cast<std::size_t>(s)];
+        if (n.op != formula::Op::sub) continue;
+        const int r = through(n.args[0]);
+        if (nodes[static_cast<std::size_t>(r)].op != formula::Op::sqrt) continue;
+        c.root_argument = nodes[static_cast<std::size_t>(r)].args[0];
+        c.root_offset = n.args[1];
+        c.below_root = b;
+        break;
+      }
+  }
+
   m->names = names;
   // The row: principle parameters read, phases, disturbance.
   std::vector<bool> reads(parameter_count, false);

@@ -106,6 +106,12 @@ struct CustomModel {
   struct Case {
     int leaf;
     std::vector<std::pair<int, int>> when;
+    // A condition sqrt(A) - K >= x among `when` (a Gipps-type safe speed
+    // above the value): nodes of A, K and x. The case is then given twice,
+    // where x + K >= 0 with the squared form (x + K)^2 <= A over 2 beta
+    // (what a braking template's margin cancels against, as the built-in
+    // Gipps model gives it), and where x + K <= 0.
+    int root_argument = -1, root_offset = -1, below_root = -1;
   };
   std::vector<Case> cases;
   // The same program for double precision (simulation's hot loop): its
@@ -252,7 +258,18 @@ template <class N> Update<N> custom_update_evaluated(const Params<N>& p, const S
     for (const auto& c : m.cases) {
       UpdateCase<N> uc{nv.value[static_cast<std::size_t>(c.leaf)], {}};
       for (const auto& [a, b] : c.when) uc.when.push_back({nv.value[static_cast<std::size_t>(a)], nv.value[static_cast<std::size_t>(b)]});
+      if (c.root_argument < 0) {
+        u.cases.push_back(std::move(uc));
+        continue;
+      }
+      const N& arg = nv.value[static_cast<std::size_t>(c.root_argument)];
+      const N shifted = nv.value[static_cast<std::size_t>(c.below_root)] + nv.value[static_cast<std::size_t>(c.root_offset)];
+      UpdateCase<N> low = uc;
+      uc.when.push_back({shifted, N(0)});
+      uc.when.push_back({arg / (N(2) * p.beta), num::square(shifted) / (N(2) * p.beta)});
+      low.when.push_back({N(0), shifted});
       u.cases.push_back(std::move(uc));
+      u.cases.push_back(std::move(low));
     }
   }
   if constexpr (!std::is_same_v<N, sym::Expr>) {
