@@ -702,7 +702,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     // lands in c >= v (r - e) + v^2/(2 beta) from anywhere it is defined,
     // its reaction time r less the step it then closes (docs/all-time.md):
     // that set is entered after one step, though the initial set (the
-    // equilibrium line, far inside safe stopping) need not lie in it.
+    // equilibrium line, far closer than its safe stopping distance) need
+    // not lie in it.
     // The set depends on e: for one step e only.
     const Range& e = problem.domain[vi(Var::e)];
     if (!problem.gap_from && e.lo == e.hi) {
