@@ -486,8 +486,7 @@ int certify_one(const CertifyOptions& o, JunitSuite* suite) {
   auto state_range = [&](Var x, const Range& r) {
     const auto i = static_cast<std::size_t>(x);
     if (!open.below[i] && !open.above[i]) return range(r);
-    return std::string(open.below[i] ? "(-inf" : "[" + readable(r.lo)) + ", " + (open.above[i] ? "+inf)" : readable(r.hi) + "]") +
-           " (searched within [" + readable(r.lo) + ", " + readable(r.hi) + "])";
+    return range_reaching(r.lo, r.hi, open.below[i], open.above[i]) + " (searched within " + range(r) + ")";
   };
   text << "certify " << (!o.sumo.empty() ? "--sumo " + o.sumo : o.spec_path.empty() ? "--model " + o.model : o.spec_path) << ": model "
        << model_info(spec.model, spec.parameters).name << ", e = " << range(d[static_cast<int>(Var::e)]) << " s, leader "
@@ -1017,8 +1016,7 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
     const auto k = static_cast<std::size_t>(i);
     const std::string reach = !p.unbounded.below[k] && !p.unbounded.above[k]
                                   ? range_or_value(p.domain[i])
-                                  : (p.unbounded.below[k] ? "(-inf" : "[" + to_exact_string(p.domain[i].lo)) + ", " +
-                                        (p.unbounded.above[k] ? "+inf)" : to_exact_string(p.domain[i].hi) + "]");
+                                  : range_reaching(p.domain[i].lo, p.domain[i].hi, p.unbounded.below[k], p.unbounded.above[k], true);
     out << (first ? " " : ", ") << variable_name(p, i) << " in " << reach
         << (unit.empty() || unit == "1" ? std::string() : " " + unit);
     first = false;

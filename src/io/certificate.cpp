@@ -25,19 +25,6 @@ json names_json(const std::vector<PrincipleId>& ids) {
 
 json range_json(const Range& r) { return {{"min", to_exact_string(r.lo)}, {"max", to_exact_string(r.hi)}}; }
 
-// {"v": ["below"], "z": ["below", "above"]}: the ends that reach to infinity.
-json unbounded_json(const Unbounded& u) {
-  json out = json::object();
-  for (Var x : {Var::v, Var::z}) {
-    const auto k = static_cast<std::size_t>(x);
-    json ends = json::array();
-    if (u.below[k]) ends.push_back("below");
-    if (u.above[k]) ends.push_back("above");
-    if (!ends.empty()) out[var_name(x)] = ends;
-  }
-  return out;
-}
-
 json problem_json(const CertifyProblem& p) {
   json params = json::object();
   for (const auto& info : parameter_table()) params[info.name] = to_exact_string(p.parameters[info.id]);

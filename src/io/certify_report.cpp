@@ -17,18 +17,6 @@ namespace cfcert {
 using nlohmann::json;
 
 namespace {
-// {"v": ["below"], "z": ["below", "above"]}: the ends an invariant reaches to infinity at.
-nlohmann::json unbounded_ends(const Unbounded& u) {
-  nlohmann::json out = nlohmann::json::object();
-  for (Var x : {Var::v, Var::z}) {
-    const auto k = static_cast<std::size_t>(x);
-    nlohmann::json ends = nlohmann::json::array();
-    if (u.below[k]) ends.push_back("below");
-    if (u.above[k]) ends.push_back("above");
-    if (!ends.empty()) out[var_name(x)] = ends;
-  }
-  return out;
-}
 
 std::string decimal(const Rational& q) { return decimal_text(q); }
 
@@ -220,7 +208,7 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
     for (const auto& t : r.templates) templates.push_back(to_string(t));
     out["invariant"] = {{"premises", names(r.invariant_premises)}, {"templates", templates}};
     if (r.reached_after) out["invariant"]["reached_after"] = r.reached_after;
-    if (r.relaxed.any()) out["invariant"]["unbounded"] = unbounded_ends(r.relaxed);
+    if (r.relaxed.any()) out["invariant"]["unbounded"] = unbounded_json(r.relaxed);
   }
   if (r.violation) {
     const TraceViolation& v = *r.violation;
@@ -365,7 +353,7 @@ json certify_report(const Spec& spec, const CertifyBudget& budget, const std::ve
                   {"one_step", one_step}};
     if (p.principle == PrincipleId::maximum_speed) entry["constraints"] = names(p.options.maximum_speed_constraints);
     // An open end: the domain's end there is the search's window.
-    if (p.unbounded.any()) entry["unbounded"] = unbounded_ends(p.unbounded);
+    if (p.unbounded.any()) entry["unbounded"] = unbounded_json(p.unbounded);
     if (i < all_time.size()) entry["all_time"] = all_time_to_json(p, all_time[i]);
     principles.push_back(entry);
   }

@@ -1109,8 +1109,7 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
     const auto k = static_cast<std::size_t>(x);
     const Range& r = box[k];
     if (!first.unbounded.below[k] && !first.unbounded.above[k]) return range_text(r);
-    return std::string(first.unbounded.below[k] ? "(-inf" : "[" + to_exact_string(r.lo)) + ", " +
-           (first.unbounded.above[k] ? "+inf)" : to_exact_string(r.hi) + "]");
+    return range_reaching(r.lo, r.hi, first.unbounded.below[k], first.unbounded.above[k], true);
   };
   std::string domain = "v in " + state_text(Var::v) + " m/s, z in " + state_text(Var::z) + " m";
   if (first.leader.kind != LeaderClass::stationary) domain += ", v_L in " + range_text(box[2]) + " m/s";

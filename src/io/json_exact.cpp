@@ -241,4 +241,16 @@ Rational exact_number(const ExactJson& doc, const json& node, const std::string&
   return *q;
 }
 
+nlohmann::json unbounded_json(const Unbounded& u) {
+  nlohmann::json out = nlohmann::json::object();
+  for (Var x : {Var::v, Var::z}) {
+    const auto k = static_cast<std::size_t>(x);
+    nlohmann::json ends = nlohmann::json::array();
+    if (u.below[k]) ends.push_back("below");
+    if (u.above[k]) ends.push_back("above");
+    if (!ends.empty()) out[var_name(x)] = ends;
+  }
+  return out;
+}
+
 }  // namespace cfcert

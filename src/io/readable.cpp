@@ -129,4 +129,9 @@ std::string count_of(std::uint64_t n, const std::string& singular, const std::st
   return std::to_string(n) + " " + (n == 1 ? singular : plural);
 }
 
+std::string range_reaching(const Rational& lo, const Rational& hi, bool below, bool above, bool exact) {
+  auto text = [&](const Rational& q) { return exact ? to_exact_string(q) : readable(q); };
+  return (below ? std::string("(-inf") : "[" + text(lo)) + ", " + (above ? std::string("+inf)") : text(hi) + "]");
+}
+
 }  // namespace cfcert

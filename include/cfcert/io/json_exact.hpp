@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cfcert/number/rational.hpp"
+#include "cfcert/statement/question.hpp"
 
 namespace cfcert {
 
@@ -36,5 +37,9 @@ std::string describe_json(const nlohmann::json& node);
 
 // The pointer of a child: pointer + "/" + escaped key.
 std::string child_pointer(const std::string& pointer, const std::string& key);
+
+// The open ends of v and z, {"v": ["below"], "z": ["below", "above"]}, as
+// certificates and reports write them.
+nlohmann::json unbounded_json(const Unbounded& u);
 
 }  // namespace cfcert

@@ -40,4 +40,8 @@ std::string unit_suffix(const std::string& unit);
 // "1 box", "2 boxes".
 std::string count_of(std::uint64_t n, const std::string& singular, const std::string& plural);
 
+// [lo, hi], or a half-line where an end is open: "(-inf, 30]", "[7, +inf)";
+// numbers readable, or exact with `exact`.
+std::string range_reaching(const Rational& lo, const Rational& hi, bool below, bool above, bool exact = false);
+
 }  // namespace cfcert
