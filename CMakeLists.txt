@@ -97,6 +97,7 @@ add_library(cfcert_lib
   src/io/html_report.cpp
   src/engine/all_time.cpp
   src/engine/enclosure.cpp
+  src/engine/centered.cpp
   src/engine/grid.cpp
   src/engine/equilibria.cpp
   src/engine/diagram.cpp

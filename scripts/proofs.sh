@@ -29,6 +29,7 @@ proofs=(
   "projected-braking-all-time|certify"
   "gipps-all-time|certify"
   "bda-newell-through-collision|certify"
+  "idm-line|certify"
 )
 status=0
 for entry in "${proofs[@]}"; do

@@ -21,7 +21,7 @@ constexpr int vi(Var x) { return static_cast<int>(x); }
 
 CertifyProblem problem_of(const char* model, PrincipleId principle, const Rational& dt) {
   Spec spec = default_spec(model);
-  if (std::string(model) == "idm") spec.parameters.set(ParameterId::mu, Rational(100, 3));
+  if (std::string(model) == "idm" || std::string(model) == "idm-2013") spec.parameters.set(ParameterId::mu, Rational(100, 3));
   for (auto p : certify_problems(spec))
     if (p.principle == principle) {
       p.domain[vi(Var::e)] = {dt, dt};
@@ -269,6 +269,106 @@ TEST_CASE("the IDM from rest 2500 m behind a stopped car (Treiber's Figure 2): a
   const check::CheckOutcome boxes = check::check_grid(p, *spec.initial, proof);
   CHECK_FALSE(boxes.valid);
   CHECK(boxes.failure.find("the lead-in trace, step ") != std::string::npos);
+}
+
+TEST_CASE("the IDM from a stretch of its equilibrium line behind a stopped car: tubes of trajectories into a grid, checked") {
+  Spec spec = bundled("idm-line-all-time.json");
+  spec.initial->v = {Rational(20), Rational(22)};  // a stretch of the line keeps the test short
+  const CertifyProblem p = problem_in(spec, PrincipleId::minimum_jam_spacing);
+  AllTimeOptions o = all_time_options(spec);
+  o.invariant_seconds = 0;
+  o.tube_segments = 2;  // too wide: they are halved
+  const AllTimeResult r = certify_all_time(p, *spec.initial, spec.leader, o);
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "traces into a grid invariant");
+  REQUIRE(r.grid);
+  REQUIRE(r.tubes.size() > 2);
+  // Consecutive segments that are the initial set, each ending near the stop.
+  CHECK(r.tubes.front().v0 == Rational(20));
+  CHECK(*r.tubes.back().v0_to == Rational(22));
+  for (std::size_t k = 0; k < r.tubes.size(); ++k) {
+    const LeadIn& l = r.tubes[k];
+    REQUIRE(l.v0_to);
+    if (k) CHECK(l.v0 == *r.tubes[k - 1].v0_to);
+    CHECK(l.z0 == Rational(7) + Rational(8, 5) * l.v0);
+    CHECK(l.arithmetic == TraceArithmetic::qr);
+    CHECK(std::abs(l.v_end.mid()) <= 0.125);
+    CHECK(std::abs(l.z_end.mid() - 7) <= 0.25);
+  }
+  check::GridProof proof = proof_of(*r.grid);
+  proof.lead_ins = r.tubes;
+  const check::CheckOutcome ok = check::check_grid(p, *spec.initial, proof);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // A gap between segments, a line not reached to its end, a tube cut
+  // short, one off the line, and a single lead-in beside the tubes.
+  check::GridProof gap = proof;
+  gap.lead_ins.erase(gap.lead_ins.begin() + 1);
+  CHECK(check::check_grid(p, *spec.initial, gap).failure.find("not where the tube before it ends") != std::string::npos);
+  check::GridProof short_line = proof;
+  short_line.lead_ins.pop_back();
+  CHECK(check::check_grid(p, *spec.initial, short_line).failure == "the tubes do not reach the end of the initial set");
+  check::GridProof cut = proof;
+  cut.lead_ins[0].steps /= 2;
+  CHECK(check::check_grid(p, *spec.initial, cut).failure.find("not inside W") != std::string::npos);
+  check::GridProof off = proof;
+  off.lead_ins[0].z0 += Rational(1);
+  CHECK(check::check_grid(p, *spec.initial, off).failure == "tube 0 does not start on the equilibrium line");
+  check::GridProof both = proof;
+  both.lead_in = r.tubes[0];
+  CHECK_FALSE(check::check_grid(p, *spec.initial, both).valid);
+  // The same tubes for a box initial set are not the claim's.
+  InitialSet box;
+  box.kind = InitialKind::box;
+  box.v = {Rational(20), Rational(22)};
+  box.z = {Rational(39), Rational(42, 1) + Rational(1, 5)};
+  CHECK(check::check_grid(p, box, proof).failure == "tubes from the line need an equilibrium initial set");
+}
+
+TEST_CASE("the IDM from its whole equilibrium line, simulated in doubles: it keeps zeta' and mu, and travels backward") {
+  // Independent of every enclosure: 101 starts on z = 7 + 1.6 v, v in
+  // [0, 100/3], 60 s at 0.001 s, the IDM's formula written out again.
+  const double a = 0.73, b = 1.67, mu = 100.0 / 3, s0 = 2, T = 1.6, e = 0.001;
+  double least_z = 1e9, fastest = -1e9, slowest = 1e9;
+  for (int i = 0; i <= 100; ++i) {
+    double v = mu * i / 100, z = 7 + T * v;
+    for (int k = 0; k < 60000; ++k) {
+      const double gap = z - 5, desired = s0 + v * T + v * v / (2 * std::sqrt(a * b));
+      v += e * a * (1 - std::pow(v / mu, 4) - (desired / gap) * (desired / gap));
+      z -= e * v;
+      least_z = std::min(least_z, z), fastest = std::max(fastest, v), slowest = std::min(slowest, v);
+    }
+  }
+  CHECK(least_z > 5);
+  CHECK(fastest <= mu);
+  CHECK(slowest < 0);  // forward travel fails, as certify finds
+}
+
+TEST_CASE("IDM-2013's stop: undamped on the backward half of its spiral, so no cell of a grid around it is invariant") {
+  // The acceleration's slope in v just below v = 0 at the stop (0, 7 m):
+  // the IDM's damping -2 alpha T / s0, none for IDM-2013 (s* clamped at s0).
+  auto slope = [](const char* model) {
+    Spec spec = default_spec(model);
+    spec.parameters.set(ParameterId::mu, Rational(100, 3));
+    const Params<double> p = lift_params<double>(spec.parameters);
+    auto accel = [&](double v) {
+      const Update<double> u = evaluate(spec.model, p, State<double>{v, 7, 0}, 0.001, 0.0);
+      return (u.v_next - v) / 0.001;
+    };
+    return (accel(-2e-4) - accel(-1e-4)) / -1e-4;
+  };
+  CHECK(slope("idm") == doctest::Approx(-2 * 0.73 * 1.6 / 2).epsilon(1e-3));
+  CHECK(std::abs(slope("idm-2013")) < 1e-6);
+  // The same grid around the stop: 167 cells of W for the IDM, none for IDM-2013.
+  GridOptions o{16, 6, 4096, max_cell_steps, 0, 0};
+  const GridTarget t = box_target(Rational(-1, 8), Rational(1, 8), Rational(27, 4), Rational(29, 4));
+  const GridResult idm = grid_invariant(problem_of("idm", PrincipleId::minimum_jam_spacing, Rational(1, 1000)), {Rational(-1, 2), Rational(1, 2)},
+                                        {Rational(13, 2), Rational(15, 2)}, t, o);
+  CHECK(idm.verdict == Verdict::certified);
+  CHECK(idm.invariant.size() == 167);
+  const CertifyProblem p2013 = problem_of("idm-2013", PrincipleId::minimum_jam_spacing, Rational(1, 1000));
+  const GridResult g2013 = grid_invariant(p2013, {Rational(-1, 2), Rational(1, 2)}, {Rational(13, 2), Rational(15, 2)}, t, o);
+  CHECK(g2013.verdict == Verdict::inconclusive);
+  CHECK(g2013.invariant.empty());
 }
 
 TEST_CASE("the IDM from rest 50 m behind a stopped car: boxes are lost round its spiral, QR proves it into a grid") {

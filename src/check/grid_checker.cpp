@@ -5,10 +5,13 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <thread>
 #include <type_traits>
 
 #include "cfcert/check/checker.hpp"
 #include "cfcert/check/mean_value.hpp"
+#include "cfcert/number/expr.hpp"
+#include "cfcert/number/expr_eval.hpp"
 #include "cfcert/statement/question.hpp"
 
 namespace cfcert::check {
@@ -95,11 +98,16 @@ class GridCheck {
     // initial set's.
     Box end{};
     std::optional<Range> from;
+    std::vector<Box> tube_ends;
+    if (g_.lead_in && !g_.lead_ins.empty()) return "a grid has either one lead-in trace or tubes from the line, not both";
     if (g_.lead_in) {
       if (std::string why = lead_in(initial, end); !why.empty()) return why;
       from = Range{rational_from_double(end.l_lo), rational_from_double(end.l_hi)};
       // Without a leader dimension the end is judged in the (v, z) plane.
       if (!axis_) end.l_lo = outer_.l_lo, end.l_hi = outer_.l_hi;
+    } else if (!g_.lead_ins.empty()) {
+      if (std::string why = tubes(initial, tube_ends); !why.empty()) return why;
+      from = Range{Rational(0), Rational(0)};
     } else if (initial.kind != InitialKind::premises && initial.v_leader) {
       from = *initial.v_leader;
     }
@@ -111,6 +119,14 @@ class GridCheck {
       if (!inside(end, outer_) || !covered(end)) return "the lead-in trace ends at " + text(end) + ", not inside W";
       return {};
     }
+    for (std::size_t k = 0; k < tube_ends.size(); ++k) {
+      Box b = tube_ends[k];
+      b.l_lo = outer_.l_lo, b.l_hi = outer_.l_hi;
+      if (!inside(b, outer_) || !covered(b))
+        return "the tube from v in [" + to_exact_string(g_.lead_ins[k].v0) + ", " + to_exact_string(*g_.lead_ins[k].v0_to) +
+               "] ends at " + text(b) + ", not inside W";
+    }
+    if (!tube_ends.empty()) return {};
     return target(initial);
   }
   std::uint64_t cells() const { return cells_.size(); }
@@ -353,18 +369,77 @@ class GridCheck {
   // One step's transition keeps the principle: its state form, the model
   // defined, every obligation whose premises may hold.
   template <class N>
-  std::string step_kept(const problem::Built<N>& b, const Params<N>& p) const {
+  std::string step_kept(const problem::Built<N>& b, const Params<N>& p, const std::vector<N>* x = nullptr) const {
     if (auto c = premise_condition(pr_.principle, p, b.t.now))
       if (!certainly(c->holds())) return std::string("the state form ") + principle_info(pr_.principle).premise_form + " is not proved";
     if (!certainly(b.defined)) return "the model is not proved defined";
+    std::size_t index = 0;
     for (const auto& o : obligations(pr_.principle, p, b.t, pr_.options)) {
+      const std::size_t k = index++;
       if (o.definedness) continue;
       Tri premises(true);
       for (const auto& c : o.premises) premises = premises & c.holds();
       for (const auto& c : b.leader_conditions) premises = premises & c.holds();
-      if (!certainly_not(premises) && !certainly(o.conclusion.holds())) return std::string(o.name) + " is not proved";
+      if (!certainly_not(premises) && !certainly(o.conclusion.holds())) {
+        if constexpr (std::is_same_v<N, Interval>)
+          if (x && !certainly_not(o.conclusion.holds()) && centred_margin_holds(k, *x)) continue;
+        return std::string(o.name) + " is not proved";
+      }
     }
     return {};
+  }
+
+  struct Margins {
+    sym::Program program;
+    std::vector<int> node;
+    std::vector<bool> strict;
+    std::unique_ptr<sym::Evaluator<Interval>> values;
+    std::unique_ptr<sym::Evaluator<Grad<Interval>>> slopes;
+  };
+  mutable std::unique_ptr<Margins> margins_;  // built on first use
+  // Obligation k's conclusion over the box x by the mean-value form of its
+  // margin, m(c) + dm/dv(X) (v - c_v) + dm/dz(X) (z - c_z): plain intervals
+  // subtract v(t) from v(t+e) as two unrelated enclosures.
+  bool centred_margin_holds(std::size_t k, const std::vector<Interval>& x) const {
+    const Margins& m = centred_margins();
+    if (k >= m.node.size() || m.node[k] < 0) return false;
+    const std::size_t node = static_cast<std::size_t>(m.node[k]);
+    std::vector<Grad<Interval>> over(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) over[i] = Grad<Interval>::constant(x[i]);
+    over[vi(Var::v)] = Grad<Interval>::variable(x[vi(Var::v)], 0, 2);
+    over[vi(Var::z)] = Grad<Interval>::variable(x[vi(Var::z)], 1, 2);
+    std::vector<Interval> centre = x;
+    const double cv = std::clamp(0.5 * x[vi(Var::v)].inf() + 0.5 * x[vi(Var::v)].sup(), x[vi(Var::v)].inf(), x[vi(Var::v)].sup());
+    const double cz = std::clamp(0.5 * x[vi(Var::z)].inf() + 0.5 * x[vi(Var::z)].sup(), x[vi(Var::z)].inf(), x[vi(Var::z)].sup());
+    centre[vi(Var::v)] = Interval(cv);
+    centre[vi(Var::z)] = Interval(cz);
+    std::vector<Grad<Interval>> g;
+    std::vector<Interval> f;
+    if (m.slopes->run(over, g) != sym::EvalStatus::ok || m.values->run(centre, f) != sym::EvalStatus::ok) return false;
+    const Interval lower = f[node] + g[node].partial(0) * (x[vi(Var::v)] - Interval(cv)) +
+                           g[node].partial(1) * (x[vi(Var::z)] - Interval(cz));
+    return m.strict[k] ? lower.inf() > 0 : lower.inf() >= 0;
+  }
+  // The margins' program, built on first use (before any thread runs).
+  const Margins& centred_margins() const {
+    if (!margins_) {
+      auto m = std::make_unique<Margins>();
+      {
+        sym::ScopedProgram scope(m->program);
+        std::vector<sym::Expr> vars;
+        for (int i = 0; i < var_count; ++i) vars.push_back(sym::Expr::variable(i));
+        const Params<sym::Expr> pe = problem::params_at(pr_, vars);
+        const problem::Built<sym::Expr> be = problem::build(pr_, pe, vars);
+        for (const auto& o : obligations(pr_.principle, pe, be.t, pr_.options)) {
+          m->node.push_back(o.definedness ? -1 : o.conclusion.margin().id);
+          m->strict.push_back(o.conclusion.strict);
+        }
+      }
+      m->values = std::make_unique<sym::Evaluator<Interval>>(m->program);
+      m->slopes = std::make_unique<sym::Evaluator<Grad<Interval>>>(m->program);
+      margins_ = std::move(m);
+    }
+    return *margins_;
   }
 
   std::string prove_cell(const Cell& c) const {
@@ -387,7 +462,7 @@ class GridCheck {
         x[vi(Var::v_leader_next2)] = bounded_step(x[vi(Var::v_leader_next)]);
       }
       const problem::Built<Interval> b = problem::build(pr_, p_, x);
-      if (std::string why = step_kept(b, p_); !why.empty())
+      if (std::string why = step_kept(b, p_, &x); !why.empty())
         return "the cell " + text(box) + ", step " + std::to_string(k + 1) + " of " + std::to_string(c.steps) + ": " + why;
       State<Interval> next = b.t.next_state();
       if (stepper_) {
@@ -533,7 +608,7 @@ class GridCheck {
     }
     for (std::uint64_t k = 0; k < l.steps; ++k) {
       const problem::Built<N> b = problem::build(pr_, p, x);
-      if (std::string why = step_kept(b, p); !why.empty())
+      if (std::string why = step_kept(b, p, &x); !why.empty())
         return "the lead-in trace, step " + std::to_string(k + 1) + " of " + std::to_string(l.steps) + ": " + why;
       const State<N> next = b.t.next_state();
       x[vi(Var::v)] = shorten(next.v);
@@ -562,7 +637,7 @@ class GridCheck {
     MeanValueStep::Set set = MeanValueStep::of_box(x[vi(Var::v)], x[vi(Var::z)]);
     for (std::uint64_t k = 0; k < l.steps; ++k) {
       const problem::Built<Interval> b = problem::build(pr_, p_, x);
-      if (std::string why = step_kept(b, p_); !why.empty())
+      if (std::string why = step_kept(b, p_, &x); !why.empty())
         return "the lead-in trace, step " + std::to_string(k + 1) + " of " + std::to_string(l.steps) + ": " + why;
       State<Interval> next = b.t.next_state();
       // At rest for good: the box maps into itself behind a leader whose
@@ -583,6 +658,101 @@ class GridCheck {
            x[vi(Var::v_leader)].inf(), x[vi(Var::v_leader)].sup()};
     return {};
   }
+  // Tubes from the equilibrium line: consecutive segments that together
+  // are the initial set, each enclosed again here from the whole segment
+  // (the set m + A r with A = [[1, 0], [tau, 1]], r_0 over the segment),
+  // every step from its box proved; their end boxes, in order.
+  std::string tubes(const InitialSet& initial, std::vector<Box>& ends) const {
+    const Range& e = pr_.domain[vi(Var::e)];
+    if (initial.kind != InitialKind::equilibrium) return "tubes from the line need an equilibrium initial set";
+    if (pr_.leader.kind != LeaderClass::stationary) return "tubes from the line need a stationary leader";
+    if (!pr_.ranged.empty()) return "tubes from the line are not taken over ranging parameters";
+    if (e.lo != e.hi) return "tubes from the line need the domain's one step";
+    const Range& d = pr_.domain[vi(Var::dawdle)];
+    if (model_info(pr_.model, pr_.parameters).has_disturbance && d.lo != d.hi)
+      return "tubes from the line cannot stand for a range of dawdling";
+    const std::vector<LeadIn>& list = g_.lead_ins;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const LeadIn& l = list[k];
+      const std::string name = "tube " + std::to_string(k);
+      if (!l.v0_to) return name + " has no segment end";
+      if (*l.v0_to < l.v0) return name + " has an empty segment";
+      if (k == 0 ? l.v0 != initial.v.lo : l.v0 != *list[k - 1].v0_to)
+        return name + " starts at v = " + to_exact_string(l.v0) + ", not where " +
+               (k == 0 ? "the initial set starts" : "the tube before it ends");
+      if (l.z0 != pr_.parameters[ParameterId::zeta] + pr_.parameters[ParameterId::tau] * l.v0)
+        return name + " does not start on the equilibrium line";
+      if (l.v_leader0 != Rational(0)) return name + " starts behind a moving leader";
+      if (l.e != e.lo) return name + "'s step must be the domain's one step";
+      if (l.arithmetic != TraceArithmetic::qr) return name + " must be enclosed by the QR method";
+      if (l.steps > max_trace_steps)
+        return name + " has " + std::to_string(l.steps) + " steps, more than the " + std::to_string(max_trace_steps) +
+               " a trace may have";
+    }
+    if (list.empty() || *list.back().v0_to != initial.v.hi) return "the tubes do not reach the end of the initial set";
+    const MeanValueStep stepper(pr_.model, pr_.parameters, e.lo,
+                                model_info(pr_.model, pr_.parameters).has_disturbance ? d.lo : Rational(0));
+    const Interval tau = num::lift<Interval>(pr_.parameters[ParameterId::tau]);
+    const Interval zeta = num::lift<Interval>(pr_.parameters[ParameterId::zeta]);
+    // Each tube alone (two at a time on the two cores), its failure or its
+    // end box; reported in order.
+    centred_margins();
+    std::vector<std::string> why(list.size());
+    ends.assign(list.size(), Box{});
+    auto one = [&](std::size_t k) -> std::string {
+      const LeadIn& l = list[k];
+      std::vector<Interval> x(var_count, Interval(0));
+      const Interval v = enclosing_interval(Range{l.v0, *l.v0_to});
+      x[vi(Var::v)] = v;
+      x[vi(Var::z)] = zeta + tau * v;
+      x[vi(Var::e)] = e_;
+      x[vi(Var::dawdle)] = x[vi(Var::dawdle2)] = enclosing_interval(d);
+      MeanValueStep::Set set;
+      const double vm = std::clamp(0.5 * v.inf() + 0.5 * v.sup(), v.inf(), v.sup());
+      const Interval zm = zeta + tau * Interval(vm);
+      set.m = {vm, 0.5 * zm.inf() + 0.5 * zm.sup()};
+      set.a = {Interval(1), Interval(0), tau, Interval(1)};
+      set.r = {v - Interval(vm), zm - Interval(set.m[1])};
+      // The first step from the segment's box in outward-rounded intervals,
+      // or else in exact rational ones: its ends may be the principle's own
+      // bounds (v = mu), which a double enclosure would overstep.
+      if (l.steps > 0 && !step_kept(problem::build(pr_, p_, x), p_, &x).empty()) {
+        const Params<RationalInterval> exact = problem::params_over_box<RationalInterval>(pr_);
+        std::vector<RationalInterval> q(var_count, RationalInterval(Rational(0)));
+        q[vi(Var::v)] = RationalInterval(l.v0, *l.v0_to);
+        q[vi(Var::z)] = num::lift<RationalInterval>(pr_.parameters[ParameterId::zeta]) +
+                        num::lift<RationalInterval>(pr_.parameters[ParameterId::tau]) * q[vi(Var::v)];
+        q[vi(Var::e)] = RationalInterval(e.lo);
+        q[vi(Var::dawdle)] = q[vi(Var::dawdle2)] = RationalInterval(d.lo, d.hi);
+        if (std::string why = step_kept(problem::build(pr_, exact, q), exact); !why.empty())
+          return "tube " + std::to_string(k) + ", step 1 of " + std::to_string(l.steps) + ": " + why;
+      }
+      for (std::uint64_t s = 0; s < l.steps; ++s) {
+        const problem::Built<Interval> b = problem::build(pr_, p_, x);
+        if (std::string why = s == 0 ? std::string() : step_kept(b, p_, &x); !why.empty())
+          return "tube " + std::to_string(k) + ", step " + std::to_string(s + 1) + " of " + std::to_string(l.steps) + ": " + why;
+        if (s == 0 && !certainly(b.defined)) return "tube " + std::to_string(k) + ", step 1: the model is not proved defined";
+        State<Interval> next = b.t.next_state();
+        tighten(stepper, set, b.t.now.v_leader, b.t.v_leader_next, next);
+        x[vi(Var::v)] = next.v;
+        x[vi(Var::z)] = next.z;
+      }
+      ends[k] = {x[vi(Var::v)].inf(), x[vi(Var::v)].sup(), x[vi(Var::z)].inf(), x[vi(Var::z)].sup(), 0.0, 0.0};
+      return {};
+    };
+    auto work = [&](std::size_t first) {
+      for (std::size_t k = first; k < list.size(); k += 2) why[k] = one(k);
+    };
+    {
+      std::thread second(work, 1);
+      work(0);
+      second.join();
+    }
+    for (const std::string& w : why)
+      if (!w.empty()) return w;
+    return {};
+  }
+
   // The lead-in's every step, and its end box (v_L included).
   std::string lead_in(const InitialSet& initial, Box& end) const {
     const LeadIn& l = *g_.lead_in;

@@ -1045,6 +1045,12 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
       out << ", by a grid invariant over v in " << range_or_value(a->grid->v) << " m/s, z in "
           << range_or_value(a->grid->z) << " m";
       if (a->grid->lead_in) out << " after a lead-in trace of " << a->grid->lead_in->steps << " steps";
+      if (!a->grid->lead_ins.empty()) {
+        std::uint64_t steps = 0;
+        for (const LeadIn& l : a->grid->lead_ins) steps += l.steps;
+        out << " after " << a->grid->lead_ins.size() << " tubes of trajectories from segments of the line (" << steps
+            << " steps in all)";
+      }
     } else {
       out << ", by the inductive invariant";
       for (std::size_t i = 0; i < a->premises.size(); ++i)

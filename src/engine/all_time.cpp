@@ -1,5 +1,7 @@
 #include "cfcert/engine/all_time.hpp"
 
+#include "cfcert/engine/centered.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <chrono>
@@ -17,6 +19,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int vi(Var x) { return static_cast<int>(x); }
 constexpr std::uint64_t quick_steps = 20000;  // per trace, before any invariant is tried
+// Half the sides of the box that tubes from an equilibrium line must reach
+// inside the grid around where they settle (m/s, m).
+const Rational tube_target_v(1, 8), tube_target_z(1, 4);
 
 bool within(const Range& inner, const Range& outer) { return !(inner.lo < outer.lo) && !(outer.hi < inner.hi); }
 
@@ -196,7 +201,7 @@ template <class N>
 TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Rational& e_exact,
                        const LeaderScript& script, const AllTimeOptions& options, const TraceInputs& inputs,
                        Clock::time_point deadline = Clock::time_point::max(), std::vector<Box3>* record = nullptr,
-                       const TraceCache::Entry* from = nullptr) {
+                       const TraceCache::Entry* from = nullptr, const CenteredMargins* centered = nullptr) {
   constexpr bool fast = std::is_same_v<N, FastInterval>;
   std::optional<UpwardRounding> upward;
   if constexpr (fast) upward.emplace();
@@ -283,7 +288,9 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
       t.v_next2 = u2.v_next;
       t.v_leader_next2 = scripted_leader_speed<N>(script, start.v_leader, k + 1, e_exact);
     }
+    std::size_t index = 0;
     for (const auto& o : obligations(pr.principle, p, t, pr.options)) {
+      const std::size_t at = index++;
       if (o.definedness) continue;
       Tri premises(true);
       for (const auto& c : o.premises) premises = premises & c.holds();
@@ -292,7 +299,24 @@ TraceOutcome run_trace(const CertifyProblem& pr, const Start& start, const Ratio
         violation(o.name, o.formula, bounds_of(sides.left), bounds_of(sides.right), std::nullopt, sides.relation);
         return out;
       }
-      if (!certainly_not(premises) && !certainly(o.conclusion.holds())) out.proved = false;
+      if (!certainly_not(premises) && !certainly(o.conclusion.holds())) {
+        bool held = false;
+        // The margin's mean-value form over the box, where the transition
+        // is the one the problem builds (a leader whose class fixes its
+        // next speed) and one dawdling value.
+        if constexpr (fast)
+          if (centered && (pr.leader.kind == LeaderClass::stationary || pr.leader.kind == LeaderClass::constant) &&
+              inputs.dawdle.lo == inputs.dawdle.hi) {
+            std::vector<Interval> x(var_count, Interval(0));
+            problem::parameter_box_into(pr, x);
+            x[vi(Var::v)] = to_interval(s.v), x[vi(Var::z)] = to_interval(s.z);
+            x[vi(Var::v_leader)] = x[vi(Var::v_leader_next)] = x[vi(Var::v_leader_next2)] = to_interval(s.v_leader);
+            x[vi(Var::e)] = num::lift<Interval>(e_exact);
+            x[vi(Var::dawdle)] = x[vi(Var::dawdle2)] = num::lift<Interval>(inputs.dawdle.lo);
+            held = centered->holds(at, x);
+          }
+        if (!held) out.proved = false;
+      }
     }
     // The same state, dawdling otherwise for this one step.
     if (disturbed && inputs.deviation && !two) {
@@ -433,6 +457,144 @@ std::string point_text(const CertifyProblem& ranged, const CertifyProblem& at) {
   std::string out;
   for (ParameterId id : ranged.ranged) out += std::string(parameter_info(id).name) + " = " + to_exact_string(at.parameters[id]) + ", ";
   return out;
+}
+
+// Stage 4 of certify_all_time(): the grid and the tubes, or nothing (with
+// a note in out). `settled`: a trace from the line to its end, whose last
+// state centres the grid.
+std::optional<std::pair<GridResult, std::vector<LeadIn>>> tubes_into_grid(
+    const CertifyProblem& problem, const InitialSet& initial, const Rational& step, const LeaderScript& leader,
+    const AllTimeOptions& options, const TraceInputs& inputs, const TraceOutcome& settled, Clock::time_point deadline,
+    AllTimeResult& out) {
+  const ParameterSet& ps = problem.parameters;
+  // Every principle premise must hold on the whole line, as for a lead-in.
+  {
+    const Params<RationalInterval> p = lift_params<RationalInterval>(ps);
+    const RationalInterval v(initial.v.lo, initial.v.hi);
+    const State<RationalInterval> s{v, num::lift<RationalInterval>(ps[ParameterId::zeta]) +
+                                           num::lift<RationalInterval>(ps[ParameterId::tau]) * v,
+                                    RationalInterval(Rational(0))};
+    if (const auto own = premise_condition(problem.principle, p, s); own && !certainly(own->holds())) return std::nullopt;
+  }
+  // T, and the grid around it: regions centred on the settling state, on
+  // a 1/64 lattice, growing.
+  const Rational cv = Rational(static_cast<long>(std::floor(settled.v_end.mid() * 64)), 64L);
+  const Rational cz = Rational(static_cast<long>(std::floor(settled.z_end.mid() * 64)), 64L);
+  GridTarget target;
+  target.kind = GridTarget::box;
+  target.v = {cv - tube_target_v, cv + tube_target_v};
+  target.z = {cz - tube_target_z, cz + tube_target_z};
+  std::optional<GridResult> grid;
+  for (const Rational& r : {Rational(1, 2), Rational(1)}) {
+    if (Clock::now() > deadline) return std::nullopt;
+    GridOptions g = options.tail_grid_options;
+    g.max_leaves = std::min<std::uint64_t>(g.max_leaves, options.tube_grid_leaves);
+    g.progress = options.progress;
+    if (options.invariant_seconds > 0) g.seconds = options.invariant_seconds;
+    if (deadline != Clock::time_point::max())
+      g.seconds = std::min(g.seconds > 0 ? g.seconds : 1e18,
+                           std::max(1e-3, std::chrono::duration<double>(deadline - Clock::now()).count()));
+    GridResult res = grid_invariant(problem, {cv - r, cv + r}, {cz - r, cz + r}, target, g);
+    if (res.verdict == Verdict::certified) {
+      grid = std::move(res);
+      break;
+    }
+    out.notes.push_back("grid invariant within " + to_exact_string(r) + " of where the traces settle, for tubes from the line: " +
+                        std::to_string(res.invariant.size()) + " of " + std::to_string(res.leaves) + " cells invariant; " + res.note);
+    if (res.invariant.empty()) break;  // no cell at all near the stop: a wider region will not hold one either
+  }
+  if (!grid) return std::nullopt;
+  const std::array<Interval, 2> into{enclosing_interval(target.v), enclosing_interval(target.z)};
+  const std::uint64_t limit =
+      std::min<std::uint64_t>(options.max_steps, static_cast<std::uint64_t>(floor_to_long(options.horizon / step)));
+  const CenteredMargins centered(problem);
+  // Each of the first segments with its halvings, on its own (two at a time
+  // on the two cores; the cache is only read meanwhile), with its share of
+  // the tube budget, so nothing depends on timing but the deadline.
+  const unsigned n = initial.v.lo == initial.v.hi ? 1 : std::max(1u, options.tube_segments);
+  const std::uint64_t share = std::max<std::uint64_t>(1, options.max_tubes / n);
+  struct Part {
+    std::vector<LeadIn> tubes;
+    std::vector<std::pair<std::string, std::shared_ptr<const TraceCache::Entry>>> made;
+    std::uint64_t steps = 0, tried = 0;
+    std::string lost;  // empty: proved
+  };
+  std::vector<Part> parts(n);
+  // One segment's tube, halved where it is lost; false when the budget or
+  // the halvings run out.
+  auto prove = [&](auto& self, Part& part, const Range& seg, unsigned halvings) -> bool {
+    if (part.tried >= share || Clock::now() > deadline) {
+      part.lost = part.tried >= share ? "the budget of " + std::to_string(share) + " tubes per first segment ran out"
+                                      : "the time limit ran out";
+      return false;
+    }
+    ++part.tried;
+    const std::string key = "tube " + trace_key(problem, Start{seg.lo, seg.hi, Rational(0)}, step, leader, limit);
+    std::shared_ptr<const TraceCache::Entry> entry = options.cache->find(key);
+    if (!entry) {
+      EnclosedTrace q = enclose_equilibrium_segment(problem.model, ps, seg, step, leader, limit, into, options.tube_width, deadline);
+      part.steps += q.steps;
+      auto made = std::make_shared<TraceCache::Entry>();
+      made->states = std::move(q.states);
+      made->end = q.end == EnclosureEnd::reached ? TraceEnd::clean : TraceEnd::lost;
+      made->arithmetic = TraceArithmetic::qr;
+      if (Clock::now() <= deadline) part.made.emplace_back(key, made);
+      entry = made;
+    }
+    bool ok = entry->end == TraceEnd::clean;
+    if (ok) {
+      const Start start{seg.lo, ps[ParameterId::zeta] + ps[ParameterId::tau] * seg.lo, Rational(0)};
+      const TraceOutcome t =
+          run_trace<FastInterval>(problem, start, step, leader, options, inputs, deadline, nullptr, entry.get(), &centered);
+      part.steps += t.steps;
+      ok = t.end == TraceEnd::clean && t.proved;
+    }
+    if (ok) {
+      LeadIn l;
+      l.v0 = seg.lo, l.v0_to = seg.hi;
+      l.z0 = ps[ParameterId::zeta] + ps[ParameterId::tau] * seg.lo;
+      l.v_leader0 = Rational(0);
+      l.e = step;
+      l.steps = entry->states.size() - 1;
+      l.arithmetic = TraceArithmetic::qr;
+      l.v_end = bounds_of(entry->states.back()[0]), l.z_end = bounds_of(entry->states.back()[1]);
+      part.tubes.push_back(l);
+      return true;
+    }
+    if (halvings == 0 || seg.lo == seg.hi) {
+      part.lost = "the tube from v in [" + to_exact_string(seg.lo) + ", " + to_exact_string(seg.hi) +
+                  "] is not proved into the grid, and is halved no further";
+      return false;
+    }
+    const Rational m = (seg.lo + seg.hi) / Rational(2);
+    return self(self, part, Range{seg.lo, m}, halvings - 1) && self(self, part, Range{m, seg.hi}, halvings - 1);
+  };
+  auto work = [&](unsigned first) {
+    for (unsigned k = first; k < n; k += 2) {
+      const Range seg{initial.v.lo + (initial.v.hi - initial.v.lo) * Rational(static_cast<int>(k), static_cast<int>(n)),
+                      initial.v.lo + (initial.v.hi - initial.v.lo) * Rational(static_cast<int>(k + 1), static_cast<int>(n))};
+      prove(prove, parts[k], seg, options.tube_halvings);
+    }
+  };
+  {
+    std::thread second(work, 1u);
+    work(0);
+    second.join();
+  }
+  std::vector<LeadIn> tubes;
+  for (Part& part : parts) {
+    out.steps += part.steps;
+    for (auto& [key, entry] : part.made) options.cache->insert(key, entry);
+  }
+  for (Part& part : parts) {
+    if (!part.lost.empty()) {
+      out.notes.push_back("tubes from the equilibrium line into a grid invariant: " + std::to_string(tubes.size()) +
+                          " proved, then " + part.lost);
+      return std::nullopt;
+    }
+    tubes.insert(tubes.end(), part.tubes.begin(), part.tubes.end());
+  }
+  return std::make_pair(std::move(*grid), std::move(tubes));
 }
 
 }  // namespace
@@ -916,6 +1078,20 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
         return finish(Verdict::certified, "trace into a grid invariant");
       }
       out.notes.push_back("grid invariant within " + to_exact_string(r) + " of the trace's end: " + grid_note(res));
+    }
+  }
+  // 4. An equilibrium line behind a stationary leader: a grid invariant
+  // around where the traces settle, holding a target box T, and tubes into
+  // it: each the trajectories from a segment of the line, enclosed at once
+  // by the QR method until its box lies in T, every step's obligations
+  // proved over the enclosure; a tube that is lost is halved.
+  if (options.tail_grid && griddable && initial.kind == InitialKind::equilibrium && problem.ranged.empty() &&
+      steps.size() == 1 && problem.leader.kind == LeaderClass::stationary && (!disturbed || dawdling.lo == dawdling.hi) &&
+      last && last->end == TraceEnd::clean && last->proved && !out_of_time()) {
+    if (auto found = tubes_into_grid(problem, initial, steps[0], leader, options, runs.front().inputs, *last, deadline, out)) {
+      out.grid = std::move(found->first);
+      out.tubes = std::move(found->second);
+      return finish(Verdict::certified, "traces into a grid invariant");
     }
   }
   out.notes.push_back("no violation on " + std::to_string(out.traces) + " traces from the initial set" +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "cfcert/number/expr.hpp"
@@ -177,12 +178,21 @@ bool QrStepper::step(Frame& f, const FastInterval& vl, const FastInterval& vl_ne
   return true;
 }
 
-EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& ps, const Rational& v0, const Rational& z0,
-                                 const Rational& v_leader0, const Rational& e_exact, const LeaderScript& leader,
-                                 std::uint64_t max_steps, Clock::time_point deadline, const Rational& dawdle,
-                                 const std::vector<ParameterRange>& ranges) {
+namespace {
+
+// Where a set's enclosure stops early: its box inside `target` (v, z).
+struct Stop {
+  std::optional<std::array<Interval, 2>> target;
+  double max_width = 0;  // > 0: lost once the box is wider than this (m/s or m)
+};
+
+// The loop of enclose_trajectory() and enclose_equilibrium_segment(): the
+// set `frame`, whose box is `start`, stepped up to max_steps times.
+EnclosedTrace enclose_from(ModelId model, const ParameterSet& ps, QrStepper::Frame frame, const Vec& start,
+                           const Rational& v_leader0, const Rational& e_exact, const LeaderScript& leader,
+                           std::uint64_t max_steps, Clock::time_point deadline, const Rational& dawdle,
+                           const std::vector<ParameterRange>& ranges, const Stop& stop) {
   EnclosedTrace out;
-  const UpwardRounding upward;
   const QrStepper stepper(model, ps, e_exact, dawdle, ranges);
   Params<FastInterval> p = lift_params<FastInterval>(ps);
   for (const ParameterRange& r : ranges)
@@ -191,14 +201,26 @@ EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& ps, const Ra
   const FastInterval e = num::lift<FastInterval>(e_exact), eta = num::lift<FastInterval>(dawdle);
 
   // The state as m + A r, and its box (which may be tighter).
-  const Vec start{num::lift<FastInterval>(v0), num::lift<FastInterval>(z0)};
-  QrStepper::Frame frame = QrStepper::frame_of(start[0], start[1]);
   std::array<FastInterval, 3> box{start[0], start[1],
                               leader.kind == LeaderKind::stationary ? FastInterval(0) : num::lift<FastInterval>(v_leader0)};
   const bool leader_settles = leader.kind == LeaderKind::stationary || leader.kind == LeaderKind::constant;
+  auto reached = [&] {
+    if (!stop.target) return false;
+    const Interval v = to_protected(box[0]), z = to_protected(box[1]);
+    const auto& t = *stop.target;
+    return t[0].inf() <= v.inf() && v.sup() <= t[0].sup() && t[1].inf() <= z.inf() && z.sup() <= t[1].sup();
+  };
 
   for (std::uint64_t k = 0; k < max_steps; ++k) {
     out.states.push_back({to_protected(box[0]), to_protected(box[1]), to_protected(box[2])});
+    if (reached()) {
+      out.end = EnclosureEnd::reached;
+      return out;
+    }
+    if (stop.max_width > 0 && (box[0].sup() - box[0].inf() > stop.max_width || box[1].sup() - box[1].inf() > stop.max_width)) {
+      out.end = EnclosureEnd::lost;
+      return out;
+    }
     if (k % 256 == 0 && Clock::now() > deadline) {
       out.end = EnclosureEnd::lost;
       return out;
@@ -242,8 +264,43 @@ EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& ps, const Ra
     box = {next[0], next[1], vl_next};
   }
   out.states.push_back({to_protected(box[0]), to_protected(box[1]), to_protected(box[2])});
-  out.end = EnclosureEnd::horizon;
+  out.end = reached() ? EnclosureEnd::reached : EnclosureEnd::horizon;
   return out;
+}
+
+}  // namespace
+
+EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& ps, const Rational& v0, const Rational& z0,
+                                 const Rational& v_leader0, const Rational& e_exact, const LeaderScript& leader,
+                                 std::uint64_t max_steps, Clock::time_point deadline, const Rational& dawdle,
+                                 const std::vector<ParameterRange>& ranges) {
+  const UpwardRounding upward;
+  const Vec start{num::lift<FastInterval>(v0), num::lift<FastInterval>(z0)};
+  return enclose_from(model, ps, QrStepper::frame_of(start[0], start[1]), start, v_leader0, e_exact, leader, max_steps,
+                      deadline, dawdle, ranges, {});
+}
+
+EnclosedTrace enclose_equilibrium_segment(ModelId model, const ParameterSet& ps, const Range& v, const Rational& e,
+                                          const LeaderScript& leader, std::uint64_t max_steps,
+                                          const std::array<Interval, 2>& target, double max_width,
+                                          Clock::time_point deadline) {
+  const UpwardRounding upward;
+  // The segment as m + A r with A = [[1, 0], [tau, 1]]: r_0 = v - m_v
+  // ranges over the segment and r_1 holds only the rounding of m_z, so
+  // the set is the segment itself (up to rounding), not its bounding box.
+  const FastInterval tau = num::lift<FastInterval>(ps[ParameterId::tau]), zeta = num::lift<FastInterval>(ps[ParameterId::zeta]);
+  const FastInterval vs(to_fast(enclosing_interval(v)));
+  const double vm = std::clamp(0.5 * vs.inf() + 0.5 * vs.sup(), vs.inf(), vs.sup());
+  const FastInterval zm = zeta + tau * FastInterval(vm);
+  QrStepper::Frame frame;
+  frame.m = {vm, mid(zm)};
+  frame.a = {FastInterval(1), FastInterval(0), tau, FastInterval(1)};
+  frame.r = {vs - FastInterval(vm), zm - FastInterval(frame.m[1])};
+  const Vec start{vs, zeta + tau * vs};
+  Stop stop;
+  stop.target = target;
+  stop.max_width = max_width;
+  return enclose_from(model, ps, frame, start, Rational(0), e, leader, max_steps, deadline, Rational(0), {}, stop);
 }
 
 }  // namespace cfcert

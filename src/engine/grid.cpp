@@ -1,5 +1,7 @@
 #include "cfcert/engine/grid.hpp"
 
+#include "cfcert/engine/centered.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -121,6 +123,7 @@ class Grid {
     }
     dawdle_ = enclosing_interval(pr.domain[vi(Var::dawdle)]);
     dawdle2_ = enclosing_interval(pr.domain[vi(Var::dawdle2)]);
+    centered_ = std::make_unique<CenteredMargins>(pr);
     if (pr.leader.kind == LeaderClass::bounded) {
       max_speed_ = enclosing_interval({pr.leader.max_speed, pr.leader.max_speed});
       if (pr.leader.max_accel) max_accel_ = enclosing_interval({*pr.leader.max_accel, *pr.leader.max_accel});
@@ -248,7 +251,7 @@ class Grid {
         x[vi(Var::v_leader_next2)] = bounded_step(x[vi(Var::v_leader_next)]);
       }
       const problem::Built<Interval> b = problem::build(pr_, p_, x);
-      const Status s = step_status(b, k == 0);
+      const Status s = step_status(b, k == 0, x);
       if (s != Status::good) {
         n.status = s;
         return;
@@ -303,7 +306,7 @@ class Grid {
 
   // good: the premises, definedness and every obligation certainly hold on
   // the transition; bad (first step only): certainly violated on all of it.
-  Status step_status(const problem::Built<Interval>& b, bool first) const {
+  Status step_status(const problem::Built<Interval>& b, bool first, const std::vector<Interval>& x) const {
     Status s = Status::good;
     auto fail = [&](bool certain) {
       if (certain && first) s = Status::bad;
@@ -319,13 +322,17 @@ class Grid {
       fail(certainly_not(b.defined));
       return s;
     }
+    std::size_t index = 0;
     for (const auto& o : obligations(pr_.principle, p_, b.t, pr_.options)) {
+      const std::size_t k = index++;
       if (o.definedness) continue;
       Tri premises(true);
       for (const auto& c : o.premises) premises = premises & c.holds();
       for (const auto& c : b.leader_conditions) premises = premises & c.holds();
       if (certainly_not(premises)) continue;
       const Tri h = o.conclusion.holds();
+      // Where plain intervals cannot tell, the margin's mean-value form.
+      if (!certainly(h) && !certainly_not(h) && centered_->holds(k, x)) continue;
       if (!certainly(h)) fail(certainly(premises) && certainly_not(h));
     }
     return s;
@@ -681,6 +688,7 @@ class Grid {
   Interval leader_{0}, target_l_{0}, e_{0}, dawdle_{0}, dawdle2_{0};
   Interval max_speed_{0};
   std::unique_ptr<QrStepper> stepper_;  // point e and dawdling: mean-value images
+  std::unique_ptr<CenteredMargins> centered_;  // the obligations' margins in mean-value form
   std::optional<Interval> max_accel_, max_decel_;
 };
 

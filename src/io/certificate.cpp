@@ -294,6 +294,27 @@ struct Reader {
     if (!node.is_number_unsigned() || node.get<std::uint64_t>() > (1u << 20)) fail(path, expected, node);
     return node.get<unsigned>();
   }
+  // A lead-in trace; with `tube`, from a segment of the equilibrium line
+  // (v0 to v0_to).
+  LeadIn lead_in(const json& l, const std::string& lp, bool tube) const {
+    LeadIn lead;
+    lead.v0 = number(member(l, lp, "v0", "a number"), lp + "/v0");
+    if (tube) lead.v0_to = number(member(l, lp, "v0_to", "a number (the segment's end)"), lp + "/v0_to");
+    else if (l.is_object() && l.contains("v0_to")) fail(lp + "/v0_to", "no segment end: a single lead-in starts at one state", l["v0_to"]);
+    lead.z0 = number(member(l, lp, "z0", "a number"), lp + "/z0");
+    lead.v_leader0 = number(member(l, lp, "v_leader0", "a number"), lp + "/v_leader0");
+    lead.e = number(member(l, lp, "e", "a number"), lp + "/e");
+    const json& steps = member(l, lp, "steps", "a step count");
+    if (!steps.is_number_unsigned()) fail(lp + "/steps", "a step count", steps);
+    lead.steps = steps.get<std::uint64_t>();
+    const char* kinds = "\"interval\", \"qr\" or \"exact\"";
+    const std::string a = text(member(l, lp, "arithmetic", kinds), lp + "/arithmetic");
+    bool known = false;
+    for (TraceArithmetic k : {TraceArithmetic::interval, TraceArithmetic::qr, TraceArithmetic::exact})
+      if (a == to_string(k)) lead.arithmetic = k, known = true;
+    if (!known) throw InputError(doc.source, lp + "/arithmetic", kinds, "\"" + a + "\"");
+    return lead;
+  }
   check::GridProof grid(const json& node, const std::string& path) const {
     check::GridProof g;
     const std::string rp = path + "/region", op = path + "/origin", wp = path + "/width", cp = path + "/cells";
@@ -323,24 +344,13 @@ struct Reader {
       if (g.leader) fail(path + "/leader", "no leader range: the grid has a leader dimension", node["leader"]);
       g.leader_axis = l;
     }
-    if (node.contains("lead_in")) {
-      const std::string lp = path + "/lead_in";
-      const json& l = node["lead_in"];
-      LeadIn lead;
-      lead.v0 = number(member(l, lp, "v0", "a number"), lp + "/v0");
-      lead.z0 = number(member(l, lp, "z0", "a number"), lp + "/z0");
-      lead.v_leader0 = number(member(l, lp, "v_leader0", "a number"), lp + "/v_leader0");
-      lead.e = number(member(l, lp, "e", "a number"), lp + "/e");
-      const json& steps = member(l, lp, "steps", "a step count");
-      if (!steps.is_number_unsigned()) fail(lp + "/steps", "a step count", steps);
-      lead.steps = steps.get<std::uint64_t>();
-      const char* kinds = "\"interval\", \"qr\" or \"exact\"";
-      const std::string a = text(member(l, lp, "arithmetic", kinds), lp + "/arithmetic");
-      bool known = false;
-      for (TraceArithmetic k : {TraceArithmetic::interval, TraceArithmetic::qr, TraceArithmetic::exact})
-        if (a == to_string(k)) lead.arithmetic = k, known = true;
-      if (!known) throw InputError(doc.source, lp + "/arithmetic", kinds, "\"" + a + "\"");
-      g.lead_in = lead;
+    if (node.contains("lead_in")) g.lead_in = lead_in(node["lead_in"], path + "/lead_in", false);
+    if (node.contains("lead_ins")) {
+      const std::string lp = path + "/lead_ins";
+      const json& list = node["lead_ins"];
+      if (!list.is_array() || list.empty()) fail(lp, "a non-empty array of lead-in tubes", list);
+      if (g.lead_in) fail(lp, "no tubes beside a single lead-in trace (lead_in)", list);
+      for (std::size_t k = 0; k < list.size(); ++k) g.lead_ins.push_back(lead_in(list[k], lp + "/" + std::to_string(k), true));
     }
     return g;
   }
@@ -486,14 +496,20 @@ json grid_json(const AllTimeResult& a) {
   } else if (g.leader) {
     out["leader"] = range_json(*g.leader);
   }
-  if (a.lead_in) {
-    const LeadIn& l = *a.lead_in;
-    out["lead_in"] = {{"v0", to_exact_string(l.v0)},
-                      {"z0", to_exact_string(l.z0)},
-                      {"v_leader0", to_exact_string(l.v_leader0)},
-                      {"e", to_exact_string(l.e)},
-                      {"steps", l.steps},
-                      {"arithmetic", to_string(l.arithmetic)}};
+  auto lead_json = [](const LeadIn& l) {
+    json j = {{"v0", to_exact_string(l.v0)},
+              {"z0", to_exact_string(l.z0)},
+              {"v_leader0", to_exact_string(l.v_leader0)},
+              {"e", to_exact_string(l.e)},
+              {"steps", l.steps},
+              {"arithmetic", to_string(l.arithmetic)}};
+    if (l.v0_to) j["v0_to"] = to_exact_string(*l.v0_to);
+    return j;
+  };
+  if (a.lead_in) out["lead_in"] = lead_json(*a.lead_in);
+  if (!a.tubes.empty()) {
+    out["lead_ins"] = json::array();
+    for (const LeadIn& l : a.tubes) out["lead_ins"].push_back(lead_json(l));
   }
   return out;
 }

@@ -201,6 +201,15 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
                                 {"arithmetic", to_string(r.lead_in->arithmetic)},
                                 {"time", to_exact_string(r.lead_in->e * Rational(static_cast<long>(r.lead_in->steps)))},
                                 {"end", {{"v", bounds_json(r.lead_in->v_end)}, {"z", bounds_json(r.lead_in->z_end)}}}};
+    if (!r.tubes.empty()) {
+      json tubes = json::array();
+      for (const LeadIn& l : r.tubes)
+        tubes.push_back({{"v", {{"min", to_exact_string(l.v0)}, {"max", to_exact_string(*l.v0_to)}}},
+                         {"steps", l.steps},
+                         {"time", to_exact_string(l.e * Rational(static_cast<long>(l.steps)))},
+                         {"end", {{"v", bounds_json(l.v_end)}, {"z", bounds_json(l.z_end)}}}});
+      out["grid"]["tubes"] = std::move(tubes);
+    }
   } else if (r.verdict == Verdict::certified && r.method == "defined everywhere") {
     // nothing more to say: the method is the proof
   } else if (r.verdict == Verdict::certified) {
@@ -287,6 +296,11 @@ std::string all_time_detail(const AllTimeReport& report) {
     if (r.lead_in)
       detail = "proved trace of " + std::to_string(r.lead_in->steps) + " steps (" +
                short_text(r.lead_in->e * Rational(static_cast<long>(r.lead_in->steps))) + " s), then ";
+    if (!r.tubes.empty()) {
+      std::uint64_t steps = 0;
+      for (const LeadIn& l : r.tubes) steps += l.steps;
+      detail = std::to_string(r.tubes.size()) + " proved tubes from the line (" + std::to_string(steps) + " steps), then ";
+    }
     detail += std::to_string(g.invariant.size()) + " of " + std::to_string(g.leaves) + " cells of v in [" +
               short_text(g.v.lo) + ", " + short_text(g.v.hi) + "] m/s, z in [" + short_text(g.z.lo) + ", " +
               short_text(g.z.hi) + "] m" +

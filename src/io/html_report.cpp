@@ -961,7 +961,8 @@ std::string all_time_phrase(const AllTimeReport& report) {
   if (a.verdict == Verdict::certified) {
     if (a.method == "defined everywhere") return "certified for all time (the update is defined at every state)";
     if (a.grid)
-      return std::string("certified for all time by ") + (a.lead_in ? "a proved trace into " : "") +
+      return std::string("certified for all time by ") +
+             (a.lead_in ? "a proved trace into " : !a.tubes.empty() ? "proved tubes from the line into " : "") +
              "a grid invariant of " + count_of(a.grid->invariant.size(), "cell", "cells");
     return "certified for all time by an inductive invariant";
   }
@@ -1498,6 +1499,14 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
               : a.lead_in->arithmetic == TraceArithmetic::exact ? "exact rational intervals"
                                                                 : "boxes of intervals")
           << "), and its last state lies in ";
+      if (!a.tubes.empty()) {
+        std::uint64_t steps = 0, longest = 0;
+        for (const LeadIn& l : a.tubes) steps += l.steps, longest = std::max(longest, l.steps);
+        h << "the initial set is cut into " << a.tubes.size()
+          << " segments of the equilibrium line; from each, every trajectory at once is enclosed by Lohner's QR method ("
+          << steps << " steps in all, at most " << longest
+          << " per segment), every step is proved, and each enclosure ends in ";
+      }
       h << "a grid invariant of " << g.invariant.size() << " of " << count_of(g.leaves, "cell", "cells")
         << " over v in [" << esc(to_exact_string(g.v.lo)) << ", " << esc(to_exact_string(g.v.hi)) << "] m/s, z in ["
         << esc(to_exact_string(g.z.lo)) << ", " << esc(to_exact_string(g.z.hi)) << "] m";

@@ -48,6 +48,9 @@ struct GridProof {
   };
   std::optional<LeaderAxis> leader_axis;
   std::optional<LeadIn> lead_in;
+  // "traces into a grid invariant": tubes from consecutive segments of the
+  // equilibrium line that together are the initial set (LeadIn::v0_to).
+  std::vector<LeadIn> lead_ins;
 };
 
 // What a certificate claims of one principle: it holds one step ahead on

@@ -79,6 +79,19 @@ struct AllTimeOptions {
   // For one initial state: a grid around the end of its proved trace.
   bool tail_grid = true;
   GridOptions tail_grid_options{16, 6, 100000, max_cell_steps, 0, 0};
+  // For an equilibrium line behind a stationary leader (with tail_grid):
+  // tubes of trajectories from its segments, first tube_segments of them,
+  // each halved up to tube_halvings times where its enclosure is lost, at
+  // most max_tubes in all (each first segment its share), into one grid
+  // around where they settle. A tube
+  // is lost once its box is wider than tube_width (m/s or m).
+  unsigned tube_segments = 32;
+  unsigned tube_halvings = 8;
+  std::uint64_t max_tubes = 1024;
+  double tube_width = 1;
+  // Leaves of each grid around where the tubes settle, at most (the IDM's
+  // needs 256; a stop no grid can hold, IDM-2013's, then fails fast).
+  std::uint64_t tube_grid_leaves = 4096;
   ProgressCounters* progress = nullptr;  // advanced per trace steps and grid cells (display only)
 };
 
@@ -101,6 +114,7 @@ struct TraceViolation {
 struct AllTimeResult {
   Verdict verdict = Verdict::inconclusive;
   // "inductive invariant", "grid invariant", "trace into a grid invariant",
+  // "traces into a grid invariant",
   // "defined everywhere" or "trace"; empty when inconclusive
   std::string method;
   std::vector<Template> templates;    // of the invariant
@@ -120,6 +134,9 @@ struct AllTimeResult {
   std::vector<CertifyResult> proofs;
   std::optional<GridResult> grid;     // the grid invariant (grid methods)
   std::optional<LeadIn> lead_in;      // the trace into it ("trace into a grid invariant")
+  // "traces into a grid invariant": tubes from consecutive segments of the
+  // equilibrium line, which together cover the initial set, into it.
+  std::vector<LeadIn> tubes;
 };
 
 // problem: the one-step problem of the principle (its premises, domain,

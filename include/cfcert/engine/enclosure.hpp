@@ -71,6 +71,7 @@ enum class EnclosureEnd {
   undefined,   // the model is certainly undefined on the last box
   lost,        // possibly undefined on the last box, or the deadline passed
   diverged,    // the last box reaches past 1e4 m/s or 1e7 m
+  reached,     // the last box lies in the target (enclose_equilibrium_segment)
 };
 
 struct EnclosedTrace {
@@ -94,6 +95,16 @@ EnclosedTrace enclose_trajectory(ModelId model, const ParameterSet& parameters, 
                                      std::chrono::steady_clock::time_point::max(),
                                  const Rational& dawdle = Rational(0),
                                  const std::vector<ParameterRange>& ranges = {});
+
+// The same from every state of a segment of the equilibrium line, v in
+// `v` (m/s), z = zeta + tau v, behind a stationary leader, without
+// ranging parameters or dawdling: ends `reached` once the box lies in `target` (v, z), `lost`
+// once it is wider than max_width (m/s or m) or the deadline passes.
+EnclosedTrace enclose_equilibrium_segment(ModelId model, const ParameterSet& parameters, const Range& v, const Rational& e,
+                                          const LeaderScript& leader, std::uint64_t max_steps,
+                                          const std::array<Interval, 2>& target, double max_width,
+                                          std::chrono::steady_clock::time_point deadline =
+                                              std::chrono::steady_clock::time_point::max());
 
 // Lohner's QR step on its own, for sets of states that are not one
 // trajectory (a grid cell's box, docs/grid.md): the set is m + A r, and

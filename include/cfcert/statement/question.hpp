@@ -259,8 +259,13 @@ const char* to_string(TraceArithmetic a);  // "interval", "qr", "exact"
 // The proved trace before a grid invariant (method "trace into a grid
 // invariant"): from the exact initial state, `steps` steps of e, every one
 // certainly keeping the principle, its states enclosed as `arithmetic` says.
+// With v0_to, from every state of a segment of the equilibrium line
+// instead, v in [v0, v0_to] and z = zeta + tau v (z0 its state at v0),
+// behind a stationary leader, enclosed by the QR method from the whole
+// segment ("traces into a grid invariant").
 struct LeadIn {
   Rational v0, z0, v_leader0;
+  std::optional<Rational> v0_to;
   Rational e;
   std::uint64_t steps = 0;
   TraceArithmetic arithmetic = TraceArithmetic::interval;
