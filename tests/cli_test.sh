@@ -444,6 +444,11 @@ bad_formula() {  # name, model object, expected message pattern
   expect 2 "bad formula: $1" -- "$CFCERT" certify "$work/bad-$1.json"
   has "$work/err" "$3"
 }
+# A model defined nowhere in the domain: its one-step "certified" is
+# vacuous, and says so.
+printf '{"model": {"name": "nowhere", "update": "v", "defined_when": "z < -1000"}, "dt": 0.1, "principles": {"speed-limit": {}, "well-defined": {}}}\n' >"$work/nowhere.json"
+expect 1 "a model defined nowhere" -- "$CFCERT" certify "$work/nowhere.json"
+has "$work/out" "vacuous: the model is defined nowhere in the domain"
 bad_formula syntax '{"name": "m", "update": "v + * z"}' "bad-syntax.json: /model/update, column 5: expected a number, a name or '('"
 has "$work/err" '^      \^$'
 bad_formula unknown '{"name": "m", "update": "v + e * alpah"}' "/model/update, column 9: expected a known name; did you mean alpha?"

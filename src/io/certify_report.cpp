@@ -438,6 +438,9 @@ std::string one_step_detail(const CertifyProblem& problem, const CertifyResult& 
     }
   } else if (r.vacuous) {
     detail = "vacuous: the premises leave no state in the domain";
+  } else if (r.stats.undefined && !r.stats.partly_undefined && !r.stats.proved && !r.stats.discarded) {
+    // Every box wholly undefined: true of no state at all.
+    detail = "vacuous: the model is defined nowhere in the domain";
   } else if (r.stats.partly_undefined || r.stats.undefined) {
     detail = "where the model is defined (" + count_of(r.stats.undefined + r.stats.partly_undefined, "box", "boxes") +
              " wholly or partly undefined)";
