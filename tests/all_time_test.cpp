@@ -413,6 +413,29 @@ TEST_CASE("BDA-Newell through its collision keeps the speed limit and bounded co
   CHECK(worst >= 0);
 }
 
+TEST_CASE("acc-ctg never travels backward from every state of its premises: the whole plane is its invariant") {
+  const Case c = load("acc-ctg-all-time.json");
+  REQUIRE(c.spec.initial->kind == InitialKind::premises);
+  const AllTimeResult r = run(c, PrincipleId::forward_travel);
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "inductive invariant");
+  CHECK(r.invariant_premises.empty());
+  for (Var x : {Var::v, Var::z}) {
+    CHECK(r.relaxed.below[static_cast<int>(x)]);
+    CHECK(r.relaxed.above[static_cast<int>(x)]);
+  }
+  // The premises' own set is not inductive: it cannot stand for them.
+  const auto own = invariant_questions(principle_problem(c, PrincipleId::forward_travel), *c.spec.initial,
+                                       principle_problem(c, PrincipleId::forward_travel).premises, {});
+  CHECK(certify(own.back().problem).verdict == Verdict::certified);  // forward travel on it, one step
+  CHECK(certify(own[own.size() - 2].problem).verdict == Verdict::violated);  // but it is left (z < zeta)
+  // The questions the checker rebuilds from the same claim are proved again.
+  const auto questions = invariant_questions(principle_problem(c, PrincipleId::forward_travel), *c.spec.initial,
+                                             r.invariant_premises, {}, 0, r.relaxed);
+  REQUIRE(questions.size() == r.proofs.size());
+  for (const auto& q : questions) CHECK(certify(q.problem).verdict == Verdict::certified);
+}
+
 TEST_CASE("For all time over a domain with an open end: the invariant reaches out with it") {
   // BA-Newell behind a stopped car from every state with z >= zeta and
   // v in [0, mu], z up to +infinity: the premises' set is inductive there too.

@@ -883,10 +883,11 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   }
   // Unbounded in v and z: a trajectory that collides (BDA-Newell from v = 30
   // m/s) leaves every bounded domain, yet no model here exceeds mu from below
-  // it, and some principles hold at every state. So also the whole plane,
-  // and the half-plane v <= mu, with the principle's own premises assumed
-  // where it is asked (docs/all-time.md, "Unbounded invariants").
-  if (!problem.gap_from && initial.kind != InitialKind::premises) {
+  // it, and some principles hold at every state (acc-ctg never travels
+  // backward). So also the whole plane and the half-plane v <= mu, for any
+  // initial set, the principle asked on the set's conditions alone, not its
+  // one-step premises (docs/all-time.md, "Unbounded invariants").
+  if (!problem.gap_from) {
     Unbounded everywhere;
     for (Var x : {Var::v, Var::z}) everywhere.below[static_cast<std::size_t>(vi(x))] = everywhere.above[static_cast<std::size_t>(vi(x))] = true;
     candidates.emplace_back(std::vector<PrincipleId>{PrincipleId::speed_limit}, std::vector<Template>{}, 0, everywhere);
