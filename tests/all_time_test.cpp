@@ -413,6 +413,32 @@ TEST_CASE("BDA-Newell through its collision keeps the speed limit and bounded co
   CHECK(worst >= 0);
 }
 
+TEST_CASE("fvdm from every state of its premises: traces start at their bounds too, where it collides and then backs off") {
+  // The coarse grid over the domain (z from 0) starts no trace at the jam
+  // spacing z = zeta: cut down to the premises, it does, at full speed.
+  const Case c = load("fvdm-all-time.json");
+  for (PrincipleId id : {PrincipleId::comfort_jam_spacing, PrincipleId::forward_travel}) {
+    INFO(principle_info(id).name);
+    const AllTimeResult r = run(c, id);
+    REQUIRE(r.verdict == Verdict::violated);
+    REQUIRE(r.violation);
+    CHECK(r.violation->v0 == Rational(30));
+    CHECK(r.violation->z0 == Rational(7));
+    const CertifyProblem& pr = principle_problem(c, id);
+    CHECK(replay_trace_violation({r.violation->setup, pr.principle, pr.options, r.violation->obligation, r.violation->step}).confirmed);
+  }
+  // Independently, in doubles: 0.1 s steps of v + e (kappa (V(z) - v) - lambda v).
+  const double e = 0.1, kappa = 0.41, lambda = 0.5;
+  double v = 30, z = 7, least_z = 1e9, least_v = 1e9;
+  for (int k = 0; k < 100; ++k) {
+    v += e * (kappa * (6.75 + 7.91 * std::tanh(0.13 * (z - 5) - 1.57) - v) - lambda * v);
+    z -= e * v;
+    least_z = std::min(least_z, z), least_v = std::min(least_v, v);
+  }
+  CHECK(least_z < 7);
+  CHECK(least_v < 0);
+}
+
 TEST_CASE("acc-ctg never travels backward from every state of its premises: the whole plane is its invariant") {
   const Case c = load("acc-ctg-all-time.json");
   REQUIRE(c.spec.initial->kind == InitialKind::premises);

@@ -1,6 +1,7 @@
 #include "cfcert/engine/all_time.hpp"
 
 #include "cfcert/engine/centered.hpp"
+#include "cfcert/number/expr.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -78,6 +79,30 @@ void add_premise_starts(const CertifyProblem& pr, std::vector<Start> candidates,
   for (unsigned k = 0; k < premise_starts; ++k) out.push_back(kept[k * (kept.size() - 1) / (premise_starts - 1)]);
 }
 
+// v and z narrowed to each premise of the form "variable >= constant" or
+// "constant >= variable" (read from its symbolic form), within the domain.
+void premise_bounds(const CertifyProblem& pr, Range& v, Range& z) {
+  sym::Program program;
+  sym::ScopedProgram scope(program);
+  const Params<sym::Expr> p = lift_params<sym::Expr>(pr.parameters);
+  const State<sym::Expr> s{sym::Expr::variable(vi(Var::v)), sym::Expr::variable(vi(Var::z)), sym::Expr::variable(vi(Var::v_leader))};
+  for (PrincipleId id : pr.premises) {
+    const auto c = premise_condition(id, p, s);
+    if (!c) continue;
+    const sym::Node& a = program.node(c->lhs.id);
+    const sym::Node& b = program.node(c->rhs.id);
+    auto narrow = [&](int var, const Rational& bound, bool lower) {
+      Range& r = var == vi(Var::v) ? v : z;
+      if (lower && r.lo < bound && !(r.hi < bound)) r.lo = bound;
+      if (!lower && bound < r.hi && !(bound < r.lo)) r.hi = bound;
+    };
+    if (a.op == sym::Op::variable && b.op == sym::Op::constant && (a.index == vi(Var::v) || a.index == vi(Var::z)))
+      narrow(a.index, b.value, true);
+    else if (b.op == sym::Op::variable && a.op == sym::Op::constant && (b.index == vi(Var::v) || b.index == vi(Var::z)))
+      narrow(b.index, a.value, false);
+  }
+}
+
 std::vector<Start> starts(const CertifyProblem& pr, const InitialSet& init, unsigned n) {
   std::vector<Start> out;
   const ParameterSet& ps = pr.parameters;
@@ -95,8 +120,13 @@ std::vector<Start> starts(const CertifyProblem& pr, const InitialSet& init, unsi
     add_premise_starts(pr, line(premise_grid), out);
     return out;
   }
-  const Range v = init.kind == InitialKind::box ? init.v : pr.domain[vi(Var::v)];
-  const Range z = init.kind == InitialKind::box ? init.z : pr.domain[vi(Var::z)];
+  Range v = init.kind == InitialKind::box ? init.v : pr.domain[vi(Var::v)];
+  Range z = init.kind == InitialKind::box ? init.z : pr.domain[vi(Var::z)];
+  // The premises' states: the domain cut down by every premise that bounds
+  // v or z by a constant (z >= zeta), so that the grid holds the states at
+  // those bounds, where trajectories that break the principle start (at
+  // jam spacing and full speed).
+  if (init.kind == InitialKind::premises) premise_bounds(pr, v, z);
   const Params<RationalInterval> p = lift_params<RationalInterval>(ps);
   // From the far end first: long approaches are where all-time failures hide.
   std::vector<Rational> vs = grid(v, n), zs = grid(z, n);
