@@ -294,7 +294,7 @@ struct Expander {
 }  // namespace
 
 int Program::expanded_sub(int a, int b, std::size_t max_terms) {
-  Expander ex{*this, max_terms, {}};
+  Expander ex{*this, max_terms, {}, {}};
   const auto pa = ex.of(a), pb = ex.of(b);
   if (!pa || !pb) return sub(a, b);
   Polynomial d = *pa;
