@@ -322,6 +322,10 @@ TEST_CASE("the IDM from a stretch of its equilibrium line behind a stopped car: 
   box.v = {Rational(20), Rational(22)};
   box.z = {Rational(39), Rational(42, 1) + Rational(1, 5)};
   CHECK(check::check_grid(p, box, proof).failure == "tubes from the line need an equilibrium initial set");
+  // Over a range of steps e in (0, 1 ms] the tubes, traced at one e, prove nothing.
+  CertifyProblem ranged = p;
+  ranged.domain[vi(Var::e)] = {Rational(0), Rational(1, 1000)};
+  CHECK(certify_all_time(ranged, *spec.initial, spec.leader, o).method != "traces into a grid invariant");
 }
 
 TEST_CASE("the IDM from its whole equilibrium line, simulated in doubles: it keeps zeta' and mu, and travels backward") {

@@ -1117,7 +1117,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   // by the QR method until its box lies in T, every step's obligations
   // proved over the enclosure; a tube that is lost is halved.
   if (options.tail_grid && griddable && initial.kind == InitialKind::equilibrium && problem.ranged.empty() &&
-      steps.size() == 1 && problem.leader.kind == LeaderClass::stationary && (!disturbed || dawdling.lo == dawdling.hi) &&
+      steps.size() == 1 && e.lo == e.hi && problem.leader.kind == LeaderClass::stationary &&
+      (!disturbed || dawdling.lo == dawdling.hi) &&
       last && last->end == TraceEnd::clean && last->proved && !out_of_time()) {
     if (auto found = tubes_into_grid(problem, initial, steps[0], leader, options, runs.front().inputs, *last, deadline, out)) {
       out.grid = std::move(found->first);
