@@ -74,6 +74,13 @@ std::vector<std::vector<int>> rewrite_difference(sym::Program& g, int lhs, int r
   return {{g.expanded_sub(lhs, rhs)}};
 }
 
+// A margin less a premise with what does not expand as atoms (sym::Program::
+// expanded_sub_opaque), after the other ways.
+void add_opaque_ways(sym::Program& g, int part, const std::vector<std::pair<int, bool>>& premises, std::vector<int>& ways) {
+  for (const auto& prem : premises)
+    if (const int w = g.expanded_sub_opaque(part, prem.first); w >= 0) ways.push_back(w);
+}
+
 void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
   sym::ScopedProgram scope(st.program);
   using sym::Expr;
@@ -126,6 +133,7 @@ void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
   for (int part : parts) {
     std::vector<int> ways = {part};
     for (const auto& prem : st.premises) ways.push_back(st.program.expanded_sub(part, prem.first));
+    add_opaque_ways(st.program, part, st.premises, ways);
     st.branches.push_back(std::move(ways));
   }
   for (const auto& alternative : rewrite_difference(st.program, o.conclusion.lhs.id, o.conclusion.rhs.id, 0)) {
@@ -133,6 +141,7 @@ void build_statement(const CertifyProblem& pr, std::size_t k, Statement& st) {
     for (int node : alternative) {
       std::vector<int> ways = {node};
       for (const auto& prem : st.premises) ways.push_back(st.program.expanded_sub(node, prem.first));
+      add_opaque_ways(st.program, node, st.premises, ways);
       branches.push_back(std::move(ways));
     }
     st.alternatives.push_back(std::move(branches));
@@ -700,7 +709,17 @@ CheckOutcome check_claim(const PrincipleClaim& claim) {
       out.failure = std::string(name) + ", for all time: an unbounded invariant is entered at once, with no jam spacing held as a gap";
       return out;
     }
-    const auto questions = invariant_questions(claim.problem, a.initial, a.premises, a.templates, a.reached_after, a.relaxed);
+    if (a.core) {
+      // The core must hold its whole level set, or "outside the core" would
+      // leave states of T that no question covers.
+      const std::string why = core_box_holds_level_set(claim.problem, *a.core, a.premises);
+      if (!why.empty() || a.reached_after || a.relaxed.any() || a.initial.kind == InitialKind::premises) {
+        out.failure = std::string(name) + ", for all time: " +
+                      (why.empty() ? std::string("an invariant with a core is entered at once, bounded, from a box or equilibrium initial set") : why);
+        return out;
+      }
+    }
+    const auto questions = invariant_questions(claim.problem, a.initial, a.premises, a.templates, a.reached_after, a.relaxed, a.core);
     if (questions.size() != a.questions.size()) {
       out.failure = std::string(name) + ", for all time: " + std::to_string(questions.size()) +
                     " questions to prove, the certificate has " + std::to_string(a.questions.size());

@@ -1058,6 +1058,7 @@ std::string claim_statement(const check::PrincipleClaim& claim) {
       for (const auto& t : a->templates) out << " and " << to_string(t);
       if (a->reached_after) out << ", which every first step from the initial set enters (and keeps the principle)";
       if (a->relaxed.any()) out << ", reaching to infinity in v and z where no condition bounds them";
+      if (a->core) out << ", or " << to_string(*a->core);
     }
   }
   out << "\n";

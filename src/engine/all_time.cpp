@@ -627,6 +627,48 @@ std::optional<std::pair<GridResult, std::vector<LeadIn>>> tubes_into_grid(
   return std::make_pair(std::move(*grid), std::move(tubes));
 }
 
+
+// The IDM's two-part invariants behind a stopped car (docs/all-time.md, "A
+// core round the stop"): T = {v >= 0, z - zeta' >= k s*(v)} holds the
+// approach, where the IDM brakes at alpha (1/k^2 - 1) or more as the gap
+// closes to k s*; k solves 1/k - k >= sqrt(beta/alpha) over the parameter
+// box (what the continuous-time flow needs on T's edge), with room. T fails
+// only near the stop (v small, gap below s0), which the core, an energy
+// level set, holds; levels a little above s0 (k + 1/k), the energy at T's
+// lowest corner.
+std::vector<std::pair<Template, Core>> desired_gap_candidates(const CertifyProblem& problem) {
+  std::vector<std::pair<Template, Core>> out;
+  const double alpha_lo = to_nearest_double(parameter_range(problem, ParameterId::alpha).lo);
+  const double alpha_hi = to_nearest_double(parameter_range(problem, ParameterId::alpha).hi);
+  const double beta_hi = to_nearest_double(parameter_range(problem, ParameterId::beta).hi);
+  const Rational s0_exact = problem.parameters[ParameterId::zeta] - problem.parameters[ParameterId::zeta_min];
+  const double s0 = to_nearest_double(s0_exact);
+  if (!(alpha_lo > 0) || !(beta_hi > 0) || !(s0 > 0)) return out;
+  const double q = std::sqrt(beta_hi / alpha_lo);
+  const double k0 = (std::sqrt(q * q + 4) - q) / 2;
+  Template gap{Template::desired_gap};
+  gap.k = short_rational_near_middle(rational_from_double(0.88 * k0), rational_from_double(0.94 * k0));
+  const double k = to_nearest_double(gap.k);
+  for (double f : {1.2, 1.6}) {
+    const double level = f * s0 * (k + 1 / k);
+    Core core;
+    core.level_set.level = short_rational_near_middle(rational_from_double(level), rational_from_double(level * 1.02));
+    core.level_set.tilt = Rational(1) / Rational(5);
+    const double tilt = 0.2;
+    const double c = to_nearest_double(core.level_set.level) + alpha_hi * tilt * tilt / 2;
+    const double root = std::sqrt(std::max(0.0, c * c - 4 * s0 * s0));
+    const double g_lo = (c - root) / 2, g_hi = (c + root) / 2;
+    const double v_hi = alpha_hi * tilt + std::sqrt(alpha_hi * alpha_hi * tilt * tilt + 2 * alpha_hi * (c - 2 * s0));
+    const Rational zeta_min = problem.parameters[ParameterId::zeta_min];
+    core.z = {zeta_min + short_rational_near_middle(rational_from_double(0.9 * g_lo), rational_from_double(0.97 * g_lo)),
+              zeta_min + short_rational_near_middle(rational_from_double(1.01 * g_hi + 0.01), rational_from_double(1.05 * g_hi + 0.02))};
+    const Rational v = short_rational_near_middle(rational_from_double(1.01 * v_hi + 0.01), rational_from_double(1.05 * v_hi + 0.02));
+    core.v = {-v, v};
+    if (!core_box_holds_level_set(problem, core, {PrincipleId::minimum_jam_spacing}).empty()) continue;
+    out.emplace_back(gap, core);
+  }
+  return out;
+}
 }  // namespace
 
 AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& initial, const LeaderScript& script,
@@ -868,12 +910,14 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   // (a stronger set is fine if the initial set lies in it), alone and with
   // each template.
   struct Candidate {
-    Candidate(std::vector<PrincipleId> p, std::vector<Template> t, unsigned r = 0, Unbounded u = {})
-        : premises(std::move(p)), templates(std::move(t)), reached_after(r), relaxed(u) {}
+    Candidate(std::vector<PrincipleId> p, std::vector<Template> t, unsigned r = 0, Unbounded u = {},
+              std::optional<Core> c = std::nullopt)
+        : premises(std::move(p)), templates(std::move(t)), reached_after(r), relaxed(u), core(std::move(c)) {}
     std::vector<PrincipleId> premises;
     std::vector<Template> templates;
     unsigned reached_after = 0;
     Unbounded relaxed;
+    std::optional<Core> core;
   };
   std::vector<Candidate> candidates = {Candidate(problem.premises, {})};
   if (initial.kind != InitialKind::premises) {
@@ -929,17 +973,23 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
   capped.max_boxes = std::min<std::uint64_t>(budget.max_boxes, options.invariant_boxes);
   if (options.invariant_seconds > 0 && (capped.time_limit <= 0 || capped.time_limit > options.invariant_seconds))
     capped.time_limit = options.invariant_seconds;
-  for (const auto& candidate : candidates) {
+  // One candidate: its questions in turn; true when all are proved (then
+  // `out` holds the proof).
+  auto try_invariant = [&](const Candidate& candidate) {
     if (out_of_time()) {
       out.notes.push_back("the time limit ran out before every invariant was tried");
-      break;
+      return false;
     }
     if (deadline != Clock::time_point::max())
       capped.time_limit = std::min(capped.time_limit > 0 ? capped.time_limit : 1e18, seconds_left());
     const auto& templates = candidate.templates;
     std::string failure;
     auto certified = [&](const CertifyProblem& q, CertifyResult& r) {
-      r = certify(q, capped);
+      // A core's questions follow a level set round the stop (docs/all-time.md,
+      // "A core round the stop"): a budget of their own.
+      CertifyBudget b = capped;
+      if (candidate.core) b.max_boxes = std::min<std::uint64_t>(budget.max_boxes, options.core_boxes);
+      r = certify(q, b);
       out.boxes += r.stats.boxes;
       if (r.counterexample) {
         const Counterexample& cx = *r.counterexample;
@@ -960,7 +1010,8 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     bool holds = true;
     std::vector<CertifyResult> proofs;
     for (const InvariantQuestion& q :
-         invariant_questions(problem, initial, candidate.premises, templates, candidate.reached_after, candidate.relaxed)) {
+         invariant_questions(problem, initial, candidate.premises, templates, candidate.reached_after, candidate.relaxed,
+                             candidate.core)) {
       CertifyResult r;
       holds = certified(q.problem, r);
       proofs.push_back(std::move(r));
@@ -983,6 +1034,7 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
     for (const auto& t : templates) name += " and " + to_string(t);
     if (candidate.reached_after) name += ", entered after one step";
     if (candidate.relaxed.any()) name += ", unbounded in v and z";
+    if (candidate.core) name += ", or " + to_string(*candidate.core);
     if (holds) {
       out.verdict = Verdict::certified;
       out.method = "inductive invariant";
@@ -990,12 +1042,16 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       out.invariant_premises = candidate.premises;
       out.reached_after = candidate.reached_after;
       out.relaxed = candidate.relaxed;
+      out.core = candidate.core;
       out.proofs = std::move(proofs);
       out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-      return out;
+      return true;
     }
     out.notes.push_back("invariant (" + name + "): " + why + failure);
-  }
+    return false;
+  };
+  for (const auto& candidate : candidates)
+    if (try_invariant(candidate)) return out;
 
   auto finish = [&](Verdict v, const char* method) {
     out.verdict = v;
@@ -1126,6 +1182,17 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
       return finish(Verdict::certified, "traces into a grid invariant");
     }
   }
+  // 5. The IDM behind a stopped car: its desired gap scaled by k outside an
+  // energy level set round the stop, the level set inside (docs/all-time.md,
+  // "A core round the stop"). Last, as its questions follow the level set's
+  // whole edge: over a parameter box the traces above cannot follow the
+  // trajectories, which this set holds at once.
+  if ((problem.model == ModelId::idm || problem.model == ModelId::idm_2013) && initial.kind != InitialKind::premises &&
+      !problem.gap_from && problem.leader.kind == LeaderClass::stationary && !problem.unbounded.any())
+    for (auto& [gap, core] : desired_gap_candidates(problem))
+      if (try_invariant(Candidate(std::vector<PrincipleId>{PrincipleId::minimum_jam_spacing, PrincipleId::forward_travel},
+                                  std::vector<Template>{gap}, 0, Unbounded{}, core)))
+        return out;
   out.notes.push_back("no violation on " + std::to_string(out.traces) + " traces from the initial set" +
                       (problem.ranged.empty() ? "" : " at " + std::to_string(trace_problems.size()) + " parameter points"));
   out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -178,6 +178,15 @@ std::vector<std::vector<int>> difference_forms(sym::Program& g, int a, int b, in
   return out;
 }
 
+// After the ways above, each margin less a premise with the nodes that do
+// not expand as atoms, where that cancels (the IDM's acceleration in a
+// template and its step): appended, so earlier ways keep their places.
+template <class Premises>
+void add_opaque_ways(sym::Program& g, int b, const Premises& premises, std::vector<int>& ways) {
+  for (const auto& cond : premises)
+    if (const int w = g.expanded_sub_opaque(b, cond.margin); w >= 0) ways.push_back(w);
+}
+
 Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
   Compiled c;
   sym::ScopedProgram scope(c.program);
@@ -242,6 +251,7 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
     for (int b : parts) {
       std::vector<int> ways = {b};
       for (const auto& cond : c.premises) ways.push_back(c.program.expanded_sub(b, cond.margin));
+      add_opaque_ways(c.program, b, c.premises, ways);
       c.branches.push_back(std::move(ways));
     }
     const auto forms = difference_forms(c.program, o.conclusion.lhs.id, o.conclusion.rhs.id, 0);
@@ -253,6 +263,7 @@ Compiled compile(const CertifyProblem& pr, std::size_t k, Box& box) {
         for (int b : form) {
           std::vector<int> ways = {b};
           for (const auto& cond : c.premises) ways.push_back(c.program.expanded_sub(b, cond.margin));
+          add_opaque_ways(c.program, b, c.premises, ways);
           branches.push_back(std::move(ways));
         }
         c.forms.push_back(std::move(branches));
@@ -478,6 +489,21 @@ class BoxProcessor {
           const Interval& m = values[static_cast<std::size_t>(cond.margin)];
           if (certainly(m >= Interval(0))) continue;
           const Grad<Interval>& g = gvalues[static_cast<std::size_t>(cond.margin)];
+          for (int i = 0; i < var_count; ++i) {
+            const Interval d = g.partial(static_cast<std::size_t>(i));
+            premise_smear[static_cast<std::size_t>(i)] +=
+                std::max(std::fabs(d.inf()), std::fabs(d.sup())) * to_nearest_double(box[i].hi - box[i].lo);
+          }
+        }
+        // The way nearest to proving the margin (less a premise, most often)
+        // needs no premise decided: its own spread counts as much, or a box
+        // across a premise's edge is cut along the edge for ever while the
+        // parameters that keep that way from 0 are never cut.
+        if (!c_.definedness && c_.branches.size() == 1 && c_.branches[0].size() > 1) {
+          int nearest = -1;
+          for (int way : c_.branches[0])
+            if (nearest < 0 || values[static_cast<std::size_t>(way)].inf() > values[static_cast<std::size_t>(nearest)].inf()) nearest = way;
+          const Grad<Interval>& g = gvalues[static_cast<std::size_t>(nearest)];
           for (int i = 0; i < var_count; ++i) {
             const Interval d = g.partial(static_cast<std::size_t>(i));
             premise_smear[static_cast<std::size_t>(i)] +=

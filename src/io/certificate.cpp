@@ -59,8 +59,19 @@ const char* template_kind(Template::Kind k) {
     case Template::stopping_distance: return "stopping_distance";
     case Template::braking_envelope: return "braking_envelope";
     case Template::closing: return "closing";
+    case Template::desired_gap: return "desired_gap";
+    case Template::energy: return "energy";
   }
   return "?";
+}
+
+// A desired gap's scale, an energy's level and tilt.
+void template_values_json(const Template& t, json& tj) {
+  if (t.kind == Template::desired_gap) tj["k"] = to_exact_string(t.k);
+  if (t.kind == Template::energy) {
+    tj["level"] = to_exact_string(t.level);
+    if (t.tilt != Rational(0)) tj["tilt"] = to_exact_string(t.tilt);
+  }
 }
 
 json question_json(const CertifyResult& r) {
@@ -393,17 +404,33 @@ struct Reader {
       Template t;
       const std::string kind = text(member(a[i], ip, "kind", "a template kind"), ip + "/kind");
       bool found = false;
-      for (Template::Kind k : {Template::time_gap, Template::stopping_distance, Template::braking_envelope, Template::closing})
+      for (Template::Kind k : {Template::time_gap, Template::stopping_distance, Template::braking_envelope, Template::closing,
+                               Template::desired_gap, Template::energy})
         if (kind == template_kind(k)) t.kind = k, found = true;
-      if (!found) throw InputError(doc.source, ip + "/kind", "time_gap, stopping_distance, braking_envelope or closing", "\"" + kind + "\"");
+      if (!found)
+        throw InputError(doc.source, ip + "/kind", "time_gap, stopping_distance, braking_envelope, closing, desired_gap or energy",
+                         "\"" + kind + "\"");
       for (const auto& [key, value] : a[i].items())
         if (key != "kind" && !(key == "b" && t.kind == Template::braking_envelope) &&
-            !(key == "reaction_less_step" && t.kind == Template::stopping_distance))
+            !(key == "reaction_less_step" && t.kind == Template::stopping_distance) &&
+            !(key == "k" && t.kind == Template::desired_gap) &&
+            !((key == "level" || key == "tilt") && t.kind == Template::energy))
           throw InputError(doc.source, ip + "/" + key,
                            t.kind == Template::braking_envelope    ? "only kind and b"
                            : t.kind == Template::stopping_distance ? "only kind and reaction_less_step"
+                           : t.kind == Template::desired_gap       ? "only kind and k"
+                           : t.kind == Template::energy            ? "only kind, level and tilt"
                                                                    : "only kind (a b belongs to a braking envelope)",
                            "\"" + key + "\"");
+      if (t.kind == Template::desired_gap) {
+        t.k = number(member(a[i], ip, "k", "the desired gap's scale, in (0, 1]"), ip + "/k");
+        if (!(Rational(0) < t.k) || Rational(1) < t.k) throw InputError(doc.source, ip + "/k", "a scale in (0, 1]", to_exact_string(t.k));
+      }
+      if (t.kind == Template::energy) {
+        t.level = number(member(a[i], ip, "level", "the energy's level, m"), ip + "/level");
+        if (a[i].contains("tilt")) t.tilt = number(a[i]["tilt"], ip + "/tilt");
+        if (t.tilt < Rational(0)) throw InputError(doc.source, ip + "/tilt", "a tilt >= 0", to_exact_string(t.tilt));
+      }
       if (t.kind == Template::stopping_distance && a[i].contains("reaction_less_step")) {
         const std::string name = text(a[i]["reaction_less_step"], ip + "/reaction_less_step");
         if (name == "tau_1") t.reaction_of = ParameterId::tau_1;
@@ -538,10 +565,11 @@ json certificate_to_json(const std::string& spec_name, const std::vector<Certify
           json tj = {{"kind", template_kind(t.kind)}};
           if (t.kind == Template::braking_envelope) tj["b"] = t.b_is_beta ? std::string("beta") : to_exact_string(t.b);
           if (t.reaction_of) tj["reaction_less_step"] = parameter_info(*t.reaction_of).name;
+          template_values_json(t, tj);
           templates.push_back(tj);
         }
         json questions = json::array();
-        const auto roles = invariant_questions(p, *initial, a.invariant_premises, a.templates, a.reached_after, a.relaxed);
+        const auto roles = invariant_questions(p, *initial, a.invariant_premises, a.templates, a.reached_after, a.relaxed, a.core);
         for (std::size_t q = 0; q < a.proofs.size() && q < roles.size(); ++q) {
           json qj = question_json(a.proofs[q]);
           qj["role"] = roles[q].role;
@@ -550,6 +578,13 @@ json certificate_to_json(const std::string& spec_name, const std::vector<Certify
         json invariant = {{"premises", names_json(a.invariant_premises)}, {"templates", templates}};
         if (a.reached_after) invariant["reached_after"] = a.reached_after;
         if (a.relaxed.any()) invariant["unbounded"] = unbounded_json(a.relaxed);
+        if (a.core) {
+          json lj = {{"kind", template_kind(a.core->level_set.kind)}};
+          template_values_json(a.core->level_set, lj);
+          invariant["core"] = {{"level_set", lj},
+                               {"v", {{"min", to_exact_string(a.core->v.lo)}, {"max", to_exact_string(a.core->v.hi)}}},
+                               {"z", {{"min", to_exact_string(a.core->z.lo)}, {"max", to_exact_string(a.core->z.hi)}}}};
+        }
         entry["all_time"] = {{"initial", initial_json(*initial)}, {"invariant", invariant}, {"questions", questions}};
       }
     }
@@ -609,8 +644,22 @@ CertificateFile parse_certificate(const ExactJson& doc) {
       at.premises = r.principles(r.member(invariant, inv, "premises", "an array of principle names"), inv + "/premises", true);
       at.templates = r.templates(r.member(invariant, inv, "templates", "an array of templates"), inv + "/templates");
       for (const auto& [key, value] : invariant.items())
-        if (key != "premises" && key != "templates" && key != "reached_after" && key != "unbounded")
-          r.fail(inv + "/" + key, "only premises, templates, reached_after and unbounded", json(key));
+        if (key != "premises" && key != "templates" && key != "reached_after" && key != "unbounded" && key != "core")
+          r.fail(inv + "/" + key, "only premises, templates, reached_after, unbounded and core", json(key));
+      if (invariant.contains("core")) {
+        const std::string cp = inv + "/core";
+        const json& core = invariant["core"];
+        if (!core.is_object()) r.fail(cp, "a core {level_set, v, z}", core);
+        for (const auto& [key, value] : core.items())
+          if (key != "level_set" && key != "v" && key != "z") r.fail(cp + "/" + key, "only level_set, v and z", json(key));
+        Core c;
+        const auto level = r.templates(json::array({r.member(core, cp, "level_set", "an energy template")}), cp + "/level_set");
+        c.level_set = level.at(0);
+        if (c.level_set.kind != Template::energy) r.fail(cp + "/level_set/kind", "energy", core["level_set"]["kind"]);
+        c.v = r.range(r.member(core, cp, "v", "a range {min, max}"), cp + "/v");
+        c.z = r.range(r.member(core, cp, "z", "a range {min, max}"), cp + "/z");
+        at.core = c;
+      }
       if (invariant.contains("unbounded")) at.relaxed = r.unbounded(invariant["unbounded"], inv + "/unbounded");
       if (invariant.contains("reached_after")) {
         const json& k = invariant["reached_after"];

@@ -218,6 +218,10 @@ json all_time_to_json(const CertifyProblem& p, const AllTimeReport& a) {
     out["invariant"] = {{"premises", names(r.invariant_premises)}, {"templates", templates}};
     if (r.reached_after) out["invariant"]["reached_after"] = r.reached_after;
     if (r.relaxed.any()) out["invariant"]["unbounded"] = unbounded_json(r.relaxed);
+    if (r.core)
+      out["invariant"]["core"] = {{"level_set", to_string(r.core->level_set)},
+                                  {"v", {{"min", to_exact_string(r.core->v.lo)}, {"max", to_exact_string(r.core->v.hi)}}},
+                                  {"z", {{"min", to_exact_string(r.core->z.lo)}, {"max", to_exact_string(r.core->z.hi)}}}};
   }
   if (r.violation) {
     const TraceViolation& v = *r.violation;
@@ -314,6 +318,7 @@ std::string all_time_detail(const AllTimeReport& report) {
     for (const auto& t : r.templates) detail += " & " + to_string(t);
     if (r.reached_after) detail += ", entered after one step";
     if (r.relaxed.any()) detail += ", unbounded in v and z";
+    if (r.core) detail += ", or " + to_string(*r.core);
   } else if (!r.notes.empty()) {
     detail = r.notes.back();
   }

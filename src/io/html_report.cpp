@@ -1470,15 +1470,20 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
     // the premises' states the one-step proof covers.
     const bool stationary = p.leader.kind == LeaderClass::stationary;
     auto draw = [&](const std::vector<PrincipleId>& conds, const std::vector<Template>& templates,
-                    const std::string& label) {
+                    const std::string& label, const std::optional<Core>& core = std::nullopt) {
       PhaseDiagramOptions o;
       o.e = box[static_cast<int>(Var::e)].hi;
       o.v_max = d(box[0].hi) > 0 ? d(box[0].hi) : 1;
       o.z_max = std::min(d(box[1].hi), 150.0);
       o.region_label = label;
       const Params<double> pd = lift_params<double>(p.parameters);
-      o.region = [conds, templates, pd, e = to_nearest_double(o.e)](double v, double z) {
+      o.region = [conds, templates, pd, core, e = to_nearest_double(o.e)](double v, double z) {
         const State<double> s{v, z, 0};
+        // The core's states: within its box, where its level set holds.
+        if (core && !(v < to_nearest_double(core->v.lo) || to_nearest_double(core->v.hi) < v || z < to_nearest_double(core->z.lo) ||
+                      to_nearest_double(core->z.hi) < z) &&
+            certainly(problem::template_condition(core->level_set, pd, s, e).holds()))
+          return true;
         for (PrincipleId id : conds)
           if (!certainly(state_satisfies(id, pd, s))) return false;
         for (const auto& t : templates)
@@ -1552,10 +1557,11 @@ void write_html_report(const std::string& dir, const Spec& spec, const std::vect
       for (const auto& t : a.templates) inv += " and " + to_string(t);
       if (a.reached_after) inv += ", which the first step from every initial state enters (that step keeping the principle)";
       if (a.relaxed.any()) inv += ", reaching to infinity in v and z where no condition bounds them";
+      if (a.core) inv += ", or " + to_string(*a.core);
       h << "<li>For all time from the " << to_string(spec.initial->kind) << " initial set: by the inductive invariant "
         << esc(inv) << " (" << count_of(a.boxes, "box", "boxes") << ").</li>\n</ul>\n";
       // A picture is of one parameter set: over a range there is none to draw.
-      if (stationary && p.ranged.empty()) h << draw(a.invariant_premises, a.templates, "the invariant set");
+      if (stationary && p.ranged.empty()) h << draw(a.invariant_premises, a.templates, "the invariant set", a.core);
     } else {
       h << "</ul>\n";
       if (stationary && p.ranged.empty()) h << draw(p.premises, {}, "the premises' states");

@@ -164,10 +164,17 @@ std::optional<Polynomial> product(const Polynomial& a, const Polynomial& b, std:
 // the root is defined, the only place the expression means anything (a
 // Gipps-type template: (sqrt(X) - b)^2 + 2 b sqrt(X) = X + b^2).
 constexpr int atom_slot = 1 << 24;
+// With opaque atoms, any other node that does not expand (a division by a
+// variable, a min, a root of what does not expand) is an atom too, at slot
+// opaque_slot + its node: a polynomial identity over such atoms is exact
+// algebra, so x - y with x, y sharing a node cancels (the IDM's v(t+e) = v +
+// e a, with a its acceleration node, in a template's step).
+constexpr int opaque_slot = 1 << 26;
 
 struct Expander {
   const Program& g;
   std::size_t max_terms;
+  bool opaque = false;
   std::map<int, std::optional<Polynomial>> memo;  // the DAG shares nodes: expand each once
   std::map<int, Polynomial> atoms;                 // slot -> the root's argument
 
@@ -180,7 +187,7 @@ struct Expander {
         Monomial rest;
         std::optional<Polynomial> factor;
         for (const auto& [slot, power] : m) {
-          if (slot < atom_slot || power < 2) {
+          if (slot < atom_slot || slot >= opaque_slot || power < 2) {
             rest.push_back({slot, power});
             continue;
           }
@@ -222,6 +229,11 @@ struct Expander {
     return memo[id] = r;
   }
   std::optional<Polynomial> compute(int id) {
+    std::optional<Polynomial> r = compute_polynomial(id);
+    if (!r && opaque && !is_condition(g.node(id).op)) r = Polynomial{{Monomial{{opaque_slot + id, 1u}}, Rational(1)}};
+    return r;
+  }
+  std::optional<Polynomial> compute_polynomial(int id) {
     const Node& n = g.node(id);
     switch (n.op) {
       case Op::constant: {
@@ -293,24 +305,37 @@ struct Expander {
 };
 }  // namespace
 
-int Program::expanded_sub(int a, int b, std::size_t max_terms) {
-  Expander ex{*this, max_terms, {}, {}};
+namespace {
+// a - b expanded, or -1 when a side does not expand or nothing cancels.
+int expanded_difference(Program& g, int a, int b, std::size_t max_terms, bool opaque) {
+  Expander ex{g, max_terms, opaque, {}, {}};
   const auto pa = ex.of(a), pb = ex.of(b);
-  if (!pa || !pb) return sub(a, b);
+  if (!pa || !pb) return -1;
   Polynomial d = *pa;
   for (const auto& [m, c] : *pb) add_to(d, m, -c);
-  if (d.size() >= pa->size() + pb->size()) return sub(a, b);  // nothing cancelled
+  if (d.size() >= pa->size() + pb->size()) return -1;  // nothing cancelled
   // Rebuild: the sum of c * x_1^k_1 * ... in a fixed order.
-  int sum = constant(Rational(0));
+  int sum = g.constant(Rational(0));
   for (const auto& [m, c] : d) {
-    int term = constant(c);
+    int term = g.constant(c);
     for (const auto& [slot, power] : m) {
-      const int base = slot >= atom_slot ? slot - atom_slot : variable(slot);
-      term = mul(term, power == 1 ? base : pow_int(base, power));
+      const int base = slot >= opaque_slot ? slot - opaque_slot : slot >= atom_slot ? slot - atom_slot : g.variable(slot);
+      term = g.mul(term, power == 1 ? base : g.pow_int(base, power));
     }
-    sum = add(sum, term);
+    sum = g.add(sum, term);
   }
   return sum;
+}
+}  // namespace
+
+int Program::expanded_sub(int a, int b, std::size_t max_terms) {
+  const int d = expanded_difference(*this, a, b, max_terms, false);
+  return d >= 0 ? d : sub(a, b);
+}
+
+int Program::expanded_sub_opaque(int a, int b, std::size_t max_terms) {
+  if (expanded_difference(*this, a, b, max_terms, false) >= 0) return -1;  // expanded_sub has it
+  return expanded_difference(*this, a, b, max_terms, true);
 }
 
 int Program::mul(int a, int b) {

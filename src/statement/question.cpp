@@ -142,6 +142,11 @@ std::string to_string(const Template& t) {
       return "clearance >= v tau' + v^2/(2 beta)";
     case Template::braking_envelope:
       return t.b_is_beta ? "clearance >= v^2/(2 beta)" : "clearance >= v^2/(2 b), b = " + to_exact_string(t.b) + " m/s^2";
+    case Template::desired_gap: return "z - zeta' >= " + to_exact_string(t.k) + " s*(v)";
+    case Template::energy:
+      return "v^2/(2 alpha) + g + s0^2/g" +
+             (t.tilt == Rational(0) ? std::string() : " - " + to_exact_string(t.tilt) + " v (g - s0)/(g + s0)") + " <= " +
+             to_exact_string(t.level) + " m, g = z - zeta', s0 = zeta - zeta'";
   }
   return "?";
 }
@@ -209,11 +214,64 @@ const char* to_string(TraceArithmetic a) {
   return "?";
 }
 
+std::string to_string(const Core& core) {
+  return "the core " + to_string(core.level_set) + " (v in [" + to_exact_string(core.v.lo) + ", " + to_exact_string(core.v.hi) +
+         "] m/s, z in [" + to_exact_string(core.z.lo) + ", " + to_exact_string(core.z.hi) + "] m)";
+}
+
+std::string core_box_holds_level_set(const CertifyProblem& problem, const Core& core, const std::vector<PrincipleId>& premises) {
+  if (core.level_set.kind != Template::energy) return "a core's template is an energy level set";
+  for (ParameterId id : {ParameterId::zeta, ParameterId::zeta_min})
+    if (std::find(problem.ranged.begin(), problem.ranged.end(), id) != problem.ranged.end())
+      return "a core needs zeta and zeta' to be one value each";
+  if (problem.gap_from) return "a core needs z to be the spacing, not a gap";
+  // Where z < zeta' the polynomial form of the level set is no energy: the
+  // domain must not reach there (at z = zeta' the form fails, so such
+  // states are outside the core, as they should be).
+  const bool jam = std::find(premises.begin(), premises.end(), PrincipleId::minimum_jam_spacing) != premises.end();
+  if (problem.unbounded.any() || (!jam && problem.domain[vi(Var::z)].lo < problem.parameters[ParameterId::zeta_min]))
+    return "a core needs a bounded domain and z >= zeta' (the domain's, or the premise minimum-jam-spacing)";
+  const Rational s0 = problem.parameters[ParameterId::zeta] - problem.parameters[ParameterId::zeta_min];
+  const Rational& level = core.level_set.level;
+  if (!(Rational(0) < s0)) return "a core needs zeta > zeta'";
+  const Rational& tilt = core.level_set.tilt;
+  const Rational alpha_hi = parameter_range(problem, ParameterId::alpha).hi;
+  if (tilt < Rational(0) || !(Rational(0) < parameter_range(problem, ParameterId::alpha).lo))
+    return "a core needs tilt >= 0 and alpha > 0";
+  // With psi = (g - s0)/(g + s0) in (-1, 1) for g > 0, the energy is at
+  // least g + s0^2/g - alpha tilt^2/2 (the least over v of v^2/(2 alpha) -
+  // tilt v psi), and g + s0^2/g >= 2 s0: so the set's gaps are among the g
+  // with g^2 - level' g + s0^2 <= 0, level' = level + alpha tilt^2/2, and it
+  // is empty below level' = 2 s0.
+  const Rational widened = level + alpha_hi * tilt * tilt / Rational(2);
+  if (widened < Rational(2) * s0) return "";
+  const Rational g_lo = core.z.lo - problem.parameters[ParameterId::zeta_min];
+  const Rational g_hi = core.z.hi - problem.parameters[ParameterId::zeta_min];
+  auto outside_roots = [&](const Rational& g) { return !(g * g - widened * g + s0 * s0 < Rational(0)); };
+  if (!(Rational(0) < g_lo)) return "the core's box must keep z > zeta'";
+  if (!(g_lo * Rational(2) <= widened && outside_roots(g_lo)) || !(widened <= g_hi * Rational(2) && outside_roots(g_hi)))
+    return "the core's z range does not hold every gap of the level set";
+  // v^2/(2 alpha) - tilt |v| <= level - 2 s0 on the set; at |v| = b >= alpha
+  // tilt the left side grows with |v| and falls with alpha, so a bound b
+  // with b^2 - 2 alpha_hi tilt b > 2 alpha_hi (level - 2 s0) holds every speed.
+  for (const Rational& b : {core.v.hi, -core.v.lo})
+    if (b < alpha_hi * tilt || !(Rational(2) * alpha_hi * (level - Rational(2) * s0) < b * b - Rational(2) * alpha_hi * tilt * b))
+      return "the core's v range does not hold every speed of the level set";
+  return "";
+}
+
 std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
                                                    const std::vector<PrincipleId>& premises,
                                                    const std::vector<Template>& templates,
-                                                   unsigned reached_after, const Unbounded& relaxed) {
+                                                   unsigned reached_after, const Unbounded& relaxed,
+                                                   const std::optional<Core>& core) {
   std::vector<InvariantQuestion> out;
+  if (core) {
+    if (reached_after || relaxed.any() || initial.kind == InitialKind::premises)
+      throw std::invalid_argument("an invariant with a core is entered at once, bounded, from a box or equilibrium initial set");
+    const std::string why = core_box_holds_level_set(problem, *core, premises);
+    if (!why.empty()) throw std::invalid_argument(why);
+  }
   CertifyProblem base = problem;
   base.premises = premises;
   base.templates = templates;
@@ -284,13 +342,29 @@ std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem
   CertifyProblem inv = base;
   inv.question = Question::invariance;
   inv.unbounded = either(problem.unbounded, relaxed);
+  // With a core, the outer part T is proved to step into T from where the
+  // core does not hold, and the core O into O: then T u O is inductive.
+  if (core) inv.outside_of = core->level_set;
   out.push_back({"inductive", inv});
   // On I the principle's obligation must hold whatever its one-step
   // premises say: for all time every transition taken keeps it (a trace's
   // violation is the obligation failing, premises or not).
   CertifyProblem principle = base;
   principle.unbounded = either(problem.unbounded, relaxed);
+  if (core) principle.outside_of = core->level_set;
   out.push_back({"principle", principle});
+  if (core) {
+    CertifyProblem in_core = problem;
+    in_core.premises = {};
+    in_core.templates = {core->level_set};
+    in_core.domain[vi(Var::v)] = core->v;
+    in_core.domain[vi(Var::z)] = core->z;
+    in_core.unbounded = {};
+    in_core.question = Question::invariance;
+    out.push_back({"core-inductive", in_core});
+    in_core.question = Question::principle;
+    out.push_back({"core-principle", in_core});
+  }
   return out;
 }
 

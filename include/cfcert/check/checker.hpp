@@ -66,6 +66,7 @@ struct PrincipleClaim {
     std::vector<Template> templates;
     unsigned reached_after = 0;            // 1: I holds the initial set's image after one step
     Unbounded relaxed;                     // ends of v and z where I reaches to infinity
+    std::optional<Core> core;              // I = T u O: O, an energy level set round the stop
     std::vector<QuestionProof> questions;  // in invariant_questions() order
     std::optional<GridProof> grid;         // instead of the three above
     // Instead of a proof: well-definedness, the update defined at every

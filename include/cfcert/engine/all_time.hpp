@@ -68,6 +68,10 @@ struct AllTimeOptions {
   // and the stationary-leader matrix needs 484, and a failing question
   // mostly fails fast, so this bounds what an undecidable one costs.
   std::uint64_t invariant_boxes = 2000;
+  // Per question of a two-part invariant with a core (docs/all-time.md, "A
+  // core round the stop"), in place of invariant_boxes: the core's level
+  // set is decided along its whole edge, in the parameters too.
+  std::uint64_t core_boxes = 60000;
   // Per invariant question, at most this long (0: no limit, so that
   // verdicts depend on box and step budgets only, not on the machine).
   double invariant_seconds = 5;
@@ -124,6 +128,8 @@ struct AllTimeResult {
   unsigned reached_after = 0;
   // Ends of v and z where the invariant reaches to infinity (invariant_questions()'s `relaxed`).
   Unbounded relaxed;
+  // The core of a two-part invariant (invariant_questions()'s `core`).
+  std::optional<Core> core;
   std::optional<TraceViolation> violation;
   std::vector<std::string> notes;     // what was tried, when inconclusive
   std::uint64_t traces = 0, steps = 0;  // simulated

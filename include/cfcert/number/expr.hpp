@@ -81,6 +81,10 @@ class Program {
   // Otherwise, or when nothing cancels or the expansion would pass
   // max_terms, it is sub(a, b).
   int expanded_sub(int a, int b, std::size_t max_terms = 64);
+  // a - b expanded with every node that does not expand as an atom (a
+  // division by a variable, a min, ...), where that cancels something and
+  // expanded_sub does not expand; else -1.
+  int expanded_sub_opaque(int a, int b, std::size_t max_terms = 512);
   // A readable infix form, for reports and tests.
   std::string to_string(int id, const std::vector<std::string>& variable_names) const;
 

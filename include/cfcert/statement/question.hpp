@@ -99,9 +99,22 @@ using Point = std::array<Rational, var_count>;
 //   closing            c <= tau v (at or inside the time-gap line: a follower
 //                      that never speeds up, such as Newell's behind a
 //                      stopped car, stays there)
+//   desired_gap        z - zeta' >= k (zeta - zeta' + tau v + v (v - v_L) /
+//                      (2 sqrt(alpha beta))): the IDM's desired gap s*,
+//                      scaled by k (0 < k <= 1); as the gap closes to k s*,
+//                      the IDM brakes at alpha (1/k^2 - 1) and more
+//   energy             v^2/(2 alpha) + g + s0^2/g - tilt v (g - s0)/(g + s0)
+//                      <= level, g = z - zeta', s0 = zeta - zeta' (m): a
+//                      level set of the IDM's energy behind a stopped car
+//                      (which its damping lowers), tilted so that it also
+//                      falls where the speed turns (v = 0); stated times
+//                      2 alpha g (g + s0), polynomial, as g > 0 on it
 struct Template {
-  enum Kind { time_gap, stopping_distance, braking_envelope, closing } kind = time_gap;
+  enum Kind { time_gap, stopping_distance, braking_envelope, closing, desired_gap, energy } kind = time_gap;
   Rational b{1};  // braking_envelope's deceleration, m/s^2
+  Rational k{1};      // desired_gap's scale (1)
+  Rational level{0};  // energy's level, m
+  Rational tilt{0};   // energy's tilt, s^-1... (1/(m/s) per m of level: level's unit over v's)
   // stopping_distance with the reaction time r = this parameter less the
   // step e (s) in place of tau': the level set of a Gipps-type safe speed,
   // v <= -beta r + sqrt((beta r)^2 + 2 beta c), which such a model's step
@@ -153,6 +166,10 @@ struct CertifyProblem {
   // assumed at t, and after one step the state lies in I and within this
   // box, I's domain.
   std::optional<Box> entry_target;
+  // Assumed at t, for a two-part invariant's outer part: the state lies
+  // outside this template's set (its condition reversed), in the part the
+  // core does not hold.
+  std::optional<Template> outside_of;
 };
 
 // Which variables the problem reads (others are fixed at their lo).
@@ -291,10 +308,27 @@ struct InvariantQuestion {
   const char* role;
   CertifyProblem problem;
 };
+// The core O of a two-part invariant I = T u O (docs/all-time.md, "A core
+// round the stop"): the states of the box (v, z) where its one template (an
+// energy level set) holds. The box must hold the whole level set, so that
+// "outside O" is the template's failing alone.
+struct Core {
+  Template level_set{Template::energy};
+  Range v{Rational(0), Rational(0)};  // m/s
+  Range z{Rational(0), Rational(0)};  // m
+};
+// Does the core's box hold every state (of gap g = z - zeta' > 0) of its
+// level set, at every value of alpha in its range, and does the invariant
+// (its premises, or the domain) keep z >= zeta', where the level set's
+// polynomial form means what it says? Exact. Empty when so, else why not.
+std::string core_box_holds_level_set(const CertifyProblem& problem, const Core& core, const std::vector<PrincipleId>& premises);
+// "the core <level set> (v in [..] m/s, z in [..] m)".
+std::string to_string(const Core& core);
 std::vector<InvariantQuestion> invariant_questions(const CertifyProblem& problem, const InitialSet& initial,
                                                    const std::vector<PrincipleId>& premises,
                                                    const std::vector<Template>& templates,
-                                                   unsigned reached_after = 0, const Unbounded& relaxed = {});
+                                                   unsigned reached_after = 0, const Unbounded& relaxed = {},
+                                                   const std::optional<Core>& core = std::nullopt);
 
 // The shortest rational in [lo + w/4, hi - w/4] (w = hi - lo): a split
 // point that keeps reported numbers short.
@@ -426,6 +460,24 @@ Condition<N> template_condition(const Template& t, const Params<N>& p, const Sta
       // premise and its image after a step cancel when expanded.
       if (t.b_is_beta) return {N(2) * p.beta * c, num::square(s.v)};
       return {c, num::square(s.v) / (N(2) * num::lift<N>(t.b))};
+    case Template::desired_gap: {
+      // Times 2 sqrt(alpha beta) (> 0): no division, so that the template
+      // and its image after a step cancel when expanded.
+      const N s0 = p.zeta - p.zeta_min, r2 = N(2) * p.sqrt_alpha_beta;
+      return {r2 * (s.z - p.zeta_min), num::lift<N>(t.k) * (r2 * (s0 + p.tau * s.v) + s.v * (s.v - s.v_leader))};
+    }
+    case Template::energy: {
+      // 2 alpha level g >= v^2 g + 2 alpha (g^2 + s0^2), times g so that it
+      // is polynomial: the same set where g > 0, which the core's box keeps.
+      const N g = s.z - p.zeta_min, s0 = p.zeta - p.zeta_min;
+      const N two_alpha = N(2) * p.alpha;
+      if (t.tilt == Rational(0))
+        return {two_alpha * num::lift<N>(t.level) * g, num::square(s.v) * g + two_alpha * (num::square(g) + num::square(s0))};
+      const N w = g + s0;
+      return {two_alpha * num::lift<N>(t.level) * g * w,
+              num::square(s.v) * g * w + two_alpha * (num::square(g) + num::square(s0)) * w -
+                  two_alpha * num::lift<N>(t.tilt) * s.v * g * (g - s0)};
+    }
   }
   return {c, c};
 }
@@ -532,6 +584,10 @@ template <class N> std::vector<Condition<N>> premise_conditions(const CertifyPro
     }
   for (const auto& c : o.premises) out.push_back(c);
   for (const auto& c : b.leader_conditions) out.push_back(c);
+  if (pr.outside_of && pr.question != Question::initial) {
+    const Condition<N> inside = template_condition(*pr.outside_of, p, b.t.now, b.t.e);
+    out.push_back({inside.rhs, inside.lhs});
+  }
   if (pr.gap_from) {  // z itself within its range
     out.push_back({b.t.now.z, num::lift<N>(pr.z_range.lo)});
     out.push_back({num::lift<N>(pr.z_range.hi), b.t.now.z});
