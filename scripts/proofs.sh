@@ -30,6 +30,7 @@ proofs=(
   "gipps-all-time|certify"
   "bda-newell-through-collision|certify"
   "idm-line|certify"
+  "idm-treiber-range|certify"
 )
 status=0
 for entry in "${proofs[@]}"; do

@@ -15,7 +15,11 @@ failures = []
 # Over (tau', beta) the search stops at the first violation
 # (stopping-region-invariant, 173 boxes); by then the built-in has proved
 # no-early-braking within the first stage's 256 boxes, the formula not.
-KNOWN_GAPS = {("gipps-simplified-ssd-region.json", "/principles/0/one_step/obligations/0")}
+# The IDM's two-part invariant (its desired gap outside an energy core,
+# docs/all-time.md) is shaped on the built-in IDM; a formula model may be
+# any formula, and the search does not try it there.
+KNOWN_GAPS = {("gipps-simplified-ssd-region.json", "/principles/0/one_step/obligations/0")} | {
+    ("idm-treiber-range-all-time.json", f"/principles/{i}/all_time") for i in (0, 2, 3)}
 
 
 def verdicts(report):

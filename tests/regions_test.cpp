@@ -6,8 +6,10 @@
 // the checker on every certified region.
 #include <doctest/doctest.h>
 
+
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "cfcert/check/checker.hpp"
@@ -456,4 +458,91 @@ TEST_CASE("a grid over a ranging tau: the checker places the equilibrium line fo
   const check::CheckOutcome out = check_all_time(problem, more, r);
   CHECK_FALSE(out.valid);
   CHECK(out.failure.find("do not lie in the region") != std::string::npos);
+}
+
+TEST_CASE("Treiber's start over an (alpha, beta) box: the IDM's desired gap outside an energy core holds the approach, checked") {
+  const Spec spec = spec_of(R"j({"model": "idm",
+    "parameters": {"zeta": 7, "zeta_min": 5, "tau": 1.6, "mu": "100/3", "delta": 4,
+                   "alpha": {"min": 0.73, "max": 0.735}, "beta": {"min": 1.67, "max": 1.675}},
+    "dt": 0.001, "leader": {"type": "stationary"},
+    "domain": {"v": {"min": 0, "max": "100/3"}, "z": {"min": 0, "max": 2600}},
+    "initial": {"type": "box", "v": 0, "z": 2500}, "horizon": 125,
+    "principles": {"minimum-jam-spacing": {}}})j");
+  const CertifyProblem problem = certify_problems(spec).front();
+  AllTimeOptions o = all_time_options(spec);
+  o.invariant_seconds = 0;
+  CertifyBudget budget;
+  budget.time_limit = 0;  // the verdict from the budgets alone
+  budget.record_cover = true;
+  const AllTimeResult r = certify_all_time(problem, *spec.initial, spec.leader, o, budget);
+  const std::string last_note = r.notes.empty() ? std::string() : r.notes.back();
+  INFO(last_note);
+  REQUIRE(r.verdict == Verdict::certified);
+  CHECK(r.method == "inductive invariant");
+  REQUIRE(r.core);
+  REQUIRE(r.templates.size() == 1);
+  REQUIRE(r.templates[0].kind == Template::desired_gap);
+  // Hand-derived: on T's edge the IDM brakes at alpha (1/k^2 - 1) or more,
+  // enough in continuous time where 1/k - k >= sqrt(beta / alpha), at every
+  // (alpha, beta) of the box.
+  const Rational k = r.templates[0].k;
+  const Rational gap_rate = Rational(1) / k - k;
+  CHECK(Rational(0) < gap_rate);
+  CHECK(Rational(1675, 1000) / Rational(73, 100) <= gap_rate * gap_rate);
+  const check::CheckOutcome ok = check_all_time(problem, *spec.initial, r);
+  CHECK_MESSAGE(ok.valid, ok.failure);
+  // Tampered certificates: the core's entry rewritten.
+  std::vector<CertifyResult> one_step(1);
+  one_step[0].verdict = Verdict::inconclusive;
+  std::vector<AllTimeReport> all_time(1);
+  all_time[0].result = r;
+  const nlohmann::json written = certificate_to_json("test", {problem}, one_step, *spec.initial, all_time);
+  auto tampered = [&](const std::function<void(nlohmann::json&)>& change) {
+    nlohmann::json j = written;
+    change(j["principles"][0]["all_time"]["invariant"]["core"]);
+    const CertificateFile c = parse_certificate(parse_exact_json(j.dump(), "certificate.json"));
+    REQUIRE(c.claims.size() == 1);
+    return check::check_claim(c.claims[0]);
+  };
+  // A core box that cuts its level set short leaves states no question covers.
+  const check::CheckOutcome cut = tampered([](nlohmann::json& core) { core["v"] = {{"min", "-1"}, {"max", "1"}}; });
+  CHECK_FALSE(cut.valid);
+  CHECK(cut.failure.find("v range") != std::string::npos);
+  // A higher level is another set (its box widened to hold it): its
+  // questions are not the ones proved.
+  const check::CheckOutcome higher = tampered([](nlohmann::json& core) {
+    core["level_set"]["level"] = "9";
+    core["v"] = {{"min", "-4"}, {"max", "4"}};
+    core["z"] = {{"min", "5.4"}, {"max", "16"}};
+  });
+  CHECK_FALSE(higher.valid);
+  CHECK(higher.failure.find("core-") != std::string::npos);
+  // Independently, in doubles: from the start, at the box's corners and
+  // middle, every state for 150 s lies in T or in O, and z > zeta'.
+  const double kd = to_nearest_double(k), level = to_nearest_double(r.core->level_set.level);
+  const double tilt = to_nearest_double(r.core->level_set.tilt);
+  bool turned = false;
+  for (double alpha : {0.73, 0.7325, 0.735})
+    for (double beta : {1.67, 1.6725, 1.675}) {
+      ParameterSet ps = problem.parameters;
+      ps.set(ParameterId::alpha, rational_from_double(alpha));
+      ps.set(ParameterId::beta, rational_from_double(beta));
+      const Params<double> p = lift_params<double>(ps);
+      State<double> s{0.0, 2500.0, 0.0};
+      for (int step = 0; step < 150000; ++step) {
+        const double g = s.z - 5, s0 = 2;
+        const double desired = s0 + 1.6 * s.v + s.v * s.v / (2 * std::sqrt(alpha * beta));
+        const bool in_t = s.v >= 0 && g >= kd * desired * (1 - 1e-9);
+        const double energy = s.v * s.v / (2 * alpha) + g + s0 * s0 / g - tilt * s.v * (g - s0) / (g + s0);
+        const bool in_o = g > 0 && energy <= level * (1 + 1e-9) && to_nearest_double(r.core->v.lo) <= s.v &&
+                          s.v <= to_nearest_double(r.core->v.hi);
+        REQUIRE((in_t || in_o));
+        turned = turned || s.v < 0;
+        const Update<double> u = evaluate(ModelId::idm, p, s, 0.001, 0.0);
+        REQUIRE(certainly(u.defined));
+        s = Transition<double>{s, 0.001, u.v_next, 0.0}.next_state();
+        REQUIRE(s.z > 5);
+      }
+    }
+  CHECK(turned);  // the spiral through v < 0 is in O, not in T
 }

@@ -1023,6 +1023,9 @@ AllTimeResult certify_all_time(const CertifyProblem& problem, const InitialSet& 
               : role == "entry"      ? (undecided ? "one step from the initial set is not proved to land in it"
                                                   : "one step from the initial set does not land in it")
               : role == "inductive" ? (undecided ? "it is not proved inductive" : "it is not inductive")
+              : role == "core-inductive" ? (undecided ? "its core is not proved inductive" : "its core is not inductive")
+              : role == "core-principle" ? (undecided ? "the principle is not proved one step ahead on its core"
+                                                      : "the principle does not hold one step ahead on its core")
               : undecided           ? "the principle is not proved one step ahead on it"
                                     : "the principle does not hold one step ahead on it";
         break;
