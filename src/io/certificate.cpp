@@ -399,8 +399,17 @@ struct Reader {
   std::vector<Template> templates(const json& node, const std::string& path) const {
     std::vector<Template> out;
     const json& a = array(node, path, "an array of templates");
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      const std::string ip = path + "/" + std::to_string(i);
+    for (std::size_t i = 0; i < a.size(); ++i) out.push_back(one_template(a, i, path + "/" + std::to_string(i)));
+    return out;
+  }
+  // The template a[i] (a: an array, or the object itself with i = npos).
+  Template one_template(const json& a_or_object, std::size_t index, const std::string& ip) const {
+    const bool alone = index == std::string::npos;
+    std::vector<json> hold;
+    if (alone) hold.push_back(a_or_object);
+    const std::vector<json>& a = alone ? hold : a_or_object.get_ref<const json::array_t&>();
+    const std::size_t i = alone ? 0 : index;
+    {
       Template t;
       const std::string kind = text(member(a[i], ip, "kind", "a template kind"), ip + "/kind");
       bool found = false;
@@ -443,9 +452,8 @@ struct Reader {
         t.b = number(member(a[i], ip, "b", "a deceleration, m/s^2"), ip + "/b");
         if (!(Rational(0) < t.b)) throw InputError(doc.source, ip + "/b", "a positive deceleration", to_exact_string(t.b));
       }
-      out.push_back(t);
+      return t;
     }
-    return out;
   }
 };
 
@@ -653,8 +661,10 @@ CertificateFile parse_certificate(const ExactJson& doc) {
         for (const auto& [key, value] : core.items())
           if (key != "level_set" && key != "v" && key != "z") r.fail(cp + "/" + key, "only level_set, v and z", json(key));
         Core c;
-        const auto level = r.templates(json::array({r.member(core, cp, "level_set", "an energy template")}), cp + "/level_set");
-        c.level_set = level.at(0);
+        const json& level = r.member(core, cp, "level_set", "an energy template");
+        if (!level.is_object()) r.fail(cp + "/level_set", "an energy template {kind, level, tilt}", level);
+        if (!level.contains("kind") || level["kind"] != "energy") r.fail(cp + "/level_set/kind", "\"energy\"", level.contains("kind") ? level["kind"] : json());
+        c.level_set = r.one_template(level, std::string::npos, cp + "/level_set");
         if (c.level_set.kind != Template::energy) r.fail(cp + "/level_set/kind", "energy", core["level_set"]["kind"]);
         c.v = r.range(r.member(core, cp, "v", "a range {min, max}"), cp + "/v");
         c.z = r.range(r.member(core, cp, "z", "a range {min, max}"), cp + "/z");
