@@ -114,7 +114,7 @@ struct Template {
   Rational b{1};  // braking_envelope's deceleration, m/s^2
   Rational k{1};      // desired_gap's scale (1)
   Rational level{0};  // energy's level, m
-  Rational tilt{0};   // energy's tilt, s^-1... (1/(m/s) per m of level: level's unit over v's)
+  Rational tilt{0};   // energy's tilt, s (m of level per m/s of speed)
   // stopping_distance with the reaction time r = this parameter less the
   // step e (s) in place of tau': the level set of a Gipps-type safe speed,
   // v <= -beta r + sqrt((beta r)^2 + 2 beta c), which such a model's step
